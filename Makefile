@@ -1,0 +1,24 @@
+# The two commands a user needs: `make demo` and `make test`. Both set up the machine if needed.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+
+.PHONY: setup build demo test bench clean
+
+setup:
+	@bash scripts/setup
+
+build: setup
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	@bash scripts/demo $(BUILD)/bin/feasiflow
+
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	@$(BUILD)/bin/bench_geometry
+
+clean:
+	rm -rf $(BUILD)

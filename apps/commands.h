@@ -1,0 +1,19 @@
+// The feasiflow CLI's subcommands. Each add_*_command registers its options on the app and returns
+// the function that runs it once parsing succeeded (exit code as result).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace feasiflow::apps {
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command add_parts_command(CLI::App& app);
+Command add_graph_command(CLI::App& app);
+Command add_import_grace_command(CLI::App& app);
+
+}  // namespace feasiflow::apps

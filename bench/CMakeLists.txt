@@ -1,0 +1,3 @@
+add_executable(bench_geometry bench_geometry.cpp)
+target_link_libraries(bench_geometry PRIVATE feasiflow_graph feasiflow_samples)
+target_compile_definitions(bench_geometry PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

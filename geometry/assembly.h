@@ -1,0 +1,56 @@
+// Assembly: a design as the user writes it in assembly.json (parts, meshes, poses, optional label).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace feasiflow::geometry {
+
+struct AssemblyPart {
+  std::string id;                     // unique within the assembly
+  std::string type;                   // catalog type ("profile_200"…), empty when unknown
+  std::filesystem::path mesh_file;    // absolute or relative to the current directory
+  std::string mesh_ref;               // the mesh path exactly as written in assembly.json
+  Eigen::Isometry3d pose;             // part frame → world (translation in mm)
+};
+
+struct AssemblyLabel {
+  bool feasible = false;
+  std::vector<std::vector<std::string>> sequences;  // part ids in assembly order
+  nlohmann::json reasons;                           // planner's reasons (free form), may be null
+};
+
+struct Assembly {
+  std::string name;
+  double mesh_scale_to_mm = 1.0;  // from the file's "units" to mm
+  std::string units = "mm";
+  std::vector<AssemblyPart> parts;
+  std::optional<AssemblyLabel> label;
+};
+
+// Reads path (an assembly folder or its assembly.json) and validates it: schema and types, unique
+// part ids, finite rigid 4×4 poses (orthonormal rotation, det +1, last row 0 0 0 1, within 1e-4),
+// label sequences naming known parts. Mesh files are resolved relative to the JSON file but not
+// read here. Throws InputError naming the file and the field.
+Assembly read_assembly(const std::filesystem::path& path);
+
+// Validates a 4×4 matrix as a rigid transform (finite, orthonormal rotation with det +1, last row
+// 0 0 0 1, within 1e-4) and returns it; throws InputError(file, field) otherwise.
+Eigen::Isometry3d rigid_transform_from_matrix(const Eigen::Matrix4d& m, const std::string& file,
+                                              const std::string& field);
+
+// Parses an already-loaded assembly.json document; file is used in error messages and to resolve
+// mesh paths.
+Assembly parse_assembly(const nlohmann::json& doc, const std::filesystem::path& file);
+
+// The assembly.json document of assembly (mesh paths written as mesh_ref).
+nlohmann::json assembly_to_json(const Assembly& assembly);
+
+// Writes text to file atomically: to a temporary name beside it, then renamed over it.
+void write_file_atomically(const std::filesystem::path& file, const std::string& text);
+
+}  // namespace feasiflow::geometry

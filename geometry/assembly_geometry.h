@@ -1,0 +1,72 @@
+// derive_assembly_geometry: from an Assembly (meshes + poses) to its parts, planar surfaces,
+// contacts and surface distances, all in world coordinates (mm). The entry point of geometry/.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "geometry/assembly.h"
+#include "geometry/planar_surface.h"
+#include "geometry/segment_planar_surfaces.h"
+#include "geometry/surface_contacts.h"
+#include "geometry/surface_distances.h"
+#include "geometry/triangle_mesh.h"
+
+namespace feasiflow::geometry {
+
+struct PartGeometry {
+  std::string id;
+  std::string type;                 // catalog type, empty when unknown
+  Eigen::Isometry3d pose;           // part frame → world
+  TriangleMesh world_mesh;          // mesh in world coordinates (mm)
+  double volume_mm3 = 0.0;
+  double area_mm2 = 0.0;
+  Eigen::Vector3d extents_mm;       // part-frame bounding-box side lengths, largest first
+  std::vector<int> surfaces;        // indices into AssemblyGeometry::surfaces
+};
+
+struct AssemblyGeometry {
+  std::string name;
+  std::vector<PartGeometry> parts;
+  std::vector<PlanarSurface> surfaces;   // world frame, grouped by part in part order
+  std::vector<int> surface_part;         // surface i belongs to parts[surface_part[i]]
+  std::vector<SurfaceContact> contacts;
+  std::vector<SurfaceDistance> distances;
+};
+
+struct GeometryOptions {
+  SurfaceSegmentationOptions segmentation;
+  ContactOptions contact;
+  DistanceOptions distance;
+};
+
+// A mesh loaded and segmented in its own frame, shared by every part that uses the file.
+struct SegmentedMesh {
+  TriangleMesh mesh;                    // part frame (mm)
+  std::vector<PlanarSurface> surfaces;  // part frame
+  double volume_mm3 = 0.0;
+  double area_mm2 = 0.0;
+  Eigen::Vector3d extents_mm;           // bounding-box side lengths, largest first
+};
+
+// Segmented meshes by (file, unit scale). Batch work over many assemblies that share catalog
+// meshes keeps one cache so that each file is read and segmented once; the segmentation options
+// of the first use apply. Not thread-safe.
+class SegmentedMeshCache {
+ public:
+  const SegmentedMesh& get(const std::filesystem::path& file, double scale_to_mm,
+                           const SurfaceSegmentationOptions& options);
+
+ private:
+  std::map<std::pair<std::filesystem::path, double>, SegmentedMesh> meshes_;
+};
+
+// Loads every mesh (once per distinct file, through cache when given), segments it in its part
+// frame, places the surfaces with the part's pose, and derives contacts and distances. Throws
+// InputError for a missing or corrupt mesh, naming the mesh file and the part.
+AssemblyGeometry derive_assembly_geometry(const Assembly& assembly,
+                                          const GeometryOptions& options = {},
+                                          SegmentedMeshCache* cache = nullptr);
+
+}  // namespace feasiflow::geometry

@@ -1,0 +1,73 @@
+#include "geometry/surface_distances.h"
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+#include <limits>
+
+namespace feasiflow::geometry {
+
+namespace {
+
+struct SampledSurface {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  Eigen::Vector3d lo, hi;  // bounding box of the samples
+};
+
+// Nearest-neighbour distances from the points of `from` to the tree of `to`: (min, mean).
+std::pair<double, double> directed_distance(const SampledSurface& from, const SampledSurface& to) {
+  std::vector<int> index(1);
+  std::vector<float> squared(1);
+  double min_d = std::numeric_limits<double>::infinity(), sum = 0.0;
+  for (const pcl::PointXYZ& p : from.cloud->points) {
+    to.tree.nearestKSearch(p, 1, index, squared);
+    const double d = std::sqrt(static_cast<double>(squared[0]));
+    min_d = std::min(min_d, d);
+    sum += d;
+  }
+  return {min_d, sum / static_cast<double>(from.cloud->size())};
+}
+
+}  // namespace
+
+std::vector<SurfaceDistance> surface_distances(const std::vector<PlanarSurface>& surfaces,
+                                               const std::vector<int>& part_of_surface,
+                                               const DistanceOptions& options) {
+  std::vector<SampledSurface> sampled(surfaces.size());
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const Eigen::MatrixX3d points = sample_surface(surfaces[i], options.sample_spacing_mm);
+    sampled[i].cloud.reset(new pcl::PointCloud<pcl::PointXYZ>);
+    sampled[i].cloud->reserve(points.rows());
+    for (Eigen::Index r = 0; r < points.rows(); ++r) {
+      sampled[i].cloud->push_back(pcl::PointXYZ(static_cast<float>(points(r, 0)),
+                                                static_cast<float>(points(r, 1)),
+                                                static_cast<float>(points(r, 2))));
+    }
+    sampled[i].tree.setInputCloud(sampled[i].cloud);
+    sampled[i].lo = points.colwise().minCoeff().transpose();
+    sampled[i].hi = points.colwise().maxCoeff().transpose();
+  }
+
+  std::vector<SurfaceDistance> out;
+  for (std::size_t a = 0; a < surfaces.size(); ++a) {
+    for (std::size_t b = a + 1; b < surfaces.size(); ++b) {
+      if (part_of_surface[a] == part_of_surface[b]) continue;
+      // The distance between bounding boxes is a lower bound: skip pairs surely out of range.
+      const Eigen::Vector3d box_gap =
+          (sampled[b].lo - sampled[a].hi).cwiseMax(sampled[a].lo - sampled[b].hi).cwiseMax(0.0);
+      if (box_gap.norm() > options.radius_mm) continue;
+      // One direction suffices for the minimum; querying from the smaller sample set is cheaper.
+      const bool a_queries = sampled[a].cloud->size() <= sampled[b].cloud->size();
+      const auto [min_d, mean_d] = a_queries ? directed_distance(sampled[a], sampled[b])
+                                             : directed_distance(sampled[b], sampled[a]);
+      if (min_d > options.radius_mm) continue;
+      out.push_back({static_cast<int>(a), static_cast<int>(b), min_d, mean_d});
+    }
+  }
+  return out;
+}
+
+}  // namespace feasiflow::geometry

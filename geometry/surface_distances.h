@@ -1,0 +1,30 @@
+// surface_distances: distances between planar surfaces of different parts, on sampled point clouds.
+#pragma once
+
+#include <vector>
+
+#include "geometry/planar_surface.h"
+
+namespace feasiflow::geometry {
+
+struct SurfaceDistance {
+  int surface_a = -1;   // index into the surface list, surface_a < surface_b
+  int surface_b = -1;
+  double min_mm = 0.0;  // smallest distance between the two point samples
+  double mean_mm = 0.0; // mean distance from the samples of the surface with fewer samples (the
+                        // lower index on a tie) to their nearest samples on the other
+};
+
+struct DistanceOptions {
+  double radius_mm = 100.0;        // pairs farther apart than this are not reported
+  double sample_spacing_mm = 10.0;  // grid spacing of the point samples (corners always included)
+};
+
+// Inputs: surfaces (world frame, mm); part_of_surface[i], the part of surface i.
+// Output: every pair of surfaces of different parts whose sampled min distance is ≤ radius_mm,
+// computed with PCL k-d trees over the samples of sample_surface(). Sorted by (a, b).
+std::vector<SurfaceDistance> surface_distances(const std::vector<PlanarSurface>& surfaces,
+                                               const std::vector<int>& part_of_surface,
+                                               const DistanceOptions& options = {});
+
+}  // namespace feasiflow::geometry

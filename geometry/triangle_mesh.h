@@ -1,0 +1,23 @@
+// TriangleMesh: an indexed triangle mesh, libigl style.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace feasiflow::geometry {
+
+struct TriangleMesh {
+  Eigen::MatrixX3d vertices_mm;  // #V×3 vertex positions (mm)
+  Eigen::MatrixX3i faces;        // #F×3 vertex indices, counter-clockwise seen from outside
+};
+
+// Returns mesh with every vertex mapped by pose (a rigid transform, mm).
+TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Isometry3d& pose);
+
+// Signed volume (mm³) enclosed by a closed, outward-oriented mesh; positive when oriented outward.
+double enclosed_volume(const TriangleMesh& mesh);
+
+// Total surface area (mm²).
+double surface_area(const TriangleMesh& mesh);
+
+}  // namespace feasiflow::geometry

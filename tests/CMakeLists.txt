@@ -1,0 +1,27 @@
+include(GoogleTest)
+
+# One test executable per module folder.
+function(feasiflow_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main feasiflow_test_support)
+  add_dependencies(${name} feasiflow)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_library(feasiflow_test_support support/test_support.cpp)
+target_link_libraries(feasiflow_test_support PUBLIC feasiflow_graph feasiflow_samples GTest::gtest
+                                             PRIVATE assimp::assimp)
+target_compile_definitions(feasiflow_test_support PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                          FEASIFLOW_CLI="$<TARGET_FILE:feasiflow>")
+
+feasiflow_test(test_geometry
+  geometry/test_assembly.cpp
+  geometry/test_grace_import.cpp
+  geometry/test_load_mesh.cpp
+  geometry/test_planar_surfaces.cpp
+  geometry/test_surface_contacts.cpp)
+feasiflow_test(test_graph
+  graph/test_assembly_graph.cpp)
+feasiflow_test(test_samples
+  samples/test_part_catalog.cpp
+  samples/test_cli.cpp)

@@ -1,0 +1,111 @@
+#include <gtest/gtest.h>
+
+#include "geometry/segment_planar_surfaces.h"
+#include "geometry/surface_contacts.h"
+#include "geometry/surface_distances.h"
+#include "tests/support/test_support.h"
+
+namespace feasiflow {
+namespace {
+
+using geometry::PlanarSurface;
+
+struct TwoParts {
+  std::vector<PlanarSurface> surfaces;
+  std::vector<int> part;
+};
+
+// Surfaces of a 40 mm cube at the origin and of a second cube placed by pose.
+TwoParts two_cubes(const Eigen::Isometry3d& second) {
+  const geometry::TriangleMesh cube = test::box_mesh({0, 0, 0}, {40, 40, 40});
+  TwoParts out;
+  for (const PlanarSurface& s : geometry::segment_planar_surfaces(cube)) {
+    out.surfaces.push_back(s);
+    out.part.push_back(0);
+  }
+  for (const PlanarSurface& s : geometry::segment_planar_surfaces(cube)) {
+    out.surfaces.push_back(geometry::transformed(s, second));
+    out.part.push_back(1);
+  }
+  return out;
+}
+
+Eigen::Isometry3d translation(double x, double y, double z) {
+  return Eigen::Isometry3d(Eigen::Translation3d(x, y, z));
+}
+
+TEST(SurfaceContacts, CubesFaceToFaceTouchOnTheirWholeFace) {
+  const TwoParts parts = two_cubes(translation(40, 0, 0));
+  const auto contacts = geometry::find_surface_contacts(parts.surfaces, parts.part);
+  ASSERT_EQ(contacts.size(), 1u);
+  EXPECT_NEAR(contacts[0].area_mm2, 1600.0, 1e-9);
+  EXPECT_NEAR(contacts[0].gap_mm, 0.0, 1e-12);
+  EXPECT_NEAR(parts.surfaces[contacts[0].surface_a].normal.x(), 1.0, 1e-12);
+}
+
+TEST(SurfaceContacts, CubesTwoMillimetresApartDoNotTouchAndAreTwoApart) {
+  const TwoParts parts = two_cubes(translation(42, 0, 0));
+  EXPECT_TRUE(geometry::find_surface_contacts(parts.surfaces, parts.part).empty());
+  const auto distances = geometry::surface_distances(parts.surfaces, parts.part);
+  double closest = 1e9;
+  for (const auto& d : distances) closest = std::min(closest, d.min_mm);
+  EXPECT_NEAR(closest, 2.0, 1e-4);
+  // The facing pair: every sample of one face is 2 mm from the other face.
+  for (const auto& d : distances) {
+    const PlanarSurface& a = parts.surfaces[d.surface_a];
+    const PlanarSurface& b = parts.surfaces[d.surface_b];
+    if (a.normal.x() > 0.99 && b.normal.x() < -0.99) {
+      EXPECT_NEAR(d.mean_mm, 2.0, 1e-4);
+    }
+  }
+}
+
+TEST(SurfaceContacts, GapWithinToleranceIsAContact) {
+  const TwoParts parts = two_cubes(translation(40.3, 0, 0));
+  const auto contacts = geometry::find_surface_contacts(parts.surfaces, parts.part);
+  ASSERT_EQ(contacts.size(), 1u);
+  EXPECT_NEAR(contacts[0].gap_mm, 0.3, 1e-9);
+  geometry::ContactOptions tight;
+  tight.max_gap_mm = 0.1;
+  EXPECT_TRUE(geometry::find_surface_contacts(parts.surfaces, parts.part, tight).empty());
+}
+
+TEST(SurfaceContacts, OffsetCubesOverlapOnARectangle) {
+  const TwoParts parts = two_cubes(translation(40, 10, -15));
+  const auto contacts = geometry::find_surface_contacts(parts.surfaces, parts.part);
+  ASSERT_EQ(contacts.size(), 1u);
+  EXPECT_NEAR(contacts[0].area_mm2, 30.0 * 25.0, 1e-9);
+}
+
+// Rotated 45° about the contact normal around the face centre: the overlap of two equal squares
+// is a regular octagon with inradius 20 mm, area 8·20²·tan(π/8).
+TEST(SurfaceContacts, CubeRotated45DegreesOverlapsOnAnOctagon) {
+  const Eigen::Isometry3d pose = translation(40, 20, 20) *
+                                 Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitX()) *
+                                 translation(0, -20, -20);
+  const TwoParts parts = two_cubes(pose);
+  const auto contacts = geometry::find_surface_contacts(parts.surfaces, parts.part);
+  ASSERT_EQ(contacts.size(), 1u);
+  EXPECT_NEAR(contacts[0].area_mm2, 8.0 * 400.0 * std::tan(M_PI / 8), 1e-6);
+}
+
+TEST(SurfaceContacts, SurfacesOfOnePartNeverTouch) {
+  const TwoParts parts = two_cubes(translation(40, 0, 0));
+  const std::vector<int> one_part(parts.surfaces.size(), 0);
+  EXPECT_TRUE(geometry::find_surface_contacts(parts.surfaces, one_part).empty());
+  EXPECT_TRUE(geometry::surface_distances(parts.surfaces, one_part).empty());
+}
+
+TEST(SurfaceDistances, RadiusLimitsThePairs) {
+  const TwoParts parts = two_cubes(translation(140, 0, 0));  // 100 mm gap
+  geometry::DistanceOptions options;
+  options.radius_mm = 99.0;
+  EXPECT_TRUE(geometry::surface_distances(parts.surfaces, parts.part, options).empty());
+  options.radius_mm = 101.0;
+  const auto distances = geometry::surface_distances(parts.surfaces, parts.part, options);
+  ASSERT_FALSE(distances.empty());
+  for (const auto& d : distances) EXPECT_GE(d.min_mm, 100.0 - 1e-4);
+}
+
+}  // namespace
+}  // namespace feasiflow

@@ -1,0 +1,98 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/test_support.h"
+
+namespace feasiflow {
+namespace {
+
+using test::run_cli;
+
+std::string sample(const std::string& name) { return test::source_path("samples/assemblies/" + name).string(); }
+
+// A bad-input error is exit code 2 and exactly one line on stderr naming the file (and field).
+void expect_one_line_error(const test::CliResult& r, const std::string& must_contain) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(must_contain), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(Cli, HelpListsEveryCommand) {
+  const auto r = run_cli({"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* command : {"graph", "parts", "import-grace", "--verbose", "--quiet"}) {
+    EXPECT_NE(r.out.find(command), std::string::npos) << command;
+  }
+  const auto g = run_cli({"graph", "--help"});
+  EXPECT_EQ(g.exit_code, 0);
+  EXPECT_NE(g.out.find("--format"), std::string::npos);
+  EXPECT_NE(g.out.find("--max-gap-mm"), std::string::npos);
+}
+
+TEST(Cli, GraphJsonOfTheLJoint) {
+  const auto r = run_cli({"graph", sample("l_joint")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["parts"].size(), 3u);
+  EXPECT_EQ(doc["contacts"].size(), 3u);
+}
+
+TEST(Cli, GraphDotAndText) {
+  const auto dot = run_cli({"graph", sample("frame"), "--format", "dot"});
+  ASSERT_EQ(dot.exit_code, 0);
+  EXPECT_EQ(dot.out.rfind("graph \"frame\"", 0), 0u);
+  const auto text = run_cli({"graph", sample("frame"), "--format", "text", "--quiet"});
+  ASSERT_EQ(text.exit_code, 0);
+  EXPECT_NE(text.out.find("8 parts, 56 surfaces, 12 contacts"), std::string::npos) << text.out;
+}
+
+TEST(Cli, BadInputIsOneLineAndExitCodeTwo) {
+  test::TemporaryFolder folder;
+  expect_one_line_error(run_cli({"graph", (folder.path() / "none").string()}), "none: no such assembly folder");
+  test::write_text(folder.path() / "a/assembly.json",
+                   "{\"name\": \"x\", \"parts\": [{\"id\": \"p0\", \"mesh\": \"missing.obj\", \"pose\": "
+                   "[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}]}");
+  expect_one_line_error(run_cli({"graph", (folder.path() / "a").string()}), "missing.obj: mesh of part 'p0'");
+  test::write_text(folder.path() / "b/assembly.json", "{\"name\": \"x\", \"parts\": 3}");
+  expect_one_line_error(run_cli({"graph", (folder.path() / "b").string()}), "parts: expected array");
+  const auto usage = run_cli({"graph", sample("l_joint"), "--format", "svg"});
+  EXPECT_EQ(usage.exit_code, 2);
+}
+
+TEST(Cli, PartsWritesTheCatalog) {
+  test::TemporaryFolder folder;
+  const auto r = run_cli({"parts", "--out", (folder.path() / "parts").string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"profile_200.obj", "profile_300.obj", "angle_bracket.obj"}) {
+    EXPECT_EQ(test::read_text(folder.path() / "parts" / name), test::read_text(test::source_path("samples/parts") / name));
+  }
+}
+
+TEST(Cli, ImportGraceWritesAssembliesThatGraphReads) {
+  test::TemporaryFolder folder;
+  const auto out = folder.path() / "imported";
+  const auto r = run_cli({"import-grace", test::source_path("tests/geometry/grace_fixture").string(), "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto g = run_cli({"graph", (out / "a-000001").string()});
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  EXPECT_EQ(nlohmann::json::parse(g.out)["contacts"].size(), 3u);
+  const auto doc = nlohmann::json::parse(test::read_text(out / "a-000001/assembly.json"));
+  EXPECT_EQ(doc["label"]["feasible"], true);
+  EXPECT_EQ(doc["label"]["sequences"].size(), 2u);
+}
+
+TEST(Cli, FailedImportWritesNothing) {
+  test::TemporaryFolder folder;
+  const auto raw = folder.path() / "raw";
+  std::filesystem::copy(test::source_path("tests/geometry/grace_fixture"), raw, std::filesystem::copy_options::recursive);
+  std::filesystem::copy(raw / "a-000001", raw / "a-000002", std::filesystem::copy_options::recursive);
+  test::write_text(raw / "a-000002/solutions.csv", "Part1,Nope,Part3\n");
+  const auto out = folder.path() / "imported";
+  expect_one_line_error(run_cli({"import-grace", raw.string(), "--out", out.string()}), "solutions.csv: line 1");
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
+}  // namespace feasiflow

@@ -1,0 +1,127 @@
+#include "tests/support/test_support.h"
+
+#include <assimp/scene.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <assimp/Exporter.hpp>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace feasiflow::test {
+
+TemporaryFolder::TemporaryFolder() {
+  std::random_device device;
+  path_ = std::filesystem::temp_directory_path() /
+          ("feasiflow-test-" + std::to_string(::getpid()) + "-" + std::to_string(device()));
+  std::filesystem::create_directories(path_);
+}
+
+TemporaryFolder::~TemporaryFolder() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+geometry::TriangleMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  geometry::TriangleMesh mesh;
+  mesh.vertices_mm.resize(8, 3);
+  for (int i = 0; i < 8; ++i) {
+    mesh.vertices_mm.row(i) << (i & 1 ? hi.x() : lo.x()), (i & 2 ? hi.y() : lo.y()), (i & 4 ? hi.z() : lo.z());
+  }
+  mesh.faces.resize(12, 3);
+  mesh.faces << 0, 2, 1, 1, 2, 3,  // z = lo
+      4, 5, 6, 5, 7, 6,            // z = hi
+      0, 1, 4, 1, 5, 4,            // y = lo
+      2, 6, 3, 3, 6, 7,            // y = hi
+      0, 4, 2, 2, 4, 6,            // x = lo
+      1, 3, 5, 3, 7, 5;            // x = hi
+  return mesh;
+}
+
+void export_mesh(const geometry::TriangleMesh& mesh, const std::filesystem::path& file,
+                 const std::string& format_id) {
+  aiScene scene;
+  scene.mRootNode = new aiNode();
+  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene.mNumMaterials = 1;
+  scene.mMeshes = new aiMesh*[1]{new aiMesh()};
+  scene.mNumMeshes = 1;
+  scene.mRootNode->mMeshes = new unsigned[1]{0};
+  scene.mRootNode->mNumMeshes = 1;
+  aiMesh* m = scene.mMeshes[0];
+  m->mMaterialIndex = 0;
+  m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  m->mNumVertices = static_cast<unsigned>(mesh.vertices_mm.rows());
+  m->mVertices = new aiVector3D[m->mNumVertices];
+  for (unsigned v = 0; v < m->mNumVertices; ++v) {
+    m->mVertices[v] = aiVector3D(static_cast<float>(mesh.vertices_mm(v, 0)),
+                                 static_cast<float>(mesh.vertices_mm(v, 1)),
+                                 static_cast<float>(mesh.vertices_mm(v, 2)));
+  }
+  m->mNumFaces = static_cast<unsigned>(mesh.faces.rows());
+  m->mFaces = new aiFace[m->mNumFaces];
+  for (unsigned f = 0; f < m->mNumFaces; ++f) {
+    m->mFaces[f].mNumIndices = 3;
+    m->mFaces[f].mIndices = new unsigned[3];
+    for (int k = 0; k < 3; ++k) m->mFaces[f].mIndices[k] = static_cast<unsigned>(mesh.faces(f, k));
+  }
+  std::filesystem::create_directories(file.parent_path());
+  Assimp::Exporter exporter;
+  if (exporter.Export(&scene, format_id, file.string()) != AI_SUCCESS) {
+    throw std::runtime_error("assimp export " + format_id + " failed: " + exporter.GetErrorString());
+  }
+}
+
+void write_text(const std::filesystem::path& file, const std::string& text) {
+  std::filesystem::create_directories(file.parent_path());
+  std::ofstream(file, std::ios::binary) << text;
+}
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string pose_json(double angle_deg, double x, double y, double z) {
+  const double c = std::cos(angle_deg * M_PI / 180.0), s = std::sin(angle_deg * M_PI / 180.0);
+  std::ostringstream out;
+  out.precision(17);
+  out << "[[" << c << "," << -s << ",0," << x << "],[" << s << "," << c << ",0," << y
+      << "],[0,0,1," << z << "],[0,0,0,1]]";
+  return out.str();
+}
+
+namespace {
+
+std::string slurp_and_remove(const std::filesystem::path& file) {
+  const std::string text = read_text(file);
+  std::filesystem::remove(file);
+  return text;
+}
+
+}  // namespace
+
+CliResult run_cli(const std::vector<std::string>& args) {
+  TemporaryFolder folder;
+  std::string command = std::string("'") + FEASIFLOW_CLI + "'";
+  for (const std::string& a : args) command += " '" + a + "'";
+  command += " >'" + (folder.path() / "out").string() + "' 2>'" + (folder.path() / "err").string() + "' </dev/null";
+  const int status = std::system(command.c_str());
+  CliResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = slurp_and_remove(folder.path() / "out");
+  result.err = slurp_and_remove(folder.path() / "err");
+  return result;
+}
+
+std::filesystem::path source_path(const std::string& relative) {
+  return std::filesystem::path(FEASIFLOW_SOURCE_DIR) / relative;
+}
+
+}  // namespace feasiflow::test

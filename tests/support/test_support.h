@@ -1,0 +1,52 @@
+// Helpers shared by the test suites: temporary folders, analytic meshes, mesh files in any format,
+// running the CLI.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "geometry/triangle_mesh.h"
+
+namespace feasiflow::test {
+
+// A fresh empty folder under the system temp dir, removed with everything in it on destruction.
+class TemporaryFolder {
+ public:
+  TemporaryFolder();
+  ~TemporaryFolder();
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// The closed, outward-oriented box [lo, hi] (mm): 8 vertices, 12 triangles.
+geometry::TriangleMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+
+// Writes mesh with assimp's exporter; format_id is an assimp export id: "obj", "stl" (ASCII),
+// "stlb" (binary), "ply", "plyb", "gltf2", "glb2".
+void export_mesh(const geometry::TriangleMesh& mesh, const std::filesystem::path& file,
+                 const std::string& format_id);
+
+void write_text(const std::filesystem::path& file, const std::string& text);
+std::string read_text(const std::filesystem::path& file);
+
+// A row-major 4×4 pose as JSON text: rotation about z by angle_deg, then translation (mm).
+std::string pose_json(double angle_deg, double x, double y, double z);
+
+struct CliResult {
+  int exit_code;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+// Runs the feasiflow CLI built with the tests with the given arguments.
+CliResult run_cli(const std::vector<std::string>& args);
+
+// Absolute path of a file in the source tree.
+std::filesystem::path source_path(const std::string& relative);
+
+}  // namespace feasiflow::test
