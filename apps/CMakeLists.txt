@@ -2,5 +2,6 @@ add_executable(feasiflow
   feasiflow.cpp
   command_graph.cpp
   command_import_grace.cpp
-  command_parts.cpp)
+  command_parts.cpp
+  command_plan.cpp)
 target_link_libraries(feasiflow PRIVATE feasiflow_graph feasiflow_samples CLI11::CLI11 spdlog::spdlog)

@@ -15,5 +15,6 @@ struct Command {
 Command add_parts_command(CLI::App& app);
 Command add_graph_command(CLI::App& app);
 Command add_import_grace_command(CLI::App& app);
+Command add_plan_command(CLI::App& app);
 
 }  // namespace feasiflow::apps

@@ -45,6 +45,7 @@ AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const Geomet
     p.type = part.type;
     p.pose = part.pose;
     p.world_mesh = transformed(loaded.mesh, part.pose);
+    p.mesh_key = part.mesh_file.string() + "@" + std::to_string(assembly.mesh_scale_to_mm);
     p.volume_mm3 = loaded.volume_mm3;
     p.area_mm2 = loaded.area_mm2;
     p.extents_mm = loaded.extents_mm;

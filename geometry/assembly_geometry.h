@@ -20,6 +20,7 @@ struct PartGeometry {
   std::string type;                 // catalog type, empty when unknown
   Eigen::Isometry3d pose;           // part frame → world
   TriangleMesh world_mesh;          // mesh in world coordinates (mm)
+  std::string mesh_key;             // identifies the mesh file (and unit scale): parts sharing it share geometry
   double volume_mm3 = 0.0;
   double area_mm2 = 0.0;
   Eigen::Vector3d extents_mm;       // part-frame bounding-box side lengths, largest first

@@ -16,6 +16,22 @@ void for_each_triangle(const TriangleMesh& mesh, Visit visit) {
 
 }  // namespace
 
+TriangleMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  TriangleMesh mesh;
+  mesh.vertices_mm.resize(8, 3);
+  for (int i = 0; i < 8; ++i) {
+    mesh.vertices_mm.row(i) << (i & 1 ? hi.x() : lo.x()), (i & 2 ? hi.y() : lo.y()), (i & 4 ? hi.z() : lo.z());
+  }
+  mesh.faces.resize(12, 3);
+  mesh.faces << 0, 2, 1, 1, 2, 3,  // z = lo
+      4, 5, 6, 5, 7, 6,            // z = hi
+      0, 1, 4, 1, 5, 4,            // y = lo
+      2, 6, 3, 3, 6, 7,            // y = hi
+      0, 4, 2, 2, 4, 6,            // x = lo
+      1, 3, 5, 3, 7, 5;            // x = hi
+  return mesh;
+}
+
 TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Isometry3d& pose) {
   TriangleMesh out;
   out.faces = mesh.faces;

@@ -11,6 +11,9 @@ struct TriangleMesh {
   Eigen::MatrixX3i faces;        // #F×3 vertex indices, counter-clockwise seen from outside
 };
 
+// The closed, outward-oriented box [lo, hi] (mm): 8 vertices, 12 triangles.
+TriangleMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+
 // Returns mesh with every vertex mapped by pose (a rigid transform, mm).
 TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Isometry3d& pose);
 

@@ -1,4 +1,6 @@
 add_library(feasiflow_graph
   assembly_graph.cpp
-  graph_output.cpp)
+  assembly_planner.cpp
+  graph_output.cpp
+  robot_config.cpp)
 target_link_libraries(feasiflow_graph PUBLIC feasiflow_geometry)

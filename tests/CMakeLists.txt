@@ -19,9 +19,11 @@ feasiflow_test(test_geometry
   geometry/test_grace_import.cpp
   geometry/test_load_mesh.cpp
   geometry/test_planar_surfaces.cpp
-  geometry/test_surface_contacts.cpp)
+  geometry/test_surface_contacts.cpp
+  geometry/test_swept_collision.cpp)
 feasiflow_test(test_graph
-  graph/test_assembly_graph.cpp)
+  graph/test_assembly_graph.cpp
+  graph/test_assembly_planner.cpp)
 feasiflow_test(test_samples
   samples/test_part_catalog.cpp
   samples/test_cli.cpp)

@@ -26,22 +26,6 @@ TemporaryFolder::~TemporaryFolder() {
   std::filesystem::remove_all(path_, ec);
 }
 
-geometry::TriangleMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  geometry::TriangleMesh mesh;
-  mesh.vertices_mm.resize(8, 3);
-  for (int i = 0; i < 8; ++i) {
-    mesh.vertices_mm.row(i) << (i & 1 ? hi.x() : lo.x()), (i & 2 ? hi.y() : lo.y()), (i & 4 ? hi.z() : lo.z());
-  }
-  mesh.faces.resize(12, 3);
-  mesh.faces << 0, 2, 1, 1, 2, 3,  // z = lo
-      4, 5, 6, 5, 7, 6,            // z = hi
-      0, 1, 4, 1, 5, 4,            // y = lo
-      2, 6, 3, 3, 6, 7,            // y = hi
-      0, 4, 2, 2, 4, 6,            // x = lo
-      1, 3, 5, 3, 7, 5;            // x = hi
-  return mesh;
-}
-
 void export_mesh(const geometry::TriangleMesh& mesh, const std::filesystem::path& file,
                  const std::string& format_id) {
   aiScene scene;

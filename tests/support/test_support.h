@@ -23,8 +23,7 @@ class TemporaryFolder {
   std::filesystem::path path_;
 };
 
-// The closed, outward-oriented box [lo, hi] (mm): 8 vertices, 12 triangles.
-geometry::TriangleMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+using geometry::box_mesh;
 
 // Writes mesh with assimp's exporter; format_id is an assimp export id: "obj", "stl" (ASCII),
 // "stlb" (binary), "ply", "plyb", "gltf2", "glb2".

@@ -1,0 +1,45 @@
+// RobotConfig: the dual-arm cell the planner checks against, read from JSON. Every field has a
+// documented default, so an empty object {} is the default cell.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace feasiflow::graph {
+
+struct RobotConfig {
+  // Parallel-jaw fingers: plates pressed against two opposite sides of the part-frame bounding box,
+  // across its shorter horizontal side (both sides when they are equal).
+  double finger_thickness_mm = 10.0;  // plate thickness, away from the gripped face
+  double finger_width_mm = 20.0;      // along the gripped face, horizontally
+  double finger_depth_mm = 25.0;      // how far the plate reaches down from the part's top
+  double finger_height_mm = 60.0;     // how far the plate reaches up from the part's top (to the palm)
+  // Grasp positions along the part's longer horizontal side, as fractions of its length from the
+  // centre (0 = centre); positions whose finger would overhang the part are dropped.
+  std::vector<double> grasp_offsets = {0.0, -0.3, 0.3};
+  // Straight approaches to the final pose: "top" (from above), "axial" (sliding along the part's
+  // longer horizontal axis, both ways), "lateral" (along the other horizontal axis, both ways).
+  std::vector<std::string> approach_directions = {"top", "axial", "lateral"};
+  double approach_length_mm = 150.0;
+  double touch_tolerance_mm = 0.2;    // overlaps up to this depth count as touching
+  // The second arm holds parts that are placed but not yet fastened: at most this many at once.
+  int holding_limit = 1;
+  // A placed part is fastened when it is the first part (on the fixture), or a bracket touching a
+  // fastened part, or a part touching a fastened bracket, or a part touching at least this many
+  // fastened parts.
+  int contacts_to_fasten = 2;
+  std::vector<std::string> bracket_types = {"angle_bracket"};
+  // Search limits: states visited before the answer is "unknown"; sequences listed at most.
+  long state_budget = 1L << 22;
+  long max_sequences = 10000;
+};
+
+// Reads a robot config file; missing fields keep their defaults. Throws InputError naming the file
+// and field for unknown fields, wrong types and out-of-range values.
+RobotConfig read_robot_config(const std::filesystem::path& file);
+RobotConfig parse_robot_config(const nlohmann::json& doc, const std::string& file);
+nlohmann::json robot_config_to_json(const RobotConfig& config);
+
+}  // namespace feasiflow::graph

@@ -1,0 +1,187 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "geometry/assembly_geometry.h"
+#include "graph/assembly_planner.h"
+#include "samples/catalog/part_catalog.h"
+#include "tests/support/test_support.h"
+
+namespace feasiflow {
+namespace {
+
+using Sequences = std::set<std::vector<std::string>>;
+
+struct PlacedPart {
+  std::string id, type;
+  double angle_deg, x, y, z;
+};
+
+// Writes an assembly of catalog parts into folder and derives its geometry.
+geometry::AssemblyGeometry catalog_assembly(const test::TemporaryFolder& folder, const std::vector<PlacedPart>& parts) {
+  samples::write_part_catalog(folder.path() / "parts");
+  std::string json = "{\"name\": \"t\", \"parts\": [";
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const PlacedPart& p = parts[i];
+    json += std::string(i ? "," : "") + "{\"id\": \"" + p.id + "\", \"type\": \"" + p.type + "\", \"mesh\": \"../parts/" + p.type +
+            ".obj\", \"pose\": " + test::pose_json(p.angle_deg, p.x, p.y, p.z) + "}";
+  }
+  test::write_text(folder.path() / "a/assembly.json", json + "]}");
+  return geometry::derive_assembly_geometry(geometry::read_assembly(folder.path() / "a"));
+}
+
+geometry::AssemblyGeometry sample(const std::string& name) {
+  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/assemblies/" + name)));
+}
+
+// Every returned sequence passes the independent step-by-step check.
+void expect_sequences_verified(graph::AssemblyPlanner& planner, const geometry::AssemblyGeometry& g,
+                               const graph::PlanResult& r) {
+  ASSERT_EQ(r.sequences.size(), r.steps.size());
+  for (const auto& steps : r.steps) {
+    const auto problem = planner.check_sequence(g, steps);
+    EXPECT_FALSE(problem.has_value()) << *problem;
+  }
+}
+
+const graph::BlockedPart* reason_for(const graph::PlanResult& r, const std::string& part) {
+  for (const auto& list : r.reasons) {
+    for (const auto& b : list) {
+      if (b.part == part) return &b;
+    }
+  }
+  return nullptr;
+}
+
+// The L joint, by hand: the bracket sits in the inner corner and is pinched across its outer
+// faces, so it cannot go in once both profiles are there (a finger would be inside a profile).
+// Every other order works: p0 b0 p1, p1 b0 p0, b0 p0 p1, b0 p1 p0.
+TEST(AssemblyPlanner, LJointHasTheFourSequencesWorkedOutByHand) {
+  const auto g = sample("l_joint");
+  graph::AssemblyPlanner planner(graph::RobotConfig{});
+  const graph::PlanResult r = planner.plan(g);
+  ASSERT_EQ(r.status, graph::PlanStatus::feasible);
+  EXPECT_EQ(Sequences(r.sequences.begin(), r.sequences.end()),
+            (Sequences{{"p0", "b0", "p1"}, {"p1", "b0", "p0"}, {"b0", "p0", "p1"}, {"b0", "p1", "p0"}}));
+  expect_sequences_verified(planner, g, r);
+}
+
+TEST(AssemblyPlanner, FrameSequencesAllVerify) {
+  const auto g = sample("frame");
+  graph::AssemblyPlanner planner(graph::RobotConfig{});
+  const graph::PlanResult r = planner.plan(g);
+  ASSERT_EQ(r.status, graph::PlanStatus::feasible);
+  EXPECT_FALSE(r.sequences.empty());
+  expect_sequences_verified(planner, g, r);
+}
+
+TEST(AssemblyPlanner, FloatingPartIsNotConnected) {
+  graph::AssemblyPlanner planner(graph::RobotConfig{});
+  const graph::PlanResult r = planner.plan(sample("floating_part"));
+  ASSERT_EQ(r.status, graph::PlanStatus::infeasible);
+  EXPECT_EQ(r.deepest_partial.front().size(), 3u);
+  const auto* b = reason_for(r, "p2");
+  ASSERT_NE(b, nullptr);
+  EXPECT_EQ(b->constraint, "not_connected");
+}
+
+// Three profiles lying across a base profile with 5 mm gaps between them: a 10 mm finger fits
+// beside none of them once a neighbour is placed. (Holding is not limited here.)
+TEST(AssemblyPlanner, ProfileBoxedInBetweenTwoOthersIsAGripperCollision) {
+  test::TemporaryFolder folder;
+  const auto g = catalog_assembly(folder, {{"d", "profile_300", 90, 0, 0, 0},
+                                           {"a", "profile_200", 0, 0, -45, 40},
+                                           {"b", "profile_200", 0, 0, 0, 40},
+                                           {"c", "profile_200", 0, 0, 45, 40}});
+  graph::RobotConfig robot;
+  robot.holding_limit = 4;
+  graph::AssemblyPlanner planner(robot);
+  const graph::PlanResult r = planner.plan(g);
+  ASSERT_EQ(r.status, graph::PlanStatus::infeasible);
+  bool b_blocked_by_both = false;
+  for (std::size_t d = 0; d < r.deepest_partial.size(); ++d) {
+    for (const auto& blocked : r.reasons[d]) {
+      EXPECT_EQ(blocked.constraint, "gripper_collision") << blocked.part;
+      if (blocked.part == "b") b_blocked_by_both = blocked.parts == std::vector<std::string>{"a", "c"};
+    }
+  }
+  EXPECT_TRUE(b_blocked_by_both);
+  // With 4 mm fingers there is room.
+  robot.finger_thickness_mm = 4.0;
+  graph::AssemblyPlanner thin(robot);
+  EXPECT_EQ(thin.plan(g).status, graph::PlanStatus::feasible);
+}
+
+// Two profiles butt against the sides of a base with no bracket: each is fastened by one contact
+// only, so both would need holding at once.
+TEST(AssemblyPlanner, TwoUnfastenedProfilesExceedTheHoldingLimit) {
+  test::TemporaryFolder folder;
+  const auto g = catalog_assembly(folder, {{"d", "profile_300", 90, 0, 0, 0},
+                                           {"a", "profile_200", 0, 120, 60, 0},
+                                           {"b", "profile_200", 0, -120, -60, 0}});
+  graph::AssemblyPlanner planner(graph::RobotConfig{});
+  const graph::PlanResult r = planner.plan(g);
+  ASSERT_EQ(r.status, graph::PlanStatus::infeasible);
+  const auto* b = reason_for(r, "b");
+  const auto* a = reason_for(r, "a");
+  ASSERT_TRUE(a != nullptr || b != nullptr);
+  const auto* any = b != nullptr ? b : a;
+  EXPECT_EQ(any->constraint, "holding_limit");
+  EXPECT_EQ(any->parts.size(), 2u);
+  graph::RobotConfig two_arms_free;
+  two_arms_free.holding_limit = 2;
+  graph::AssemblyPlanner relaxed(two_arms_free);
+  EXPECT_EQ(relaxed.plan(g).status, graph::PlanStatus::feasible);
+}
+
+// A profile under a bridge: once the bridge is on, it can only slide in along its own axis,
+// held at the end that sticks out.
+TEST(AssemblyPlanner, PartUnderABridgeSlidesInAlongItsAxis) {
+  test::TemporaryFolder folder;
+  const auto g = catalog_assembly(folder, {{"p", "profile_300", 0, 0, 0, 0},
+                                           {"d1", "profile_200", 0, 0, 55, 0},
+                                           {"d2", "profile_200", 0, 0, -55, 0},
+                                           {"e", "profile_200", 90, 0, 0, 40}});
+  graph::RobotConfig robot;
+  robot.holding_limit = 4;
+  graph::AssemblyPlanner planner(robot);
+  const graph::PlanResult r = planner.plan(g);
+  ASSERT_EQ(r.status, graph::PlanStatus::feasible);
+  expect_sequences_verified(planner, g, r);
+  int after_bridge = 0;
+  for (const auto& steps : r.steps) {
+    const auto p_at = std::find_if(steps.begin(), steps.end(), [](const auto& s) { return s.part == "p"; });
+    const auto e_at = std::find_if(steps.begin(), steps.end(), [](const auto& s) { return s.part == "e"; });
+    if (e_at < p_at) {
+      ++after_bridge;
+      EXPECT_TRUE(p_at->approach == "+axial" || p_at->approach == "-axial") << p_at->approach;
+    }
+  }
+  EXPECT_GT(after_bridge, 0);
+  robot.approach_directions = {"top"};
+  graph::AssemblyPlanner top_only(robot);
+  for (const auto& sequence : top_only.plan(g).sequences) {
+    EXPECT_LT(std::find(sequence.begin(), sequence.end(), "p"), std::find(sequence.begin(), sequence.end(), "e"));
+  }
+}
+
+TEST(AssemblyPlanner, IndependentCheckRejectsAnInvalidSequence) {
+  const auto g = sample("l_joint");
+  graph::AssemblyPlanner planner(graph::RobotConfig{});
+  const graph::PlanResult r = planner.plan(g);
+  std::vector<graph::PlanStep> steps = r.steps.front();  // p0 b0 p1
+  std::swap(steps[1], steps[2]);                          // p0 p1 b0: the bracket's fingers hit
+  const auto problem = planner.check_sequence(g, steps);
+  ASSERT_TRUE(problem.has_value());
+  EXPECT_NE(problem->find("finger hits"), std::string::npos) << *problem;
+}
+
+TEST(AssemblyPlanner, BudgetGivesUnknown) {
+  graph::RobotConfig robot;
+  robot.state_budget = 2;
+  graph::AssemblyPlanner planner(robot);
+  EXPECT_EQ(planner.plan(sample("frame")).status, graph::PlanStatus::unknown);
+}
+
+}  // namespace
+}  // namespace feasiflow
