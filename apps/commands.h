@@ -16,5 +16,6 @@ Command add_parts_command(CLI::App& app);
 Command add_graph_command(CLI::App& app);
 Command add_import_grace_command(CLI::App& app);
 Command add_plan_command(CLI::App& app);
+Command add_generate_command(CLI::App& app);
 
 }  // namespace feasiflow::apps

@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
 
   using namespace feasiflow::apps;
   const std::vector<Command> commands{add_parts_command(app), add_graph_command(app),
-                                      add_import_grace_command(app), add_plan_command(app)};
+                                      add_import_grace_command(app), add_plan_command(app),
+                                      add_generate_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -57,7 +57,9 @@ AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const Geomet
     geometry.parts.push_back(std::move(p));
   }
   geometry.contacts = find_surface_contacts(geometry.surfaces, geometry.surface_part, options.contact);
-  geometry.distances = surface_distances(geometry.surfaces, geometry.surface_part, options.distance);
+  if (options.with_distances) {
+    geometry.distances = surface_distances(geometry.surfaces, geometry.surface_part, options.distance);
+  }
   return geometry;
 }
 

@@ -40,6 +40,7 @@ struct GeometryOptions {
   SurfaceSegmentationOptions segmentation;
   ContactOptions contact;
   DistanceOptions distance;
+  bool with_distances = true;  // the planner needs contacts only
 };
 
 // A mesh loaded and segmented in its own frame, shared by every part that uses the file.

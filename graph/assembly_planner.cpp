@@ -85,10 +85,12 @@ std::vector<Approach> approaches_of(const Eigen::Isometry3d& pose, const Eigen::
   return out;
 }
 
-// Which placed parts are fastened: the first part (fixture), then repeatedly brackets touching a
-// fastened part, parts touching a fastened bracket, and parts touching enough fastened parts.
-Mask fastened_parts(int first, Mask placed, const std::vector<Mask>& touching, Mask brackets, int contacts_to_fasten) {
-  Mask fastened = bit(first);
+// Which placed parts are fastened: the first part (fixture) and the stable ones, then repeatedly
+// brackets touching a fastened part, parts touching a fastened bracket, and parts touching enough
+// fastened parts.
+Mask fastened_parts(int first, Mask placed, Mask stable, const std::vector<Mask>& touching, Mask brackets,
+                    int contacts_to_fasten) {
+  Mask fastened = bit(first) | (placed & stable);
   for (bool changed = true; changed;) {
     changed = false;
     for (int p = 0; p < 64; ++p) {
@@ -122,6 +124,17 @@ std::vector<std::string> names(const geometry::AssemblyGeometry& g, Mask m) {
     if (m & bit(static_cast<int>(p))) out.push_back(g.parts[p].id);
   }
   return out;
+}
+
+// Parts whose lowest point lies on the table (z = 0 within the tolerance), when the robot config
+// lets the table hold parts.
+Mask table_supported(const geometry::AssemblyGeometry& g, const RobotConfig& robot) {
+  Mask stable = 0;
+  if (!robot.table_holds_parts) return stable;
+  for (std::size_t p = 0; p < g.parts.size(); ++p) {
+    if (std::abs(g.parts[p].world_mesh.vertices_mm.col(2).minCoeff()) <= robot.touch_tolerance_mm) stable |= bit(static_cast<int>(p));
+  }
+  return stable;
 }
 
 struct BudgetExceeded {};
@@ -225,6 +238,7 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
     }
   }
   const std::vector<Mask> touching = touching_parts(g);
+  const Mask stable = table_supported(g, robot);
   const Mask all = n == 64 ? ~Mask{0} : bit(n) - 1;
 
   // First (approach, grasp) that brings p into the placed set, or (-1, -1).
@@ -238,7 +252,7 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
     return {-1, -1};
   };
   auto unfastened = [&](int first, Mask placed) {
-    return placed & ~fastened_parts(first, placed, touching, brackets, robot.contacts_to_fasten);
+    return placed & ~fastened_parts(first, placed, stable, touching, brackets, robot.contacts_to_fasten);
   };
   auto addable = [&](int first, Mask placed, int p) {
     if (placed != 0 && !(touching[p] & placed)) return false;
@@ -426,7 +440,8 @@ std::optional<std::string> AssemblyPlanner::check_sequence(const geometry::Assem
       }
     }
     placed |= bit(p);
-    const Mask loose = placed & ~fastened_parts(index[0], placed, touching, brackets, robot.contacts_to_fasten);
+    const Mask loose = placed & ~fastened_parts(index[0], placed, table_supported(g, robot), touching, brackets,
+                                                robot.contacts_to_fasten);
     if (popcount(loose) > robot.holding_limit) return at + std::to_string(popcount(loose)) + " parts unfastened";
   }
   return std::nullopt;

@@ -16,6 +16,7 @@ json robot_config_to_json(const RobotConfig& c) {
           {"grasp_offsets", c.grasp_offsets},             {"approach_directions", c.approach_directions},
           {"approach_length_mm", c.approach_length_mm},   {"touch_tolerance_mm", c.touch_tolerance_mm},
           {"holding_limit", c.holding_limit},             {"contacts_to_fasten", c.contacts_to_fasten},
+          {"table_holds_parts", c.table_holds_parts},
           {"bracket_types", c.bracket_types},             {"state_budget", c.state_budget},
           {"max_sequences", c.max_sequences}};
 }
@@ -27,7 +28,8 @@ RobotConfig parse_robot_config(const json& doc, const std::string& file) {
   for (const auto& [key, value] : doc.items()) {
     if (!defaults.contains(key)) throw InputError(file, key, "unknown field");
     const json& d = defaults.at(key);
-    const bool same_kind = (d.is_number() && value.is_number()) || (d.is_array() && value.is_array());
+    const bool same_kind = (d.is_number() && value.is_number()) || (d.is_array() && value.is_array()) ||
+                           (d.is_boolean() && value.is_boolean());
     if (!same_kind) throw InputError(file, key, std::string("expected ") + d.type_name());
   }
   auto number = [&](const char* key, double& out, double lo) {
@@ -48,6 +50,7 @@ RobotConfig parse_robot_config(const json& doc, const std::string& file) {
   number("approach_length_mm", c.approach_length_mm, 0.0);
   number("touch_tolerance_mm", c.touch_tolerance_mm, 0.0);
   integer("holding_limit", c.holding_limit, 0);
+  if (doc.contains("table_holds_parts")) c.table_holds_parts = doc.at("table_holds_parts").get<bool>();
   integer("contacts_to_fasten", c.contacts_to_fasten, 1);
   integer("state_budget", c.state_budget, 1);
   integer("max_sequences", c.max_sequences, 1);

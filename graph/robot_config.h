@@ -18,7 +18,7 @@ struct RobotConfig {
   double finger_height_mm = 60.0;     // how far the plate reaches up from the part's top (to the palm)
   // Grasp positions along the part's longer horizontal side, as fractions of its length from the
   // centre (0 = centre); positions whose finger would overhang the part are dropped.
-  std::vector<double> grasp_offsets = {0.0, -0.3, 0.3};
+  std::vector<double> grasp_offsets = {0.0};
   // Straight approaches to the final pose: "top" (from above), "axial" (sliding along the part's
   // longer horizontal axis, both ways), "lateral" (along the other horizontal axis, both ways).
   std::vector<std::string> approach_directions = {"top", "axial", "lateral"};
@@ -30,6 +30,8 @@ struct RobotConfig {
   // fastened part, or a part touching a fastened bracket, or a part touching at least this many
   // fastened parts.
   int contacts_to_fasten = 2;
+  // Parts lying on the table are stable and need no holding (they count as fastened).
+  bool table_holds_parts = true;
   std::vector<std::string> bracket_types = {"angle_bracket"};
   // Search limits: states visited before the answer is "unknown"; sequences listed at most.
   long state_budget = 1L << 22;

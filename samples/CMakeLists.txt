@@ -1,3 +1,5 @@
 add_library(feasiflow_samples
-  catalog/part_catalog.cpp)
-target_link_libraries(feasiflow_samples PUBLIC feasiflow_geometry PRIVATE CGAL::CGAL)
+  catalog/part_catalog.cpp
+  generator/assembly_generator.cpp
+  generator/dataset_generation.cpp)
+target_link_libraries(feasiflow_samples PUBLIC feasiflow_graph PRIVATE CGAL::CGAL TBB::tbb)

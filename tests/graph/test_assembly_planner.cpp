@@ -112,13 +112,15 @@ TEST(AssemblyPlanner, ProfileBoxedInBetweenTwoOthersIsAGripperCollision) {
   EXPECT_EQ(thin.plan(g).status, graph::PlanStatus::feasible);
 }
 
-// Two profiles butt against the sides of a base with no bracket: each is fastened by one contact
-// only, so both would need holding at once.
+// Three profiles lying across a base, each resting on it alone: none is on the table nor fastened
+// (one contact, no bracket). One of them can be the first part, on the fixture; the other two
+// would both need holding.
 TEST(AssemblyPlanner, TwoUnfastenedProfilesExceedTheHoldingLimit) {
   test::TemporaryFolder folder;
   const auto g = catalog_assembly(folder, {{"d", "profile_300", 90, 0, 0, 0},
-                                           {"a", "profile_200", 0, 120, 60, 0},
-                                           {"b", "profile_200", 0, -120, -60, 0}});
+                                           {"a", "profile_200", 0, 0, 100, 40},
+                                           {"b", "profile_200", 0, 0, 0, 40},
+                                           {"c", "profile_200", 0, 0, -100, 40}});
   graph::AssemblyPlanner planner(graph::RobotConfig{});
   const graph::PlanResult r = planner.plan(g);
   ASSERT_EQ(r.status, graph::PlanStatus::infeasible);
@@ -128,10 +130,27 @@ TEST(AssemblyPlanner, TwoUnfastenedProfilesExceedTheHoldingLimit) {
   const auto* any = b != nullptr ? b : a;
   EXPECT_EQ(any->constraint, "holding_limit");
   EXPECT_EQ(any->parts.size(), 2u);
-  graph::RobotConfig two_arms_free;
-  two_arms_free.holding_limit = 2;
-  graph::AssemblyPlanner relaxed(two_arms_free);
+  graph::RobotConfig two_held;
+  two_held.holding_limit = 2;
+  graph::AssemblyPlanner relaxed(two_held);
   EXPECT_EQ(relaxed.plan(g).status, graph::PlanStatus::feasible);
+}
+
+// Profiles butting against a base on the table rest on the table: no holding is needed, unless
+// the robot config says the table holds nothing.
+TEST(AssemblyPlanner, TheTableHoldsPartsUnlessConfiguredOtherwise) {
+  test::TemporaryFolder folder;
+  const auto g = catalog_assembly(folder, {{"d", "profile_300", 90, 0, 0, 0},
+                                           {"a", "profile_200", 0, 120, 60, 0},
+                                           {"b", "profile_200", 0, -120, -60, 0}});
+  graph::AssemblyPlanner planner(graph::RobotConfig{});
+  EXPECT_EQ(planner.plan(g).status, graph::PlanStatus::feasible);
+  graph::RobotConfig no_table;
+  no_table.table_holds_parts = false;
+  graph::AssemblyPlanner strict(no_table);
+  const graph::PlanResult r = strict.plan(g);
+  ASSERT_EQ(r.status, graph::PlanStatus::infeasible);
+  EXPECT_EQ(r.reasons.front().front().constraint, "holding_limit");
 }
 
 // A profile under a bridge: once the bridge is on, it can only slide in along its own axis,
@@ -144,6 +163,7 @@ TEST(AssemblyPlanner, PartUnderABridgeSlidesInAlongItsAxis) {
                                            {"e", "profile_200", 90, 0, 0, 40}});
   graph::RobotConfig robot;
   robot.holding_limit = 4;
+  robot.grasp_offsets = {0.0, -0.3, 0.3};
   graph::AssemblyPlanner planner(robot);
   const graph::PlanResult r = planner.plan(g);
   ASSERT_EQ(r.status, graph::PlanStatus::feasible);
