@@ -29,6 +29,7 @@ add_compile_options(-Wall -Wextra)
 add_subdirectory(geometry)
 add_subdirectory(graph)
 add_subdirectory(samples)
+add_subdirectory(analysis)
 add_subdirectory(apps)
 add_subdirectory(bench)
 

@@ -19,6 +19,7 @@ test: build
 
 bench: build
 	@$(BUILD)/bin/bench_geometry
+	@$(BUILD)/bin/bench_dataset
 
 clean:
 	rm -rf $(BUILD)

@@ -1,3 +1,6 @@
 add_executable(bench_geometry bench_geometry.cpp)
 target_link_libraries(bench_geometry PRIVATE feasiflow_graph feasiflow_samples)
 target_compile_definitions(bench_geometry PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_dataset bench_dataset.cpp)
+target_link_libraries(bench_dataset PRIVATE feasiflow_samples feasiflow_analysis)

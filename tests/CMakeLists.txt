@@ -24,6 +24,10 @@ feasiflow_test(test_geometry
 feasiflow_test(test_graph
   graph/test_assembly_graph.cpp
   graph/test_assembly_planner.cpp)
+feasiflow_test(test_analysis
+  analysis/test_roc.cpp)
+target_link_libraries(test_analysis PRIVATE feasiflow_analysis)
 feasiflow_test(test_samples
   samples/test_part_catalog.cpp
-  samples/test_cli.cpp)
+  samples/test_cli.cpp
+  samples/test_generator.cpp)

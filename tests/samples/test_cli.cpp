@@ -96,3 +96,52 @@ TEST(Cli, FailedImportWritesNothing) {
 
 }  // namespace
 }  // namespace feasiflow
+
+namespace feasiflow {
+namespace {
+
+TEST(CliPlan, ExitCodesAndJson) {
+  const auto feasible = test::run_cli({"plan", sample("l_joint"), "--json"});
+  ASSERT_EQ(feasible.exit_code, 0) << feasible.err;
+  const auto doc = nlohmann::json::parse(feasible.out);
+  EXPECT_EQ(doc["feasible"], true);
+  EXPECT_EQ(doc["sequences"].size(), 4u);
+  EXPECT_EQ(doc["steps"][0][0]["approach"], "top");
+  EXPECT_TRUE(doc.contains("reasons"));
+  const auto infeasible = test::run_cli({"plan", sample("floating_part"), "--json"});
+  EXPECT_EQ(infeasible.exit_code, 3);
+  EXPECT_EQ(nlohmann::json::parse(infeasible.out)["reasons"]["blocked"][0][0]["constraint"], "not_connected");
+  const auto unknown = test::run_cli({"plan", sample("frame"), "--budget", "3"});
+  EXPECT_EQ(unknown.exit_code, 4);
+}
+
+TEST(CliPlan, BadRobotConfigIsOneLine) {
+  test::TemporaryFolder folder;
+  test::write_text(folder.path() / "robot.json", "{\"finger_thickness_mm\": \"thick\"}");
+  expect_one_line_error(test::run_cli({"plan", sample("l_joint"), "--robot", (folder.path() / "robot.json").string()}),
+                        "robot.json: finger_thickness_mm");
+  test::write_text(folder.path() / "robot.json", "{\"fingers\": 2}");
+  expect_one_line_error(test::run_cli({"plan", sample("l_joint"), "--robot", (folder.path() / "robot.json").string()}),
+                        "fingers: unknown field");
+  test::write_text(folder.path() / "robot.json", "{\"approach_directions\": [\"sideways\"]}");
+  expect_one_line_error(test::run_cli({"plan", sample("l_joint"), "--robot", (folder.path() / "robot.json").string()}),
+                        "approach_directions");
+}
+
+TEST(CliGenerate, WritesADataSet) {
+  test::TemporaryFolder folder;
+  const auto r = test::run_cli({"generate", "--parts", "5,6", "--count", "12,8", "--seed", "3", "--out",
+                                (folder.path() / "data").string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string manifest = test::read_text(folder.path() / "data/manifest.csv");
+  EXPECT_EQ(std::count(manifest.begin(), manifest.end(), '\n'), 21);
+  const auto meta = nlohmann::json::parse(test::read_text(folder.path() / "data/dataset.json"));
+  EXPECT_EQ(meta["seed"], 3);
+  EXPECT_TRUE(meta.contains("robot"));
+  const auto again = test::run_cli({"generate", "--parts", "5,6", "--count", "12,8", "--seed", "4", "--out",
+                                    (folder.path() / "data").string()});
+  EXPECT_EQ(again.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace feasiflow
