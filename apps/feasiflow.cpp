@@ -1,5 +1,6 @@
 // feasiflow: the command-line tool. Exit codes: 0 success, 2 bad input (one line naming the file
 // and field), 1 internal failure; commands that judge feasibility add their own (3: infeasible).
+#include <malloc.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -10,6 +11,11 @@
 #include "geometry/input_error.h"
 
 int main(int argc, char** argv) {
+  // LibTorch allocates and frees large tensors at every step; glibc would return them to the
+  // system each time (mmap/munmap, page faults), which doubled training time. Keep them.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
   CLI::App app{
       "feasiflow: derive the planar surfaces, contacts and assembly graph of an assembly design "
       "(meshes + poses).\nRun 'feasiflow <command> --help' for a command's "
@@ -23,7 +29,8 @@ int main(int argc, char** argv) {
   using namespace feasiflow::apps;
   const std::vector<Command> commands{add_parts_command(app), add_graph_command(app),
                                       add_import_grace_command(app), add_plan_command(app),
-                                      add_generate_command(app)};
+                                      add_generate_command(app),      add_train_grace_command(app),
+                                      add_sequence_command(app),      add_embed_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

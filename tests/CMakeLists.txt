@@ -23,7 +23,9 @@ feasiflow_test(test_geometry
   geometry/test_swept_collision.cpp)
 feasiflow_test(test_graph
   graph/test_assembly_graph.cpp
-  graph/test_assembly_planner.cpp)
+  graph/test_assembly_planner.cpp
+  graph/test_grace.cpp)
+target_precompile_headers(test_graph PRIVATE <torch/torch.h>)
 feasiflow_test(test_analysis
   analysis/test_roc.cpp)
 target_link_libraries(test_analysis PRIVATE feasiflow_analysis)

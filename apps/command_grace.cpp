@@ -1,0 +1,153 @@
+// train-grace, sequence and embed: the GRACE encoder's commands.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.h"
+#include "apps/dataset_loading.h"
+#include "geometry/assembly.h"
+#include "geometry/input_error.h"
+#include "graph/grace_model.h"
+
+namespace feasiflow::apps {
+
+namespace {
+
+std::vector<graph::GraceTrainingAssembly> training_set(const std::vector<LoadedAssembly>& loaded) {
+  std::vector<graph::GraceTrainingAssembly> out;
+  for (const auto& a : loaded) {
+    if (a.assembly.label && a.assembly.label->feasible) out.push_back({a.row.id, a.graph, a.assembly.label->sequences});
+  }
+  return out;
+}
+
+// NumPy .npy (format 1.0, little-endian float64, C order) of an N×D matrix.
+std::string npy(const Eigen::MatrixXd& m) {
+  std::string header = fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}), }}", m.rows(), m.cols());
+  header.append(64 - (10 + header.size() + 1) % 64, ' ');
+  header += '\n';
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out += static_cast<char>(header.size() & 0xff);
+  out += static_cast<char>(header.size() >> 8);
+  out += header;
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = m;
+  out.append(reinterpret_cast<const char*>(row_major.data()), static_cast<std::size_t>(row_major.size()) * sizeof(double));
+  return out;
+}
+
+}  // namespace
+
+Command add_train_grace_command(CLI::App& app) {
+  struct Options {
+    std::string data, out;
+    graph::GraceTrainingOptions training;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("train-grace", "Train the GRACE encoder on the feasible sequences of a data set's train split "
+                                                    "(early stopping on the val split's step accuracy).");
+  sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--out", o->out, "model folder to write (model.json, grace.pt)")->required();
+  sub->add_option("--epochs", o->training.epochs, "most epochs")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--patience", o->training.patience, "epochs without a better val accuracy before stopping")->capture_default_str();
+  sub->add_option("--batch-size", o->training.batch_size, "states per step")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--lr", o->training.learning_rate, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--hidden", o->training.hidden, "hidden channels (part embedding size)")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--seed", o->training.seed, "random seed")->capture_default_str();
+  sub->add_option("--threads", o->training.threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  return {sub, [o] {
+            const auto train = training_set(load_assemblies(o->data, "train", true));
+            const auto val = training_set(load_assemblies(o->data, "val", true));
+            spdlog::info("training on {} assemblies, validating on {}", train.size(), val.size());
+            o->training.on_epoch = [](const graph::GraceEpochReport& r) {
+              spdlog::info("epoch {:3d}: train loss {:.4f}, val step accuracy {:.4f}, {:.1f} s{}", r.epoch, r.train_loss,
+                           r.val_step_accuracy, r.seconds, r.best ? " (best)" : "");
+            };
+            const graph::GraceModel model = graph::GraceModel::train(train, val, o->training);
+            model.save(o->out);
+            spdlog::info("wrote {}", o->out);
+            return 0;
+          }};
+}
+
+Command add_sequence_command(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> assemblies;
+    std::string model;
+    double threshold = -1.0;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("sequence", "Predict assembly sequences with a trained GRACE model (walk the parts whose "
+                                                 "next-part probability exceeds the threshold).");
+  sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files")->required();
+  sub->add_option("--model", o->model, "GRACE model folder")->required();
+  sub->add_option("--threshold", o->threshold, "confidence threshold (default: the model's, 0.87)");
+  sub->add_flag("--json", o->json, "print JSON: per assembly its sequences, step probabilities and score");
+  return {sub, [o] {
+            const graph::GraceModel model = graph::GraceModel::load(o->model);
+            nlohmann::json out = nlohmann::json::array();
+            for (const auto& a : load_assembly_paths(o->assemblies)) {
+              const graph::SequencingResult r = model.sequence(a.graph, o->threshold);
+              nlohmann::json sequences = nlohmann::json::array();
+              for (const auto& s : r.sequences) {
+                sequences.push_back({{"parts", s.parts}, {"step_probabilities", s.step_probabilities}, {"probability", s.probability}});
+              }
+              out.push_back({{"assembly", a.row.id}, {"feasibility_score", r.feasibility_score}, {"sequences", sequences}});
+              if (!o->json) {
+                std::cout << fmt::format("{}: score {:.3f}, {} sequences\n", a.row.id, r.feasibility_score, r.sequences.size());
+                for (std::size_t i = 0; i < r.sequences.size() && i < 5; ++i) {
+                  std::cout << fmt::format("  {:.3f}  {}\n", r.sequences[i].probability, fmt::join(r.sequences[i].parts, " → "));
+                }
+              }
+            }
+            if (o->json) std::cout << out.dump(2) << "\n";
+            return 0;
+          }};
+}
+
+Command add_embed_command(CLI::App& app) {
+  struct Options {
+    std::string data, model, out, split;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("embed", "Embed a data set's assemblies with a trained GRACE model: the mean of the final part "
+                                              "embeddings of the unplaced graph, one row of 94 values per assembly.");
+  sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--model", o->model, "GRACE model folder")->required();
+  sub->add_option("--out", o->out, "output: FILE.csv (id, n_parts, feasible, split, e0…) or FILE.npy (with FILE.ids.csv)")->required();
+  sub->add_option("--split", o->split, "only this split (default: all)");
+  return {sub, [o] {
+            const std::filesystem::path out(o->out);
+            if (out.extension() != ".csv" && out.extension() != ".npy") {
+              throw geometry::InputError(o->out, "--out", "the output must end in .csv or .npy");
+            }
+            const graph::GraceModel model = graph::GraceModel::load(o->model);
+            const auto loaded = load_assemblies(o->data, o->split, false);
+            std::vector<graph::GraceGraph> graphs;
+            for (const auto& a : loaded) graphs.push_back(a.graph);
+            const Eigen::MatrixXd e = model.embed(graphs);
+            std::string ids = "id,n_parts,feasible,split\n";
+            for (const auto& a : loaded) ids += fmt::format("{},{},{},{}\n", a.row.id, a.row.n_parts, a.row.feasible, a.row.split);
+            if (out.extension() == ".npy") {
+              geometry::write_file_atomically(out, npy(e));
+              geometry::write_file_atomically(out.string() + ".ids.csv", ids);
+            } else {
+              std::string csv = "id,n_parts,feasible,split";
+              for (Eigen::Index c = 0; c < e.cols(); ++c) csv += ",e" + std::to_string(c);
+              csv += "\n";
+              for (std::size_t i = 0; i < loaded.size(); ++i) {
+                csv += fmt::format("{},{},{},{}", loaded[i].row.id, loaded[i].row.n_parts, loaded[i].row.feasible, loaded[i].row.split);
+                for (Eigen::Index c = 0; c < e.cols(); ++c) csv += fmt::format(",{:.9g}", e(static_cast<Eigen::Index>(i), c));
+                csv += "\n";
+              }
+              geometry::write_file_atomically(out, csv);
+            }
+            spdlog::info("embedded {} assemblies ({} values each) into {}", loaded.size(), e.cols(), o->out);
+            return 0;
+          }};
+}
+
+}  // namespace feasiflow::apps

@@ -1,0 +1,37 @@
+// Reading a data set folder (manifest.csv + assembly folders) into GRACE inputs, for the CLI.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "geometry/assembly.h"
+#include "graph/grace_features.h"
+
+namespace feasiflow::apps {
+
+struct ManifestRow {
+  std::string id;
+  int n_parts = 0;
+  std::string feasible;  // "true", "false" or "unknown"
+  int n_sequences = 0;
+  std::string split;     // train, val, test, unused
+};
+
+// Throws InputError naming manifest.csv and the line for a missing file, a wrong header or a bad row.
+std::vector<ManifestRow> read_manifest(const std::filesystem::path& data);
+
+struct LoadedAssembly {
+  ManifestRow row;
+  geometry::Assembly assembly;
+  graph::GraceGraph graph;
+};
+
+// The assemblies of one split (all splits when split is empty), geometry derived with one shared
+// mesh cache; feasible_only keeps those labelled feasible. Shows progress on a terminal.
+std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, const std::string& split, bool feasible_only);
+
+// GRACE inputs of assembly folders or assembly.json files given on the command line.
+std::vector<LoadedAssembly> load_assembly_paths(const std::vector<std::string>& paths);
+
+}  // namespace feasiflow::apps

@@ -1,0 +1,143 @@
+#include "graph/grace_features.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace feasiflow::graph {
+
+namespace {
+
+constexpr int kTypes = 3;  // catalog_part_types().size(); one more column for "unknown"
+
+// Which columns are continuous (normalised).
+std::vector<bool> continuous(const std::vector<std::string>& names) {
+  std::vector<bool> out;
+  for (const auto& n : names) out.push_back(n.rfind("type_", 0) != 0 && n != "contact" && n != "same_part");
+  return out;
+}
+
+void fit(const std::vector<Eigen::MatrixXd>& blocks, const std::vector<bool>& is_continuous, Eigen::RowVectorXd& mean,
+         Eigen::RowVectorXd& std) {
+  const auto cols = static_cast<Eigen::Index>(is_continuous.size());
+  mean = Eigen::RowVectorXd::Zero(cols);
+  std = Eigen::RowVectorXd::Ones(cols);
+  Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(cols), sum_sq = Eigen::RowVectorXd::Zero(cols);
+  double count = 0;
+  for (const auto& b : blocks) {
+    sum += b.colwise().sum();
+    sum_sq += b.array().square().matrix().colwise().sum();
+    count += static_cast<double>(b.rows());
+  }
+  if (count == 0) return;
+  for (Eigen::Index c = 0; c < cols; ++c) {
+    if (!is_continuous[static_cast<std::size_t>(c)]) continue;
+    mean[c] = sum[c] / count;
+    const double var = std::max(sum_sq[c] / count - mean[c] * mean[c], 0.0);
+    std[c] = var > 1e-12 ? std::sqrt(var) : 1.0;
+  }
+}
+
+nlohmann::json row(const Eigen::RowVectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+Eigen::RowVectorXd row(const nlohmann::json& j) {
+  const auto v = j.get<std::vector<double>>();
+  return Eigen::Map<const Eigen::RowVectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+}  // namespace
+
+std::vector<std::string> grace_surface_feature_names() {
+  std::vector<std::string> names = surface_feature_names();
+  for (const auto& t : catalog_part_types()) names.push_back("type_" + t);
+  names.push_back("type_unknown");
+  return names;
+}
+
+std::vector<std::string> grace_part_feature_names() { return part_feature_names(); }
+
+std::vector<std::string> grace_edge_feature_names() {
+  std::vector<std::string> names = surface_edge_feature_names();
+  names.push_back("same_part");
+  return names;
+}
+
+GraceGraph make_grace_graph(const AssemblyGraph& graph) {
+  GraceGraph g;
+  for (const auto& p : graph.parts) g.part_ids.push_back(p.id);
+  const Eigen::MatrixXd surfaces = surface_features(graph);
+  g.surface_features = Eigen::MatrixXd::Zero(surfaces.rows(), static_cast<Eigen::Index>(grace_surface_feature_names().size()));
+  g.surface_features.leftCols(surfaces.cols()) = surfaces;
+  for (std::size_t s = 0; s < graph.surfaces.size(); ++s) {
+    g.surface_part.push_back(graph.surfaces[s].part);
+    const int type_id = graph.parts[graph.surfaces[s].part].type_id;
+    g.surface_features(static_cast<Eigen::Index>(s), surfaces.cols() + (type_id < 0 ? kTypes : type_id)) = 1.0;
+  }
+  g.part_features = part_features(graph);
+
+  const Eigen::MatrixXd between = surface_edge_features(graph);
+  const auto n_between = static_cast<Eigen::Index>(graph.surface_edges.size());
+  const auto n_within = static_cast<Eigen::Index>(graph.same_part_edges.size());
+  const auto cols = static_cast<Eigen::Index>(grace_edge_feature_names().size());
+  g.surface_edges.resize(2 * (n_between + n_within), 2);
+  g.edge_features = Eigen::MatrixXd::Zero(2 * (n_between + n_within), cols);
+  Eigen::Index e = 0;
+  auto add_both_ways = [&](int a, int b, const Eigen::RowVectorXd& features) {
+    g.surface_edges.row(e) << a, b;
+    g.edge_features.row(e++) = features;
+    g.surface_edges.row(e) << b, a;
+    g.edge_features.row(e++) = features;
+  };
+  for (Eigen::Index i = 0; i < n_between; ++i) {
+    Eigen::RowVectorXd f = Eigen::RowVectorXd::Zero(cols);
+    f.head(between.cols()) = between.row(i);
+    add_both_ways(graph.surface_edges[static_cast<std::size_t>(i)].a, graph.surface_edges[static_cast<std::size_t>(i)].b, f);
+  }
+  for (const auto& [a, b] : graph.same_part_edges) {
+    // Within a part: the distance between centroids stands for both distances.
+    const double d = (graph.surfaces[a].centroid_mm - graph.surfaces[b].centroid_mm).norm();
+    Eigen::RowVectorXd f = Eigen::RowVectorXd::Zero(cols);
+    f << d, d, 0.0, 0.0, graph.surfaces[a].normal.dot(graph.surfaces[b].normal), 1.0;
+    add_both_ways(a, b, f);
+  }
+  return g;
+}
+
+FeatureNormalisation fit_normalisation(const std::vector<GraceGraph>& graphs) {
+  std::vector<Eigen::MatrixXd> surfaces, parts, edges;
+  for (const auto& g : graphs) {
+    surfaces.push_back(g.surface_features);
+    parts.push_back(g.part_features);
+    edges.push_back(g.edge_features);
+  }
+  FeatureNormalisation n;
+  fit(surfaces, continuous(grace_surface_feature_names()), n.surface_mean, n.surface_std);
+  fit(parts, continuous(grace_part_feature_names()), n.part_mean, n.part_std);
+  fit(edges, continuous(grace_edge_feature_names()), n.edge_mean, n.edge_std);
+  return n;
+}
+
+GraceGraph normalised(const GraceGraph& graph, const FeatureNormalisation& n) {
+  GraceGraph g = graph;
+  g.surface_features = ((g.surface_features.rowwise() - n.surface_mean).array().rowwise() / n.surface_std.array()).matrix();
+  g.part_features = ((g.part_features.rowwise() - n.part_mean).array().rowwise() / n.part_std.array()).matrix();
+  g.edge_features = ((g.edge_features.rowwise() - n.edge_mean).array().rowwise() / n.edge_std.array()).matrix();
+  return g;
+}
+
+nlohmann::json normalisation_to_json(const FeatureNormalisation& n) {
+  return {{"surface", {{"mean", row(n.surface_mean)}, {"std", row(n.surface_std)}}},
+          {"part", {{"mean", row(n.part_mean)}, {"std", row(n.part_std)}}},
+          {"edge", {{"mean", row(n.edge_mean)}, {"std", row(n.edge_std)}}}};
+}
+
+FeatureNormalisation normalisation_from_json(const nlohmann::json& doc) {
+  FeatureNormalisation n;
+  n.surface_mean = row(doc.at("surface").at("mean"));
+  n.surface_std = row(doc.at("surface").at("std"));
+  n.part_mean = row(doc.at("part").at("mean"));
+  n.part_std = row(doc.at("part").at("std"));
+  n.edge_mean = row(doc.at("edge").at("mean"));
+  n.edge_std = row(doc.at("edge").at("std"));
+  return n;
+}
+
+}  // namespace feasiflow::graph

@@ -1,0 +1,96 @@
+// GraceModel: the trained GRACE network with its feature normalisation, behind a header free of
+// LibTorch. It trains on the states of feasible sequences (which parts may come next), predicts
+// next-part probabilities, sequences assemblies by walking confident next parts (the paper's
+// "GRACE, feasible-only" baseline) and embeds assemblies (94 values each, the flow's input).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graph/grace_features.h"
+
+namespace feasiflow::graph {
+
+// A feasible assembly for training: its graph and its valid sequences (part ids).
+struct GraceTrainingAssembly {
+  std::string id;
+  GraceGraph graph;
+  std::vector<std::vector<std::string>> sequences;
+};
+
+struct GraceEpochReport {
+  int epoch = 0;
+  double train_loss = 0.0;
+  double val_step_accuracy = 0.0;  // states whose most probable unplaced part is a valid next part
+  double seconds = 0.0;
+  bool best = false;
+};
+
+struct GraceTrainingOptions {
+  int hidden = 94;
+  int surface_layers = 3;
+  double negative_slope = 0.15;
+  int epochs = 100;
+  int patience = 10;              // early stopping on validation step accuracy
+  int batch_size = 256;           // states per step
+  double learning_rate = 2e-3;    // Adam
+  double placed_penalty = 0.3;    // δ: loss = (1 − δ)·BCE + δ·mean probability of placed parts
+  std::uint64_t seed = 1;
+  int threads = 0;                // 0: LibTorch's default
+  double threshold = 0.87;        // stored with the model for sequencing
+  std::function<void(const GraceEpochReport&)> on_epoch;
+};
+
+struct SequencePrediction {
+  std::vector<std::string> parts;
+  std::vector<double> step_probabilities;
+  double probability = 1.0;  // product of the step probabilities
+};
+
+struct SequencingResult {
+  std::vector<SequencePrediction> sequences;  // complete sequences, most probable first
+  double feasibility_score = 0.0;             // smallest step probability of the most probable one; 0 if none
+};
+
+class GraceModel {
+ public:
+  GraceModel();
+  ~GraceModel();
+  GraceModel(GraceModel&&) noexcept;
+  GraceModel& operator=(GraceModel&&) noexcept;
+
+  // Trains on the states of the train assemblies' sequences; keeps the epoch with the best
+  // validation step accuracy (val: feasible assemblies too). Throws InputError when train is empty.
+  static GraceModel train(const std::vector<GraceTrainingAssembly>& train, const std::vector<GraceTrainingAssembly>& val,
+                          const GraceTrainingOptions& options);
+
+  // Folder: model.json (config, feature names, normalisation, threshold, training figures,
+  // versions) and grace.pt (weights). load() checks model.json against this code's features and
+  // sizes and throws InputError naming the file and field on any mismatch.
+  void save(const std::filesystem::path& folder) const;
+  static GraceModel load(const std::filesystem::path& folder);
+
+  // Probability that each part can be assembled next, for each state (placed flags per part).
+  std::vector<std::vector<double>> next_part_probabilities(const GraceGraph& graph,
+                                                           const std::vector<std::vector<bool>>& states) const;
+  // Fraction of the states of the assemblies' sequences whose most probable unplaced part is valid.
+  double step_accuracy(const std::vector<GraceTrainingAssembly>& assemblies) const;
+  // Walks the tree of next parts whose probability exceeds threshold (model default when < 0).
+  SequencingResult sequence(const GraceGraph& graph, double threshold = -1.0, std::size_t max_sequences = 1000) const;
+  // Mean of the final part embeddings of each unplaced graph: graphs.size() × hidden.
+  Eigen::MatrixXd embed(const std::vector<GraceGraph>& graphs) const;
+  int hidden() const;
+  double threshold() const;
+  const FeatureNormalisation& normalisation() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace feasiflow::graph

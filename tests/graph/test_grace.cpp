@@ -1,0 +1,236 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "geometry/assembly_geometry.h"
+#include "geometry/input_error.h"
+#include "graph/assembly_planner.h"
+#include "graph/grace_model.h"
+#include "graph/grace_network.h"
+#include "samples/catalog/part_catalog.h"
+#include "samples/generator/assembly_generator.h"
+#include "tests/support/test_support.h"
+
+namespace feasiflow {
+namespace {
+
+using graph::GATv2Conv;
+
+GATv2Conv hand_layer(double target_weight) {
+  GATv2Conv conv(1, 1, 1, 1, 0.15, false);
+  torch::NoGradGuard no_grad;
+  conv->lin_source->weight.fill_(1.0);
+  conv->lin_target->weight.fill_(target_weight);
+  conv->lin_edge->weight.fill_(1.0);
+  conv->attention.fill_(1.0);
+  conv->bias.fill_(0.0);
+  return conv;
+}
+
+double leaky(double x) { return x > 0 ? x : 0.15 * x; }
+
+// Three nodes x = (1, 2, 3), edges 0 → 2 (feature 1) and 1 → 2 (feature 2), every weight 1 but
+// W_t: node 2 attends to 0, 1 and itself (self-loop feature: the mean 1.5 of its incoming ones);
+// nodes 0 and 1 only to themselves.
+TEST(GATv2, MatchesValuesWorkedOutByHand) {
+  for (double wt : {1.0, -2.0}) {
+    GATv2Conv conv = hand_layer(wt);
+    const torch::Tensor x = torch::tensor({1.0F, 2.0F, 3.0F}).unsqueeze(1);
+    const torch::Tensor edges = torch::tensor({0, 1, 2, 2}, torch::kInt64).view({2, 2});
+    const torch::Tensor attr = torch::tensor({1.0F, 2.0F}).unsqueeze(1);
+    const torch::Tensor out = conv(x, x, edges, attr);
+    const double s0 = leaky(1 + wt * 3 + 1), s1 = leaky(2 + wt * 3 + 2), s2 = leaky(3 + wt * 3 + 1.5);
+    const double z = std::exp(s0) + std::exp(s1) + std::exp(s2);
+    const double expected = (std::exp(s0) * 1 + std::exp(s1) * 2 + std::exp(s2) * 3) / z;
+    EXPECT_NEAR(out[2][0].item<double>(), expected, 1e-5) << wt;
+    EXPECT_NEAR(out[0][0].item<double>(), 1.0, 1e-6);
+    EXPECT_NEAR(out[1][0].item<double>(), 2.0, 1e-6);
+    // Attention into node 2 (edges 1, 2 and its self-loop, the last) sums to one.
+    const torch::Tensor alpha = conv->last_attention;
+    EXPECT_NEAR(alpha[0].item<double>() + alpha[1].item<double>() + alpha[4].item<double>(), 1.0, 1e-6);
+    EXPECT_NEAR(alpha[2].item<double>(), 1.0, 1e-6);
+    EXPECT_NEAR(alpha[1].item<double>(), std::exp(s1) / z, 1e-6);
+  }
+}
+
+geometry::AssemblyGeometry sample_geometry(const std::string& name) {
+  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/assemblies/" + name)));
+}
+
+graph::GraceGraph sample_graph(const std::string& name) {
+  return graph::make_grace_graph(graph::build_assembly_graph(sample_geometry(name)));
+}
+
+// Central differences of f at x (double tensors) against its autograd gradient.
+void expect_gradient_matches(const std::function<torch::Tensor(const torch::Tensor&)>& f, const torch::Tensor& x0) {
+  torch::Tensor x = x0.clone().set_requires_grad(true);
+  f(x).backward();
+  const torch::Tensor analytic = x.grad().clone();
+  torch::NoGradGuard no_grad;
+  auto flat = x0.clone().view(-1);
+  for (int64_t i = 0; i < flat.numel(); i += std::max<int64_t>(1, flat.numel() / 40)) {
+    const double h = 1e-6, keep = flat[i].item<double>();
+    flat[i] = keep + h;
+    const double up = f(flat.view(x0.sizes())).item<double>();
+    flat[i] = keep - h;
+    const double down = f(flat.view(x0.sizes())).item<double>();
+    flat[i] = keep;
+    const double numeric = (up - down) / (2 * h);
+    EXPECT_NEAR(analytic.view(-1)[i].item<double>(), numeric, 1e-5 * std::max(1.0, std::abs(numeric))) << "entry " << i;
+  }
+}
+
+graph::GraceBatch double_batch(const std::vector<const graph::GraceGraph*>& graphs) {
+  graph::GraceBatch b = graph::make_batch(graphs, {});
+  b.surface_x = b.surface_x.to(torch::kFloat64);
+  b.part_x = b.part_x.to(torch::kFloat64);
+  b.edge_attr = b.edge_attr.to(torch::kFloat64);
+  return b;
+}
+
+TEST(GATv2, GradientsMatchFiniteDifferences) {
+  torch::manual_seed(3);
+  GATv2Conv conv(4, 4, 5, 2, 0.15, false);
+  conv->to(torch::kFloat64);
+  const torch::Tensor x = torch::randn({6, 4}, torch::kFloat64);
+  const torch::Tensor edges = torch::tensor({0, 1, 2, 3, 4, 5, 1, 2, 3, 0, 0, 4, 1, 3, 5, 2, 3, 0}, torch::kInt64).view({2, 9});
+  const torch::Tensor attr = torch::randn({9, 2}, torch::kFloat64);
+  const torch::Tensor weights = torch::randn({6, 5}, torch::kFloat64);
+  expect_gradient_matches([&](const torch::Tensor& v) { return (conv(v, v, edges, attr) * weights).sum(); }, x);
+  expect_gradient_matches([&](const torch::Tensor& a) { return (conv(x, x, edges, a) * weights).sum(); }, attr);
+}
+
+// Through the whole encoder, from the continuous input features to the assembly embedding.
+TEST(GraceEncoder, EmbeddingGradientsMatchFiniteDifferences) {
+  torch::manual_seed(5);
+  graph::GraceConfig config;
+  config.hidden = 8;
+  graph::GraceEncoder encoder(config);
+  encoder->to(torch::kFloat64);
+  const graph::GraceGraph raw = sample_graph("l_joint");
+  const graph::GraceGraph g = graph::normalised(raw, graph::fit_normalisation({raw}));
+  const graph::GraceBatch b = double_batch({&g});
+  const torch::Tensor weights = torch::randn({1, 8}, torch::kFloat64);
+  expect_gradient_matches([&](const torch::Tensor& s) {
+    graph::GraceBatch c = b;
+    c.surface_x = s;
+    return (encoder->graph_embedding(c) * weights).sum();
+  }, b.surface_x);
+  expect_gradient_matches([&](const torch::Tensor& e) {
+    graph::GraceBatch c = b;
+    c.edge_attr = e;
+    return (encoder->graph_embedding(c) * weights).sum();
+  }, b.edge_attr);
+}
+
+TEST(GraceEncoder, ReorderingPartsLeavesTheEmbeddingUnchanged) {
+  torch::manual_seed(1);
+  graph::GraceEncoder encoder(graph::GraceConfig{});
+  auto assembly = geometry::read_assembly(test::source_path("samples/assemblies/frame"));
+  const auto a = graph::make_grace_graph(graph::build_assembly_graph(geometry::derive_assembly_geometry(assembly)));
+  std::reverse(assembly.parts.begin(), assembly.parts.end());
+  std::swap(assembly.parts[0], assembly.parts[3]);
+  const auto b = graph::make_grace_graph(graph::build_assembly_graph(geometry::derive_assembly_geometry(assembly)));
+  const auto n = graph::fit_normalisation({a});
+  const auto na = graph::normalised(a, n), nb = graph::normalised(b, n);
+  torch::NoGradGuard no_grad;
+  const torch::Tensor ea = encoder->graph_embedding(graph::make_batch({&na}, {}));
+  const torch::Tensor eb = encoder->graph_embedding(graph::make_batch({&nb}, {}));
+  EXPECT_LT((ea - eb).abs().max().item<double>(), 1e-5);
+}
+
+TEST(GraceEncoder, BatchingGivesTheSameOutputsAsOneGraphAtATime) {
+  torch::manual_seed(2);
+  graph::GraceEncoder encoder(graph::GraceConfig{});
+  const auto a = sample_graph("l_joint"), b = sample_graph("frame"), c = sample_graph("floating_part");
+  const auto n = graph::fit_normalisation({a, b, c});
+  const auto na = graph::normalised(a, n), nb = graph::normalised(b, n), nc = graph::normalised(c, n);
+  torch::NoGradGuard no_grad;
+  const torch::Tensor together = encoder->graph_embedding(graph::make_batch({&na, &nb, &nc}, {}));
+  const graph::GraceGraph* each[] = {&na, &nb, &nc};
+  for (int i = 0; i < 3; ++i) {
+    const torch::Tensor alone = encoder->graph_embedding(graph::make_batch({each[i]}, {}));
+    EXPECT_LT((together[i] - alone[0]).abs().max().item<double>(), 1e-5) << i;
+  }
+}
+
+// Feasible generated designs with their planner sequences.
+std::vector<graph::GraceTrainingAssembly> generated(const test::TemporaryFolder& folder, int count, std::uint64_t first_seed) {
+  samples::write_part_catalog(folder.path() / "parts");
+  graph::AssemblyPlanner planner(graph::RobotConfig{});
+  geometry::SegmentedMeshCache cache;
+  std::vector<graph::GraceTrainingAssembly> out;
+  for (std::uint64_t seed = first_seed; static_cast<int>(out.size()) < count; ++seed) {
+    geometry::Assembly a = samples::generate_assembly(4, seed, "g" + std::to_string(seed), "../parts");
+    for (auto& p : a.parts) p.mesh_file = folder.path() / "parts" / (p.type + ".obj");
+    const auto geometry = geometry::derive_assembly_geometry(a, {}, &cache);
+    const auto plan = planner.plan(geometry);
+    if (plan.status != graph::PlanStatus::feasible) continue;
+    out.push_back({a.name, graph::make_grace_graph(graph::build_assembly_graph(geometry)), plan.sequences});
+  }
+  return out;
+}
+
+TEST(GraceModel, MemorisesAHandfulAndRoundTrips) {
+  test::TemporaryFolder folder;
+  const auto few = generated(folder, 3, 100);
+  graph::GraceTrainingOptions options;
+  options.hidden = 32;
+  options.epochs = 150;
+  options.patience = 150;
+  options.batch_size = 16;
+  options.learning_rate = 5e-3;
+  std::vector<double> losses;
+  options.on_epoch = [&](const graph::GraceEpochReport& r) { losses.push_back(r.train_loss); };
+  const graph::GraceModel model = graph::GraceModel::train(few, {}, options);
+  EXPECT_LT(losses.back(), 0.5 * losses.front());
+  EXPECT_DOUBLE_EQ(model.step_accuracy(few), 1.0);
+
+  model.save(folder.path() / "model");
+  const graph::GraceModel loaded = graph::GraceModel::load(folder.path() / "model");
+  std::vector<graph::GraceGraph> graphs;
+  for (const auto& a : few) graphs.push_back(a.graph);
+  EXPECT_EQ(model.embed(graphs), loaded.embed(graphs));
+  EXPECT_EQ(model.embed(graphs).cols(), 32);
+
+  // A memorised assembly sequences into one of its valid sequences.
+  // A memorised assembly: following confident parts (every branch, threshold 0) the most probable
+  // complete sequence is one of its valid ones.
+  const graph::SequencingResult s = loaded.sequence(few[0].graph, 0.0);
+  ASSERT_FALSE(s.sequences.empty());
+  EXPECT_NE(std::find(few[0].sequences.begin(), few[0].sequences.end(), s.sequences.front().parts), few[0].sequences.end());
+  EXPECT_GT(s.feasibility_score, 0.0);
+}
+
+TEST(GraceModel, TrainingDrivesTheLossDown) {
+  test::TemporaryFolder folder;
+  const auto train = generated(folder, 12, 300), val = generated(folder, 4, 900);
+  graph::GraceTrainingOptions options;
+  options.hidden = 32;
+  options.epochs = 12;
+  std::vector<double> losses;
+  options.on_epoch = [&](const graph::GraceEpochReport& r) { losses.push_back(r.train_loss); };
+  const graph::GraceModel model = graph::GraceModel::train(train, val, options);
+  EXPECT_LT(losses.back(), losses.front());
+}
+
+TEST(GraceModel, LoadRejectsAModelOfOtherFeatures) {
+  test::TemporaryFolder folder;
+  const auto few = generated(folder, 1, 100);
+  graph::GraceTrainingOptions options;
+  options.hidden = 8;
+  options.epochs = 1;
+  graph::GraceModel::train(few, {}, options).save(folder.path() / "model");
+  auto doc = nlohmann::json::parse(test::read_text(folder.path() / "model/model.json"));
+  doc["features"]["edge"].push_back("colour");
+  test::write_text(folder.path() / "model/model.json", doc.dump());
+  try {
+    graph::GraceModel::load(folder.path() / "model");
+    FAIL();
+  } catch (const geometry::InputError& e) {
+    EXPECT_EQ(e.field(), "features");
+  }
+}
+
+}  // namespace
+}  // namespace feasiflow
