@@ -2,7 +2,6 @@ add_executable(feasiflow
   feasiflow.cpp
   command_generate.cpp
   command_grace.cpp
-  dataset_loading.cpp
   command_graph.cpp
   command_import_grace.cpp
   command_parts.cpp

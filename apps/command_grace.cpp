@@ -7,7 +7,8 @@
 #include <memory>
 
 #include "apps/commands.h"
-#include "apps/dataset_loading.h"
+#include "apps/progress.h"
+#include "samples/generator/dataset_reading.h"
 #include "geometry/assembly.h"
 #include "geometry/input_error.h"
 #include "graph/grace_model.h"
@@ -15,6 +16,17 @@
 namespace feasiflow::apps {
 
 namespace {
+
+using samples::LoadedAssembly;
+
+// A data set split, with a progress counter on a terminal.
+std::vector<LoadedAssembly> load_split(const std::string& data, const std::string& split, bool feasible_only) {
+  std::unique_ptr<Progress> progress;
+  return samples::load_assemblies(data, split, feasible_only, [&](std::size_t, std::size_t total) {
+    if (!progress) progress = std::make_unique<Progress>("loading " + (split.empty() ? std::string("assemblies") : split), total);
+    progress->step();
+  });
+}
 
 std::vector<graph::GraceTrainingAssembly> training_set(const std::vector<LoadedAssembly>& loaded) {
   std::vector<graph::GraceTrainingAssembly> out;
@@ -58,8 +70,8 @@ Command add_train_grace_command(CLI::App& app) {
   sub->add_option("--seed", o->training.seed, "random seed")->capture_default_str();
   sub->add_option("--threads", o->training.threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
   return {sub, [o] {
-            const auto train = training_set(load_assemblies(o->data, "train", true));
-            const auto val = training_set(load_assemblies(o->data, "val", true));
+            const auto train = training_set(load_split(o->data, "train", true));
+            const auto val = training_set(load_split(o->data, "val", true));
             spdlog::info("training on {} assemblies, validating on {}", train.size(), val.size());
             o->training.on_epoch = [](const graph::GraceEpochReport& r) {
               spdlog::info("epoch {:3d}: train loss {:.4f}, val step accuracy {:.4f}, {:.1f} s{}", r.epoch, r.train_loss,
@@ -89,7 +101,7 @@ Command add_sequence_command(CLI::App& app) {
   return {sub, [o] {
             const graph::GraceModel model = graph::GraceModel::load(o->model);
             nlohmann::json out = nlohmann::json::array();
-            for (const auto& a : load_assembly_paths(o->assemblies)) {
+            for (const auto& a : samples::load_assembly_paths(o->assemblies)) {
               const graph::SequencingResult r = model.sequence(a.graph, o->threshold);
               nlohmann::json sequences = nlohmann::json::array();
               for (const auto& s : r.sequences) {
@@ -125,7 +137,7 @@ Command add_embed_command(CLI::App& app) {
               throw geometry::InputError(o->out, "--out", "the output must end in .csv or .npy");
             }
             const graph::GraceModel model = graph::GraceModel::load(o->model);
-            const auto loaded = load_assemblies(o->data, o->split, false);
+            const auto loaded = load_split(o->data, o->split, false);
             std::vector<graph::GraceGraph> graphs;
             for (const auto& a : loaded) graphs.push_back(a.graph);
             const Eigen::MatrixXd e = model.embed(graphs);

@@ -1,6 +1,5 @@
 // feasiflow: the command-line tool. Exit codes: 0 success, 2 bad input (one line naming the file
 // and field), 1 internal failure; commands that judge feasibility add their own (3: infeasible).
-#include <malloc.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -9,13 +8,10 @@
 
 #include "apps/commands.h"
 #include "geometry/input_error.h"
+#include "graph/grace_model.h"
 
 int main(int argc, char** argv) {
-  // LibTorch allocates and frees large tensors at every step; glibc would return them to the
-  // system each time (mmap/munmap, page faults), which doubled training time. Keep them.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_TOP_PAD, 256 << 20);
+  feasiflow::graph::keep_freed_memory_for_tensors();
   CLI::App app{
       "feasiflow: derive the planar surfaces, contacts and assembly graph of an assembly design "
       "(meshes + poses).\nRun 'feasiflow <command> --help' for a command's "

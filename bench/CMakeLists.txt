@@ -4,3 +4,6 @@ target_compile_definitions(bench_geometry PRIVATE FEASIFLOW_SOURCE_DIR="${PROJEC
 
 add_executable(bench_dataset bench_dataset.cpp)
 target_link_libraries(bench_dataset PRIVATE feasiflow_samples feasiflow_analysis)
+
+add_executable(bench_grace bench_grace.cpp)
+target_link_libraries(bench_grace PRIVATE feasiflow_samples)

@@ -1,5 +1,7 @@
 #include "graph/grace_model.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -95,6 +97,12 @@ struct GraceModel::Impl {
     return graphs;
   }
 };
+
+void keep_freed_memory_for_tensors() {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+}
 
 GraceModel::GraceModel() : impl_(std::make_unique<Impl>()) {}
 GraceModel::~GraceModel() = default;

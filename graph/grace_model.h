@@ -57,6 +57,11 @@ struct SequencingResult {
   double feasibility_score = 0.0;             // smallest step probability of the most probable one; 0 if none
 };
 
+// LibTorch allocates and frees large tensors at every step; glibc would hand them back to the
+// system each time (mmap/munmap and page faults), which doubles training time. Call once at
+// program start to keep freed memory for reuse.
+void keep_freed_memory_for_tensors();
+
 class GraceModel {
  public:
   GraceModel();

@@ -1,14 +1,15 @@
-// Reading a data set folder (manifest.csv + assembly folders) into GRACE inputs, for the CLI.
+// Reading a data set folder (manifest.csv + assembly folders) into GRACE inputs.
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "geometry/assembly.h"
 #include "graph/grace_features.h"
 
-namespace feasiflow::apps {
+namespace feasiflow::samples {
 
 struct ManifestRow {
   std::string id;
@@ -28,10 +29,11 @@ struct LoadedAssembly {
 };
 
 // The assemblies of one split (all splits when split is empty), geometry derived with one shared
-// mesh cache; feasible_only keeps those labelled feasible. Shows progress on a terminal.
-std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, const std::string& split, bool feasible_only);
+// mesh cache; feasible_only keeps those labelled feasible. progress(done, total) after each.
+std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, const std::string& split, bool feasible_only,
+                                            const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 // GRACE inputs of assembly folders or assembly.json files given on the command line.
 std::vector<LoadedAssembly> load_assembly_paths(const std::vector<std::string>& paths);
 
-}  // namespace feasiflow::apps
+}  // namespace feasiflow::samples

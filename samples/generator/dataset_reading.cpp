@@ -1,14 +1,13 @@
-#include "apps/dataset_loading.h"
+#include "samples/generator/dataset_reading.h"
 
 #include <fstream>
 #include <sstream>
 
-#include "apps/progress.h"
 #include "geometry/assembly_geometry.h"
 #include "geometry/input_error.h"
 #include "graph/assembly_graph.h"
 
-namespace feasiflow::apps {
+namespace feasiflow::samples {
 
 std::vector<ManifestRow> read_manifest(const std::filesystem::path& data) {
   const std::filesystem::path file = data / "manifest.csv";
@@ -56,17 +55,17 @@ LoadedAssembly load_one(const ManifestRow& row, const std::filesystem::path& pat
 
 }  // namespace
 
-std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, const std::string& split, bool feasible_only) {
+std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, const std::string& split, bool feasible_only,
+                                            const std::function<void(std::size_t, std::size_t)>& progress) {
   std::vector<ManifestRow> rows;
   for (const ManifestRow& r : read_manifest(data)) {
     if ((split.empty() || r.split == split) && (!feasible_only || r.feasible == "true")) rows.push_back(r);
   }
   geometry::SegmentedMeshCache cache;
   std::vector<LoadedAssembly> out;
-  Progress progress("loading " + (split.empty() ? std::string("assemblies") : split), rows.size());
   for (const ManifestRow& r : rows) {
     out.push_back(load_one(r, data / r.id, cache));
-    progress.step();
+    if (progress) progress(out.size(), rows.size());
   }
   return out;
 }
@@ -83,4 +82,4 @@ std::vector<LoadedAssembly> load_assembly_paths(const std::vector<std::string>& 
   return out;
 }
 
-}  // namespace feasiflow::apps
+}  // namespace feasiflow::samples
