@@ -11,7 +11,7 @@
 #include "graph/grace_model.h"
 
 int main(int argc, char** argv) {
-  feasiflow::graph::keep_freed_memory_for_tensors();
+  feasiflow::graph::configure_process_for_torch();
   CLI::App app{
       "feasiflow: derive the planar surfaces, contacts and assembly graph of an assembly design "
       "(meshes + poses).\nRun 'feasiflow <command> --help' for a command's "

@@ -31,7 +31,7 @@ std::vector<graph::GraceTrainingAssembly> feasible(const std::vector<samples::Lo
 }  // namespace
 
 int main(int argc, char** argv) {
-  graph::keep_freed_memory_for_tensors();
+  graph::configure_process_for_torch();
   const int count5 = argc > 3 ? std::stoi(argv[1]) : 600, count6 = argc > 3 ? std::stoi(argv[2]) : 300;
   const int epochs = argc > 3 ? std::stoi(argv[3]) : 10;
   const std::filesystem::path folder = std::filesystem::temp_directory_path() / "feasiflow-bench-grace";

@@ -1,9 +1,11 @@
 #include "graph/grace_model.h"
 
+#include <dlfcn.h>
 #include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <numeric>
@@ -98,10 +100,14 @@ struct GraceModel::Impl {
   }
 };
 
-void keep_freed_memory_for_tensors() {
+void configure_process_for_torch() {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 256 << 20);
+  if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) {
+    using SetThreads = void (*)(int);
+    if (auto set_threads = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set_threads(1);
+  }
 }
 
 GraceModel::GraceModel() : impl_(std::make_unique<Impl>()) {}

@@ -57,10 +57,12 @@ struct SequencingResult {
   double feasibility_score = 0.0;             // smallest step probability of the most probable one; 0 if none
 };
 
-// LibTorch allocates and frees large tensors at every step; glibc would hand them back to the
-// system each time (mmap/munmap and page faults), which doubles training time. Call once at
-// program start to keep freed memory for reuse.
-void keep_freed_memory_for_tensors();
+// Call once at program start, before any tensor work. LibTorch allocates and frees large tensors
+// at every step; glibc would hand them back to the system each time (page faults), which doubles
+// training time: freed memory is kept for reuse. LibTorch runs its own threads; OpenBLAS's
+// threads would spin against them (half the CPU time in sched_yield): OpenBLAS gets one thread
+// unless OPENBLAS_NUM_THREADS says otherwise.
+void configure_process_for_torch();
 
 class GraceModel {
  public:
