@@ -15,7 +15,7 @@ namespace feasiflow::graph {
 namespace {
 
 using Mask = std::uint64_t;
-constexpr int kMaxParts = 63;
+constexpr int kMaxParts = 58;  // the memo key holds the placed set and the first part (6 bits)
 
 Mask bit(int i) { return Mask{1} << i; }
 int popcount(Mask m) { return static_cast<int>(std::bitset<64>(m).count()); }
@@ -207,7 +207,7 @@ const RobotConfig& AssemblyPlanner::robot() const { return impl_->robot; }
 PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
   const int n = static_cast<int>(g.parts.size());
   if (n == 0) throw geometry::InputError(g.name, "parts", "assembly has no parts");
-  if (n > kMaxParts) throw geometry::InputError(g.name, "parts", "the planner handles at most 63 parts");
+  if (n > kMaxParts) throw geometry::InputError(g.name, "parts", "the planner handles at most 58 parts");
   const RobotConfig& robot = impl_->robot;
 
   // Pairwise tables.

@@ -79,7 +79,7 @@ class Builder {
   }
 
  private:
-  // An end-to-side joint: profile `side` has its end cap on the lateral face of profile `base`.
+  // An end-to-side joint: profile `end` has its end cap on the lateral face of profile `base`.
   struct Joint {
     int base, end;
     int towards;  // +1 / -1: which way the end profile leaves the base's face
