@@ -29,6 +29,7 @@ add_compile_options(-Wall -Wextra)
 # Each module folder is one library; dependencies point one way: geometry → graph → … → apps.
 add_subdirectory(geometry)
 add_subdirectory(graph)
+add_subdirectory(flow)
 add_subdirectory(samples)
 add_subdirectory(analysis)
 add_subdirectory(apps)

@@ -26,6 +26,9 @@ feasiflow_test(test_graph
   graph/test_assembly_planner.cpp
   graph/test_grace.cpp)
 target_precompile_headers(test_graph PRIVATE <torch/torch.h>)
+feasiflow_test(test_flow
+  flow/test_normalizing_flow.cpp)
+target_link_libraries(test_flow PRIVATE feasiflow_flow)
 feasiflow_test(test_analysis
   analysis/test_roc.cpp)
 target_link_libraries(test_analysis PRIVATE feasiflow_analysis)

@@ -1,0 +1,106 @@
+// Normalizing flows over vectors (LibTorch), in the style of normflows: each layer is a small
+// module whose forward (latent → data direction) and inverse (data → latent) both return the
+// log-determinant of their Jacobian; a flow composes layers in a list over a base distribution.
+//   log q(x) = log p(z) + Σ_layers log|det ∂(layer inverse)/∂(its input)|,  z = f⁻¹(x).
+// flow/ knows nothing of assemblies: it models vectors of dimension d.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <memory>
+#include <utility>
+#include <vector>
+
+namespace feasiflow::flow {
+
+// (output, log|det J|) with log_det of shape [batch].
+using FlowResult = std::pair<torch::Tensor, torch::Tensor>;
+
+struct FlowLayerImpl : torch::nn::Module {
+  virtual FlowResult forward(const torch::Tensor& z) = 0;  // latent side → data side
+  virtual FlowResult inverse(const torch::Tensor& x) = 0;  // data side → latent side
+};
+TORCH_MODULE(FlowLayer);
+
+// Real-NVP affine coupling: the first d1 = ⌊d/2⌋ coordinates pass through and parameterise an
+// affine map of the other d2 = d − d1 coordinates: x2 = z2 · exp(s(z1)) + t(z1). The parameter map
+// is an MLP d1 → hidden → hidden → 2·d2 (LeakyReLU), shift and scale interleaved in its output,
+// last layer zero-initialised (so a new block is the identity); scale map exp of a soft-clamped
+// log-scale s = c·tanh(raw / c). Without the clamp (c = 0: plain exp) a trained flow's scales
+// compound over the layers in low-density regions until single and even double precision
+// overflow (NaN log q for 12 % of a grid around a 2-D fit) — exactly where out-of-distribution
+// designs land.
+struct AffineCouplingImpl : FlowLayerImpl {
+  AffineCouplingImpl(int64_t dim, int64_t hidden, double scale_clamp = 5.0);
+  FlowResult forward(const torch::Tensor& z) override;
+  FlowResult inverse(const torch::Tensor& x) override;
+  std::pair<torch::Tensor, torch::Tensor> shift_and_log_scale(const torch::Tensor& passive);
+
+  int64_t d1, d2;
+  double scale_clamp;
+  torch::nn::Sequential mlp{nullptr};
+};
+TORCH_MODULE(AffineCoupling);
+
+// Swap permutation: (a, b) → (b, a) with a the first ⌊d/2⌋ coordinates; log-det 0.
+struct SwapImpl : FlowLayerImpl {
+  explicit SwapImpl(int64_t dim);
+  FlowResult forward(const torch::Tensor& z) override;
+  FlowResult inverse(const torch::Tensor& x) override;
+  int64_t d1;
+};
+TORCH_MODULE(Swap);
+
+// ActNorm: x = z · exp(log_scale) + loc per coordinate. Data-initialised: the first inverse call
+// in training mode sets loc and log_scale so that its output has zero mean and unit variance.
+struct ActNormImpl : FlowLayerImpl {
+  explicit ActNormImpl(int64_t dim);
+  FlowResult forward(const torch::Tensor& z) override;
+  FlowResult inverse(const torch::Tensor& x) override;
+  torch::Tensor loc, log_scale, initialised;
+};
+TORCH_MODULE(ActNorm);
+
+// Base distributions: log-density and sampling.
+struct BaseDistributionImpl : torch::nn::Module {
+  virtual torch::Tensor log_prob(const torch::Tensor& z) = 0;  // [batch]
+  virtual torch::Tensor sample(int64_t n) = 0;                  // [n, d]
+};
+TORCH_MODULE(BaseDistribution);
+
+// Diagonal Gaussian with trainable mean and log standard deviation (starts standard normal).
+struct DiagonalGaussianImpl : BaseDistributionImpl {
+  explicit DiagonalGaussianImpl(int64_t dim, bool trainable = true);
+  torch::Tensor log_prob(const torch::Tensor& z) override;
+  torch::Tensor sample(int64_t n) override;
+  torch::Tensor loc, log_scale;
+};
+TORCH_MODULE(DiagonalGaussian);
+
+struct LogLikelihood {
+  torch::Tensor log_q;        // [batch] log q(x)
+  torch::Tensor base;         // [batch] log p(z)
+  torch::Tensor log_det;      // [batch] Σ log|det| of the layers' inverses
+  torch::Tensor latent;       // [batch, d] z = f⁻¹(x)
+};
+
+// The composed flow: layers applied to a base sample in order (latent → data); their inverses in
+// reverse order take data to the latent space.
+struct NormalizingFlowImpl : torch::nn::Module {
+  NormalizingFlowImpl(std::vector<FlowLayer> layers, BaseDistribution base);
+  LogLikelihood log_likelihood(const torch::Tensor& x);
+  FlowResult inverse(const torch::Tensor& x);   // (z, Σ log-det)
+  FlowResult forward(const torch::Tensor& z);   // (x, Σ log-det)
+  torch::Tensor sample(int64_t n);
+
+  std::vector<FlowLayer> layers;
+  BaseDistribution base{nullptr};
+};
+TORCH_MODULE(NormalizingFlow);
+
+// The paper's Real-NVP: n_blocks × (affine coupling, swap), optionally with ActNorm before each
+// coupling, over a trainable diagonal Gaussian.
+NormalizingFlow make_real_nvp(int64_t dim, int64_t n_blocks, int64_t hidden, bool act_norm = false,
+                              double scale_clamp = 5.0);
+
+}  // namespace feasiflow::flow
