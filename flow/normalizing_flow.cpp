@@ -79,6 +79,55 @@ torch::Tensor DiagonalGaussianImpl::sample(int64_t n) {
   return torch::randn({n, loc.size(0)}, loc.options()) * log_scale.exp() + loc;
 }
 
+ResampledGaussianImpl::ResampledGaussianImpl(int64_t d, int64_t t, double m, int64_t p)
+    : dim(d), truncation(t), proposals(p), momentum(m) {
+  const int64_t h = std::max<int64_t>(1, d / 2);
+  acceptance_net = register_module("acceptance", torch::nn::Sequential(torch::nn::Linear(d, h), torch::nn::LeakyReLU(),
+                                                                       torch::nn::Linear(h, h), torch::nn::LeakyReLU(),
+                                                                       torch::nn::Linear(h, 1), torch::nn::Sigmoid()));
+  normaliser = register_buffer("normaliser", -torch::ones({1}));
+}
+
+torch::Tensor ResampledGaussianImpl::acceptance(const torch::Tensor& z) { return acceptance_net->forward(z).squeeze(1); }
+
+void ResampledGaussianImpl::estimate_normaliser(int64_t n_proposals) {
+  torch::NoGradGuard no_grad;
+  normaliser.copy_(acceptance(torch::randn({n_proposals, dim}, normaliser.options())).mean().reshape({1}));
+}
+
+torch::Tensor ResampledGaussianImpl::log_prob(const torch::Tensor& z) {
+  torch::Tensor Z = normaliser;
+  if (is_training() || normaliser.item<double>() < 0) {
+    // Z from fresh proposals, blended into the running estimate; the value is the running
+    // estimate, the gradient that of this batch's estimate (straight through).
+    const torch::Tensor batch_Z = acceptance(torch::randn({proposals, dim}, z.options())).mean().reshape({1});
+    {
+      torch::NoGradGuard no_grad;
+      normaliser.copy_(normaliser.item<double>() < 0 ? batch_Z : (1.0 - momentum) * normaliser + momentum * batch_Z);
+    }
+    Z = batch_Z - batch_Z.detach() + normaliser;
+  }
+  const torch::Tensor alpha = (1.0 - Z).pow(static_cast<double>(truncation - 1));
+  const torch::Tensor log_gauss = -0.5 * (z * z).sum(1) - 0.5 * static_cast<double>(dim) * std::log(2.0 * M_PI);
+  return torch::log((1.0 - alpha) * acceptance(z) / Z + alpha) + log_gauss;
+}
+
+torch::Tensor ResampledGaussianImpl::sample(int64_t n) {
+  torch::NoGradGuard no_grad;
+  torch::Tensor out = torch::empty({n, dim}, normaliser.options());
+  torch::Tensor pending = torch::ones({n}, torch::kBool);
+  for (int64_t t = 0; t < truncation && pending.any().item<bool>(); ++t) {
+    const torch::Tensor proposal = torch::randn({n, dim}, normaliser.options());
+    // The last proposal is taken as it is.
+    const torch::Tensor accept = t + 1 == truncation ? torch::ones({n}, torch::kBool)
+                                                      : torch::rand({n}, normaliser.options()) < acceptance(proposal);
+    const torch::Tensor take = pending & accept;
+    out.index_put_({take}, proposal.index({take}));
+    pending = pending & ~take;
+  }
+  return out;
+}
+
 NormalizingFlowImpl::NormalizingFlowImpl(std::vector<FlowLayer> flow_layers, BaseDistribution base_distribution)
     : layers(std::move(flow_layers)), base(std::move(base_distribution)) {
   for (std::size_t i = 0; i < layers.size(); ++i) register_module("layer" + std::to_string(i), layers[i]);

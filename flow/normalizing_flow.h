@@ -77,6 +77,25 @@ struct DiagonalGaussianImpl : BaseDistributionImpl {
 };
 TORCH_MODULE(DiagonalGaussian);
 
+// Resampled Gaussian (Stimper et al., 2022): a standard Gaussian π reshaped by a learned acceptance
+// a(z) = sigmoid(MLP d → d/2 → d/2 → 1) through rejection sampling truncated after T proposals:
+//   p(z) = π(z) · ((1 − α) · a(z) / Z + α),  Z = E_π[a],  α = (1 − Z)^(T−1),
+// which integrates to one. During training Z is a running estimate, updated with momentum ε from
+// fresh proposals each call; estimate_normaliser() fixes it from many proposals for evaluation.
+struct ResampledGaussianImpl : BaseDistributionImpl {
+  explicit ResampledGaussianImpl(int64_t dim, int64_t truncation = 100, double momentum = 0.1, int64_t proposals = 256);
+  torch::Tensor log_prob(const torch::Tensor& z) override;
+  torch::Tensor sample(int64_t n) override;
+  torch::Tensor acceptance(const torch::Tensor& z);
+  void estimate_normaliser(int64_t n_proposals);
+
+  int64_t dim, truncation, proposals;
+  double momentum;
+  torch::nn::Sequential acceptance_net{nullptr};
+  torch::Tensor normaliser;  // buffer Z, −1 until first estimated
+};
+TORCH_MODULE(ResampledGaussian);
+
 struct LogLikelihood {
   torch::Tensor log_q;        // [batch] log q(x)
   torch::Tensor base;         // [batch] log p(z)

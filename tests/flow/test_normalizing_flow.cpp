@@ -123,3 +123,68 @@ TEST(ActNorm, FirstInverseStandardisesTheData) {
 
 }  // namespace
 }  // namespace feasiflow
+
+namespace feasiflow {
+namespace {
+
+flow::ResampledGaussian shaped_base(int64_t truncation) {
+  torch::manual_seed(4);
+  flow::ResampledGaussian base(2, truncation);
+  torch::NoGradGuard no_grad;
+  for (auto& p : base->parameters()) p.copy_(2.0 * torch::randn_like(p));  // a clearly non-Gaussian shape
+  base->eval();
+  base->estimate_normaliser(400000);
+  return base;
+}
+
+TEST(ResampledGaussian, DensityIntegratesToOne) {
+  for (int64_t truncation : {2, 100}) {
+    flow::ResampledGaussian base = shaped_base(truncation);
+    torch::NoGradGuard no_grad;
+    const int n = 300;
+    const double lo = -6.0, hi = 6.0, step = (hi - lo) / n;
+    const torch::Tensor axis = torch::arange(n, torch::kFloat32).mul(step).add(lo + step / 2);
+    const auto grid = torch::meshgrid({axis, axis}, "ij");
+    const torch::Tensor points = torch::stack({grid[0].reshape(-1), grid[1].reshape(-1)}, 1);
+    const double mass = base->log_prob(points).to(torch::kFloat64).exp().sum().item<double>() * step * step;
+    EXPECT_NEAR(mass, 1.0, 0.01) << "T = " << truncation;
+  }
+}
+
+// Samples follow the density: their mean and second moments equal the density's (computed by
+// importance weighting standard-normal draws with p/π).
+TEST(ResampledGaussian, SamplesMatchTheDensity) {
+  flow::ResampledGaussian base = shaped_base(100);
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(8);
+  const torch::Tensor draws = torch::randn({400000, 2});
+  const torch::Tensor log_gauss = -0.5 * (draws * draws).sum(1) - std::log(2.0 * M_PI);
+  const torch::Tensor weight = (base->log_prob(draws) - log_gauss).exp().unsqueeze(1);
+  const torch::Tensor samples = base->sample(200000);
+  const torch::Tensor mean_density = (weight * draws).mean(0), mean_samples = samples.mean(0);
+  const torch::Tensor square_density = (weight * draws * draws).mean(0), square_samples = (samples * samples).mean(0);
+  EXPECT_LT((mean_density - mean_samples).abs().max().item<double>(), 0.02);
+  EXPECT_LT((square_density - square_samples).abs().max().item<double>(), 0.03);
+  EXPECT_GT((mean_samples).abs().max().item<double>(), 0.05);  // the shape is not the plain Gaussian
+}
+
+TEST(ResampledGaussian, TrainsAsAFlowBase) {
+  torch::manual_seed(6);
+  std::vector<flow::FlowLayer> layers;
+  flow::NormalizingFlow f(std::move(layers), flow::BaseDistribution(std::static_pointer_cast<flow::BaseDistributionImpl>(flow::ResampledGaussian(2).ptr())));
+  torch::optim::Adam optimiser(f->parameters(), torch::optim::AdamOptions(1e-2));
+  const torch::Tensor data = torch::randn({2000, 2}) * 0.4 + torch::tensor({1.0F, -0.5F});
+  double first = 0, last = 0;
+  for (int step = 0; step < 200; ++step) {
+    const torch::Tensor loss = -f->log_likelihood(data).log_q.mean();
+    if (step == 0) first = loss.item<double>();
+    last = loss.item<double>();
+    optimiser.zero_grad();
+    loss.backward();
+    optimiser.step();
+  }
+  EXPECT_LT(last, first - 0.2);
+}
+
+}  // namespace
+}  // namespace feasiflow
