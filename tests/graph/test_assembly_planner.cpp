@@ -5,6 +5,7 @@
 #include "geometry/assembly_geometry.h"
 #include "graph/assembly_planner.h"
 #include "samples/catalog/part_catalog.h"
+#include "samples/generator/assembly_generator.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
@@ -201,6 +202,47 @@ TEST(AssemblyPlanner, BudgetGivesUnknown) {
   robot.state_budget = 2;
   graph::AssemblyPlanner planner(robot);
   EXPECT_EQ(planner.plan(sample("frame")).status, graph::PlanStatus::unknown);
+}
+
+}  // namespace
+}  // namespace feasiflow
+
+namespace feasiflow {
+namespace {
+
+// On generated designs of 5 and 6 parts, every sequence the search returns passes the
+// independent step-by-step check, and infeasible designs name a reason for every remaining part.
+TEST(AssemblyPlanner, GeneratedDesignsVerify) {
+  test::TemporaryFolder folder;
+  samples::write_part_catalog(folder.path() / "parts");
+  geometry::SegmentedMeshCache cache;
+  geometry::GeometryOptions contacts_only;
+  contacts_only.with_distances = false;
+  graph::AssemblyPlanner planner(graph::RobotConfig{});
+  int feasible = 0, infeasible = 0;
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    geometry::Assembly a = samples::generate_assembly(5 + static_cast<int>(seed % 2), 7000 + seed, "g", "../parts");
+    for (auto& p : a.parts) p.mesh_file = folder.path() / "parts" / (p.type + ".obj");
+    const auto g = geometry::derive_assembly_geometry(a, contacts_only, &cache);
+    const graph::PlanResult r = planner.plan(g);
+    if (r.status == graph::PlanStatus::feasible) {
+      ++feasible;
+      for (std::size_t s = 0; s < r.steps.size() && s < 40; ++s) {
+        const auto problem = planner.check_sequence(g, r.steps[s]);
+        EXPECT_FALSE(problem.has_value()) << "seed " << seed << ": " << *problem;
+      }
+    } else {
+      ++infeasible;
+      ASSERT_EQ(r.status, graph::PlanStatus::infeasible);
+      ASSERT_FALSE(r.deepest_partial.empty());
+      for (std::size_t d = 0; d < r.deepest_partial.size(); ++d) {
+        EXPECT_EQ(r.reasons[d].size(), a.parts.size() - r.deepest_partial[d].size());
+        for (const auto& b : r.reasons[d]) EXPECT_FALSE(b.constraint.empty());
+      }
+    }
+  }
+  EXPECT_GT(feasible, 0);
+  EXPECT_GT(infeasible, 0);
 }
 
 }  // namespace
