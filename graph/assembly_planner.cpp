@@ -137,6 +137,16 @@ Mask table_supported(const geometry::AssemblyGeometry& g, const RobotConfig& rob
   return stable;
 }
 
+// Parts whose catalog type the robot config calls a bracket.
+Mask bracket_parts(const geometry::AssemblyGeometry& g, const RobotConfig& robot) {
+  Mask brackets = 0;
+  for (std::size_t p = 0; p < g.parts.size(); ++p) {
+    const auto& types = robot.bracket_types;
+    if (std::find(types.begin(), types.end(), g.parts[p].type) != types.end()) brackets |= bit(static_cast<int>(p));
+  }
+  return brackets;
+}
+
 struct BudgetExceeded {};
 
 }  // namespace
@@ -217,10 +227,9 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
   std::vector<std::vector<Mask>> part_blockers(n);                  // [p][a]
   std::vector<std::vector<std::vector<Mask>>> finger_blockers(n);   // [p][a][grasp]
   std::vector<std::vector<bool>> grasp_hits_table(n);
-  Mask brackets = 0;
+  const Mask brackets = bracket_parts(g, robot);
   for (int p = 0; p < n; ++p) {
     const auto& part = g.parts[p];
-    if (std::find(robot.bracket_types.begin(), robot.bracket_types.end(), part.type) != robot.bracket_types.end()) brackets |= bit(p);
     approaches[p] = approaches_of(part.pose, model[p]->box, robot);
     for (const Grasp& grasp : model[p]->grasps) grasp_hits_table[p].push_back(impl_->finger_hits_table(part, grasp));
     for (const Approach& a : approaches[p]) {
@@ -412,10 +421,8 @@ std::optional<std::string> AssemblyPlanner::check_sequence(const geometry::Assem
     box[p] = Eigen::AlignedBox3d(local.vertices_mm.colwise().minCoeff().transpose(), local.vertices_mm.colwise().maxCoeff().transpose());
   }
   const std::vector<Mask> touching = touching_parts(g);
-  Mask brackets = 0;
-  for (int p = 0; p < n; ++p) {
-    if (std::find(robot.bracket_types.begin(), robot.bracket_types.end(), g.parts[p].type) != robot.bracket_types.end()) brackets |= bit(p);
-  }
+  const Mask stable = table_supported(g, robot);
+  const Mask brackets = bracket_parts(g, robot);
   Mask placed = 0;
   for (std::size_t s = 0; s < steps.size(); ++s) {
     const int p = index[s];
@@ -440,8 +447,7 @@ std::optional<std::string> AssemblyPlanner::check_sequence(const geometry::Assem
       }
     }
     placed |= bit(p);
-    const Mask loose = placed & ~fastened_parts(index[0], placed, table_supported(g, robot), touching, brackets,
-                                                robot.contacts_to_fasten);
+    const Mask loose = placed & ~fastened_parts(index[0], placed, stable, touching, brackets, robot.contacts_to_fasten);
     if (popcount(loose) > robot.holding_limit) return at + std::to_string(popcount(loose)) + " parts unfastened";
   }
   return std::nullopt;
