@@ -2,6 +2,7 @@ add_library(feasiflow_geometry
   assembly.cpp
   assembly_geometry.cpp
   grace_import.cpp
+  json_file.cpp
   load_mesh.cpp
   planar_surface.cpp
   segment_planar_surfaces.cpp

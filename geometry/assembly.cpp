@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "geometry/input_error.h"
+#include "geometry/json_file.h"
 
 namespace feasiflow::geometry {
 
@@ -146,15 +147,7 @@ Assembly read_assembly(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path, ec)) throw InputError(path.string(), "", "no such assembly folder or file");
   const std::filesystem::path file =
       std::filesystem::is_directory(path, ec) ? path / "assembly.json" : path;
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "", "cannot open assembly file");
-  json doc;
-  try {
-    doc = json::parse(in);
-  } catch (const json::exception& e) {  // syntax errors and numbers out of range
-    throw InputError(file.string(), "", std::string("invalid JSON: ") + e.what());
-  }
-  return parse_assembly(doc, file);
+  return parse_assembly(read_json_file(file, "assembly file"), file);
 }
 
 json assembly_to_json(const Assembly& assembly) {

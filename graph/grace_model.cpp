@@ -14,6 +14,7 @@
 
 #include "geometry/assembly.h"
 #include "geometry/input_error.h"
+#include "geometry/json_file.h"
 #include "graph/grace_network.h"
 
 namespace feasiflow::graph {
@@ -220,16 +221,7 @@ void GraceModel::save(const std::filesystem::path& folder) const {
 
 GraceModel GraceModel::load(const std::filesystem::path& folder) {
   const std::string file = (folder / "model.json").string();
-  std::ifstream in(file);
-  if (!in) throw geometry::InputError(file, "", "cannot open model file");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw geometry::InputError(file, "", std::string("invalid JSON: ") + e.what());
-  }
-  if (doc.value("format", "") != kFormat) throw geometry::InputError(file, "format", std::string("expected \"") + kFormat + "\"");
-  if (doc.value("format_version", 0) != kFormatVersion) throw geometry::InputError(file, "format_version", "unsupported version");
+  const nlohmann::json doc = geometry::read_versioned_json_file(file, "a GRACE model", kFormat, kFormatVersion);
   const nlohmann::json expected = {{"surface", grace_surface_feature_names()}, {"part", grace_part_feature_names()},
                                    {"edge", grace_edge_feature_names()}};
   if (doc.value("features", nlohmann::json()) != expected) {

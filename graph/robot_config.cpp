@@ -4,6 +4,7 @@
 #include <set>
 
 #include "geometry/input_error.h"
+#include "geometry/json_file.h"
 
 namespace feasiflow::graph {
 
@@ -86,15 +87,7 @@ RobotConfig parse_robot_config(const json& doc, const std::string& file) {
 }
 
 RobotConfig read_robot_config(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "", "cannot open robot config");
-  json doc;
-  try {
-    doc = json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(file.string(), "", std::string("invalid JSON: ") + e.what());
-  }
-  return parse_robot_config(doc, file.string());
+  return parse_robot_config(geometry::read_json_file(file, "robot config"), file.string());
 }
 
 }  // namespace feasiflow::graph
