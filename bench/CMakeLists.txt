@@ -7,3 +7,6 @@ target_link_libraries(bench_dataset PRIVATE feasiflow_samples feasiflow_analysis
 
 add_executable(bench_grace bench_grace.cpp)
 target_link_libraries(bench_grace PRIVATE feasiflow_samples)
+
+add_executable(bench_flow bench_flow.cpp)
+target_link_libraries(bench_flow PRIVATE feasiflow_flow feasiflow_graph)

@@ -162,25 +162,16 @@ LogLikelihood NormalizingFlowImpl::log_likelihood(const torch::Tensor& x) {
 
 torch::Tensor NormalizingFlowImpl::sample(int64_t n) { return forward(base->sample(n)).first; }
 
-namespace {
-
-// A concrete module held through its abstract interface (ModuleHolder's forwarding constructor
-// would otherwise try to build the interface itself).
-template <typename Holder, typename Module>
-Holder as(const Module& module) {
-  return Holder(std::static_pointer_cast<typename Holder::ContainedType>(module.ptr()));
-}
-
-}  // namespace
-
-NormalizingFlow make_real_nvp(int64_t dim, int64_t n_blocks, int64_t hidden, bool act_norm, double scale_clamp) {
+NormalizingFlow make_real_nvp(int64_t dim, int64_t n_blocks, int64_t hidden, bool act_norm, double scale_clamp,
+                              BaseDistribution base) {
   std::vector<FlowLayer> layers;
   for (int64_t b = 0; b < n_blocks; ++b) {
     if (act_norm) layers.push_back(as<FlowLayer>(ActNorm(dim)));
     layers.push_back(as<FlowLayer>(AffineCoupling(dim, hidden, scale_clamp)));
     layers.push_back(as<FlowLayer>(Swap(dim)));
   }
-  return NormalizingFlow(std::move(layers), as<BaseDistribution>(DiagonalGaussian(dim)));
+  if (base.is_empty()) base = as<BaseDistribution>(DiagonalGaussian(dim));
+  return NormalizingFlow(std::move(layers), std::move(base));
 }
 
 }  // namespace feasiflow::flow

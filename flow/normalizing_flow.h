@@ -118,8 +118,15 @@ struct NormalizingFlowImpl : torch::nn::Module {
 TORCH_MODULE(NormalizingFlow);
 
 // The paper's Real-NVP: n_blocks × (affine coupling, swap), optionally with ActNorm before each
-// coupling, over a trainable diagonal Gaussian.
+// coupling, over base (a trainable diagonal Gaussian when null).
 NormalizingFlow make_real_nvp(int64_t dim, int64_t n_blocks, int64_t hidden, bool act_norm = false,
-                              double scale_clamp = 5.0);
+                              double scale_clamp = 5.0, BaseDistribution base = nullptr);
+
+// A concrete layer or base held through its abstract interface (ModuleHolder's forwarding
+// constructor would otherwise try to build the interface itself).
+template <typename Holder, typename Module>
+Holder as(const Module& module) {
+  return Holder(std::static_pointer_cast<typename Holder::ContainedType>(module.ptr()));
+}
 
 }  // namespace feasiflow::flow

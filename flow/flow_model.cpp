@@ -1,0 +1,369 @@
+#include "flow/flow_model.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "flow/fused_flow.h"
+#include "flow/normalizing_flow.h"
+#include "geometry/assembly.h"
+#include "geometry/input_error.h"
+#include "geometry/json_file.h"
+
+namespace feasiflow::flow {
+
+namespace {
+
+constexpr const char* kFormat = "feasiflow-flow";
+constexpr int kFormatVersion = 1;
+// Proposals for the resampled base's normaliser Z at evaluation (its Monte Carlo error ≈ 0.3 %).
+constexpr int64_t kNormaliserProposals = 100000;
+
+torch::Tensor to_tensor(const Eigen::MatrixXd& x) {
+  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> f = x.cast<float>();
+  return torch::from_blob(const_cast<float*>(f.data()), {f.rows(), f.cols()}, torch::kFloat32).clone();
+}
+
+Eigen::MatrixXd to_matrix(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kFloat64).contiguous();
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(c.data_ptr<double>(), c.size(0),
+                                                                                                   c.size(1));
+}
+
+Eigen::VectorXd to_vector(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kFloat64).contiguous();
+  return Eigen::Map<const Eigen::VectorXd>(c.data_ptr<double>(), c.size(0));
+}
+
+nlohmann::json config_to_json(const FlowConfig& c) {
+  return {{"dim", c.dim},           {"blocks", c.blocks},           {"hidden", c.hidden},
+          {"base", c.base},         {"act_norm", c.act_norm},       {"scale_clamp", c.scale_clamp},
+          {"truncation", c.truncation}, {"momentum", c.momentum}};
+}
+
+FlowConfig config_from_json(const nlohmann::json& j) {
+  FlowConfig c;
+  c.dim = j.at("dim").get<int>();
+  c.blocks = j.at("blocks").get<int>();
+  c.hidden = j.at("hidden").get<int>();
+  c.base = j.at("base").get<std::string>();
+  c.act_norm = j.at("act_norm").get<bool>();
+  c.scale_clamp = j.at("scale_clamp").get<double>();
+  c.truncation = j.at("truncation").get<int>();
+  c.momentum = j.at("momentum").get<double>();
+  return c;
+}
+
+void check_config(const FlowConfig& c) {
+  if (c.dim < 2) throw std::invalid_argument("flow: dim must be at least 2");
+  if (c.blocks < 1) throw std::invalid_argument("flow: blocks must be at least 1");
+  if (c.hidden < 1) throw std::invalid_argument("flow: hidden must be at least 1");
+  if (c.base != "gaussian" && c.base != "resampled") throw std::invalid_argument("flow: base must be gaussian or resampled");
+}
+
+NormalizingFlow build(const FlowConfig& c) {
+  BaseDistribution base = c.base == "resampled" ? as<BaseDistribution>(ResampledGaussian(c.dim, c.truncation, c.momentum))
+                                                : as<BaseDistribution>(DiagonalGaussian(c.dim));
+  return make_real_nvp(c.dim, c.blocks, c.hidden, c.act_norm, c.scale_clamp, base);
+}
+
+std::vector<float> values(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kFloat32).contiguous();
+  return {c.data_ptr<float>(), c.data_ptr<float>() + c.numel()};
+}
+
+FusedLinear fuse_linear(const torch::nn::Module& module) {
+  const auto* linear = dynamic_cast<const torch::nn::LinearImpl*>(&module);
+  if (!linear) throw std::logic_error("fused flow: expected a linear layer");
+  FusedLinear l;
+  l.out = static_cast<int>(linear->weight.size(0));
+  l.in = static_cast<int>(linear->weight.size(1));
+  l.weight_t = values(linear->weight.t());
+  l.bias = values(linear->bias);
+  return l;
+}
+
+// The linear layers of an MLP (a Sequential of Linear and activation modules), in order.
+std::vector<FusedLinear> fuse_mlp(const torch::nn::Sequential& mlp) {
+  std::vector<FusedLinear> out;
+  for (const auto& m : mlp->children()) {
+    if (dynamic_cast<const torch::nn::LinearImpl*>(m.get())) out.push_back(fuse_linear(*m));
+  }
+  if (out.size() != 3) throw std::logic_error("fused flow: expected an MLP of three linear layers");
+  return out;
+}
+
+FusedFlowWeights fuse(const NormalizingFlow& flow, const FlowConfig& config) {
+  FusedFlowWeights w;
+  w.dim = config.dim;
+  for (const FlowLayer& layer : flow->layers) {
+    FusedLayer f;
+    if (const auto* coupling = dynamic_cast<const AffineCouplingImpl*>(layer.get())) {
+      f.kind = FusedLayer::Kind::affine_coupling;
+      f.passive = static_cast<int>(coupling->d1);
+      f.scale_clamp = static_cast<float>(coupling->scale_clamp);
+      const std::vector<FusedLinear> mlp = fuse_mlp(coupling->mlp);
+      f.mlp[0] = mlp[0];
+      f.mlp[1] = mlp[1];
+      // Interleaved (shift, log-scale) outputs → all shifts, then all log-scales.
+      FusedLinear last = mlp[2];
+      const int d2 = last.out / 2;
+      for (int r = 0; r < last.out; ++r) {
+        const int from = r < d2 ? 2 * r : 2 * (r - d2) + 1;
+        for (int k = 0; k < last.in; ++k) {
+          last.weight_t[static_cast<std::size_t>(k) * last.out + r] = mlp[2].weight_t[static_cast<std::size_t>(k) * last.out + from];
+        }
+        last.bias[r] = mlp[2].bias[from];
+      }
+      f.mlp[2] = last;
+    } else if (const auto* swap = dynamic_cast<const SwapImpl*>(layer.get())) {
+      f.kind = FusedLayer::Kind::swap;
+      f.passive = static_cast<int>(swap->d1);
+    } else if (const auto* act_norm = dynamic_cast<const ActNormImpl*>(layer.get())) {
+      f.kind = FusedLayer::Kind::act_norm;
+      f.loc = values(act_norm->loc);
+      f.log_scale = values(act_norm->log_scale);
+    } else {
+      throw std::logic_error("fused flow: unknown layer type");
+    }
+    w.layers.push_back(std::move(f));
+  }
+  if (const auto* gaussian = dynamic_cast<const DiagonalGaussianImpl*>(flow->base.get())) {
+    w.base = FusedFlowWeights::Base::gaussian;
+    w.base_loc = values(gaussian->loc);
+    w.base_log_scale = values(gaussian->log_scale);
+  } else if (const auto* resampled = dynamic_cast<const ResampledGaussianImpl*>(flow->base.get())) {
+    w.base = FusedFlowWeights::Base::resampled;
+    const std::vector<FusedLinear> mlp = fuse_mlp(resampled->acceptance_net);
+    std::copy(mlp.begin(), mlp.end(), w.acceptance);
+    w.normaliser = resampled->normaliser.item<double>();
+    w.truncation = static_cast<int>(resampled->truncation);
+  } else {
+    throw std::logic_error("fused flow: unknown base distribution");
+  }
+  return w;
+}
+
+void check_input(const Eigen::MatrixXd& x, int dim, const char* what) {
+  if (x.cols() != dim) {
+    throw std::invalid_argument(std::string("flow: ") + what + " has " + std::to_string(x.cols()) + " columns, the flow models " +
+                                std::to_string(dim));
+  }
+}
+
+}  // namespace
+
+struct FlowModel::Impl {
+  FlowConfig config;
+  mutable NormalizingFlow flow{nullptr};  // forward() is not const in LibTorch
+  std::unique_ptr<FusedFlow> fused;
+  nlohmann::json training = nlohmann::json::object(), metadata = nlohmann::json::object();
+
+  // Ready for evaluation: eval mode, the resampled base's normaliser estimated, the fused weights
+  // extracted.
+  void finalise() {
+    flow->eval();
+    if (auto* resampled = dynamic_cast<ResampledGaussianImpl*>(flow->base.get())) {
+      if (resampled->normaliser.item<double>() < 0) resampled->estimate_normaliser(kNormaliserProposals);
+    }
+    fused = std::make_unique<FusedFlow>(fuse(flow, config));
+  }
+
+  LogLikelihood torch_log_likelihood(const torch::Tensor& x) const {
+    torch::NoGradGuard no_grad;
+    return flow->log_likelihood(x);
+  }
+};
+
+FlowModel::FlowModel() : impl_(std::make_unique<Impl>()) {}
+FlowModel::~FlowModel() = default;
+FlowModel::FlowModel(FlowModel&&) noexcept = default;
+FlowModel& FlowModel::operator=(FlowModel&&) noexcept = default;
+
+const FlowConfig& FlowModel::config() const { return impl_->config; }
+const nlohmann::json& FlowModel::training() const { return impl_->training; }
+nlohmann::json& FlowModel::metadata() { return impl_->metadata; }
+const nlohmann::json& FlowModel::metadata() const { return impl_->metadata; }
+
+std::int64_t FlowModel::parameter_count() const {
+  std::int64_t n = 0;
+  for (const auto& p : impl_->flow->parameters()) n += p.numel();
+  return n;
+}
+
+FlowModel FlowModel::create(const FlowConfig& config, std::uint64_t seed) {
+  check_config(config);
+  torch::manual_seed(seed);
+  FlowModel model;
+  model.impl_->config = config;
+  model.impl_->flow = build(config);
+  model.impl_->finalise();
+  return model;
+}
+
+FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& val, const FlowConfig& config,
+                           const FlowTrainingOptions& options) {
+  check_config(config);
+  if (train.rows() == 0) throw std::invalid_argument("flow: no training vectors");
+  check_input(train, config.dim, "the training set");
+  if (val.rows() > 0) check_input(val, config.dim, "the validation set");
+  if (options.batch_size < 1 || options.epochs < 1) throw std::invalid_argument("flow: batch size and epochs must be positive");
+  if (options.threads > 0) torch::set_num_threads(options.threads);
+  torch::manual_seed(options.seed);
+  FlowModel model;
+  Impl& m = *model.impl_;
+  m.config = config;
+  m.flow = build(config);
+  const torch::Tensor x_train = to_tensor(train), x_val = val.rows() > 0 ? to_tensor(val) : x_train;
+  torch::optim::Adam optimiser(m.flow->parameters(), torch::optim::AdamOptions(options.learning_rate));
+  auto* resampled = dynamic_cast<ResampledGaussianImpl*>(m.flow->base.get());
+  const double bits = std::log2(std::exp(1.0)) / config.dim;
+
+  std::stringstream best_weights;
+  double best_score = -std::numeric_limits<double>::infinity();
+  int best_epoch = 0, since_best = 0;
+  nlohmann::json history = nlohmann::json::array();
+  const int64_t n = x_train.size(0), batch = options.batch_size;
+  for (int epoch = 1; epoch <= options.epochs; ++epoch) {
+    const auto start = std::chrono::steady_clock::now();
+    m.flow->train();
+    const torch::Tensor order = torch::randperm(n, torch::kInt64);
+    double nll_sum = 0.0;
+    int64_t finite_steps = 0;
+    FlowEpochReport report;
+    report.epoch = epoch;
+    for (int64_t begin = 0; begin < n; begin += batch) {
+      const torch::Tensor x = x_train.index_select(0, order.slice(0, begin, std::min(n, begin + batch)));
+      const torch::Tensor loss = -m.flow->log_likelihood(x).log_q.mean();
+      const double value = loss.item<double>();
+      optimiser.zero_grad();
+      if (!std::isfinite(value)) {
+        ++report.skipped_steps;
+        continue;
+      }
+      loss.backward();
+      optimiser.step();
+      nll_sum += value;
+      ++finite_steps;
+    }
+    if (finite_steps == 0) {
+      throw std::runtime_error("flow training diverged: no finite loss in epoch " + std::to_string(epoch));
+    }
+    report.train_nll = nll_sum / static_cast<double>(finite_steps);
+    report.train_bits_per_dim = report.train_nll * bits;
+
+    m.flow->eval();
+    if (resampled) resampled->estimate_normaliser(kNormaliserProposals);
+    const Eigen::VectorXd val_log_q = to_vector(m.torch_log_likelihood(x_val).log_q);
+    const bool all_finite = val_log_q.allFinite();
+    if (!all_finite) {
+      report.val_score = -std::numeric_limits<double>::infinity();
+    } else if (options.validation_score) {
+      report.val_score = options.validation_score(val_log_q);
+    } else {
+      report.val_score = val_log_q.mean();
+    }
+    report.best = report.val_score > best_score;
+    if (report.best) {
+      best_score = report.val_score;
+      best_epoch = epoch;
+      since_best = 0;
+      best_weights.str("");
+      torch::save(m.flow, best_weights);
+    } else {
+      ++since_best;
+    }
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    history.push_back({{"epoch", epoch}, {"train_nll", report.train_nll}, {"train_bits_per_dim", report.train_bits_per_dim},
+                       {"val_score", all_finite ? nlohmann::json(report.val_score) : nlohmann::json("non-finite log q")},
+                       {"skipped_steps", report.skipped_steps}, {"seconds", report.seconds}});
+    if (options.on_epoch) options.on_epoch(report);
+    if (since_best >= options.patience) break;
+  }
+  if (best_epoch == 0) throw std::runtime_error("flow training: the validation log q was never finite");
+  torch::load(m.flow, best_weights);
+  m.training = {{"best_epoch", best_epoch},
+                {"val_score", best_score},
+                {"val_score_kind", options.validation_score ? "caller's (e.g. AUROC)" : "mean log-likelihood"},
+                {"epochs_run", history.size()},
+                {"seed", options.seed},
+                {"learning_rate", options.learning_rate},
+                {"batch_size", options.batch_size},
+                {"train_vectors", train.rows()},
+                {"val_vectors", val.rows()},
+                {"history", history}};
+  m.finalise();
+  return model;
+}
+
+FlowScores FlowModel::score(const Eigen::MatrixXd& x) const {
+  check_input(x, impl_->config.dim, "the input");
+  const int64_t n = x.rows(), d = x.cols();
+  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> xf = x.cast<float>();
+  Eigen::VectorXf log_q(n), base(n), log_det(n);
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> latent(n, d);
+  impl_->fused->log_likelihood(xf.data(), n, log_q.data(), base.data(), log_det.data(), latent.data());
+  return {log_q.cast<double>(), base.cast<double>(), log_det.cast<double>(), latent.cast<double>()};
+}
+
+FlowScores FlowModel::score_with_torch(const Eigen::MatrixXd& x) const {
+  check_input(x, impl_->config.dim, "the input");
+  const LogLikelihood l = impl_->torch_log_likelihood(to_tensor(x));
+  return {to_vector(l.log_q), to_vector(l.base), to_vector(l.log_det), to_matrix(l.latent)};
+}
+
+Eigen::MatrixXd FlowModel::log_q_gradient(const Eigen::MatrixXd& x) const {
+  check_input(x, impl_->config.dim, "the input");
+  const torch::Tensor t = to_tensor(x).requires_grad_(true);
+  const torch::Tensor log_q = impl_->flow->log_likelihood(t).log_q;
+  return to_matrix(torch::autograd::grad({log_q.sum()}, {t})[0]);
+}
+
+Eigen::MatrixXd FlowModel::sample(int n, std::uint64_t seed) const {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(seed);
+  return to_matrix(impl_->flow->sample(n));
+}
+
+void FlowModel::save(const std::filesystem::path& folder) const {
+  std::filesystem::create_directories(folder);
+  const nlohmann::json doc = {{"format", kFormat},
+                              {"format_version", kFormatVersion},
+                              {"config", config_to_json(impl_->config)},
+                              {"parameters", parameter_count()},
+                              {"training", impl_->training},
+                              {"metadata", impl_->metadata},
+                              {"versions", {{"libtorch", TORCH_VERSION}}}};
+  std::stringstream weights;
+  torch::save(impl_->flow, weights);
+  geometry::write_file_atomically(folder / "flow.pt", weights.str());
+  geometry::write_file_atomically(folder / "flow.json", doc.dump(2) + "\n");
+}
+
+FlowModel FlowModel::load(const std::filesystem::path& folder) {
+  const std::string file = (folder / "flow.json").string();
+  const nlohmann::json doc = geometry::read_versioned_json_file(file, "a flow model", kFormat, kFormatVersion);
+  FlowModel model;
+  Impl& m = *model.impl_;
+  try {
+    m.config = config_from_json(doc.at("config"));
+    check_config(m.config);
+  } catch (const std::exception& e) {
+    throw geometry::InputError(file, "config", e.what());
+  }
+  m.training = doc.value("training", nlohmann::json::object());
+  m.metadata = doc.value("metadata", nlohmann::json::object());
+  m.flow = build(m.config);
+  try {
+    torch::load(m.flow, (folder / "flow.pt").string());
+  } catch (const c10::Error&) {
+    throw geometry::InputError((folder / "flow.pt").string(), "", "cannot load weights (do they match flow.json's config?)");
+  }
+  m.finalise();
+  return model;
+}
+
+}  // namespace feasiflow::flow

@@ -1,0 +1,105 @@
+// FlowModel: a trained Real-NVP flow over d-dimensional vectors behind a header free of LibTorch:
+// training by maximum likelihood (Adam, early stopping on a validation score), log q with its two
+// terms through a fused CPU path, gradients of log q with respect to the input, sampling, and a
+// model folder that reloads to identical outputs. It models vectors; what they mean is the
+// caller's business.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace feasiflow::flow {
+
+struct FlowConfig {
+  int dim = 94;
+  int blocks = 109;              // coupling blocks, each followed by a swap
+  int hidden = 94;               // coupling MLP: d/2 → hidden → hidden → d
+  std::string base = "gaussian"; // "gaussian" (trainable diagonal) or "resampled" (Stimper et al.)
+  bool act_norm = false;         // ActNorm before each coupling
+  double scale_clamp = 5.0;      // soft clamp of the log-scales (see AffineCoupling)
+  int truncation = 100;          // resampled base: T
+  double momentum = 0.1;         // resampled base: ε of the running normaliser estimate
+};
+
+struct FlowEpochReport {
+  int epoch = 0;
+  double train_nll = 0.0;          // mean −log q over the epoch's batches (nats)
+  double train_bits_per_dim = 0.0; // train_nll · log2(e) / d
+  double val_score = 0.0;          // the validation score (higher is better)
+  int skipped_steps = 0;           // steps whose loss was not finite (no update made)
+  double seconds = 0.0;
+  bool best = false;
+};
+
+struct FlowTrainingOptions {
+  int epochs = 200;
+  int patience = 10;          // early stopping: epochs without a better validation score
+  int batch_size = 32;
+  double learning_rate = 1e-5;
+  std::uint64_t seed = 1;
+  int threads = 0;            // LibTorch threads, 0: its default
+  // Validation score of the validation vectors' log q (e.g. AUROC against their labels; higher
+  // is better). Unset: the mean validation log-likelihood.
+  std::function<double(const Eigen::VectorXd& val_log_q)> validation_score;
+  std::function<void(const FlowEpochReport&)> on_epoch;
+};
+
+struct FlowScores {
+  Eigen::VectorXd log_q;    // [n] log q(x)
+  Eigen::VectorXd base;     // [n] log p(z), the base distribution's term
+  Eigen::VectorXd log_det;  // [n] log|det ∂f⁻¹/∂x|
+  Eigen::MatrixXd latent;   // [n, d] z = f⁻¹(x)
+};
+
+class FlowModel {
+ public:
+  FlowModel();
+  ~FlowModel();
+  FlowModel(FlowModel&&) noexcept;
+  FlowModel& operator=(FlowModel&&) noexcept;
+
+  // A new, untrained flow (couplings start as the identity) with weights drawn from seed.
+  static FlowModel create(const FlowConfig& config, std::uint64_t seed);
+
+  // Maximum-likelihood training on the rows of train ([n, d]); after each epoch the validation
+  // rows are scored and the epoch with the best validation score is kept. A step whose loss is not
+  // finite makes no update and is counted in the epoch report; an epoch with no finite step
+  // throws std::runtime_error. Throws std::invalid_argument on an empty or mis-sized input.
+  static FlowModel train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& val, const FlowConfig& config,
+                         const FlowTrainingOptions& options);
+
+  // log q and its terms for the rows of x ([n, d]), through the fused inference path (Eigen over
+  // the same weights, float32 as trained). Rows are scored in parallel.
+  FlowScores score(const Eigen::MatrixXd& x) const;
+  // The same through LibTorch's modules, for checking the fused path.
+  FlowScores score_with_torch(const Eigen::MatrixXd& x) const;
+  // ∂log q/∂x for each row ([n, d]), by LibTorch's autograd.
+  Eigen::MatrixXd log_q_gradient(const Eigen::MatrixXd& x) const;
+  // n samples from the flow ([n, d]); seeded.
+  Eigen::MatrixXd sample(int n, std::uint64_t seed) const;
+
+  // Folder: flow.json (config, training figures, caller's metadata, versions) and flow.pt
+  // (weights). load() checks the config and throws InputError naming the file and field.
+  void save(const std::filesystem::path& folder) const;
+  static FlowModel load(const std::filesystem::path& folder);
+
+  const FlowConfig& config() const;
+  std::int64_t parameter_count() const;
+  // Training figures (epochs, best epoch, per-epoch reports), and free metadata kept with the model.
+  const nlohmann::json& training() const;
+  nlohmann::json& metadata();
+  const nlohmann::json& metadata() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace feasiflow::flow

@@ -1,0 +1,172 @@
+// Compiled with -O3 -march=native -ffast-math (flow/CMakeLists.txt): the loops below vectorise,
+// exp and tanh included (glibc's vector math). Nothing here checks for non-finite values; the
+// caller does (FlowModel::score).
+#include "flow/fused_flow.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace feasiflow::flow {
+
+namespace {
+
+constexpr int kBlock = 64;  // samples per block; a multiple of kLanes
+constexpr int kLanes = 16;
+// kLanes floats as one vector (GCC vector extension: one AVX-512 register, or two AVX ones).
+typedef float Lanes __attribute__((vector_size(kLanes * sizeof(float))));
+
+// R output rows of y = W x + b over a batch of B (multiple of kLanes) columns, feature-major:
+// R accumulator vectors per kLanes columns, each input row loaded once for all R outputs.
+template <int R>
+void linear_rows(const FusedLinear& l, int o, const float* x, int B, float* y) {
+  const int K = l.in, O = l.out;
+  for (int b0 = 0; b0 < B; b0 += kLanes) {
+    Lanes acc[R];
+    for (int r = 0; r < R; ++r) acc[r] = Lanes{} + l.bias[o + r];
+    for (int k = 0; k < K; ++k) {
+      Lanes xk;
+      std::memcpy(&xk, x + static_cast<std::size_t>(k) * B + b0, sizeof(Lanes));
+      const float* w = l.weight_t.data() + static_cast<std::size_t>(k) * O + o;
+      for (int r = 0; r < R; ++r) acc[r] += w[r] * xk;
+    }
+    for (int r = 0; r < R; ++r) std::memcpy(y + static_cast<std::size_t>(o + r) * B + b0, &acc[r], sizeof(Lanes));
+  }
+}
+
+// y = W x + b for a batch of B columns, feature-major ([in][B] → [out][B]); B == 1 sums the
+// columns of W scaled by x (contiguous in W's transposed storage).
+void linear(const FusedLinear& l, const float* x, int B, float* y) {
+  if (B == 1) {
+    std::copy(l.bias.begin(), l.bias.end(), y);
+    for (int k = 0; k < l.in; ++k) {
+      const float* w = l.weight_t.data() + static_cast<std::size_t>(k) * l.out;
+      const float xk = x[k];
+      for (int o = 0; o < l.out; ++o) y[o] += w[o] * xk;
+    }
+    return;
+  }
+  int o = 0;
+  for (; o + 8 <= l.out; o += 8) linear_rows<8>(l, o, x, B, y);
+  for (; o < l.out; ++o) linear_rows<1>(l, o, x, B, y);
+}
+
+void leaky_relu(float* v, std::size_t n, float slope) {
+  for (std::size_t i = 0; i < n; ++i) v[i] = v[i] > 0.0f ? v[i] : slope * v[i];
+}
+
+}  // namespace
+
+FusedFlow::FusedFlow(FusedFlowWeights weights) : weights_(std::move(weights)) {
+  if (weights_.dim <= 0) throw std::invalid_argument("fused flow: dimension must be positive");
+  max_width_ = weights_.dim;
+  for (const FusedLayer& layer : weights_.layers) {
+    for (const FusedLinear& l : layer.mlp) max_width_ = std::max(max_width_, l.out);
+  }
+  for (const FusedLinear& l : weights_.acceptance) max_width_ = std::max(max_width_, l.out);
+}
+
+void FusedFlow::block(const float* x_rows, int n, float* log_q, float* base, float* log_det, float* latent) const {
+  const int d = weights_.dim;
+  // One sample: plain vectors; several: padded to whole lanes.
+  const int B = n == 1 ? 1 : (n + kLanes - 1) / kLanes * kLanes;
+  std::vector<float> x(static_cast<std::size_t>(d) * B, 0.0f), h1(static_cast<std::size_t>(max_width_) * B),
+      h2(static_cast<std::size_t>(max_width_) * B), p(static_cast<std::size_t>(max_width_) * B);
+  std::vector<float> ld(B, 0.0f);
+  for (int s = 0; s < n; ++s)
+    for (int i = 0; i < d; ++i) x[static_cast<std::size_t>(i) * B + s] = x_rows[static_cast<std::size_t>(s) * d + i];
+
+  const float slope = weights_.negative_slope;
+  for (auto it = weights_.layers.rbegin(); it != weights_.layers.rend(); ++it) {
+    const FusedLayer& layer = *it;
+    switch (layer.kind) {
+      case FusedLayer::Kind::swap: {
+        // Inverse of (a, b) → (b, a) with |a| = d1: the last d1 rows move to the front.
+        const int d2 = d - layer.passive;
+        std::rotate(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(d2) * B, x.end());
+        break;
+      }
+      case FusedLayer::Kind::act_norm:
+        for (int i = 0; i < d; ++i) {
+          const float loc = layer.loc[i], inv = std::exp(-layer.log_scale[i]);
+          float* row = x.data() + static_cast<std::size_t>(i) * B;
+          for (int b = 0; b < B; ++b) row[b] = (row[b] - loc) * inv;
+          for (int b = 0; b < B; ++b) ld[b] -= layer.log_scale[i];
+        }
+        break;
+      case FusedLayer::Kind::affine_coupling: {
+        const int d1 = layer.passive, d2 = d - d1;
+        linear(layer.mlp[0], x.data(), B, h1.data());
+        leaky_relu(h1.data(), static_cast<std::size_t>(layer.mlp[0].out) * B, slope);
+        linear(layer.mlp[1], h1.data(), B, h2.data());
+        leaky_relu(h2.data(), static_cast<std::size_t>(layer.mlp[1].out) * B, slope);
+        linear(layer.mlp[2], h2.data(), B, p.data());
+        const float c = layer.scale_clamp, inv_c = c > 0.0f ? 1.0f / c : 0.0f;
+        for (int i = 0; i < d2; ++i) {
+          const float* shift = p.data() + static_cast<std::size_t>(i) * B;
+          float* raw = p.data() + static_cast<std::size_t>(d2 + i) * B;
+          float* row = x.data() + static_cast<std::size_t>(d1 + i) * B;
+          if (c > 0.0f) {
+            for (int b = 0; b < B; ++b) raw[b] = c * std::tanh(raw[b] * inv_c);
+          }
+          for (int b = 0; b < B; ++b) row[b] = (row[b] - shift[b]) * std::exp(-raw[b]);
+          for (int b = 0; b < B; ++b) ld[b] -= raw[b];
+        }
+        break;
+      }
+    }
+  }
+
+  const double log_2pi = std::log(2.0 * M_PI);
+  std::vector<float> base_term(B, static_cast<float>(-0.5 * d * log_2pi));
+  if (weights_.base == FusedFlowWeights::Base::gaussian) {
+    for (int i = 0; i < d; ++i) {
+      const float loc = weights_.base_loc[i], ls = weights_.base_log_scale[i], inv = std::exp(-ls);
+      const float* row = x.data() + static_cast<std::size_t>(i) * B;
+      for (int b = 0; b < B; ++b) {
+        const float u = (row[b] - loc) * inv;
+        base_term[b] -= 0.5f * u * u + ls;
+      }
+    }
+  } else {
+    linear(weights_.acceptance[0], x.data(), B, h1.data());
+    leaky_relu(h1.data(), static_cast<std::size_t>(weights_.acceptance[0].out) * B, slope);
+    linear(weights_.acceptance[1], h1.data(), B, h2.data());
+    leaky_relu(h2.data(), static_cast<std::size_t>(weights_.acceptance[1].out) * B, slope);
+    linear(weights_.acceptance[2], h2.data(), B, p.data());
+    const double Z = weights_.normaliser, alpha = std::pow(1.0 - Z, weights_.truncation - 1);
+    for (int i = 0; i < d; ++i) {
+      const float* row = x.data() + static_cast<std::size_t>(i) * B;
+      for (int b = 0; b < B; ++b) base_term[b] -= 0.5f * row[b] * row[b];
+    }
+    for (int b = 0; b < B; ++b) {
+      const double a = 1.0 / (1.0 + std::exp(-static_cast<double>(p[b])));
+      base_term[b] += static_cast<float>(std::log((1.0 - alpha) * a / Z + alpha));
+    }
+  }
+
+  for (int s = 0; s < n; ++s) {
+    base[s] = base_term[s];
+    log_det[s] = ld[s];
+    log_q[s] = base_term[s] + ld[s];
+  }
+  if (latent) {
+    for (int s = 0; s < n; ++s)
+      for (int i = 0; i < d; ++i) latent[static_cast<std::size_t>(s) * d + i] = x[static_cast<std::size_t>(i) * B + s];
+  }
+}
+
+void FusedFlow::log_likelihood(const float* x, std::int64_t n, float* log_q, float* base, float* log_det, float* latent) const {
+  const int d = weights_.dim;
+  const std::int64_t blocks = (n + kBlock - 1) / kBlock;
+  tbb::parallel_for(std::int64_t{0}, blocks, [&](std::int64_t blk) {
+    const std::int64_t begin = blk * kBlock, count = std::min<std::int64_t>(kBlock, n - begin);
+    block(x + begin * d, static_cast<int>(count), log_q + begin, base + begin, log_det + begin,
+          latent ? latent + begin * d : nullptr);
+  });
+}
+
+}  // namespace feasiflow::flow

@@ -1,0 +1,57 @@
+// The fused inference path of a Real-NVP flow: log q(x), its two terms and z = f⁻¹(x) in plain
+// float32 loops over the trained weights, with no per-operation dispatch. LibTorch spends most
+// of a single-sample evaluation of a deep flow in per-op overhead (about 15 ops per layer); here
+// a layer is three small matrix products and one pass over the coordinates. Numerically the same
+// as the modules in normalizing_flow.h (float32 rounding aside).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace feasiflow::flow {
+
+// A linear map y = W x + b, W stored transposed: weight_t row-major [in, out].
+struct FusedLinear {
+  int in = 0, out = 0;
+  std::vector<float> weight_t, bias;
+};
+
+struct FusedLayer {
+  enum class Kind { affine_coupling, swap, act_norm } kind = Kind::swap;
+  int passive = 0;  // affine_coupling and swap: d1 = ⌊d/2⌋, the coordinates that pass through
+  // affine_coupling: MLP passive (d1) → hidden → hidden → 2·d2, LeakyReLU between, the last
+  // layer's rows reordered so that rows [0, d2) are the shift and [d2, 2·d2) the raw log-scale.
+  FusedLinear mlp[3];
+  float scale_clamp = 0.0f;  // log-scale = c · tanh(raw / c); 0: raw
+  // act_norm: per coordinate
+  std::vector<float> loc, log_scale;
+};
+
+struct FusedFlowWeights {
+  int dim = 0;
+  float negative_slope = 0.01f;      // LeakyReLU
+  std::vector<FusedLayer> layers;    // in the flow's order (latent → data)
+  enum class Base { gaussian, resampled } base = Base::gaussian;
+  std::vector<float> base_loc, base_log_scale;  // gaussian
+  FusedLinear acceptance[3];                    // resampled: d → h → h → 1, sigmoid
+  double normaliser = 1.0;                      // resampled: Z
+  int truncation = 100;                         // resampled: T
+};
+
+class FusedFlow {
+ public:
+  explicit FusedFlow(FusedFlowWeights weights);
+
+  // For n samples x (row-major [n, dim]): log q, base term and log-det ([n] each) and, when
+  // latent is not null, z (row-major [n, dim]). Rows are split over threads in blocks.
+  void log_likelihood(const float* x, std::int64_t n, float* log_q, float* base, float* log_det, float* latent) const;
+
+  int dim() const { return weights_.dim; }
+
+ private:
+  void block(const float* x, int n, float* log_q, float* base, float* log_det, float* latent) const;
+  FusedFlowWeights weights_;
+  int max_width_ = 0;  // widest layer, for the scratch buffers
+};
+
+}  // namespace feasiflow::flow

@@ -1,0 +1,179 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "flow/flow_model.h"
+#include "geometry/input_error.h"
+#include "tests/support/test_support.h"
+
+namespace feasiflow {
+namespace {
+
+using flow::FlowConfig;
+using flow::FlowModel;
+
+// Rows from a correlated, shifted Gaussian in d dimensions.
+Eigen::MatrixXd correlated_gaussian(int n, int d, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd mix = Eigen::MatrixXd::Identity(d, d);
+  for (int i = 1; i < d; ++i) mix(i, i - 1) = 0.8;
+  Eigen::MatrixXd x(n, d);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < d; ++c) x(r, c) = normal(rng);
+  return (x * mix.transpose()).array() + 0.5;
+}
+
+// A trained-looking model: a short training run so that every weight is non-trivial.
+FlowModel trained(const FlowConfig& config, int epochs = 3) {
+  flow::FlowTrainingOptions options;
+  options.epochs = epochs;
+  options.learning_rate = 1e-3;
+  return FlowModel::train(correlated_gaussian(256, config.dim, 1), correlated_gaussian(64, config.dim, 2), config, options);
+}
+
+FlowConfig small_config(const std::string& base, bool act_norm) {
+  FlowConfig c;
+  c.dim = 7;  // odd: the halves differ in size
+  c.blocks = 6;
+  c.hidden = 12;
+  c.base = base;
+  c.act_norm = act_norm;
+  return c;
+}
+
+void expect_same_scores(const flow::FlowScores& a, const flow::FlowScores& b, double tolerance) {
+  EXPECT_LT((a.log_q - b.log_q).cwiseAbs().maxCoeff(), tolerance);
+  EXPECT_LT((a.base - b.base).cwiseAbs().maxCoeff(), tolerance);
+  EXPECT_LT((a.log_det - b.log_det).cwiseAbs().maxCoeff(), tolerance);
+  EXPECT_LT((a.latent - b.latent).cwiseAbs().maxCoeff(), tolerance);
+}
+
+TEST(FlowModel, FusedPathEqualsTheModules) {
+  for (const std::string base : {"gaussian", "resampled"}) {
+    for (const bool act_norm : {false, true}) {
+      SCOPED_TRACE(base + (act_norm ? " with ActNorm" : ""));
+      const FlowModel model = trained(small_config(base, act_norm), 10);
+      EXPECT_GT(model.score(correlated_gaussian(8, 7, 3)).log_det.cwiseAbs().maxCoeff(), 0.05) << "the couplings are still the identity";
+      // 1 sample (the single-vector path), and 150 (blocks of 64 with a padded remainder).
+      for (const int n : {1, 150}) {
+        const Eigen::MatrixXd x = correlated_gaussian(n, 7, 3);
+        expect_same_scores(model.score(x), model.score_with_torch(x), 2e-4);
+      }
+    }
+  }
+}
+
+TEST(FlowModel, LogQIsBasePlusLogDet) {
+  const FlowModel model = trained(small_config("resampled", false));
+  const flow::FlowScores s = model.score(correlated_gaussian(20, 7, 4));
+  EXPECT_LT((s.log_q - s.base - s.log_det).cwiseAbs().maxCoeff(), 1e-5);
+}
+
+TEST(FlowModel, SaveAndLoadGiveIdenticalLogQ) {
+  test::TemporaryFolder folder;
+  for (const std::string base : {"gaussian", "resampled"}) {
+    const FlowModel model = trained(small_config(base, true));
+    model.save(folder.path() / base);
+    const FlowModel loaded = FlowModel::load(folder.path() / base);
+    const Eigen::MatrixXd x = correlated_gaussian(40, 7, 5);
+    EXPECT_EQ(model.score(x).log_q, loaded.score(x).log_q) << base;
+    EXPECT_EQ(loaded.config().base, base);
+    EXPECT_EQ(loaded.parameter_count(), model.parameter_count());
+    EXPECT_EQ(loaded.training()["best_epoch"], model.training()["best_epoch"]);
+  }
+}
+
+TEST(FlowModel, LoadRejectsAConfigThatDoesNotMatchTheWeights) {
+  test::TemporaryFolder folder;
+  trained(small_config("gaussian", false), 1).save(folder.path());
+  const std::string json = test::read_text(folder.path() / "flow.json");
+  const auto at = json.find("\"blocks\": 6");
+  ASSERT_NE(at, std::string::npos);
+  test::write_text(folder.path() / "flow.json", json.substr(0, at) + "\"blocks\": 7" + json.substr(at + 11));
+  try {
+    FlowModel::load(folder.path());
+    FAIL() << "loaded weights of 6 blocks as 7";
+  } catch (const geometry::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("flow.pt"), std::string::npos) << e.what();
+  }
+  test::write_text(folder.path() / "flow.json", "{\"format\": \"feasiflow-grace\"}");
+  EXPECT_THROW(FlowModel::load(folder.path()), geometry::InputError);
+}
+
+TEST(FlowModel, GradientMatchesFiniteDifferences) {
+  FlowConfig config = small_config("resampled", true);
+  const FlowModel model = trained(config);
+  const Eigen::MatrixXd x = correlated_gaussian(3, 7, 6);
+  const Eigen::MatrixXd gradient = model.log_q_gradient(x);
+  const double h = 1e-2;  // float32 weights: a step well above rounding
+  for (int r = 0; r < x.rows(); ++r) {
+    for (int c = 0; c < x.cols(); ++c) {
+      Eigen::MatrixXd plus = x.row(r), minus = x.row(r);
+      plus(0, c) += h;
+      minus(0, c) -= h;
+      const double numeric = (model.score_with_torch(plus).log_q(0) - model.score_with_torch(minus).log_q(0)) / (2 * h);
+      EXPECT_NEAR(gradient(r, c), numeric, 2e-2 * std::max(1.0, std::abs(numeric))) << r << "," << c;
+    }
+  }
+}
+
+TEST(FlowModel, TrainingRaisesTheLikelihoodAndKeepsTheBestEpoch) {
+  const FlowConfig config = small_config("gaussian", false);
+  const Eigen::MatrixXd train = correlated_gaussian(512, 7, 7), val = correlated_gaussian(128, 7, 8);
+  const FlowModel untrained = FlowModel::create(config, 1);
+  std::vector<flow::FlowEpochReport> reports;
+  flow::FlowTrainingOptions options;
+  options.epochs = 30;
+  options.learning_rate = 3e-3;
+  options.on_epoch = [&](const flow::FlowEpochReport& r) { reports.push_back(r); };
+  const FlowModel model = FlowModel::train(train, val, config, options);
+  ASSERT_FALSE(reports.empty());
+  EXPECT_LT(reports.back().train_nll, reports.front().train_nll - 1.0);
+  EXPECT_NEAR(reports.front().train_bits_per_dim, reports.front().train_nll / std::log(2.0) / 7, 1e-9);
+  EXPECT_GT(model.score(val).log_q.mean(), untrained.score(val).log_q.mean() + 1.0);
+  // The kept epoch is the one with the best validation score, and its score is what it reported.
+  double best = -1e300;
+  int best_epoch = 0;
+  for (const auto& r : reports) {
+    if (r.val_score > best) best = r.val_score, best_epoch = r.epoch;
+  }
+  EXPECT_EQ(model.training()["best_epoch"].get<int>(), best_epoch);
+  EXPECT_NEAR(model.score(val).log_q.mean(), best, 1e-3);
+}
+
+TEST(FlowModel, EarlyStoppingWaitsPatienceEpochs) {
+  const FlowConfig config = small_config("gaussian", false);
+  int epochs = 0;
+  flow::FlowTrainingOptions options;
+  options.epochs = 50;
+  options.patience = 3;
+  options.validation_score = [&](const Eigen::VectorXd&) { return epochs == 1 ? 1.0 : 0.0; };  // best at epoch 1
+  options.on_epoch = [&](const flow::FlowEpochReport& r) { epochs = r.epoch + 1; };
+  epochs = 1;
+  const FlowModel model = FlowModel::train(correlated_gaussian(64, 7, 9), correlated_gaussian(16, 7, 10), config, options);
+  EXPECT_EQ(epochs - 1, 4);  // epoch 1 best, then 3 without improvement
+  EXPECT_EQ(model.training()["best_epoch"].get<int>(), 1);
+}
+
+TEST(FlowModel, BadInputIsRejected) {
+  const FlowConfig config = small_config("gaussian", false);
+  EXPECT_THROW(FlowModel::train(Eigen::MatrixXd(0, 7), Eigen::MatrixXd(0, 7), config, {}), std::invalid_argument);
+  EXPECT_THROW(FlowModel::train(Eigen::MatrixXd::Zero(8, 5), Eigen::MatrixXd(0, 7), config, {}), std::invalid_argument);
+  FlowConfig bad = config;
+  bad.base = "uniform";
+  EXPECT_THROW(FlowModel::create(bad, 1), std::invalid_argument);
+  EXPECT_THROW(FlowModel::create(config, 1).score(Eigen::MatrixXd::Zero(2, 6)), std::invalid_argument);
+}
+
+TEST(FlowModel, NonFiniteTrainingDataIsCaught) {
+  Eigen::MatrixXd train = correlated_gaussian(32, 7, 11);
+  train.setConstant(std::nan(""));
+  flow::FlowTrainingOptions options;
+  options.epochs = 2;
+  EXPECT_THROW(FlowModel::train(train, correlated_gaussian(8, 7, 12), small_config("gaussian", false), options), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace feasiflow
