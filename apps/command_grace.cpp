@@ -19,15 +19,6 @@ namespace {
 
 using samples::LoadedAssembly;
 
-// A data set split, with a progress counter on a terminal.
-std::vector<LoadedAssembly> load_split(const std::string& data, const std::string& split, bool feasible_only) {
-  std::unique_ptr<Progress> progress;
-  return samples::load_assemblies(data, split, feasible_only, [&](std::size_t, std::size_t total) {
-    if (!progress) progress = std::make_unique<Progress>("loading " + (split.empty() ? std::string("assemblies") : split), total);
-    progress->step();
-  });
-}
-
 std::vector<graph::GraceTrainingAssembly> training_set(const std::vector<LoadedAssembly>& loaded) {
   std::vector<graph::GraceTrainingAssembly> out;
   for (const auto& a : loaded) {

@@ -20,5 +20,9 @@ Command add_generate_command(CLI::App& app);
 Command add_train_grace_command(CLI::App& app);
 Command add_sequence_command(CLI::App& app);
 Command add_embed_command(CLI::App& app);
+Command add_train_flow_command(CLI::App& app);
+Command add_score_command(CLI::App& app);
+Command add_evaluate_command(CLI::App& app);
+Command add_experiment_command(CLI::App& app);
 
 }  // namespace feasiflow::apps

@@ -13,8 +13,8 @@
 int main(int argc, char** argv) {
   feasiflow::graph::configure_process_for_torch();
   CLI::App app{
-      "feasiflow: derive the planar surfaces, contacts and assembly graph of an assembly design "
-      "(meshes + poses).\nRun 'feasiflow <command> --help' for a command's "
+      "feasiflow: from an assembly design (meshes + poses) derive its surfaces, contacts and graph, plan it, "
+      "and score its feasibility with a normalizing flow trained on feasible designs only.\nRun 'feasiflow <command> --help' for a command's "
       "options."};
   app.require_subcommand(1);
   app.fallthrough();
@@ -26,7 +26,9 @@ int main(int argc, char** argv) {
   const std::vector<Command> commands{add_parts_command(app), add_graph_command(app),
                                       add_import_grace_command(app), add_plan_command(app),
                                       add_generate_command(app),      add_train_grace_command(app),
-                                      add_sequence_command(app),      add_embed_command(app)};
+                                      add_sequence_command(app),      add_embed_command(app),
+                                      add_train_flow_command(app),    add_score_command(app),
+                                      add_evaluate_command(app),      add_experiment_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

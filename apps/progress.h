@@ -6,7 +6,11 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <memory>
 #include <string>
+#include <vector>
+
+#include "samples/generator/dataset_reading.h"
 
 namespace feasiflow::apps {
 
@@ -30,5 +34,14 @@ class Progress {
   std::size_t done_ = 0;
   bool shown_;
 };
+
+// A data set split (all splits when split is empty), with a progress counter on a terminal.
+inline std::vector<samples::LoadedAssembly> load_split(const std::string& data, const std::string& split, bool feasible_only) {
+  std::unique_ptr<Progress> progress;
+  return samples::load_assemblies(data, split, feasible_only, [&](std::size_t, std::size_t total) {
+    if (!progress) progress = std::make_unique<Progress>("loading " + (split.empty() ? std::string("assemblies") : split), total);
+    progress->step();
+  });
+}
 
 }  // namespace feasiflow::apps

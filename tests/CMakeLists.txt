@@ -27,10 +27,14 @@ feasiflow_test(test_graph
   graph/test_grace.cpp)
 target_precompile_headers(test_graph PRIVATE <torch/torch.h>)
 feasiflow_test(test_flow
+  flow/test_flow_model.cpp
   flow/test_normalizing_flow.cpp)
 target_link_libraries(test_flow PRIVATE feasiflow_flow)
 feasiflow_test(test_analysis
-  analysis/test_roc.cpp)
+  analysis/test_evaluation.cpp
+  analysis/test_flow_cli.cpp
+  analysis/test_roc.cpp
+  analysis/test_threshold_svm.cpp)
 target_link_libraries(test_analysis PRIVATE feasiflow_analysis)
 feasiflow_test(test_samples
   samples/test_part_catalog.cpp

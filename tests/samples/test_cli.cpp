@@ -7,17 +7,10 @@
 namespace feasiflow {
 namespace {
 
+using test::expect_one_line_error;
 using test::run_cli;
 
 std::string sample(const std::string& name) { return test::source_path("samples/assemblies/" + name).string(); }
-
-// A bad-input error is exit code 2 and exactly one line on stderr naming the file (and field).
-void expect_one_line_error(const test::CliResult& r, const std::string& must_contain) {
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(must_contain), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-}
 
 TEST(Cli, HelpListsEveryCommand) {
   const auto r = run_cli({"--help"});

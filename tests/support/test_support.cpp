@@ -1,10 +1,12 @@
 #include "tests/support/test_support.h"
 
 #include <assimp/scene.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <assimp/Exporter.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -102,6 +104,13 @@ CliResult run_cli(const std::vector<std::string>& args) {
   result.out = slurp_and_remove(folder.path() / "out");
   result.err = slurp_and_remove(folder.path() / "err");
   return result;
+}
+
+void expect_one_line_error(const CliResult& r, const std::string& must_contain) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(must_contain), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 std::filesystem::path source_path(const std::string& relative) {

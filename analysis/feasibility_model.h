@@ -1,0 +1,56 @@
+// FeasibilityModel: the paper's classifier. The GRACE encoder embeds an assembly graph (94
+// values), the flow gives log q of the embedding, and a design is predicted feasible when
+// log q ≥ δ, δ chosen on the validation set. train_feasibility_model() runs the layer search.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "flow/flow_model.h"
+#include "graph/grace_model.h"
+
+namespace feasiflow::analysis {
+
+struct FeasibilityScore {
+  double log_q = 0.0;    // log q(embedding), nats
+  double base = 0.0;     // its base-distribution term
+  double log_det = 0.0;  // its log|det J| term
+  bool feasible = false; // log_q ≥ δ
+};
+
+struct FeasibilityModel {
+  graph::GraceModel encoder;
+  flow::FlowModel flow;
+  double delta = 0.0;     // threshold on log q
+  nlohmann::json report;  // how it was chosen: the layer search, δ's method and rates, provenance
+
+  // Scores graphs through embedding and flow. Throws std::runtime_error naming the id of the
+  // first graph whose log q is not finite (never a silent score).
+  std::vector<FeasibilityScore> score(const std::vector<graph::GraceGraph>& graphs, const std::vector<std::string>& ids) const;
+  Eigen::MatrixXd embed(const std::vector<graph::GraceGraph>& graphs) const { return encoder.embed(graphs); }
+
+  // Folder: model.json (δ, report, versions), encoder/ (GraceModel), flow/ (FlowModel).
+  void save(const std::filesystem::path& folder) const;
+  static FeasibilityModel load(const std::filesystem::path& folder);
+};
+
+struct LayerCandidate {
+  int blocks = 0;
+  double val_auroc = 0.0;
+  int best_epoch = 0;
+  double seconds = 0.0;
+};
+
+// Trains one flow per entry of layers (coupling blocks) on the training embeddings with early
+// stopping on validation AUROC, keeps the best, and sets δ by Youden's J on the validation set
+// (the report also holds the TPR at 5 % FPR). on_candidate is called after each flow.
+FeasibilityModel train_feasibility_model(graph::GraceModel encoder, const Eigen::MatrixXd& train, const Eigen::MatrixXd& val,
+                                         const std::vector<bool>& val_feasible, flow::FlowConfig config,
+                                         const std::vector<int>& layers, flow::FlowTrainingOptions options,
+                                         const std::function<void(const LayerCandidate&)>& on_candidate = {});
+
+}  // namespace feasiflow::analysis

@@ -1,0 +1,200 @@
+// train-flow, score, evaluate and experiment: the normalizing-flow feasibility classifier.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <memory>
+
+#include "analysis/feasibility_model.h"
+#include "analysis/table1_experiment.h"
+#include "apps/commands.h"
+#include "apps/progress.h"
+#include "geometry/input_error.h"
+
+namespace feasiflow::apps {
+
+namespace {
+
+// Options shared by train-flow and experiment: the flow's shape and its training.
+void add_flow_training_options(CLI::App* sub, flow::FlowConfig& config, flow::FlowTrainingOptions& training) {
+  sub->add_option("--hidden", config.hidden, "coupling MLP hidden channels")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_flag("--act-norm", config.act_norm, "ActNorm before each coupling");
+  sub->add_option("--epochs", training.epochs, "most epochs per flow")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--patience", training.patience, "epochs without a better val AUROC before stopping")->capture_default_str();
+  sub->add_option("--batch-size", training.batch_size, "vectors per step")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--lr", training.learning_rate, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--seed", training.seed, "random seed")->capture_default_str();
+  sub->add_option("--threads", training.threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
+}
+
+void log_flow_epochs(flow::FlowTrainingOptions& training) {
+  training.on_epoch = [](const flow::FlowEpochReport& r) {
+    spdlog::info("  epoch {:3d}: train NLL {:.3f} ({:.4f} bits/dim), val AUROC {:.4f}, {:.1f} s{}{}", r.epoch, r.train_nll,
+                 r.train_bits_per_dim, r.val_score, r.seconds, r.best ? " (best)" : "",
+                 r.skipped_steps ? fmt::format(", {} non-finite steps skipped", r.skipped_steps) : "");
+  };
+}
+
+std::vector<std::string> ids_of(const std::vector<samples::LoadedAssembly>& assemblies) {
+  std::vector<std::string> ids;
+  for (const auto& a : assemblies) ids.push_back(a.row.id);
+  return ids;
+}
+
+}  // namespace
+
+Command add_train_flow_command(CLI::App& app) {
+  struct Options {
+    std::string data, encoder, out, base = "gaussian";
+    std::vector<int> layers{109, 200, 400, 749};
+    flow::FlowConfig config;
+    flow::FlowTrainingOptions training;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("train-flow", "Train the normalizing flow on the GRACE embeddings of the feasible train assemblies; "
+                                                   "pick the layer count and the threshold δ on the val split.");
+  sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--encoder", o->encoder, "GRACE model folder (from train-grace)")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--out", o->out, "feasibility model folder to write (model.json, encoder/, flow/)")->required();
+  sub->add_option("--base", o->base, "base distribution")->check(CLI::IsMember({"gaussian", "resampled"}))->capture_default_str();
+  sub->add_option("--layers", o->layers, "coupling-block counts to try; the best val AUROC wins")
+      ->delimiter(',')->check(CLI::PositiveNumber)->capture_default_str();
+  add_flow_training_options(sub, o->config, o->training);
+  return {sub, [o] {
+            const auto train = load_split(o->data, "train", true), val = load_split(o->data, "val", false);
+            if (train.empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
+            if (val.empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
+            graph::GraceModel encoder = graph::GraceModel::load(o->encoder);
+            const Eigen::MatrixXd train_embeddings = encoder.embed(analysis::graphs_of(train));
+            const Eigen::MatrixXd val_embeddings = encoder.embed(analysis::graphs_of(val));
+            const std::vector<bool> val_labels = analysis::feasible_labels(val);
+            spdlog::info("training flows ({} base) on {} embeddings, validating on {}", o->base, train.size(), val.size());
+            o->config.base = o->base;
+            log_flow_epochs(o->training);
+            analysis::FeasibilityModel model = analysis::train_feasibility_model(
+                std::move(encoder), train_embeddings, val_embeddings, val_labels, o->config, o->layers, o->training,
+                [](const analysis::LayerCandidate& c) {
+                  spdlog::info("{} layers: val AUROC {:.4f} (best epoch {}, {:.0f} s)", c.blocks, c.val_auroc, c.best_epoch, c.seconds);
+                });
+            model.report["provenance"] = {{"data", o->data}, {"encoder", o->encoder}};
+            model.save(o->out);
+            spdlog::info("kept {} layers (val AUROC {:.4f}); δ = {:.3f} (Youden: val TPR {:.3f}, FPR {:.3f}); wrote {}",
+                         model.flow.config().blocks, model.report["val_auroc"].get<double>(), model.delta,
+                         model.report["delta"]["val_tpr"].get<double>(), model.report["delta"]["val_fpr"].get<double>(), o->out);
+            return 0;
+          }};
+}
+
+Command add_score_command(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> assemblies;
+    std::string model;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("score", "Score assembly designs: log q of their embedding (with its base and log-det terms) "
+                                              "against δ. Exit code 0 if all are predicted feasible, 3 if any is not.");
+  sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files")->required();
+  sub->add_option("--model", o->model, "feasibility model folder (from train-flow or experiment)")->required();
+  sub->add_flag("--json", o->json, "print JSON: per assembly log q, its terms, δ and the verdict");
+  return {sub, [o] {
+            const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+            const auto loaded = samples::load_assembly_paths(o->assemblies);
+            const auto scores = model.score(analysis::graphs_of(loaded), ids_of(loaded));
+            nlohmann::json out = nlohmann::json::array();
+            bool all_feasible = true;
+            for (std::size_t i = 0; i < loaded.size(); ++i) {
+              const auto& s = scores[i];
+              all_feasible = all_feasible && s.feasible;
+              out.push_back({{"assembly", loaded[i].row.id}, {"log_q", s.log_q}, {"base", s.base}, {"log_det", s.log_det},
+                             {"delta", model.delta}, {"feasible", s.feasible}});
+              if (!o->json) {
+                std::cout << fmt::format("{}: log q {:.2f} (base {:.2f}, log-det {:.2f}) {} δ {:.2f}: {}\n", loaded[i].row.id, s.log_q,
+                                         s.base, s.log_det, s.feasible ? "≥" : "<", model.delta,
+                                         s.feasible ? "feasible" : "INFEASIBLE");
+              }
+            }
+            if (o->json) std::cout << out.dump(2) << "\n";
+            return all_feasible ? 0 : 3;
+          }};
+}
+
+Command add_evaluate_command(CLI::App& app) {
+  struct Options {
+    std::string data, out;
+    std::vector<std::string> models;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("evaluate", "Score the test split with every classifier (each --model, OC-SVM and GRACE "
+                                                 "sequencing on the first model's encoder); write table1.md, results.json, scores.csv.");
+  sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--model", o->models, "feasibility model folder (repeat for several)")->required();
+  sub->add_option("--out", o->out, "folder for table1.md, results.json, scores.csv")->required();
+  return {sub, [o] {
+            std::vector<analysis::FeasibilityModel> models;
+            for (const auto& m : o->models) models.push_back(analysis::FeasibilityModel::load(m));
+            analysis::DatasetSplits splits{load_split(o->data, "train", true), load_split(o->data, "val", false),
+                                           load_split(o->data, "test", false)};
+            for (const auto* split : {&splits.train, &splits.val, &splits.test}) {
+              if (split->empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "a train, val and test split are needed");
+            }
+            std::vector<const analysis::FeasibilityModel*> pointers;
+            for (const auto& m : models) pointers.push_back(&m);
+            const analysis::Evaluation e = analysis::evaluate_classifiers(pointers, splits);
+            analysis::write_evaluation(e, {{"data", o->data}, {"models", o->models}}, o->out);
+            std::cout << analysis::table1_markdown(e, analysis::evaluation_metrics(e));
+            spdlog::info("wrote {}/table1.md, results.json, scores.csv", o->out);
+            return 0;
+          }};
+}
+
+Command add_experiment_command(CLI::App& app) {
+  struct Options {
+    std::string out;
+    bool small = false;
+    std::vector<int> counts, gaussian_layers, resampled_layers;
+    int grace_epochs = 0, flow_epochs = 0, threads = 0;
+    double flow_lr = 0.0;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("experiment", "Run one of the paper's experiments from nothing.");
+  sub->require_subcommand(1);
+  CLI::App* table1 = sub->add_subcommand("table1", "Generate the data set, train GRACE, train both flows with the layer search, "
+                                                   "evaluate every classifier (Table 1).");
+  table1->add_option("--out", o->out, "output folder (data/, grace/, nf_gaussian/, nf_resampled/, table1.md, …)")->required();
+  table1->add_flag("--small", o->small, "a preset that finishes in minutes: 300 + 150 designs, 8/16- and 4-layer flows");
+  table1->add_option("--counts", o->counts, "designs per part count (5, 6), e.g. 6036,2865")->delimiter(',');
+  table1->add_option("--gaussian-layers", o->gaussian_layers, "layer counts to try with the Gaussian base")->delimiter(',');
+  table1->add_option("--resampled-layers", o->resampled_layers, "layer counts to try with the resampled base")->delimiter(',');
+  table1->add_option("--grace-epochs", o->grace_epochs, "most GRACE epochs")->check(CLI::PositiveNumber);
+  table1->add_option("--flow-epochs", o->flow_epochs, "most epochs per flow")->check(CLI::PositiveNumber);
+  table1->add_option("--flow-lr", o->flow_lr, "flow learning rate")->check(CLI::PositiveNumber);
+  table1->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  return {sub, [o] {
+            analysis::Table1Options options = o->small ? analysis::Table1Options::small() : analysis::Table1Options();
+            if (!o->counts.empty()) {
+              if (o->counts.size() != options.dataset.part_counts.size()) {
+                throw geometry::InputError("--counts", "", "one count per part count (5 and 6)");
+              }
+              options.dataset.counts = o->counts;
+            }
+            if (!o->gaussian_layers.empty()) options.gaussian_layers = o->gaussian_layers;
+            if (!o->resampled_layers.empty()) options.resampled_layers = o->resampled_layers;
+            if (o->grace_epochs) options.grace.epochs = o->grace_epochs;
+            if (o->flow_epochs) options.flow_training.epochs = o->flow_epochs;
+            if (o->flow_lr > 0) options.flow_training.learning_rate = o->flow_lr;
+            options.dataset.threads = options.grace.threads = options.flow_training.threads = o->threads;
+            options.grace.on_epoch = [](const graph::GraceEpochReport& r) {
+              spdlog::info("  GRACE epoch {:3d}: loss {:.4f}, val step accuracy {:.4f}, {:.1f} s", r.epoch, r.train_loss,
+                           r.val_step_accuracy, r.seconds);
+            };
+            log_flow_epochs(options.flow_training);
+            const analysis::Evaluation e =
+                analysis::run_table1_experiment(options, o->out, [](const std::string& message) { spdlog::info("{}", message); });
+            std::cout << analysis::table1_markdown(e, analysis::evaluation_metrics(e));
+            spdlog::info("wrote {}/table1.md, results.json, scores.csv", o->out);
+            return 0;
+          }};
+}
+
+}  // namespace feasiflow::apps

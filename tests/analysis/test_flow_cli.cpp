@@ -1,0 +1,121 @@
+// The flow commands end to end with the small model shipped in samples/model (made by
+// scripts/train-small-model: `feasiflow experiment table1 --small`).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "analysis/feasibility_model.h"
+#include "analysis/roc.h"
+#include "graph/grace_model.h"
+#include "samples/generator/dataset_reading.h"
+#include "tests/support/test_support.h"
+
+namespace feasiflow {
+namespace {
+
+using test::expect_one_line_error;
+using test::run_cli;
+
+std::string sample(const std::string& name) { return test::source_path("samples/assemblies/" + name).string(); }
+std::string shipped_model() { return test::source_path("samples/model").string(); }
+
+TEST(ScoreCommand, ReportsLogQWithItsTermsAndGatesOnDelta) {
+  const auto r = run_cli({"score", sample("l_joint"), sample("frame"), sample("floating_part"), "--model", shipped_model(), "--json"});
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc.size(), 3u);
+  const auto model = nlohmann::json::parse(test::read_text(shipped_model() + "/model.json"));
+  bool all_feasible = true;
+  for (const auto& s : doc) {
+    EXPECT_NEAR(s["log_q"].get<double>(), s["base"].get<double>() + s["log_det"].get<double>(), 1e-3);
+    EXPECT_EQ(s["delta"].get<double>(), model["delta"].get<double>());
+    EXPECT_EQ(s["feasible"].get<bool>(), s["log_q"].get<double>() >= s["delta"].get<double>());
+    all_feasible = all_feasible && s["feasible"].get<bool>();
+  }
+  EXPECT_EQ(r.exit_code, all_feasible ? 0 : 3);
+  // The same designs one at a time give the same numbers (batching changes nothing).
+  const auto one = nlohmann::json::parse(run_cli({"score", sample("frame"), "--model", shipped_model(), "--json"}).out);
+  EXPECT_NEAR(one[0]["log_q"].get<double>(), doc[1]["log_q"].get<double>(), 1e-4);
+}
+
+TEST(ScoreCommand, BadInputIsOneLineAndExitTwo) {
+  expect_one_line_error(run_cli({"score", sample("l_joint"), "--model", "/nonexistent/model"}), "model.json");
+  expect_one_line_error(run_cli({"score", "/nonexistent/design", "--model", shipped_model()}), "/nonexistent/design");
+  // A GRACE encoder folder is not a feasibility model.
+  expect_one_line_error(run_cli({"score", sample("l_joint"), "--model", shipped_model() + "/encoder"}), "format");
+}
+
+TEST(FeasibilityModel, SaveAndLoadGiveIdenticalScores) {
+  test::TemporaryFolder folder;
+  const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(shipped_model());
+  model.save(folder.path() / "copy");
+  const analysis::FeasibilityModel copy = analysis::FeasibilityModel::load(folder.path() / "copy");
+  const auto loaded = samples::load_assembly_paths({sample("l_joint"), sample("frame")});
+  std::vector<graph::GraceGraph> graphs{loaded[0].graph, loaded[1].graph};
+  const auto a = model.score(graphs, {"l_joint", "frame"}), b = copy.score(graphs, {"l_joint", "frame"});
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].log_q, b[i].log_q);
+    EXPECT_EQ(a[i].feasible, b[i].feasible);
+  }
+  EXPECT_EQ(copy.delta, model.delta);
+}
+
+// A small data set generated here, with the shipped encoder: train-flow runs the layer search and
+// keeps the best; evaluate writes files from which its AUROCs can be recomputed.
+class FlowCommandsOnAGeneratedSet : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    folder_ = new test::TemporaryFolder;
+    ASSERT_EQ(run_cli({"generate", "--parts", "5", "--count", "80", "--seed", "11", "--out", data(), "--quiet"}).exit_code, 0);
+  }
+  static void TearDownTestSuite() { delete folder_; }
+  static std::string data() { return (folder_->path() / "data").string(); }
+  static test::TemporaryFolder* folder_;
+};
+test::TemporaryFolder* FlowCommandsOnAGeneratedSet::folder_ = nullptr;
+
+TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowKeepsTheBestLayerCount) {
+  const std::string out = (folder_->path() / "model").string();
+  const auto r = run_cli({"train-flow", "--data", data(), "--encoder", shipped_model() + "/encoder", "--base", "resampled",
+                          "--layers", "1,2", "--epochs", "3", "--lr", "1e-3", "--out", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(test::read_text(out + "/model.json"));
+  const auto& search = doc["report"]["layer_search"];
+  ASSERT_EQ(search.size(), 2u);
+  const int best = search[0]["val_auroc"].get<double>() >= search[1]["val_auroc"].get<double>() ? 1 : 2;
+  EXPECT_EQ(doc["report"]["blocks"].get<int>(), best);
+  EXPECT_EQ(doc["report"]["base"], "resampled");
+  const auto flow = nlohmann::json::parse(test::read_text(out + "/flow/flow.json"));
+  EXPECT_EQ(flow["config"]["blocks"].get<int>(), best);
+  EXPECT_EQ(run_cli({"score", sample("l_joint"), "--model", out, "--quiet"}).exit_code == 2, false);
+}
+
+TEST_F(FlowCommandsOnAGeneratedSet, EvaluateWritesRecomputableTables) {
+  const std::string out = (folder_->path() / "eval").string();
+  const auto r = run_cli({"evaluate", "--data", data(), "--model", shipped_model(), "--out", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("OC-SVM on GRACE embeddings"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("GRACE sequencing"), std::string::npos) << r.out;
+  const auto results = nlohmann::json::parse(test::read_text(out + "/results.json"));
+  std::istringstream csv(test::read_text(out + "/scores.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "id,n_parts,label,nf_gaussian,oc_svm,grace_sequencing");
+  std::vector<std::vector<double>> columns(3);
+  std::vector<bool> positive;
+  while (std::getline(csv, line)) {
+    std::stringstream fields(line);
+    std::vector<std::string> f;
+    for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
+    positive.push_back(f[2] == "feasible");
+    for (int c = 0; c < 3; ++c) columns[c].push_back(std::stod(f[3 + c]));
+  }
+  EXPECT_EQ(positive.size(), results["test_assemblies"].get<std::size_t>());
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(analysis::auroc(columns[c], positive), results["classifiers"][c]["by_part_count"]["all"]["auroc"].get<double>(), 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace feasiflow
