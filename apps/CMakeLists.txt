@@ -1,5 +1,6 @@
 add_executable(feasiflow
   feasiflow.cpp
+  command_explain.cpp
   command_flow.cpp
   command_generate.cpp
   command_grace.cpp

@@ -24,5 +24,7 @@ Command add_train_flow_command(CLI::App& app);
 Command add_score_command(CLI::App& app);
 Command add_evaluate_command(CLI::App& app);
 Command add_experiment_command(CLI::App& app);
+Command add_explain_command(CLI::App& app);
+Command add_analyse_command(CLI::App& app);
 
 }  // namespace feasiflow::apps

@@ -10,3 +10,7 @@ target_link_libraries(bench_grace PRIVATE feasiflow_samples)
 
 add_executable(bench_flow bench_flow.cpp)
 target_link_libraries(bench_flow PRIVATE feasiflow_flow feasiflow_graph)
+
+add_executable(bench_analysis bench_analysis.cpp)
+target_link_libraries(bench_analysis PRIVATE feasiflow_analysis)
+target_compile_definitions(bench_analysis PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

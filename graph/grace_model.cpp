@@ -11,6 +11,7 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <stdexcept>
 
 #include "geometry/assembly.h"
 #include "geometry/input_error.h"
@@ -323,6 +324,31 @@ Eigen::MatrixXd GraceModel::embed(const std::vector<GraceGraph>& graphs) const {
     }
   }
   return out;
+}
+
+GraceFeatureGradient GraceModel::embedding_gradient(const GraceGraph& graph, const Eigen::VectorXd& weight) const {
+  if (weight.size() != impl_->config.hidden) throw std::invalid_argument("embedding_gradient: one weight per embedding value");
+  const GraceGraph g = normalised(graph, impl_->normalisation);
+  GraceBatch batch = make_batch({&g}, {});
+  batch.surface_x.requires_grad_(true);
+  batch.part_x.requires_grad_(true);
+  batch.edge_attr.requires_grad_(true);
+  const torch::Tensor e = impl_->encoder->graph_embedding(batch)[0];
+  const torch::Tensor w = torch::from_blob(const_cast<double*>(weight.data()), {weight.size()}, torch::kFloat64).to(torch::kFloat32);
+  const auto grads = torch::autograd::grad({(e * w).sum()}, {batch.surface_x, batch.part_x, batch.edge_attr}, {}, false, false, true);
+  // Normalised features are (raw − mean) / std: ∂/∂raw = ∂/∂normalised / std.
+  auto to_raw = [](const torch::Tensor& grad, Eigen::Index rows, const Eigen::RowVectorXd& std_dev) {
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(rows, std_dev.size());
+    if (!grad.defined()) return out;
+    const torch::Tensor c = grad.to(torch::kFloat64).contiguous();
+    auto a = c.accessor<double, 2>();
+    for (Eigen::Index r = 0; r < rows; ++r)
+      for (Eigen::Index k = 0; k < std_dev.size(); ++k) out(r, k) = a[r][k] / std_dev(k);
+    return out;
+  };
+  const FeatureNormalisation& n = impl_->normalisation;
+  return {to_raw(grads[0], graph.surface_features.rows(), n.surface_std), to_raw(grads[1], graph.part_features.rows(), n.part_std),
+          to_raw(grads[2], graph.edge_features.rows(), n.edge_std)};
 }
 
 }  // namespace feasiflow::graph

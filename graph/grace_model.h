@@ -46,6 +46,15 @@ struct GraceTrainingOptions {
   std::function<void(const GraceEpochReport&)> on_epoch;
 };
 
+// ∂(objective)/∂(raw input features) of one graph, shaped like GraceGraph's matrices (units: per
+// unit of each feature, e.g. per mm). Only continuous columns are meaningful; one-hot and flag
+// columns hold the formal derivative.
+struct GraceFeatureGradient {
+  Eigen::MatrixXd surface;  // #S × surface features
+  Eigen::MatrixXd part;     // #P × part features
+  Eigen::MatrixXd edge;     // #E × edge features (directed edges, as in GraceGraph)
+};
+
 struct SequencePrediction {
   std::vector<std::string> parts;
   std::vector<double> step_probabilities;
@@ -91,6 +100,9 @@ class GraceModel {
   SequencingResult sequence(const GraceGraph& graph, double threshold = -1.0, std::size_t max_sequences = 1000) const;
   // Mean of the final part embeddings of each unplaced graph: graphs.size() × hidden.
   Eigen::MatrixXd embed(const std::vector<GraceGraph>& graphs) const;
+  // The vector-Jacobian product of the embedding: ∂(weight · embed(graph))/∂(raw features), by
+  // autograd through the network and the feature normalisation. weight: hidden values.
+  GraceFeatureGradient embedding_gradient(const GraceGraph& graph, const Eigen::VectorXd& weight) const;
   int hidden() const;
   double threshold() const;
   const FeatureNormalisation& normalisation() const;

@@ -33,8 +33,10 @@ target_link_libraries(test_flow PRIVATE feasiflow_flow)
 feasiflow_test(test_analysis
   analysis/test_evaluation.cpp
   analysis/test_flow_cli.cpp
+  analysis/test_gradient_map.cpp
   analysis/test_roc.cpp
-  analysis/test_threshold_svm.cpp)
+  analysis/test_threshold_svm.cpp
+  analysis/test_tsne_similarity.cpp)
 target_link_libraries(test_analysis PRIVATE feasiflow_analysis)
 feasiflow_test(test_samples
   samples/test_part_catalog.cpp

@@ -49,7 +49,7 @@ LoadedAssembly load_one(const ManifestRow& row, const std::filesystem::path& pat
   LoadedAssembly a;
   a.row = row;
   a.assembly = geometry::read_assembly(path);
-  a.graph = graph::make_grace_graph(graph::build_assembly_graph(geometry::derive_assembly_geometry(a.assembly, {}, &cache)));
+  a.graph = graph::grace_graph_of_assembly(a.assembly, &cache);
   return a;
 }
 

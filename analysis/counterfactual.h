@@ -1,0 +1,60 @@
+// Counterfactual search: for a design the flow scores infeasible (log q < δ), a small change of
+// part translations in the table plane that raises log q to δ or above, guided by the gradient
+// map; parts never interpenetrate. A counterfactual counts only when the planner, run on the
+// re-derived geometry of the changed design, says it can be assembled. The random baseline spends
+// the same budget on random moves of random parts, asking the planner after every move.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "analysis/feasibility_model.h"
+#include "geometry/assembly.h"
+#include "geometry/assembly_geometry.h"
+#include "graph/robot_config.h"
+
+namespace feasiflow::analysis {
+
+struct CounterfactualOptions {
+  double grid_mm = 20.0;          // coarse steps, the generator's grid
+  double fine_mm = 5.0;           // fine steps when no coarse step raises log q
+  int max_moves = 8;              // accepted moves
+  double max_total_mm = 120.0;    // budget: total displacement of all moves
+  int candidates = 6;             // moves tried per step, the most promising by the gradient
+  std::uint64_t seed = 1;         // random baseline
+  graph::RobotConfig robot;
+};
+
+struct PartMove {
+  std::string part;
+  Eigen::Vector2d translation_mm = Eigen::Vector2d::Zero();
+};
+
+struct Counterfactual {
+  std::string method;                 // "gradient" or "random"
+  bool reached_delta = false;         // log q ≥ δ at the end
+  bool verified = false;              // the planner says the changed design is feasible
+  std::string planner_status;         // of the last planner run ("feasible", "infeasible", "unknown", "not run")
+  std::vector<PartMove> moves;        // accepted moves, in order
+  double total_mm = 0.0;              // Σ |move|
+  double log_q_before = 0.0, log_q_after = 0.0, delta = 0.0;
+  int designs_scored = 0, planner_runs = 0;
+  double seconds = 0.0;
+  geometry::Assembly design;          // the changed design
+};
+
+Counterfactual search_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
+                                     geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options = {});
+
+Counterfactual random_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
+                                     geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options = {});
+
+// Does any part of assembly overlap another by more than the planner's touching tolerance?
+bool parts_interpenetrate(const geometry::AssemblyGeometry& geometry, double tolerance_mm);
+
+nlohmann::json to_json(const Counterfactual& c);
+
+}  // namespace feasiflow::analysis

@@ -1,0 +1,174 @@
+// explain and analyse: why the flow scores a design as it does (gradient map, counterfactual,
+// the planner's reasons), and the data set views of the paper's discussion (likelihood ablation,
+// t-SNE of input and latent space, similarity matrices).
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <memory>
+#include <set>
+
+#include "analysis/cosine_similarity.h"
+#include "analysis/counterfactual.h"
+#include "analysis/diagnosis.h"
+#include "analysis/gradient_map.h"
+#include "analysis/likelihood_ablation.h"
+#include "analysis/table1_experiment.h"
+#include "analysis/tsne.h"
+#include "apps/commands.h"
+#include "apps/progress.h"
+#include "geometry/assembly.h"
+#include "geometry/input_error.h"
+#include "graph/assembly_planner.h"
+
+namespace feasiflow::apps {
+
+namespace {
+
+// The design with its mesh references rewritten relative to folder, where it will be written.
+geometry::Assembly relocated(geometry::Assembly design, const std::filesystem::path& folder) {
+  for (auto& part : design.parts) {
+    part.mesh_ref = std::filesystem::relative(std::filesystem::absolute(part.mesh_file), std::filesystem::absolute(folder)).generic_string();
+  }
+  return design;
+}
+
+}  // namespace
+
+Command add_explain_command(CLI::App& app) {
+  struct Options {
+    std::string assembly, model, out, robot;
+    bool plan = false, counterfactual = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("explain", "Explain a design's score: ∂log q per part, surface and contact and per part translation "
+                                                "(gradient_map.json); the planner's reasons beside the parts it blames; a counterfactual.");
+  sub->add_option("assembly", o->assembly, "assembly folder or assembly.json")->required();
+  sub->add_option("--model", o->model, "feasibility model folder")->required();
+  sub->add_option("--out", o->out, "folder for gradient_map.json (and counterfactual/)")->required();
+  sub->add_flag("--plan", o->plan, "run the planner for its reasons (otherwise the design's label is used when it has one)");
+  sub->add_flag("--counterfactual", o->counterfactual, "search part moves that make the design feasible (planner-verified)");
+  sub->add_option("--robot", o->robot, "robot config JSON for the planner (default: the built-in robot)");
+  return {sub, [o] {
+            const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+            const geometry::Assembly design = geometry::read_assembly(o->assembly);
+            const graph::RobotConfig robot = o->robot.empty() ? graph::RobotConfig{} : graph::read_robot_config(o->robot);
+            geometry::SegmentedMeshCache cache;
+            const analysis::GradientMap map = analysis::gradient_map(model, design, cache);
+            const std::filesystem::path out(o->out);
+            nlohmann::json doc = analysis::to_json(map);
+            doc["assembly"] = design.name;
+
+            std::cout << fmt::format("{}: log q {:.2f} (base {:.2f}, log-det {:.2f}) {} δ {:.2f}: {}\n", design.name, map.score.log_q,
+                                     map.score.base, map.score.log_det, map.score.feasible ? "≥" : "<", map.delta,
+                                     map.score.feasible ? "feasible" : "INFEASIBLE");
+            nlohmann::json reasons;
+            if (o->plan) {
+              graph::AssemblyPlanner planner(robot);
+              const graph::PlanResult plan = planner.plan(geometry::derive_assembly_geometry(design, {}, &cache));
+              doc["planner"] = {{"status", graph::to_string(plan.status)}};
+              reasons = graph::plan_to_json(plan)["reasons"];
+            } else if (design.label) {
+              doc["planner"] = {{"status", design.label->feasible ? "feasible" : "infeasible"}, {"from", "label"}};
+              reasons = design.label->reasons;
+            }
+            const std::vector<analysis::BlockingReason> blocking = analysis::blocking_reasons(reasons);
+            const analysis::Diagnosis diagnosis = analysis::diagnose(map, blocking);
+            std::cout << "parts by blame (sensitivity: |Δlog q| per σ of each feature; ∂log q/∂x, ∂y per mm):\n";
+            for (int p : analysis::parts_by_sensitivity(map)) {
+              const auto& a = map.parts[static_cast<std::size_t>(p)];
+              std::cout << fmt::format("  {:<8} {:8.3f}   {:+.4f} {:+.4f}{}\n", a.id, a.sensitivity, a.log_q_per_mm.x(), a.log_q_per_mm.y(),
+                                       diagnosis.named.count(a.id) ? "   ← named by the planner" : "");
+            }
+            if (!blocking.empty()) {
+              std::cout << "planner's reasons (deepest partial sequence):\n";
+              for (const auto& r : blocking) {
+                std::cout << fmt::format("  {}: {}{}\n", r.part, r.constraint, r.parts.empty() ? "" : fmt::format(" ({})", fmt::join(r.parts, ", ")));
+              }
+              doc["diagnosis"] = {{"most_blamed", diagnosis.most_blamed},
+                                  {"named_by_planner", std::vector<std::string>(diagnosis.named.begin(), diagnosis.named.end())},
+                                  {"agree", diagnosis.agree}};
+            }
+            if (o->counterfactual) {
+              analysis::CounterfactualOptions options;
+              options.robot = robot;
+              const analysis::Counterfactual c = analysis::search_counterfactual(model, design, cache, options);
+              doc["counterfactual"] = analysis::to_json(c);
+              std::cout << fmt::format("counterfactual: {} move(s), {:.0f} mm in all, log q {:.2f} → {:.2f}, planner: {}{}\n", c.moves.size(),
+                                       c.total_mm, c.log_q_before, c.log_q_after, c.planner_status, c.verified ? " (verified)" : "");
+              for (const auto& m : c.moves) std::cout << fmt::format("  move {} by ({:+.0f}, {:+.0f}) mm\n", m.part, m.translation_mm.x(), m.translation_mm.y());
+              if (!c.moves.empty()) {
+                const std::filesystem::path folder = out / "counterfactual";
+                std::filesystem::create_directories(folder);
+                geometry::write_file_atomically(folder / "assembly.json", geometry::assembly_to_json(relocated(c.design, folder)).dump(2) + "\n");
+                doc["counterfactual"]["assembly"] = "counterfactual/assembly.json";
+              }
+            }
+            std::filesystem::create_directories(out);
+            geometry::write_file_atomically(out / "gradient_map.json", doc.dump(2) + "\n");
+            spdlog::info("wrote {}", (out / "gradient_map.json").string());
+            return 0;
+          }};
+}
+
+Command add_analyse_command(CLI::App& app) {
+  struct Options {
+    std::string data, model, out, split = "test";
+    analysis::TsneOptions tsne;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("analyse", "The paper's discussion on a data set split: likelihood ablation (ablation.json), t-SNE of "
+                                                "the flow's input and latent space (tsne.json), cosine-similarity matrices (similarity.json).");
+  sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--model", o->model, "feasibility model folder")->required();
+  sub->add_option("--out", o->out, "output folder")->required();
+  sub->add_option("--split", o->split, "split to analyse")->capture_default_str();
+  sub->add_option("--perplexity", o->tsne.perplexity, "t-SNE perplexity")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--iterations", o->tsne.iterations, "t-SNE iterations")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--seed", o->tsne.seed, "t-SNE seed")->capture_default_str();
+  return {sub, [o] {
+            const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+            const auto loaded = load_split(o->data, o->split, false);
+            if (loaded.empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
+            const std::vector<bool> feasible = analysis::feasible_labels(loaded);
+            const Eigen::MatrixXd x = model.embed(analysis::graphs_of(loaded));
+            const flow::FlowScores s = model.flow.score(x);
+            if (!s.log_q.allFinite()) throw std::runtime_error("non-finite log q in the split");
+            auto v = [](const Eigen::VectorXd& e) { return std::vector<double>(e.data(), e.data() + e.size()); };
+            const auto ablation = analysis::likelihood_ablation(v(s.log_q), v(s.base), v(s.log_det), feasible);
+            nlohmann::json ids = nlohmann::json::array();
+            for (const auto& a : loaded) ids.push_back({{"id", a.row.id}, {"n_parts", a.row.n_parts}, {"feasible", a.row.feasible == "true"}});
+            spdlog::info("t-SNE of {} points in input and latent space", loaded.size());
+            const Eigen::MatrixXd map_input = analysis::tsne(x, o->tsne), map_latent = analysis::tsne(s.latent, o->tsne);
+            auto points = [](const Eigen::MatrixXd& m) {
+              nlohmann::json out = nlohmann::json::array();
+              for (Eigen::Index r = 0; r < m.rows(); ++r) out.push_back({m(r, 0), m(r, 1)});
+              return out;
+            };
+            const int k = std::min<int>(10, static_cast<int>(loaded.size() - 1) / 2);
+            const nlohmann::json tsne = {{"assemblies", ids}, {"perplexity", o->tsne.perplexity}, {"seed", o->tsne.seed},
+                                         {"input", {{"points", points(map_input)}, {"trustworthiness_k10", k >= 1 ? analysis::trustworthiness(x, map_input, k) : 0.0}}},
+                                         {"latent", {{"points", points(map_latent)}, {"trustworthiness_k10", k >= 1 ? analysis::trustworthiness(s.latent, map_latent, k) : 0.0}}}};
+            const auto sim_input = analysis::cosine_similarity(x, feasible), sim_latent = analysis::cosine_similarity(s.latent, feasible);
+            const std::filesystem::path out(o->out);
+            std::filesystem::create_directories(out);
+            geometry::write_file_atomically(out / "ablation.json", nlohmann::json{{"assemblies", ids}, {"log_q", v(s.log_q)}, {"base", v(s.base)},
+                                                                                  {"log_det", v(s.log_det)}, {"delta", model.delta},
+                                                                                  {"terms", analysis::to_json(ablation)}}.dump(2) + "\n");
+            geometry::write_file_atomically(out / "tsne.json", tsne.dump(2) + "\n");
+            geometry::write_file_atomically(out / "similarity.json", nlohmann::json{{"input", analysis::to_json(sim_input, true)},
+                                                                                    {"latent", analysis::to_json(sim_latent, true)}}.dump() + "\n");
+            for (const auto& a : ablation) {
+              std::cout << fmt::format("{:<8} feasible {:9.2f} ± {:6.2f}   infeasible {:9.2f} ± {:6.2f}   overlap {:.2f}   AUROC {:.3f}\n", a.term,
+                                       a.feasible.mean, a.feasible.std_dev, a.infeasible.mean, a.infeasible.std_dev, a.overlap, a.auroc);
+            }
+            std::cout << fmt::format("cosine similarity, input:  within feasible {:.3f}, within infeasible {:.3f}, between {:.3f}\n",
+                                     sim_input.within_feasible, sim_input.within_infeasible, sim_input.between);
+            std::cout << fmt::format("cosine similarity, latent: within feasible {:.3f}, within infeasible {:.3f}, between {:.3f}\n",
+                                     sim_latent.within_feasible, sim_latent.within_infeasible, sim_latent.between);
+            spdlog::info("wrote {}/ablation.json, tsne.json, similarity.json", o->out);
+            return 0;
+          }};
+}
+
+}  // namespace feasiflow::apps

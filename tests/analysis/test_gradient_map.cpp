@@ -1,0 +1,176 @@
+// Gradient maps and counterfactuals on the shipped sample designs with the shipped small model.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "analysis/counterfactual.h"
+#include "analysis/diagnosis.h"
+#include "analysis/gradient_map.h"
+#include "graph/assembly_planner.h"
+#include "graph/grace_features.h"
+#include "tests/support/test_support.h"
+
+namespace feasiflow {
+namespace {
+
+const analysis::FeasibilityModel& model() {
+  static const analysis::FeasibilityModel m = analysis::FeasibilityModel::load(test::source_path("samples/model"));
+  return m;
+}
+
+geometry::Assembly sample(const std::string& name) { return geometry::read_assembly(test::source_path("samples/assemblies/" + name)); }
+
+double log_q(const geometry::Assembly& a, geometry::SegmentedMeshCache& cache) {
+  return model().score({graph::grace_graph_of_assembly(a, &cache)}, {a.name})[0].log_q;
+}
+
+// ∂log q/∂(edge feature) from autograd against a central difference of log q with that feature
+// (both directions of an undirected edge) changed in the graph.
+TEST(GradientMap, FeatureGradientMatchesFiniteDifferences) {
+  geometry::SegmentedMeshCache cache;
+  const graph::GraceGraph g = graph::grace_graph_of_assembly(sample("frame"), &cache);
+  const Eigen::VectorXd weight = model().flow.log_q_gradient(model().encoder.embed({g})).row(0).transpose();
+  const graph::GraceFeatureGradient gradient = model().encoder.embedding_gradient(g, weight);
+  const auto names = graph::grace_edge_feature_names();
+  const auto column = std::find(names.begin(), names.end(), "min_distance_mm") - names.begin();
+  int checked = 0;
+  for (Eigen::Index e = 0; e < g.surface_edges.rows() && checked < 4; e += 7) {
+    if (g.surface_part[g.surface_edges(e, 0)] == g.surface_part[g.surface_edges(e, 1)]) continue;
+    // The reverse edge carries the same distance.
+    Eigen::Index reverse = -1;
+    for (Eigen::Index r = 0; r < g.surface_edges.rows(); ++r) {
+      if (g.surface_edges(r, 0) == g.surface_edges(e, 1) && g.surface_edges(r, 1) == g.surface_edges(e, 0)) reverse = r;
+    }
+    ASSERT_GE(reverse, 0);
+    const double h = 0.05 * model().encoder.normalisation().edge_std(column);
+    graph::GraceGraph plus = g, minus = g;
+    for (Eigen::Index r : {e, reverse}) plus.edge_features(r, column) += h, minus.edge_features(r, column) -= h;
+    const double numeric = (model().score({plus}, {"+"})[0].log_q - model().score({minus}, {"-"})[0].log_q) / (2 * h);
+    const double analytic = gradient.edge(e, column) + gradient.edge(reverse, column);
+    EXPECT_NEAR(analytic, numeric, 0.05 * std::abs(numeric) + 2e-4) << "edge " << e;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+}
+
+// Moving a part by a small step changes log q as the translation gradient predicts.
+TEST(GradientMap, TranslationGradientPredictsTheChangeOfLogQ) {
+  geometry::SegmentedMeshCache cache;
+  const geometry::Assembly frame = sample("frame");
+  const analysis::GradientMap map = analysis::gradient_map(model(), frame, cache);
+  ASSERT_EQ(map.parts.size(), frame.parts.size());
+  EXPECT_NEAR(map.score.log_q, log_q(frame, cache), 1e-9);
+  int checked = 0;
+  for (const auto& part : map.parts) {
+    for (int axis = 0; axis < 2; ++axis) {
+      const double predicted = part.log_q_per_mm(axis);
+      if (std::abs(predicted) < 1e-3) continue;  // too flat to compare against float32 noise
+      Eigen::Vector2d step = Eigen::Vector2d::Zero();
+      step(axis) = 0.5;
+      const double numeric = (log_q(analysis::moved(frame, part.part, step), cache) - log_q(analysis::moved(frame, part.part, -step), cache)) / 1.0;
+      EXPECT_NEAR(predicted, numeric, 0.1 * std::abs(numeric) + 2e-4) << part.id << " axis " << axis;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 3);
+}
+
+TEST(GradientMap, AggregatesCoverEveryPartSurfaceAndPartPair) {
+  geometry::SegmentedMeshCache cache;
+  const geometry::Assembly l_joint = sample("l_joint");
+  const analysis::GradientMap map = analysis::gradient_map(model(), l_joint, cache, {false, 0.5});
+  const graph::GraceGraph g = graph::grace_graph_of_assembly(l_joint, &cache);
+  EXPECT_EQ(map.surfaces.size(), static_cast<std::size_t>(g.surface_features.rows()));
+  // Part sensitivities are the sums of their parts: own features, surfaces, half of shared edges.
+  double parts = 0, pieces = 0;
+  for (const auto& p : map.parts) parts += p.sensitivity;
+  for (const auto& s : map.surfaces) pieces += s.sensitivity;
+  for (const auto& c : map.contacts) pieces += c.sensitivity;
+  EXPECT_GE(parts, pieces - 1e-9);
+  // The three L-joint contacts (worked out in the geometry tests) are the three in-contact pairs.
+  int in_contact = 0;
+  for (const auto& c : map.contacts) in_contact += c.in_contact && c.part_a != c.part_b;
+  EXPECT_EQ(in_contact, 3);
+  const auto order = analysis::parts_by_sensitivity(map);
+  for (std::size_t i = 1; i < order.size(); ++i) EXPECT_GE(map.parts[order[i - 1]].sensitivity, map.parts[order[i]].sensitivity);
+}
+
+TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
+  geometry::SegmentedMeshCache cache;
+  for (const char* name : {"floating_part", "frame"}) {
+    const geometry::Assembly design = sample(name);
+    analysis::CounterfactualOptions options;
+    options.max_moves = 3;
+    options.max_total_mm = 60;
+    for (const bool random : {false, true}) {
+      SCOPED_TRACE(std::string(name) + (random ? " random" : " gradient"));
+      const analysis::Counterfactual c = random ? analysis::random_counterfactual(model(), design, cache, options)
+                                                : analysis::search_counterfactual(model(), design, cache, options);
+      EXPECT_LE(c.total_mm, options.max_total_mm + 1e-9);
+      EXPECT_LE(c.moves.size(), 3u);
+      const geometry::AssemblyGeometry changed = geometry::derive_assembly_geometry(c.design, {}, &cache);
+      EXPECT_FALSE(analysis::parts_interpenetrate(changed, options.robot.touch_tolerance_mm));
+      EXPECT_NEAR(c.log_q_after, log_q(c.design, cache), 1e-9);
+      if (!random) EXPECT_GE(c.log_q_after, c.log_q_before);
+      // The verdict is the planner's on the changed design.
+      if (c.planner_status != "not run") {
+        graph::AssemblyPlanner planner(options.robot);
+        EXPECT_EQ(graph::to_string(planner.plan(changed).status), c.planner_status);
+        EXPECT_EQ(c.verified, c.planner_status == "feasible");
+      } else {
+        EXPECT_FALSE(c.verified);
+      }
+    }
+  }
+}
+
+TEST(Counterfactual, InterpenetrationIsDetected) {
+  geometry::SegmentedMeshCache cache;
+  const geometry::Assembly l_joint = sample("l_joint");
+  EXPECT_FALSE(analysis::parts_interpenetrate(geometry::derive_assembly_geometry(l_joint, {}, &cache), 0.2));
+  // Shift the second part 10 mm into the first one's place.
+  const geometry::Assembly overlapping = analysis::moved(l_joint, 1, l_joint.parts[0].pose.translation().head<2>() -
+                                                                         l_joint.parts[1].pose.translation().head<2>());
+  EXPECT_TRUE(analysis::parts_interpenetrate(geometry::derive_assembly_geometry(overlapping, {}, &cache), 0.2));
+}
+
+TEST(Diagnosis, ReadsBothReasonFormsAndComparesWithTheMostBlamedPart) {
+  const nlohmann::json label = nlohmann::json::parse(
+      R"([[{"constraint": "gripper_collision", "part": "p1", "parts": ["p0"]}], [{"constraint": "x", "part": "p9"}]])");
+  const nlohmann::json plan = {{"deepest_partial", {{"p0"}}}, {"blocked", label}};
+  for (const auto& reasons : {label, plan}) {
+    const auto r = analysis::blocking_reasons(reasons);
+    ASSERT_EQ(r.size(), 1u);
+    EXPECT_EQ(r[0].part, "p1");
+    EXPECT_EQ(r[0].constraint, "gripper_collision");
+    EXPECT_EQ(r[0].parts, std::vector<std::string>{"p0"});
+  }
+  EXPECT_TRUE(analysis::blocking_reasons(nlohmann::json()).empty());
+  analysis::GradientMap map;
+  map.parts.resize(3);
+  map.parts[0].id = "p0", map.parts[1].id = "p1", map.parts[2].id = "p2";
+  map.parts[0].sensitivity = 1, map.parts[1].sensitivity = 3, map.parts[2].sensitivity = 2;
+  const analysis::Diagnosis d = analysis::diagnose(map, analysis::blocking_reasons(label));
+  EXPECT_EQ(d.most_blamed, "p1");
+  EXPECT_EQ(d.named, (std::set<std::string>{"p0", "p1"}));
+  EXPECT_TRUE(d.agree);
+}
+
+TEST(ExplainCommand, WritesTheMapAndALoadableCounterfactual) {
+  test::TemporaryFolder folder;
+  const auto r = test::run_cli({"explain", test::source_path("samples/assemblies/floating_part").string(), "--model",
+                                test::source_path("samples/model").string(), "--out", folder.path().string(), "--plan", "--counterfactual"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("not_connected"), std::string::npos) << r.out;
+  const auto doc = nlohmann::json::parse(test::read_text(folder.path() / "gradient_map.json"));
+  EXPECT_EQ(doc["parts"].size(), 4u);
+  EXPECT_TRUE(doc.contains("diagnosis"));
+  if (doc["counterfactual"].contains("assembly")) {
+    const auto plan = test::run_cli({"plan", (folder.path() / "counterfactual").string()});
+    EXPECT_TRUE(plan.exit_code == 0 || plan.exit_code == 3) << plan.err;
+    EXPECT_EQ(plan.exit_code == 0, doc["counterfactual"]["verified"].get<bool>());
+  }
+}
+
+}  // namespace
+}  // namespace feasiflow
