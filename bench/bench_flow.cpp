@@ -1,6 +1,7 @@
 // Benchmark: flow speed with the paper's shapes (d = 94, coupling MLP 47 → 94 → 94 → 94), for the
 // paper's two models: 749 blocks over a Gaussian base and 109 blocks over a resampled base.
-// Per model: one Adam training step on a batch of 32 (LibTorch autograd), log q of one vector and
+// Per model: one Adam training step on a batch of 32 (the fused trainer, and LibTorch's autograd
+// for comparison; the mean over an epoch of 11 steps after a warm-up epoch), log q of one vector and
 // of a batch of 1024 (the fused path, and LibTorch's modules for comparison), parameter count,
 // and the peak resident memory of a process that builds the model and runs all of the above.
 // Each model runs in its own child process so that the peak memory is its own.
@@ -43,24 +44,25 @@ void run(int blocks, const std::string& base) {
   config.base = base;
   const Eigen::MatrixXd one = Eigen::MatrixXd::Random(1, 94), batch = Eigen::MatrixXd::Random(1024, 94),
                         train = Eigen::MatrixXd::Random(32 * 11, 94);
-  // One epoch of 11 steps of batch 32: the median step is its time / 11, after a 1-epoch warm-up.
+  // Two epochs of 11 steps of batch 32; the second's mean step time (the first warms up).
   flow::FlowTrainingOptions options;
   options.epochs = 2;
   options.patience = 100;
   std::vector<double> epoch_seconds;
-  options.on_epoch = [&](const flow::FlowEpochReport& r) { epoch_seconds.push_back(r.seconds); };
-  const auto build_start = Clock::now();
+  options.on_epoch = [&](const flow::FlowEpochReport& r) { epoch_seconds.push_back(r.step_seconds); };
   const flow::FlowModel model = flow::FlowModel::train(train, Eigen::MatrixXd::Random(1, 94), config, options);
-  (void)build_start;
-  const double step = epoch_seconds.back() / 11.0;
+  const double step = epoch_seconds.back();
+  options.fused_training = false;
+  flow::FlowModel::train(train, Eigen::MatrixXd::Random(1, 94), config, options);
+  const double autograd_step = epoch_seconds.back();
   const double fused_one = median_seconds(200, [&] { model.score(one); });
   const double torch_one = median_seconds(20, [&] { model.score_with_torch(one); });
   const double fused_batch = median_seconds(5, [&] { model.score(batch); });
   const double torch_batch = median_seconds(3, [&] { model.score_with_torch(batch); });
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  std::printf("| %d blocks, %s base | %lld | %.1f ms | %.2f ms (LibTorch %.1f ms) | %.0f ms, %.0f/s (LibTorch %.0f ms, %.0f/s) | %.0f MiB |\n",
-              blocks, base.c_str(), static_cast<long long>(model.parameter_count()), step * 1e3, fused_one * 1e3, torch_one * 1e3,
+  std::printf("| %d blocks, %s base | %lld | %.1f ms (LibTorch autograd %.1f ms) | %.2f ms (LibTorch %.1f ms) | %.0f ms, %.0f/s (LibTorch %.0f ms, %.0f/s) | %.0f MiB |\n",
+              blocks, base.c_str(), static_cast<long long>(model.parameter_count()), step * 1e3, autograd_step * 1e3, fused_one * 1e3, torch_one * 1e3,
               fused_batch * 1e3, 1024 / fused_batch, torch_batch * 1e3, 1024 / torch_batch, usage.ru_maxrss / 1024.0);
   std::fflush(stdout);
 }

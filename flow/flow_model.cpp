@@ -70,83 +70,6 @@ NormalizingFlow build(const FlowConfig& c) {
   return make_real_nvp(c.dim, c.blocks, c.hidden, c.act_norm, c.scale_clamp, base);
 }
 
-std::vector<float> values(const torch::Tensor& t) {
-  const torch::Tensor c = t.detach().to(torch::kFloat32).contiguous();
-  return {c.data_ptr<float>(), c.data_ptr<float>() + c.numel()};
-}
-
-FusedLinear fuse_linear(const torch::nn::Module& module) {
-  const auto* linear = dynamic_cast<const torch::nn::LinearImpl*>(&module);
-  if (!linear) throw std::logic_error("fused flow: expected a linear layer");
-  FusedLinear l;
-  l.out = static_cast<int>(linear->weight.size(0));
-  l.in = static_cast<int>(linear->weight.size(1));
-  l.weight_t = values(linear->weight.t());
-  l.bias = values(linear->bias);
-  return l;
-}
-
-// The linear layers of an MLP (a Sequential of Linear and activation modules), in order.
-std::vector<FusedLinear> fuse_mlp(const torch::nn::Sequential& mlp) {
-  std::vector<FusedLinear> out;
-  for (const auto& m : mlp->children()) {
-    if (dynamic_cast<const torch::nn::LinearImpl*>(m.get())) out.push_back(fuse_linear(*m));
-  }
-  if (out.size() != 3) throw std::logic_error("fused flow: expected an MLP of three linear layers");
-  return out;
-}
-
-FusedFlowWeights fuse(const NormalizingFlow& flow, const FlowConfig& config) {
-  FusedFlowWeights w;
-  w.dim = config.dim;
-  for (const FlowLayer& layer : flow->layers) {
-    FusedLayer f;
-    if (const auto* coupling = dynamic_cast<const AffineCouplingImpl*>(layer.get())) {
-      f.kind = FusedLayer::Kind::affine_coupling;
-      f.passive = static_cast<int>(coupling->d1);
-      f.scale_clamp = static_cast<float>(coupling->scale_clamp);
-      const std::vector<FusedLinear> mlp = fuse_mlp(coupling->mlp);
-      f.mlp[0] = mlp[0];
-      f.mlp[1] = mlp[1];
-      // Interleaved (shift, log-scale) outputs → all shifts, then all log-scales.
-      FusedLinear last = mlp[2];
-      const int d2 = last.out / 2;
-      for (int r = 0; r < last.out; ++r) {
-        const int from = r < d2 ? 2 * r : 2 * (r - d2) + 1;
-        for (int k = 0; k < last.in; ++k) {
-          last.weight_t[static_cast<std::size_t>(k) * last.out + r] = mlp[2].weight_t[static_cast<std::size_t>(k) * last.out + from];
-        }
-        last.bias[r] = mlp[2].bias[from];
-      }
-      f.mlp[2] = last;
-    } else if (const auto* swap = dynamic_cast<const SwapImpl*>(layer.get())) {
-      f.kind = FusedLayer::Kind::swap;
-      f.passive = static_cast<int>(swap->d1);
-    } else if (const auto* act_norm = dynamic_cast<const ActNormImpl*>(layer.get())) {
-      f.kind = FusedLayer::Kind::act_norm;
-      f.loc = values(act_norm->loc);
-      f.log_scale = values(act_norm->log_scale);
-    } else {
-      throw std::logic_error("fused flow: unknown layer type");
-    }
-    w.layers.push_back(std::move(f));
-  }
-  if (const auto* gaussian = dynamic_cast<const DiagonalGaussianImpl*>(flow->base.get())) {
-    w.base = FusedFlowWeights::Base::gaussian;
-    w.base_loc = values(gaussian->loc);
-    w.base_log_scale = values(gaussian->log_scale);
-  } else if (const auto* resampled = dynamic_cast<const ResampledGaussianImpl*>(flow->base.get())) {
-    w.base = FusedFlowWeights::Base::resampled;
-    const std::vector<FusedLinear> mlp = fuse_mlp(resampled->acceptance_net);
-    std::copy(mlp.begin(), mlp.end(), w.acceptance);
-    w.normaliser = resampled->normaliser.item<double>();
-    w.truncation = static_cast<int>(resampled->truncation);
-  } else {
-    throw std::logic_error("fused flow: unknown base distribution");
-  }
-  return w;
-}
-
 void check_input(const Eigen::MatrixXd& x, int dim, const char* what) {
   if (x.cols() != dim) {
     throw std::invalid_argument(std::string("flow: ") + what + " has " + std::to_string(x.cols()) + " columns, the flow models " +
@@ -169,7 +92,7 @@ struct FlowModel::Impl {
     if (auto* resampled = dynamic_cast<ResampledGaussianImpl*>(flow->base.get())) {
       if (resampled->normaliser.item<double>() < 0) resampled->estimate_normaliser(kNormaliserProposals);
     }
-    fused = std::make_unique<FusedFlow>(fuse(flow, config));
+    fused = std::make_unique<FusedFlow>(fuse(flow));
   }
 
   LogLikelihood torch_log_likelihood(const torch::Tensor& x) const {
@@ -218,7 +141,28 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
   m.config = config;
   m.flow = build(config);
   const torch::Tensor x_train = to_tensor(train), x_val = val.rows() > 0 ? to_tensor(val) : x_train;
-  torch::optim::Adam optimiser(m.flow->parameters(), torch::optim::AdamOptions(options.learning_rate));
+  const int64_t n = x_train.size(0), batch = options.batch_size;
+  std::unique_ptr<FusedFlowTrainer> fused_trainer;
+  if (options.fused_training && config.act_norm) {
+    // ActNorm initialises itself from the first batch it sees in training, through the modules.
+    torch::NoGradGuard no_grad;
+    m.flow->train();
+    m.flow->inverse(x_train.slice(0, 0, std::min(n, batch)));
+  }
+  if (options.fused_training) fused_trainer = std::make_unique<FusedFlowTrainer>(fuse(m.flow), options.learning_rate);
+  torch::optim::Adam optimiser(options.fused_training ? m.flow->base->parameters() : m.flow->parameters(),
+                               torch::optim::AdamOptions(options.learning_rate));
+  // The base term of a fused step: log p(z) and ∂(−mean log q)/∂z by autograd, the base's own
+  // gradients left for the optimiser.
+  const FusedFlowTrainer::BaseTerm base_term = [&](const float* z, int rows, float* log_prob, float* dloss_dz) {
+    optimiser.zero_grad();
+    const torch::Tensor zt = torch::from_blob(const_cast<float*>(z), {rows, config.dim}, torch::kFloat32).clone().requires_grad_(true);
+    const torch::Tensor lp = m.flow->base->log_prob(zt);
+    (-lp.mean()).backward();
+    const torch::Tensor lp_values = lp.detach().contiguous(), grad = zt.grad().contiguous();
+    std::copy_n(lp_values.data_ptr<float>(), rows, log_prob);
+    std::copy_n(grad.data_ptr<float>(), static_cast<int64_t>(rows) * config.dim, dloss_dz);
+  };
   auto* resampled = dynamic_cast<ResampledGaussianImpl*>(m.flow->base.get());
   const double bits = std::log2(std::exp(1.0)) / config.dim;
 
@@ -226,7 +170,6 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
   double best_score = -std::numeric_limits<double>::infinity();
   int best_epoch = 0, since_best = 0;
   nlohmann::json history = nlohmann::json::array();
-  const int64_t n = x_train.size(0), batch = options.batch_size;
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
     const auto start = std::chrono::steady_clock::now();
     m.flow->train();
@@ -236,15 +179,25 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
     FlowEpochReport report;
     report.epoch = epoch;
     for (int64_t begin = 0; begin < n; begin += batch) {
-      const torch::Tensor x = x_train.index_select(0, order.slice(0, begin, std::min(n, begin + batch)));
-      const torch::Tensor loss = -m.flow->log_likelihood(x).log_q.mean();
-      const double value = loss.item<double>();
-      optimiser.zero_grad();
+      const torch::Tensor x = x_train.index_select(0, order.slice(0, begin, std::min(n, begin + batch))).contiguous();
+      double value = 0.0;
+      torch::Tensor loss;
+      if (fused_trainer) {
+        value = fused_trainer->compute_gradients(x.data_ptr<float>(), static_cast<int>(x.size(0)), base_term);
+      } else {
+        optimiser.zero_grad();
+        loss = -m.flow->log_likelihood(x).log_q.mean();
+        value = loss.item<double>();
+      }
       if (!std::isfinite(value)) {
         ++report.skipped_steps;
         continue;
       }
-      loss.backward();
+      if (fused_trainer) {
+        fused_trainer->apply_adam();
+      } else {
+        loss.backward();
+      }
       optimiser.step();
       nll_sum += value;
       ++finite_steps;
@@ -252,9 +205,12 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
     if (finite_steps == 0) {
       throw std::runtime_error("flow training diverged: no finite loss in epoch " + std::to_string(epoch));
     }
+    report.step_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() /
+                          static_cast<double>(finite_steps + report.skipped_steps);
     report.train_nll = nll_sum / static_cast<double>(finite_steps);
     report.train_bits_per_dim = report.train_nll * bits;
 
+    if (fused_trainer) unfuse_layers(fused_trainer->weights(), m.flow);
     m.flow->eval();
     if (resampled) resampled->estimate_normaliser(kNormaliserProposals);
     const Eigen::VectorXd val_log_q = to_vector(m.torch_log_likelihood(x_val).log_q);
@@ -292,6 +248,7 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
                 {"seed", options.seed},
                 {"learning_rate", options.learning_rate},
                 {"batch_size", options.batch_size},
+                {"trainer", options.fused_training ? "fused" : "libtorch"},
                 {"train_vectors", train.rows()},
                 {"val_vectors", val.rows()},
                 {"history", history}};

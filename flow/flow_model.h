@@ -34,7 +34,8 @@ struct FlowEpochReport {
   double train_bits_per_dim = 0.0; // train_nll · log2(e) / d
   double val_score = 0.0;          // the validation score (higher is better)
   int skipped_steps = 0;           // steps whose loss was not finite (no update made)
-  double seconds = 0.0;
+  double seconds = 0.0;            // the epoch, validation and checkpoint included
+  double step_seconds = 0.0;       // mean time of one training step
   bool best = false;
 };
 
@@ -45,6 +46,10 @@ struct FlowTrainingOptions {
   double learning_rate = 1e-5;
   std::uint64_t seed = 1;
   int threads = 0;            // LibTorch threads, 0: its default
+  // The layers' gradients by the fused path (FusedFlowTrainer: hand-written backward, Adam on the
+  // fused weights); false: LibTorch's autograd and optimiser for everything. The base
+  // distribution is trained by LibTorch either way.
+  bool fused_training = true;
   // Validation score of the validation vectors' log q (e.g. AUROC against their labels; higher
   // is better). Unset: the mean validation log-likelihood.
   std::function<double(const Eigen::VectorXd& val_log_q)> validation_score;

@@ -3,62 +3,21 @@
 // caller does (FlowModel::score).
 #include "flow/fused_flow.h"
 
+#include "flow/fused_kernels.h"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 
 namespace feasiflow::flow {
 
-namespace {
+using kernels::kBlock;
+using kernels::kLanes;
+using kernels::leaky_relu;
+using kernels::linear;
 
-constexpr int kBlock = 64;  // samples per block; a multiple of kLanes
-constexpr int kLanes = 16;
-// kLanes floats as one vector (GCC vector extension: one AVX-512 register, or two AVX ones).
-typedef float Lanes __attribute__((vector_size(kLanes * sizeof(float))));
-
-// R output rows of y = W x + b over a batch of B (multiple of kLanes) columns, feature-major:
-// R accumulator vectors per kLanes columns, each input row loaded once for all R outputs.
-template <int R>
-void linear_rows(const FusedLinear& l, int o, const float* x, int B, float* y) {
-  const int K = l.in, O = l.out;
-  for (int b0 = 0; b0 < B; b0 += kLanes) {
-    Lanes acc[R];
-    for (int r = 0; r < R; ++r) acc[r] = Lanes{} + l.bias[o + r];
-    for (int k = 0; k < K; ++k) {
-      Lanes xk;
-      std::memcpy(&xk, x + static_cast<std::size_t>(k) * B + b0, sizeof(Lanes));
-      const float* w = l.weight_t.data() + static_cast<std::size_t>(k) * O + o;
-      for (int r = 0; r < R; ++r) acc[r] += w[r] * xk;
-    }
-    for (int r = 0; r < R; ++r) std::memcpy(y + static_cast<std::size_t>(o + r) * B + b0, &acc[r], sizeof(Lanes));
-  }
-}
-
-// y = W x + b for a batch of B columns, feature-major ([in][B] → [out][B]); B == 1 sums the
-// columns of W scaled by x (contiguous in W's transposed storage).
-void linear(const FusedLinear& l, const float* x, int B, float* y) {
-  if (B == 1) {
-    std::copy(l.bias.begin(), l.bias.end(), y);
-    for (int k = 0; k < l.in; ++k) {
-      const float* w = l.weight_t.data() + static_cast<std::size_t>(k) * l.out;
-      const float xk = x[k];
-      for (int o = 0; o < l.out; ++o) y[o] += w[o] * xk;
-    }
-    return;
-  }
-  int o = 0;
-  for (; o + 8 <= l.out; o += 8) linear_rows<8>(l, o, x, B, y);
-  for (; o < l.out; ++o) linear_rows<1>(l, o, x, B, y);
-}
-
-void leaky_relu(float* v, std::size_t n, float slope) {
-  for (std::size_t i = 0; i < n; ++i) v[i] = v[i] > 0.0f ? v[i] : slope * v[i];
-}
-
-}  // namespace
 
 FusedFlow::FusedFlow(FusedFlowWeights weights) : weights_(std::move(weights)) {
   if (weights_.dim <= 0) throw std::invalid_argument("fused flow: dimension must be positive");

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <vector>
 
 namespace feasiflow::flow {
@@ -52,6 +54,39 @@ class FusedFlow {
   void block(const float* x, int n, float* log_q, float* base, float* log_det, float* latent) const;
   FusedFlowWeights weights_;
   int max_width_ = 0;  // widest layer, for the scratch buffers
+};
+
+// Maximum-likelihood training of the layers on the fused weights: a forward pass that keeps the
+// activations, a hand-written backward pass, and PyTorch's Adam, with the batch split over
+// threads. LibTorch's autograd spends most of a deep flow's training step in per-operation
+// overhead; this does the same arithmetic in a few loops per layer. The base distribution stays
+// with the caller (BaseTerm), so any base works; ActNorm layers must already be initialised.
+class FusedFlowTrainer {
+ public:
+  // For latent rows z (row-major [n, dim]): each row's base log-density into log_prob, and
+  // ∂loss/∂z (row-major) of loss = −mean over the n rows of log q into dloss_dz. The caller keeps
+  // (and steps) the gradients of the base's own parameters.
+  using BaseTerm = std::function<void(const float* z, int n, float* log_prob, float* dloss_dz)>;
+
+  FusedFlowTrainer(FusedFlowWeights weights, double learning_rate, double beta1 = 0.9, double beta2 = 0.999, double epsilon = 1e-8);
+  ~FusedFlowTrainer();
+
+  // Loss −mean(log q) of the rows of x ([n, dim] row-major), and its gradients, kept for
+  // apply_adam(). The loss is returned as computed; the caller checks that it is finite.
+  double compute_gradients(const float* x, int n, const BaseTerm& base);
+  // One Adam step with the kept gradients (as torch.optim.Adam, no weight decay).
+  void apply_adam();
+
+  const FusedFlowWeights& weights() const { return weights_; }
+  // The kept gradients ∂loss/∂(layer parameters), in the weights' layout.
+  FusedFlowWeights gradients() const;
+
+ private:
+  struct Chunk;
+  FusedFlowWeights weights_, first_moment_, second_moment_;
+  std::vector<std::unique_ptr<Chunk>> chunks_;
+  double learning_rate_, beta1_, beta2_, epsilon_;
+  long step_ = 0;
 };
 
 }  // namespace feasiflow::flow

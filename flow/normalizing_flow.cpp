@@ -1,6 +1,7 @@
 #include "flow/normalizing_flow.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace feasiflow::flow {
 
@@ -172,6 +173,125 @@ NormalizingFlow make_real_nvp(int64_t dim, int64_t n_blocks, int64_t hidden, boo
   }
   if (base.is_empty()) base = as<BaseDistribution>(DiagonalGaussian(dim));
   return NormalizingFlow(std::move(layers), std::move(base));
+}
+
+namespace {
+
+// Row r of the fused last coupling layer (shifts, then log-scales) is row interleaved_row(r, d2)
+// of the module's (shift and log-scale interleaved).
+int interleaved_row(int r, int d2) { return r < d2 ? 2 * r : 2 * (r - d2) + 1; }
+
+std::vector<float> values(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kFloat32).contiguous();
+  return {c.data_ptr<float>(), c.data_ptr<float>() + c.numel()};
+}
+
+FusedLinear fuse_linear(const torch::nn::Module& module) {
+  const auto* linear = dynamic_cast<const torch::nn::LinearImpl*>(&module);
+  if (!linear) throw std::logic_error("fused flow: expected a linear layer");
+  FusedLinear l;
+  l.out = static_cast<int>(linear->weight.size(0));
+  l.in = static_cast<int>(linear->weight.size(1));
+  l.weight_t = values(linear->weight.t());
+  l.bias = values(linear->bias);
+  return l;
+}
+
+// The linear layers of an MLP (a Sequential of Linear and activation modules), in order.
+std::vector<FusedLinear> fuse_mlp(const torch::nn::Sequential& mlp) {
+  std::vector<FusedLinear> out;
+  for (const auto& m : mlp->children()) {
+    if (dynamic_cast<const torch::nn::LinearImpl*>(m.get())) out.push_back(fuse_linear(*m));
+  }
+  if (out.size() != 3) throw std::logic_error("fused flow: expected an MLP of three linear layers");
+  return out;
+}
+
+}  // namespace
+
+FusedFlowWeights fuse(const NormalizingFlow& flow) {
+  FusedFlowWeights w;
+  for (const FlowLayer& layer : flow->layers) {
+    FusedLayer f;
+    if (const auto* coupling = dynamic_cast<const AffineCouplingImpl*>(layer.get())) {
+      f.kind = FusedLayer::Kind::affine_coupling;
+      f.passive = static_cast<int>(coupling->d1);
+      f.scale_clamp = static_cast<float>(coupling->scale_clamp);
+      const std::vector<FusedLinear> mlp = fuse_mlp(coupling->mlp);
+      f.mlp[0] = mlp[0];
+      f.mlp[1] = mlp[1];
+      // Interleaved (shift, log-scale) outputs → all shifts, then all log-scales (see shift_row).
+      FusedLinear last = mlp[2];
+      const int d2 = last.out / 2;
+      for (int r = 0; r < last.out; ++r) {
+        const int from = interleaved_row(r, d2);
+        for (int k = 0; k < last.in; ++k) {
+          last.weight_t[static_cast<std::size_t>(k) * last.out + r] = mlp[2].weight_t[static_cast<std::size_t>(k) * last.out + from];
+        }
+        last.bias[r] = mlp[2].bias[from];
+      }
+      f.mlp[2] = last;
+    } else if (const auto* swap = dynamic_cast<const SwapImpl*>(layer.get())) {
+      f.kind = FusedLayer::Kind::swap;
+      f.passive = static_cast<int>(swap->d1);
+    } else if (const auto* act_norm = dynamic_cast<const ActNormImpl*>(layer.get())) {
+      f.kind = FusedLayer::Kind::act_norm;
+      f.loc = values(act_norm->loc);
+      f.log_scale = values(act_norm->log_scale);
+    } else {
+      throw std::logic_error("fused flow: unknown layer type");
+    }
+    w.layers.push_back(std::move(f));
+  }
+  if (const auto* gaussian = dynamic_cast<const DiagonalGaussianImpl*>(flow->base.get())) {
+    w.dim = static_cast<int>(gaussian->loc.size(0));
+    w.base = FusedFlowWeights::Base::gaussian;
+    w.base_loc = values(gaussian->loc);
+    w.base_log_scale = values(gaussian->log_scale);
+  } else if (const auto* resampled = dynamic_cast<const ResampledGaussianImpl*>(flow->base.get())) {
+    w.dim = static_cast<int>(resampled->dim);
+    w.base = FusedFlowWeights::Base::resampled;
+    const std::vector<FusedLinear> mlp = fuse_mlp(resampled->acceptance_net);
+    std::copy(mlp.begin(), mlp.end(), w.acceptance);
+    w.normaliser = resampled->normaliser.item<double>();
+    w.truncation = static_cast<int>(resampled->truncation);
+  } else {
+    throw std::logic_error("fused flow: unknown base distribution");
+  }
+  return w;
+}
+
+
+void unfuse_layers(const FusedFlowWeights& weights, NormalizingFlow& flow) {
+  torch::NoGradGuard no_grad;
+  auto set = [](torch::Tensor& target, const std::vector<float>& v) {
+    target.copy_(torch::from_blob(const_cast<float*>(v.data()), target.sizes(), torch::kFloat32).to(target.dtype()));
+  };
+  if (weights.layers.size() != flow->layers.size()) throw std::logic_error("fused flow: layer counts differ");
+  for (std::size_t i = 0; i < flow->layers.size(); ++i) {
+    const FusedLayer& f = weights.layers[i];
+    if (auto* coupling = dynamic_cast<AffineCouplingImpl*>(flow->layers[i].get())) {
+      std::vector<torch::nn::LinearImpl*> linears;
+      for (const auto& m : coupling->mlp->children()) {
+        if (auto* l = dynamic_cast<torch::nn::LinearImpl*>(m.get())) linears.push_back(l);
+      }
+      for (int j = 0; j < 3; ++j) {
+        const FusedLinear& l = f.mlp[j];
+        // weight_t is [in][out]: the module's weight [out][in] is its transpose.
+        std::vector<float> weight(l.weight_t.size()), bias = l.bias;
+        for (int o = 0; o < l.out; ++o) {
+          const int row = j == 2 ? interleaved_row(o, l.out / 2) : o;
+          for (int k = 0; k < l.in; ++k) weight[static_cast<std::size_t>(row) * l.in + k] = l.weight_t[static_cast<std::size_t>(k) * l.out + o];
+          bias[static_cast<std::size_t>(row)] = l.bias[static_cast<std::size_t>(o)];
+        }
+        set(linears[static_cast<std::size_t>(j)]->weight, weight);
+        set(linears[static_cast<std::size_t>(j)]->bias, bias);
+      }
+    } else if (auto* act_norm = dynamic_cast<ActNormImpl*>(flow->layers[i].get())) {
+      set(act_norm->loc, f.loc);
+      set(act_norm->log_scale, f.log_scale);
+    }
+  }
 }
 
 }  // namespace feasiflow::flow

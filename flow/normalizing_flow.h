@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "flow/fused_flow.h"
+
 namespace feasiflow::flow {
 
 // (output, log|det J|) with log_det of shape [batch].
@@ -128,5 +130,10 @@ template <typename Holder, typename Module>
 Holder as(const Module& module) {
   return Holder(std::static_pointer_cast<typename Holder::ContainedType>(module.ptr()));
 }
+
+// The flow's weights in the fused layout (fused_flow.h), and back: unfuse_layers writes the
+// layers' parameters (couplings, ActNorm) of weights into flow, whose structure must match.
+FusedFlowWeights fuse(const NormalizingFlow& flow);
+void unfuse_layers(const FusedFlowWeights& weights, NormalizingFlow& flow);
 
 }  // namespace feasiflow::flow

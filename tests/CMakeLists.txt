@@ -28,6 +28,7 @@ feasiflow_test(test_graph
 target_precompile_headers(test_graph PRIVATE <torch/torch.h>)
 feasiflow_test(test_flow
   flow/test_flow_model.cpp
+  flow/test_fused_training.cpp
   flow/test_normalizing_flow.cpp)
 target_link_libraries(test_flow PRIVATE feasiflow_flow)
 feasiflow_test(test_analysis

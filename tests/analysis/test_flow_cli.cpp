@@ -117,5 +117,25 @@ TEST_F(FlowCommandsOnAGeneratedSet, EvaluateWritesRecomputableTables) {
   }
 }
 
+TEST_F(FlowCommandsOnAGeneratedSet, AnalyseWritesAblationTsneAndSimilarity) {
+  const std::string out = (folder_->path() / "analyse").string();
+  const auto r = run_cli({"analyse", "--data", data(), "--model", shipped_model(), "--out", out, "--split", "all", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto ablation = nlohmann::json::parse(test::read_text(out + "/ablation.json"));
+  const auto tsne = nlohmann::json::parse(test::read_text(out + "/tsne.json"));
+  const auto similarity = nlohmann::json::parse(test::read_text(out + "/similarity.json"));
+  const std::size_t n = ablation["assemblies"].size();
+  ASSERT_GT(n, 60u);
+  ASSERT_EQ(ablation["terms"].size(), 3u);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_NEAR(ablation["log_q"][i].get<double>(), ablation["base"][i].get<double>() + ablation["log_det"][i].get<double>(), 1e-3);
+  }
+  EXPECT_EQ(tsne["input"]["points"].size(), n);
+  EXPECT_EQ(tsne["latent"]["points"].size(), n);
+  EXPECT_GT(tsne["input"]["trustworthiness_k10"].get<double>(), 0.9);  // 0.955 measured
+  EXPECT_EQ(similarity["latent"]["matrix"].size(), n);
+  EXPECT_NEAR(similarity["input"]["matrix"][0][0].get<double>(), 1.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace feasiflow
