@@ -122,13 +122,16 @@ Command add_analyse_command(CLI::App& app) {
   sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--model", o->model, "feasibility model folder")->required();
   sub->add_option("--out", o->out, "output folder")->required();
-  sub->add_option("--split", o->split, "split to analyse")->capture_default_str();
+  sub->add_option("--split", o->split, "split to analyse (all: every labelled assembly)")->capture_default_str();
   sub->add_option("--perplexity", o->tsne.perplexity, "t-SNE perplexity")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--iterations", o->tsne.iterations, "t-SNE iterations")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--seed", o->tsne.seed, "t-SNE seed")->capture_default_str();
   return {sub, [o] {
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
-            const auto loaded = load_split(o->data, o->split, false);
+            std::vector<samples::LoadedAssembly> loaded;
+            for (auto& a : load_split(o->data, o->split == "all" ? "" : o->split, false)) {
+              if (a.row.feasible == "true" || a.row.feasible == "false") loaded.push_back(std::move(a));
+            }
             if (loaded.empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
             const std::vector<bool> feasible = analysis::feasible_labels(loaded);
             const Eigen::MatrixXd x = model.embed(analysis::graphs_of(loaded));
