@@ -7,5 +7,6 @@ add_executable(feasiflow
   command_graph.cpp
   command_import_grace.cpp
   command_parts.cpp
-  command_plan.cpp)
-target_link_libraries(feasiflow PRIVATE feasiflow_analysis feasiflow_graph feasiflow_samples CLI11::CLI11 spdlog::spdlog)
+  command_plan.cpp
+  command_report.cpp)
+target_link_libraries(feasiflow PRIVATE feasiflow_reports feasiflow_analysis feasiflow_graph feasiflow_samples CLI11::CLI11 spdlog::spdlog)

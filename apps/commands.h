@@ -26,5 +26,6 @@ Command add_evaluate_command(CLI::App& app);
 Command add_experiment_command(CLI::App& app);
 Command add_explain_command(CLI::App& app);
 Command add_analyse_command(CLI::App& app);
+Command add_report_command(CLI::App& app);
 
 }  // namespace feasiflow::apps

@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
                                       add_sequence_command(app),      add_embed_command(app),
                                       add_train_flow_command(app),    add_score_command(app),
                                       add_evaluate_command(app),      add_experiment_command(app),
-                                      add_explain_command(app),       add_analyse_command(app)};
+                                      add_explain_command(app),       add_analyse_command(app),
+                                      add_report_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

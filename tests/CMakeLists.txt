@@ -43,3 +43,6 @@ feasiflow_test(test_samples
   samples/test_part_catalog.cpp
   samples/test_cli.cpp
   samples/test_generator.cpp)
+feasiflow_test(test_reports
+  reports/test_reports.cpp)
+target_link_libraries(test_reports PRIVATE feasiflow_reports)

@@ -1,0 +1,74 @@
+// report: the batch HTML/PNG/JSON report of a set of designs.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <memory>
+
+#include "analysis/table1_experiment.h"
+#include "apps/commands.h"
+#include "apps/progress.h"
+#include "geometry/input_error.h"
+#include "reports/report.h"
+
+namespace feasiflow::apps {
+
+Command add_report_command(CLI::App& app) {
+  struct Options {
+    std::string model, data, split = "test", out, robot;
+    std::vector<std::string> assemblies;
+    bool fail_on_infeasible = false, no_counterfactuals = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("report", "Write an HTML report (index.html, summary.json, PNGs) of designs scored by a feasibility "
+                                               "model: renders, log q against δ, gradient maps, counterfactuals, plots.");
+  sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files");
+  sub->add_option("--data", o->data, "a data set instead: its --split (with ROC and Table 1 when it has train and val splits)")
+      ->check(CLI::ExistingDirectory);
+  sub->add_option("--split", o->split, "the data set split to report")->capture_default_str();
+  sub->add_option("--model", o->model, "feasibility model folder")->required();
+  sub->add_option("--out", o->out, "report folder")->required();
+  sub->add_flag("--fail-on-infeasible", o->fail_on_infeasible, "exit with code 3 when any design is predicted infeasible (for CI)");
+  sub->add_flag("--no-counterfactuals", o->no_counterfactuals, "skip the counterfactual search for infeasible designs");
+  sub->add_option("--robot", o->robot, "robot config JSON for the planner (counterfactuals)");
+  return {sub, [o] {
+            if (o->assemblies.empty() == o->data.empty()) {
+              throw geometry::InputError("report", "", "give either assembly folders or --data DIR");
+            }
+            const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+            std::vector<reports::ReportDesign> designs;
+            std::optional<analysis::Evaluation> evaluation;
+            if (!o->data.empty()) {
+              const auto manifest = samples::read_manifest(o->data);
+              const bool has_train_val = std::any_of(manifest.begin(), manifest.end(), [](const auto& r) { return r.split == "train"; }) &&
+                                         std::any_of(manifest.begin(), manifest.end(), [](const auto& r) { return r.split == "val"; });
+              auto chosen = load_split(o->data, o->split, false);
+              if (chosen.empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
+              if (has_train_val && o->split == "test") {
+                analysis::DatasetSplits splits{load_split(o->data, "train", true), load_split(o->data, "val", false), chosen};
+                evaluation = analysis::evaluate_classifiers({&model}, splits);
+              }
+              for (auto& a : chosen) designs.push_back({a.row.id, std::move(a.assembly)});
+            } else {
+              for (const auto& path : o->assemblies) {
+                geometry::Assembly a = geometry::read_assembly(path);
+                designs.push_back({a.name, std::move(a)});
+              }
+            }
+            reports::ReportOptions options;
+            options.counterfactuals = !o->no_counterfactuals;
+            if (!o->robot.empty()) options.robot = graph::read_robot_config(o->robot);
+            std::unique_ptr<Progress> progress;
+            const reports::ReportSummary s = reports::write_report(model, designs, evaluation, options, o->out, [&](std::size_t, std::size_t total) {
+              if (!progress) progress = std::make_unique<Progress>("reporting", total);
+              progress->step();
+            });
+            progress.reset();
+            std::cout << fmt::format("{} designs: {} predicted feasible, {} predicted infeasible; {:.2f} s per design\n", s.designs,
+                                     s.predicted_feasible, s.predicted_infeasible, s.seconds_per_design);
+            std::cout << "report: " << (std::filesystem::path(o->out) / "index.html").string() << "\n";
+            return o->fail_on_infeasible && s.predicted_infeasible > 0 ? 3 : 0;
+          }};
+}
+
+}  // namespace feasiflow::apps

@@ -1,0 +1,41 @@
+// The batch report: for a set of designs scored by a feasibility model, index.html (summary, then
+// one section per design), summary.json and the PNGs it links, all in one folder, self-contained
+// (relative links, no external resources, readable without a server).
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/evaluation.h"
+#include "analysis/feasibility_model.h"
+#include "geometry/assembly.h"
+#include "graph/robot_config.h"
+
+namespace feasiflow::reports {
+
+struct ReportDesign {
+  std::string id;
+  geometry::Assembly assembly;  // its label, when present, gives the class and the planner's reasons
+};
+
+struct ReportOptions {
+  bool counterfactuals = true;  // search one for each design the flow scores infeasible
+  graph::RobotConfig robot;
+  int tsne_iterations = 1000;
+};
+
+struct ReportSummary {
+  std::size_t designs = 0, predicted_feasible = 0, predicted_infeasible = 0;
+  double seconds = 0.0, seconds_per_design = 0.0;
+};
+
+// evaluation: the classifiers' scores on the same designs (e.g. from analysis::evaluate_classifiers),
+// drawn as ROC curves and Table 1 when present. progress(done, total) after each design.
+ReportSummary write_report(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs,
+                           const std::optional<analysis::Evaluation>& evaluation, const ReportOptions& options,
+                           const std::filesystem::path& folder, const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+}  // namespace feasiflow::reports
