@@ -99,6 +99,10 @@ struct Axes {
   void legend(const std::vector<std::pair<std::string, int>>& entries, bool top_right = true) {
     int y = area.y + 14;
     const int x = top_right ? area.x + area.width - 230 : area.x + 12;
+    // A white box under the entries keeps them readable over the data.
+    const cv::Rect box(x - 6, y - 12, 222, static_cast<int>(entries.size()) * 22 + 4);
+    cv::rectangle(img, box, cv::Scalar(255, 255, 255), cv::FILLED);
+    cv::rectangle(img, box, cv::Scalar(200, 200, 200), 1);
     for (const auto& [label, colour] : entries) {
       cv::rectangle(img, {x, y - 6, 18, 12}, bgr(palette(colour)), cv::FILLED);
       text(img, label, {x + 26, y}, 14);
