@@ -11,6 +11,7 @@
 #include "analysis/diagnosis.h"
 #include "analysis/gradient_map.h"
 #include "analysis/roc.h"
+#include "analysis/table1_experiment.h"
 #include "analysis/tsne.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/grace_features.h"
@@ -82,7 +83,7 @@ window.addEventListener('load', function () {
 }  // namespace
 
 ReportSummary write_report(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs,
-                           const std::optional<analysis::Evaluation>& evaluation, const ReportOptions& options,
+                           std::optional<analysis::Evaluation> evaluation, const ReportOptions& options,
                            const std::filesystem::path& folder, const std::function<void(std::size_t, std::size_t)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   if (designs.empty()) throw std::invalid_argument("report: no designs");
@@ -107,6 +108,18 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
     if (labelled[i]) both_classes[feasible[i] ? 1 : 0] = true;
   }
   const bool classes = both_classes[0] && both_classes[1];
+  if (!evaluation && classes) {
+    // Labels without a data set to fit baselines on: the flow's own row of the table and its ROC.
+    analysis::Evaluation own;
+    analysis::ClassifierScores nf{analysis::classifier_name(model), analysis::classifier_column(model), {}, model.delta, {}};
+    for (std::size_t i = 0; i < designs.size(); ++i) {
+      if (!labelled[i]) continue;
+      own.rows.push_back({designs[i].id, static_cast<int>(designs[i].assembly.parts.size()), feasible[i]});
+      nf.scores.push_back(scores[i].log_q);
+    }
+    own.classifiers.push_back(nf);
+    evaluation = own;
+  }
 
   nlohmann::json summary_designs = nlohmann::json::array();
   std::string sections;

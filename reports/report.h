@@ -33,9 +33,10 @@ struct ReportSummary {
 };
 
 // evaluation: the classifiers' scores on the same designs (e.g. from analysis::evaluate_classifiers),
-// drawn as ROC curves and Table 1 when present. progress(done, total) after each design.
+// drawn as ROC curves and Table 1; without it, designs labelled with both classes give the flow's
+// own ROC and row. progress(done, total) after each design.
 ReportSummary write_report(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs,
-                           const std::optional<analysis::Evaluation>& evaluation, const ReportOptions& options,
+                           std::optional<analysis::Evaluation> evaluation, const ReportOptions& options,
                            const std::filesystem::path& folder, const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace feasiflow::reports

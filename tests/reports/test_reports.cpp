@@ -77,6 +77,28 @@ TEST(ReportCommand, ExitCodesForCi) {
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "c" / "index.html"));
 }
 
+// Labelled designs without a data set: the flow's own ROC and Table 1 row.
+TEST(ReportCommand, LabelledDesignsGetTheFlowsRocAndRow) {
+  test::TemporaryFolder folder;
+  const std::string data = (folder.path() / "data").string();
+  ASSERT_EQ(test::run_cli({"generate", "--parts", "5", "--count", "12", "--seed", "9", "--out", data, "--quiet"}).exit_code, 0);
+  std::vector<std::string> args{"report"};
+  for (const auto& entry : std::filesystem::directory_iterator(data)) {
+    if (std::filesystem::exists(entry.path() / "assembly.json")) args.push_back(entry.path().string());
+  }
+  for (const std::string& a : std::vector<std::string>{"--model", test::source_path("samples/model").string(), "--out",
+                                                       (folder.path() / "r").string(), "--no-counterfactuals", "--quiet"}) {
+    args.push_back(a);
+  }
+  const auto r = test::run_cli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(test::read_text(folder.path() / "r" / "summary.json"));
+  ASSERT_EQ(summary["evaluation"].size(), 1u);
+  EXPECT_EQ(summary["evaluation"][0]["column"], "nf_gaussian");
+  EXPECT_TRUE(std::filesystem::exists(folder.path() / "r" / "roc.png"));
+  EXPECT_NE(test::read_text(folder.path() / "r" / "index.html").find("<table>"), std::string::npos);
+}
+
 // The report in a real browser: headless Chromium loads index.html from disk; the page's own check
 // finds every image loaded, and a screenshot of it is not blank.
 TEST(ReportCommand, EveryImageLoadsInChromium) {
