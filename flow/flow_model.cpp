@@ -142,6 +142,7 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
   m.flow = build(config);
   const torch::Tensor x_train = to_tensor(train), x_val = val.rows() > 0 ? to_tensor(val) : x_train;
   const int64_t n = x_train.size(0), batch = options.batch_size;
+  const torch::Tensor train_std = x_train.std(0, /*unbiased=*/false);
   std::unique_ptr<FusedFlowTrainer> fused_trainer;
   if (options.fused_training && config.act_norm) {
     // ActNorm initialises itself from the first batch it sees in training, through the modules.
@@ -179,7 +180,9 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
     FlowEpochReport report;
     report.epoch = epoch;
     for (int64_t begin = 0; begin < n; begin += batch) {
-      const torch::Tensor x = x_train.index_select(0, order.slice(0, begin, std::min(n, begin + batch))).contiguous();
+      torch::Tensor x = x_train.index_select(0, order.slice(0, begin, std::min(n, begin + batch)));
+      if (options.input_noise > 0) x = x + options.input_noise * train_std * torch::randn_like(x);
+      x = x.contiguous();
       double value = 0.0;
       torch::Tensor loss;
       if (fused_trainer) {
@@ -249,6 +252,7 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
                 {"learning_rate", options.learning_rate},
                 {"batch_size", options.batch_size},
                 {"trainer", options.fused_training ? "fused" : "libtorch"},
+                {"input_noise", options.input_noise},
                 {"train_vectors", train.rows()},
                 {"val_vectors", val.rows()},
                 {"history", history}};

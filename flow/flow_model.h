@@ -50,6 +50,10 @@ struct FlowTrainingOptions {
   // fused weights); false: LibTorch's autograd and optimiser for everything. The base
   // distribution is trained by LibTorch either way.
   bool fused_training = true;
+  // Gaussian noise added to each training batch, as a fraction of each coordinate's standard
+  // deviation over the training set (0: none); a regulariser against a density collapsing onto
+  // the training points.
+  double input_noise = 0.0;
   // Validation score of the validation vectors' log q (e.g. AUROC against their labels; higher
   // is better). Unset: the mean validation log-likelihood.
   std::function<double(const Eigen::VectorXd& val_log_q)> validation_score;

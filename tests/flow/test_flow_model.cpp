@@ -157,6 +157,32 @@ TEST(FlowModel, EarlyStoppingWaitsPatienceEpochs) {
   EXPECT_EQ(model.training()["best_epoch"].get<int>(), 1);
 }
 
+// Training points on a line: without noise the density collapses onto it, and points a little off
+// the line get a far lower log q than with training noise.
+TEST(FlowModel, InputNoiseKeepsTheDensityFromCollapsing) {
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd line(256, 2), off(64, 2);
+  for (int r = 0; r < 256; ++r) line(r, 0) = line(r, 1) = normal(rng);
+  for (int r = 0; r < 64; ++r) {
+    off(r, 0) = normal(rng);
+    off(r, 1) = off(r, 0) + 0.2;
+  }
+  FlowConfig config;
+  config.dim = 2;
+  config.blocks = 6;
+  config.hidden = 16;
+  flow::FlowTrainingOptions options;
+  options.epochs = 40;
+  options.patience = 40;
+  options.learning_rate = 3e-3;
+  const FlowModel sharp = FlowModel::train(line, line, config, options);
+  options.input_noise = 0.3;
+  const FlowModel smooth = FlowModel::train(line, line, config, options);
+  EXPECT_EQ(smooth.training()["input_noise"].get<double>(), 0.3);
+  EXPECT_GT(smooth.score(off).log_q.mean(), sharp.score(off).log_q.mean() + 1.0);
+}
+
 TEST(FlowModel, BadInputIsRejected) {
   const FlowConfig config = small_config("gaussian", false);
   EXPECT_THROW(FlowModel::train(Eigen::MatrixXd(0, 7), Eigen::MatrixXd(0, 7), config, {}), std::invalid_argument);
