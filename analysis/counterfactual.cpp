@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
+#include <numeric>
 #include <random>
 
 #include "analysis/gradient_map.h"
@@ -20,15 +22,19 @@ struct Evaluated {
   geometry::Assembly design;
   geometry::AssemblyGeometry geometry;
   double log_q = 0.0;
+  int components = 0;
   bool valid = false;
 };
 
+// A candidate is valid when no parts interpenetrate and the parts fall into no more groups of
+// touching parts than max_components (a move may not break the structure apart).
 Evaluated evaluate(const FeasibilityModel& model, geometry::Assembly design, geometry::SegmentedMeshCache& cache, double tolerance,
-                   int& scored) {
+                   int max_components, int& scored) {
   Evaluated e;
   e.geometry = geometry::derive_assembly_geometry(design, {}, &cache);
   e.design = std::move(design);
-  e.valid = !parts_interpenetrate(e.geometry, tolerance);
+  e.components = contact_components(e.geometry);
+  e.valid = e.components <= max_components && !parts_interpenetrate(e.geometry, tolerance);
   if (e.valid) {
     e.log_q = model.score({graph::make_grace_graph(graph::build_assembly_graph(e.geometry))}, {e.design.name})[0].log_q;
     ++scored;
@@ -50,7 +56,7 @@ Counterfactual start(const std::string& method, const FeasibilityModel& model, c
   c.method = method;
   c.delta = model.delta;
   c.planner_status = "not run";
-  current = evaluate(model, assembly, cache, options.robot.touch_tolerance_mm, c.designs_scored);
+  current = evaluate(model, assembly, cache, options.robot.touch_tolerance_mm, static_cast<int>(assembly.parts.size()), c.designs_scored);
   c.log_q_before = c.log_q_after = current.log_q;
   return c;
 }
@@ -65,6 +71,18 @@ void finish(Counterfactual& c, const Evaluated& current, Clock::time_point began
 }
 
 }  // namespace
+
+int contact_components(const geometry::AssemblyGeometry& geometry) {
+  std::vector<int> parent(geometry.parts.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const std::function<int(int)> root = [&](int i) { return parent[i] == i ? i : parent[i] = root(parent[i]); };
+  for (const auto& contact : geometry.contacts) {
+    parent[root(geometry.surface_part[contact.surface_a])] = root(geometry.surface_part[contact.surface_b]);
+  }
+  int components = 0;
+  for (std::size_t i = 0; i < parent.size(); ++i) components += root(static_cast<int>(i)) == static_cast<int>(i);
+  return components;
+}
 
 bool parts_interpenetrate(const geometry::AssemblyGeometry& geometry, double tolerance_mm) {
   geometry::SweptCollisionChecker checker(tolerance_mm);
@@ -121,7 +139,7 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
       Evaluated best;
       const Candidate* chosen = nullptr;
       for (const Candidate& cand : candidates) {
-        Evaluated e = evaluate(model, moved(current.design, cand.part, cand.t), cache, tolerance, c.designs_scored);
+        Evaluated e = evaluate(model, moved(current.design, cand.part, cand.t), cache, tolerance, current.components, c.designs_scored);
         if (e.valid && e.log_q > current.log_q && (!chosen || e.log_q > best.log_q)) {
           best = std::move(e);
           chosen = &cand;
@@ -156,7 +174,7 @@ Counterfactual random_counterfactual(const FeasibilityModel& model, const geomet
     const int d = direction(rng);
     t(d / 2) = (d % 2 ? -1.0 : 1.0) * options.grid_mm;
     const int p = part(rng);
-    Evaluated e = evaluate(model, moved(current.design, p, t), cache, options.robot.touch_tolerance_mm, c.designs_scored);
+    Evaluated e = evaluate(model, moved(current.design, p, t), cache, options.robot.touch_tolerance_mm, current.components, c.designs_scored);
     if (!e.valid) continue;
     c.moves.push_back({current.design.parts[static_cast<std::size_t>(p)].id, t});
     c.total_mm += t.norm();

@@ -1,6 +1,7 @@
 // Counterfactual search: for a design the flow scores infeasible (log q < δ), a small change of
 // part translations in the table plane that raises log q to δ or above, guided by the gradient
-// map; parts never interpenetrate. A counterfactual counts only when the planner, run on the
+// map; parts never interpenetrate and a move never splits the parts into more groups of touching
+// parts than before. A counterfactual counts only when the planner, run on the
 // re-derived geometry of the changed design, says it can be assembled. The random baseline spends
 // the same budget on random moves of random parts, asking the planner after every move.
 #pragma once
@@ -51,6 +52,9 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
 
 Counterfactual random_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
                                      geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options = {});
+
+// Groups of parts connected by contacts (1: the structure holds together).
+int contact_components(const geometry::AssemblyGeometry& geometry);
 
 // Does any part of assembly overlap another by more than the planner's touching tolerance?
 bool parts_interpenetrate(const geometry::AssemblyGeometry& geometry, double tolerance_mm);

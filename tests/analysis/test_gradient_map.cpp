@@ -110,6 +110,8 @@ TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
       EXPECT_LE(c.moves.size(), 3u);
       const geometry::AssemblyGeometry changed = geometry::derive_assembly_geometry(c.design, {}, &cache);
       EXPECT_FALSE(analysis::parts_interpenetrate(changed, options.robot.touch_tolerance_mm));
+      EXPECT_LE(analysis::contact_components(changed),
+                analysis::contact_components(geometry::derive_assembly_geometry(design, {}, &cache)));
       EXPECT_NEAR(c.log_q_after, log_q(c.design, cache), 1e-9);
       if (!random) EXPECT_GE(c.log_q_after, c.log_q_before);
       // The verdict is the planner's on the changed design.
@@ -122,6 +124,13 @@ TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
       }
     }
   }
+}
+
+TEST(Counterfactual, ContactComponents) {
+  geometry::SegmentedMeshCache cache;
+  EXPECT_EQ(analysis::contact_components(geometry::derive_assembly_geometry(sample("l_joint"), {}, &cache)), 1);
+  EXPECT_EQ(analysis::contact_components(geometry::derive_assembly_geometry(sample("floating_part"), {}, &cache)), 2);
+  EXPECT_EQ(analysis::contact_components(geometry::derive_assembly_geometry(analysis::moved(sample("l_joint"), 0, {0, -300}), {}, &cache)), 2);
 }
 
 TEST(Counterfactual, InterpenetrationIsDetected) {
