@@ -31,8 +31,6 @@ std::vector<FeatureDerivative> derivatives(const Eigen::RowVectorXd& gradient, c
   return out;
 }
 
-double log_q_of(const FeasibilityModel& model, const graph::GraceGraph& graph) { return model.score({graph}, {"design"})[0].log_q; }
-
 }  // namespace
 
 geometry::Assembly moved(const geometry::Assembly& assembly, int part, const Eigen::Vector2d& translation_mm) {

@@ -113,7 +113,9 @@ TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
       EXPECT_LE(analysis::contact_components(changed),
                 analysis::contact_components(geometry::derive_assembly_geometry(design, {}, &cache)));
       EXPECT_NEAR(c.log_q_after, log_q(c.design, cache), 1e-9);
-      if (!random) EXPECT_GE(c.log_q_after, c.log_q_before);
+      if (!random) {
+        EXPECT_GE(c.log_q_after, c.log_q_before);
+      }
       // The verdict is the planner's on the changed design.
       if (c.planner_status != "not run") {
         graph::AssemblyPlanner planner(options.robot);
