@@ -25,9 +25,12 @@ std::vector<double> as_vector(const Eigen::VectorXd& v) { return {v.data(), v.da
 std::vector<FeasibilityScore> FeasibilityModel::score(const std::vector<graph::GraceGraph>& graphs,
                                                       const std::vector<std::string>& ids) const {
   if (graphs.empty()) return {};
-  const flow::FlowScores s = flow.score(encoder.embed(graphs));
-  std::vector<FeasibilityScore> out(graphs.size());
-  for (std::size_t i = 0; i < graphs.size(); ++i) {
+  return verdicts(flow.score(encoder.embed(graphs)), ids);
+}
+
+std::vector<FeasibilityScore> FeasibilityModel::verdicts(const flow::FlowScores& s, const std::vector<std::string>& ids) const {
+  std::vector<FeasibilityScore> out(static_cast<std::size_t>(s.log_q.size()));
+  for (std::size_t i = 0; i < out.size(); ++i) {
     const auto r = static_cast<Eigen::Index>(i);
     if (!std::isfinite(s.log_q(r))) {
       throw std::runtime_error((i < ids.size() ? ids[i] : "assembly " + std::to_string(i)) + ": log q is not finite");

@@ -31,6 +31,8 @@ struct FeasibilityModel {
   // Scores graphs through embedding and flow. Throws std::runtime_error naming the id of the
   // first graph whose log q is not finite (never a silent score).
   std::vector<FeasibilityScore> score(const std::vector<graph::GraceGraph>& graphs, const std::vector<std::string>& ids) const;
+  // The same from the flow's scores of already embedded designs (ids name them in the error).
+  std::vector<FeasibilityScore> verdicts(const flow::FlowScores& scores, const std::vector<std::string>& ids) const;
   Eigen::MatrixXd embed(const std::vector<graph::GraceGraph>& graphs) const { return encoder.embed(graphs); }
 
   // Folder: model.json (δ, report, versions), encoder/ (GraceModel), flow/ (FlowModel).

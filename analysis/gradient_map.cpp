@@ -44,8 +44,8 @@ GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly
   const graph::GraceGraph graph = graph::grace_graph_of_assembly(assembly, &cache);
   GradientMap map;
   map.delta = model.delta;
-  map.score = model.score({graph}, {assembly.name})[0];
   const Eigen::MatrixXd embedding = model.encoder.embed({graph});
+  map.score = model.verdicts(model.flow.score(embedding), {assembly.name})[0];
   const Eigen::VectorXd d_log_q_d_embedding = model.flow.log_q_gradient(embedding).row(0).transpose();
   const graph::GraceFeatureGradient g = model.encoder.embedding_gradient(graph, d_log_q_d_embedding);
   const graph::FeatureNormalisation& n = model.encoder.normalisation();

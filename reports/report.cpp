@@ -91,15 +91,17 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
   geometry::SegmentedMeshCache cache;
 
   // Scores, embeddings and latents of all designs at once.
+  std::vector<geometry::AssemblyGeometry> geometries;
   std::vector<graph::GraceGraph> graphs;
   std::vector<std::string> ids;
   for (const auto& d : designs) {
-    graphs.push_back(graph::grace_graph_of_assembly(d.assembly, &cache));
+    geometries.push_back(geometry::derive_assembly_geometry(d.assembly, {}, &cache));
+    graphs.push_back(graph::make_grace_graph(graph::build_assembly_graph(geometries.back())));
     ids.push_back(d.id);
   }
-  const std::vector<analysis::FeasibilityScore> scores = model.score(graphs, ids);
   const Eigen::MatrixXd embeddings = model.embed(graphs);
   const flow::FlowScores flow_scores = model.flow.score(embeddings);
+  const std::vector<analysis::FeasibilityScore> scores = model.verdicts(flow_scores, ids);
   std::vector<bool> labelled(designs.size()), feasible(designs.size());
   bool both_classes[2] = {false, false};
   for (std::size_t i = 0; i < designs.size(); ++i) {
@@ -130,7 +132,7 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
     const analysis::FeasibilityScore& s = scores[i];
     (s.feasible ? summary.predicted_feasible : summary.predicted_infeasible)++;
     const std::string stem = "designs/" + d.id;
-    const geometry::AssemblyGeometry geometry = geometry::derive_assembly_geometry(d.assembly, {}, &cache);
+    const geometry::AssemblyGeometry& geometry = geometries[i];
     RenderOptions view;
     const Image three_quarter = render_assembly(geometry, view);
     view.view = RenderOptions::View::top;
