@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <numeric>
 #include <random>
@@ -40,6 +41,15 @@ Evaluated evaluate(const FeasibilityModel& model, geometry::Assembly design, geo
     ++scored;
   }
   return e;
+}
+
+// Each part's translation in the table plane (mm): identifies a design reached by moves.
+std::vector<Eigen::Vector2d> translations(const geometry::Assembly& design) {
+  std::vector<Eigen::Vector2d> t;
+  // Rounded to µm, so that a step there and back compares equal.
+  const auto um = [](double mm) { return std::round(mm * 1e3) / 1e3; };
+  for (const auto& p : design.parts) t.emplace_back(um(p.pose.translation().x()), um(p.pose.translation().y()));
+  return t;
 }
 
 void run_planner(Counterfactual& c, const Evaluated& e, const graph::RobotConfig& robot) {
@@ -107,56 +117,86 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
   Evaluated current;
   Counterfactual c = start("gradient", model, assembly, cache, current, options);
   const double tolerance = options.robot.touch_tolerance_mm;
-  bool planned_current = false;  // the planner has judged the current design
-  for (int move = 0; move < options.max_moves; ++move) {
-    if (current.log_q >= model.delta) {
-      run_planner(c, current, options.robot);
-      planned_current = true;
-      if (c.verified) break;
-    }
+  // Designs already visited (translations of every part), so that a step back is never taken.
+  std::vector<std::vector<Eigen::Vector2d>> visited{translations(current.design)};
+  // Unless the planner accepts a design on the way, the result is the one of highest log q (the
+  // search may pass through lower ones); moves beyond it are dropped.
+  Evaluated best = current;
+  std::size_t best_moves = 0;
+  // A design the flow already accepts may need no change at all.
+  if (current.log_q >= model.delta) run_planner(c, current, options.robot);
+  std::string best_status = c.planner_status;
+  for (int move = 0; move < options.max_moves && !c.verified; ++move) {
     const GradientMap map = gradient_map(model, current.design, cache);
-    // Candidates: each part along each axis by ± one step; ranked by the gain the gradient predicts.
-    bool accepted = false;
-    for (const double step : {options.grid_mm, options.fine_mm}) {
+    // The best by the flow's actual log q of the few unvisited candidates (each part along each
+    // axis by ± step) that the gradient predicts to gain most; none when no candidate is valid.
+    struct Step {
+      Evaluated design;
+      PartMove move;
+      bool found = false;
+    };
+    const auto best_step = [&](double step_mm) {
       struct Candidate {
         int part;
         Eigen::Vector2d t;
         double predicted;
       };
       std::vector<Candidate> candidates;
+      if (c.total_mm + step_mm > options.max_total_mm + 1e-9) return Step{};
       for (const auto& p : map.parts) {
         for (int axis = 0; axis < 2; ++axis) {
           for (const double sign : {1.0, -1.0}) {
             Eigen::Vector2d t = Eigen::Vector2d::Zero();
-            t(axis) = sign * step;
-            if (c.total_mm + step > options.max_total_mm + 1e-9) continue;
+            t(axis) = sign * step_mm;
             candidates.push_back({p.part, t, p.log_q_per_mm.dot(t)});
           }
         }
       }
       std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.predicted > b.predicted; });
-      candidates.resize(std::min<std::size_t>(candidates.size(), static_cast<std::size_t>(options.candidates)));
-      Evaluated best;
-      const Candidate* chosen = nullptr;
+      Step best;
+      int tried = 0;
       for (const Candidate& cand : candidates) {
-        Evaluated e = evaluate(model, moved(current.design, cand.part, cand.t), cache, tolerance, current.components, c.designs_scored);
-        if (e.valid && e.log_q > current.log_q && (!chosen || e.log_q > best.log_q)) {
-          best = std::move(e);
-          chosen = &cand;
+        if (tried == options.candidates) break;
+        geometry::Assembly next = moved(current.design, cand.part, cand.t);
+        if (std::find(visited.begin(), visited.end(), translations(next)) != visited.end()) continue;
+        ++tried;
+        Evaluated e = evaluate(model, std::move(next), cache, tolerance, current.components, c.designs_scored);
+        if (e.valid && (!best.found || e.log_q > best.design.log_q)) {
+          best.design = std::move(e);
+          best.move = {current.design.parts[static_cast<std::size_t>(cand.part)].id, cand.t};
+          best.found = true;
         }
       }
-      if (chosen) {
-        c.moves.push_back({current.design.parts[static_cast<std::size_t>(chosen->part)].id, chosen->t});
-        c.total_mm += chosen->t.norm();
-        current = std::move(best);
-        accepted = true;
-        planned_current = false;
-        break;
-      }
+      return best;
+    };
+    // A coarse step that raises log q, else a fine one that does; at a local maximum the best
+    // coarse step all the same, so the search spends its budget rather than stopping early.
+    Step step = best_step(options.grid_mm);
+    if (!step.found || step.design.log_q <= current.log_q) {
+      Step fine = best_step(options.fine_mm);
+      if (fine.found && (fine.design.log_q > current.log_q || !step.found)) step = std::move(fine);
     }
-    if (!accepted) break;
+    if (!step.found) break;
+    c.moves.push_back(step.move);
+    c.total_mm += step.move.translation_mm.norm();
+    current = std::move(step.design);
+    visited.push_back(translations(current.design));
+    if (current.log_q > best.log_q) {
+      best = current;
+      best_moves = c.moves.size();
+    }
+    // The planner judges every design the search moves to, as in the random baseline: log q
+    // guides, only the planner verifies.
+    run_planner(c, current, options.robot);
+    if (best_moves == c.moves.size()) best_status = c.planner_status;
   }
-  if (!c.verified && !planned_current && current.log_q >= model.delta) run_planner(c, current, options.robot);
+  if (!c.verified && best_moves < c.moves.size()) {
+    current = std::move(best);
+    c.moves.resize(best_moves);
+    c.total_mm = 0.0;
+    for (const auto& m : c.moves) c.total_mm += m.translation_mm.norm();
+    c.planner_status = best_status;  // the verdict on the design returned, not the last one seen
+  }
   finish(c, current, began);
   return c;
 }

@@ -1,9 +1,10 @@
 // Counterfactual search: for a design the flow scores infeasible (log q < δ), a small change of
-// part translations in the table plane that raises log q to δ or above, guided by the gradient
-// map; parts never interpenetrate and a move never splits the parts into more groups of touching
-// parts than before. A counterfactual counts only when the planner, run on the
-// re-derived geometry of the changed design, says it can be assembled. The random baseline spends
-// the same budget on random moves of random parts, asking the planner after every move.
+// part translations in the table plane that raises log q, guided by the gradient map; parts never
+// interpenetrate and a move never splits the parts into more groups of touching parts than before.
+// A counterfactual counts only when the planner, run on the re-derived geometry of the changed
+// design, says it can be assembled: the search asks it after every move and stops at the first
+// design it accepts. The random baseline spends the same budget (moves, displacement, planner
+// runs) on random moves of random parts.
 #pragma once
 
 #include <Eigen/Core>

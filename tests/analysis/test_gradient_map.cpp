@@ -113,6 +113,8 @@ TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
       EXPECT_LE(analysis::contact_components(changed),
                 analysis::contact_components(geometry::derive_assembly_geometry(design, {}, &cache)));
       EXPECT_NEAR(c.log_q_after, log_q(c.design, cache), 1e-9);
+      // Both ask the planner at most once per move (the gradient search once more for the design as given).
+      EXPECT_LE(c.planner_runs, static_cast<int>(options.max_moves) + (random ? 0 : 1));
       if (!random) {
         EXPECT_GE(c.log_q_after, c.log_q_before);
       }
