@@ -26,6 +26,23 @@ FusedFlow::FusedFlow(FusedFlowWeights weights) : weights_(std::move(weights)) {
     for (const FusedLinear& l : layer.mlp) max_width_ = std::max(max_width_, l.out);
   }
   for (const FusedLinear& l : weights_.acceptance) max_width_ = std::max(max_width_, l.out);
+  std::size_t size = 0;
+  for (const FusedLayer& layer : weights_.layers) {
+    for (const FusedLinear& l : layer.mlp) size += l.weight_t.size() + l.bias.size();
+  }
+  packed_.reserve(size);
+  packed_mlp_.resize(weights_.layers.size());
+  for (std::size_t i = weights_.layers.size(); i-- > 0;) {
+    for (int m = 0; m < 3; ++m) {
+      FusedLinear& l = weights_.layers[i].mlp[m];
+      PackedLinear& p = packed_mlp_[i][static_cast<std::size_t>(m)];
+      p = {l.in, l.out, packed_.size(), packed_.size() + l.weight_t.size()};
+      packed_.insert(packed_.end(), l.weight_t.begin(), l.weight_t.end());
+      packed_.insert(packed_.end(), l.bias.begin(), l.bias.end());
+      l.weight_t = {};
+      l.bias = {};
+    }
+  }
 }
 
 void FusedFlow::block(const float* x_rows, int n, float* log_q, float* base, float* log_det, float* latent) const {
@@ -39,8 +56,8 @@ void FusedFlow::block(const float* x_rows, int n, float* log_q, float* base, flo
     for (int i = 0; i < d; ++i) x[static_cast<std::size_t>(i) * B + s] = x_rows[static_cast<std::size_t>(s) * d + i];
 
   const float slope = weights_.negative_slope;
-  for (auto it = weights_.layers.rbegin(); it != weights_.layers.rend(); ++it) {
-    const FusedLayer& layer = *it;
+  for (std::size_t index = weights_.layers.size(); index-- > 0;) {
+    const FusedLayer& layer = weights_.layers[index];
     switch (layer.kind) {
       case FusedLayer::Kind::swap: {
         // Inverse of (a, b) → (b, a) with |a| = d1: the last d1 rows move to the front.
@@ -58,21 +75,33 @@ void FusedFlow::block(const float* x_rows, int n, float* log_q, float* base, flo
         break;
       case FusedLayer::Kind::affine_coupling: {
         const int d1 = layer.passive, d2 = d - d1;
-        linear(layer.mlp[0], x.data(), B, h1.data());
+        const auto mlp = [&](int m) {
+          const PackedLinear& l = packed_mlp_[index][static_cast<std::size_t>(m)];
+          return kernels::LinearView{l.in, l.out, packed_.data() + l.weight_t, packed_.data() + l.bias};
+        };
+        linear(mlp(0), x.data(), B, h1.data());
         leaky_relu(h1.data(), static_cast<std::size_t>(layer.mlp[0].out) * B, slope);
-        linear(layer.mlp[1], h1.data(), B, h2.data());
+        linear(mlp(1), h1.data(), B, h2.data());
         leaky_relu(h2.data(), static_cast<std::size_t>(layer.mlp[1].out) * B, slope);
-        linear(layer.mlp[2], h2.data(), B, p.data());
+        linear(mlp(2), h2.data(), B, p.data());
+        // Rows i of shift, raw log-scale and the active half are contiguous over (i, b): one flat
+        // loop each, so that even a single sample vectorises (exp included).
         const float c = layer.scale_clamp, inv_c = c > 0.0f ? 1.0f / c : 0.0f;
-        for (int i = 0; i < d2; ++i) {
-          const float* shift = p.data() + static_cast<std::size_t>(i) * B;
-          float* raw = p.data() + static_cast<std::size_t>(d2 + i) * B;
-          float* row = x.data() + static_cast<std::size_t>(d1 + i) * B;
-          if (c > 0.0f) {
-            for (int b = 0; b < B; ++b) raw[b] = c * std::tanh(raw[b] * inv_c);
-          }
-          for (int b = 0; b < B; ++b) row[b] = (row[b] - shift[b]) * std::exp(-raw[b]);
-          for (int b = 0; b < B; ++b) ld[b] -= raw[b];
+        const std::size_t count = static_cast<std::size_t>(d2) * B;
+        const float* shift = p.data();
+        float* raw = p.data() + count;
+        float* active = x.data() + static_cast<std::size_t>(d1) * B;
+        if (c > 0.0f) {
+          for (std::size_t j = 0; j < count; ++j) raw[j] = c * std::tanh(raw[j] * inv_c);
+        }
+        for (std::size_t j = 0; j < count; ++j) active[j] = (active[j] - shift[j]) * std::exp(-raw[j]);
+        if (B == 1) {
+          float sum = 0.0f;
+          for (std::size_t j = 0; j < count; ++j) sum += raw[j];
+          ld[0] -= sum;
+        } else {
+          for (int i = 0; i < d2; ++i)
+            for (int b = 0; b < B; ++b) ld[b] -= raw[static_cast<std::size_t>(i) * B + b];
         }
         break;
       }

@@ -5,6 +5,8 @@
 // as the modules in normalizing_flow.h (float32 rounding aside).
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -52,8 +54,18 @@ class FusedFlow {
 
  private:
   void block(const float* x, int n, float* log_q, float* base, float* log_det, float* latent) const;
-  FusedFlowWeights weights_;
+  FusedFlowWeights weights_;  // the coupling MLPs' weights moved into packed_
   int max_width_ = 0;  // widest layer, for the scratch buffers
+  // The coupling MLPs' weights in one buffer, in the order block() reads them (the inverse runs
+  // the layers last to first). A deep flow streams tens of MB of weights per sample; one
+  // ascending stream keeps the hardware prefetcher ahead, where separately allocated matrices
+  // restart it at each one (measured: about a quarter of a single sample's time).
+  struct PackedLinear {
+    int in = 0, out = 0;
+    std::size_t weight_t = 0, bias = 0;  // offsets into packed_
+  };
+  std::vector<float> packed_;
+  std::vector<std::array<PackedLinear, 3>> packed_mlp_;  // one per layer of weights_.layers
 };
 
 // Maximum-likelihood training of the layers on the fused weights: a forward pass that keeps the

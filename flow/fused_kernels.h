@@ -15,10 +15,19 @@ constexpr int kLanes = 16;
 // kLanes floats as one vector (GCC vector extension: one AVX-512 register, or two AVX ones).
 typedef float Lanes __attribute__((vector_size(kLanes * sizeof(float))));
 
+// A linear map's weights wherever they are stored (FusedLinear, or FusedFlow's packed copy).
+struct LinearView {
+  int in = 0, out = 0;
+  const float* weight_t = nullptr;  // row-major [in, out]
+  const float* bias = nullptr;      // [out]
+};
+
+inline LinearView view(const FusedLinear& l) { return {l.in, l.out, l.weight_t.data(), l.bias.data()}; }
+
 // R output rows of y = W x + b over a batch of B (multiple of kLanes) columns, feature-major:
 // R accumulator vectors per kLanes columns, each input row loaded once for all R outputs.
 template <int R>
-inline void linear_rows(const FusedLinear& l, int o, const float* x, int B, float* y) {
+inline void linear_rows(const LinearView& l, int o, const float* x, int B, float* y) {
   const int K = l.in, O = l.out;
   for (int b0 = 0; b0 < B; b0 += kLanes) {
     Lanes acc[R];
@@ -26,7 +35,7 @@ inline void linear_rows(const FusedLinear& l, int o, const float* x, int B, floa
     for (int k = 0; k < K; ++k) {
       Lanes xk;
       std::memcpy(&xk, x + static_cast<std::size_t>(k) * B + b0, sizeof(Lanes));
-      const float* w = l.weight_t.data() + static_cast<std::size_t>(k) * O + o;
+      const float* w = l.weight_t + static_cast<std::size_t>(k) * O + o;
       for (int r = 0; r < R; ++r) acc[r] += w[r] * xk;
     }
     for (int r = 0; r < R; ++r) std::memcpy(y + static_cast<std::size_t>(o + r) * B + b0, &acc[r], sizeof(Lanes));
@@ -35,11 +44,11 @@ inline void linear_rows(const FusedLinear& l, int o, const float* x, int B, floa
 
 // y = W x + b for a batch of B columns, feature-major ([in][B] → [out][B]); B == 1 sums the
 // columns of W scaled by x (contiguous in W's transposed storage).
-inline void linear(const FusedLinear& l, const float* x, int B, float* y) {
+inline void linear(const LinearView& l, const float* x, int B, float* y) {
   if (B == 1) {
-    std::copy(l.bias.begin(), l.bias.end(), y);
+    std::copy(l.bias, l.bias + l.out, y);
     for (int k = 0; k < l.in; ++k) {
-      const float* w = l.weight_t.data() + static_cast<std::size_t>(k) * l.out;
+      const float* w = l.weight_t + static_cast<std::size_t>(k) * l.out;
       const float xk = x[k];
       for (int o = 0; o < l.out; ++o) y[o] += w[o] * xk;
     }
@@ -49,6 +58,8 @@ inline void linear(const FusedLinear& l, const float* x, int B, float* y) {
   for (; o + 8 <= l.out; o += 8) linear_rows<8>(l, o, x, B, y);
   for (; o < l.out; ++o) linear_rows<1>(l, o, x, B, y);
 }
+
+inline void linear(const FusedLinear& l, const float* x, int B, float* y) { linear(view(l), x, B, y); }
 
 inline void leaky_relu(float* v, std::size_t n, float slope) {
   for (std::size_t i = 0; i < n; ++i) v[i] = v[i] > 0.0f ? v[i] : slope * v[i];
