@@ -14,3 +14,7 @@ target_link_libraries(bench_flow PRIVATE feasiflow_flow feasiflow_graph)
 add_executable(bench_analysis bench_analysis.cpp)
 target_link_libraries(bench_analysis PRIVATE feasiflow_analysis)
 target_compile_definitions(bench_analysis PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_embedding_probe bench_embedding_probe.cpp)
+target_link_libraries(bench_embedding_probe PRIVATE feasiflow_analysis opencv_core opencv_ml)
+target_include_directories(bench_embedding_probe SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
