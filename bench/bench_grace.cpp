@@ -5,6 +5,7 @@
 //    assemblies with a prediction) and |P ∩ S| / |S|, averaged;
 //  - embedding throughput, from assembly.json to embedding (geometry, graph, network).
 // Usage: bench_grace [COUNT5 COUNT6 EPOCHS]   (defaults: 600 300 10; the paper's size is 6036 2865)
+//        bench_grace --model GRACE_MODEL DATA   (a trained model on an existing data set: no training)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -30,19 +31,8 @@ std::vector<graph::GraceTrainingAssembly> feasible(const std::vector<samples::Lo
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  graph::configure_process_for_torch();
-  const int count5 = argc > 3 ? std::stoi(argv[1]) : 600, count6 = argc > 3 ? std::stoi(argv[2]) : 300;
-  const int epochs = argc > 3 ? std::stoi(argv[3]) : 10;
-  const std::filesystem::path folder = std::filesystem::temp_directory_path() / "feasiflow-bench-grace";
-  std::filesystem::remove_all(folder);
-  samples::DatasetOptions options;
-  options.counts = {count5, count6};
-  samples::generate_dataset(options, folder);
-
-  const auto train = feasible(samples::load_assemblies(folder, "train", true));
-  const auto val = feasible(samples::load_assemblies(folder, "val", true));
-  const auto test = feasible(samples::load_assemblies(folder, "test", true));
+graph::GraceModel train_model(const std::vector<graph::GraceTrainingAssembly>& train, const std::vector<graph::GraceTrainingAssembly>& val,
+                              int epochs) {
   graph::GraceTrainingOptions training;
   training.epochs = epochs;
   std::vector<double> epoch_seconds;
@@ -51,12 +41,38 @@ int main(int argc, char** argv) {
     std::printf("  epoch %d: train loss %.4f, val step accuracy %.4f, %.1f s\n", r.epoch, r.train_loss, r.val_step_accuracy, r.seconds);
     std::fflush(stdout);
   };
-  std::printf("data set %d + %d designs: %zu train, %zu val, %zu test feasible assemblies\n", count5, count6, train.size(),
-              val.size(), test.size());
-  const graph::GraceModel model = graph::GraceModel::train(train, val, training);
+  graph::GraceModel model = graph::GraceModel::train(train, val, training);
   std::sort(epoch_seconds.begin(), epoch_seconds.end());
   std::printf("training: %.1f s per epoch (median of %zu), best val step accuracy %.4f\n", epoch_seconds[epoch_seconds.size() / 2],
               epoch_seconds.size(), model.step_accuracy(val));
+  return model;
+}
+
+int main(int argc, char** argv) {
+  graph::configure_process_for_torch();
+  const bool trained = argc == 4 && std::string(argv[1]) == "--model";
+  const int count5 = !trained && argc > 3 ? std::stoi(argv[1]) : 600, count6 = !trained && argc > 3 ? std::stoi(argv[2]) : 300;
+  const int epochs = !trained && argc > 3 ? std::stoi(argv[3]) : 10;
+  const std::filesystem::path folder =
+      trained ? std::filesystem::path(argv[3]) : std::filesystem::temp_directory_path() / "feasiflow-bench-grace";
+  if (!trained) {
+    std::filesystem::remove_all(folder);
+    samples::DatasetOptions options;
+    options.counts = {count5, count6};
+    samples::generate_dataset(options, folder);
+  }
+
+  const auto train = feasible(samples::load_assemblies(folder, "train", true));
+  const auto val = feasible(samples::load_assemblies(folder, "val", true));
+  const auto test = feasible(samples::load_assemblies(folder, "test", true));
+  std::printf("data set %s: %zu train, %zu val, %zu test feasible assemblies\n", folder.c_str(), train.size(), val.size(), test.size());
+  graph::GraceModel model;
+  if (trained) {
+    model = graph::GraceModel::load(argv[2]);
+    std::printf("model %s: val step accuracy %.4f\n", argv[2], model.step_accuracy(val));
+  } else {
+    model = train_model(train, val, epochs);
+  }
 
   double precision = 0, recall = 0;
   int with_prediction = 0;
@@ -85,6 +101,6 @@ int main(int argc, char** argv) {
   const double embed_s = seconds_since(embed_start);
   std::printf("embedding %zu assemblies: %.0f per second from assembly.json (geometry and graph %.1f s, network %.1f s)\n",
               graphs.size(), static_cast<double>(graphs.size()) / (load_s + embed_s), load_s, embed_s);
-  std::filesystem::remove_all(folder);
+  if (!trained) std::filesystem::remove_all(folder);
   return 0;
 }
