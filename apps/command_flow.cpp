@@ -153,7 +153,7 @@ Command add_evaluate_command(CLI::App& app) {
 Command add_experiment_command(CLI::App& app) {
   struct Options {
     std::string out;
-    bool small = false;
+    bool small = false, edge_messages = false;
     std::vector<int> counts, gaussian_layers, resampled_layers;
     int grace_epochs = 0, flow_epochs = 0, threads = 0;
     double flow_lr = 0.0;
@@ -169,6 +169,7 @@ Command add_experiment_command(CLI::App& app) {
   table1->add_option("--gaussian-layers", o->gaussian_layers, "layer counts to try with the Gaussian base")->delimiter(',');
   table1->add_option("--resampled-layers", o->resampled_layers, "layer counts to try with the resampled base")->delimiter(',');
   table1->add_option("--grace-epochs", o->grace_epochs, "most GRACE epochs")->check(CLI::PositiveNumber);
+  table1->add_flag("--edge-messages", o->edge_messages, "GRACE with edge features in the surface layers' messages (train-grace)");
   table1->add_option("--flow-epochs", o->flow_epochs, "most epochs per flow")->check(CLI::PositiveNumber);
   table1->add_option("--flow-lr", o->flow_lr, "flow learning rate")->check(CLI::PositiveNumber);
   table1->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::NonNegativeNumber);
@@ -183,6 +184,7 @@ Command add_experiment_command(CLI::App& app) {
             if (!o->gaussian_layers.empty()) options.gaussian_layers = o->gaussian_layers;
             if (!o->resampled_layers.empty()) options.resampled_layers = o->resampled_layers;
             if (o->grace_epochs) options.grace.epochs = o->grace_epochs;
+            options.grace.edge_messages = o->edge_messages;
             if (o->flow_epochs) options.flow_training.epochs = o->flow_epochs;
             if (o->flow_lr > 0) options.flow_training.learning_rate = o->flow_lr;
             options.dataset.threads = options.grace.threads = options.flow_training.threads = o->threads;

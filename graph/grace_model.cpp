@@ -128,7 +128,7 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
   torch::manual_seed(options.seed);
   GraceModel model;
   Impl& m = *model.impl_;
-  m.config = {options.hidden, options.surface_layers, options.negative_slope};
+  m.config = {options.hidden, options.surface_layers, options.negative_slope, options.edge_messages};
   m.threshold = options.threshold;
   std::vector<GraceGraph> raw;
   for (const auto& a : train) raw.push_back(a.graph);
@@ -207,7 +207,8 @@ void GraceModel::save(const std::filesystem::path& folder) const {
   const nlohmann::json doc = {{"format", kFormat},
                               {"format_version", kFormatVersion},
                               {"config", {{"hidden", impl_->config.hidden}, {"surface_layers", impl_->config.surface_layers},
-                                          {"negative_slope", impl_->config.negative_slope}}},
+                                          {"negative_slope", impl_->config.negative_slope},
+                                          {"edge_messages", impl_->config.edge_messages}}},
                               {"features", {{"surface", grace_surface_feature_names()}, {"part", grace_part_feature_names()},
                                             {"edge", grace_edge_feature_names()}}},
                               {"normalisation", normalisation_to_json(impl_->normalisation)},
@@ -231,8 +232,9 @@ GraceModel GraceModel::load(const std::filesystem::path& folder) {
   GraceModel model;
   Impl& m = *model.impl_;
   try {
+    // Models written before edge messages existed have none.
     m.config = {doc.at("config").at("hidden").get<int64_t>(), doc.at("config").at("surface_layers").get<int64_t>(),
-                doc.at("config").at("negative_slope").get<double>()};
+                doc.at("config").at("negative_slope").get<double>(), doc.at("config").value("edge_messages", false)};
     m.normalisation = normalisation_from_json(doc.at("normalisation"));
     m.threshold = doc.at("threshold").get<double>();
     m.training = doc.value("training", nlohmann::json());

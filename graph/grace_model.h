@@ -35,6 +35,7 @@ struct GraceTrainingOptions {
   int hidden = 94;
   int surface_layers = 3;
   double negative_slope = 0.15;
+  bool edge_messages = false;     // edge features in the surface layers' messages too (grace_network.h)
   int epochs = 100;
   int patience = 10;              // early stopping on validation step accuracy
   int batch_size = 256;           // states per step

@@ -80,11 +80,15 @@ GraceBatch make_batch(const std::vector<const GraceGraph*>& graphs, const std::v
   return b;
 }
 
-GATv2ConvImpl::GATv2ConvImpl(int64_t in_source, int64_t in_target, int64_t out, int64_t edge_dim, double slope, bool is_bipartite)
+GATv2ConvImpl::GATv2ConvImpl(int64_t in_source, int64_t in_target, int64_t out, int64_t edge_dim, double slope, bool is_bipartite,
+                             bool edge_messages)
     : negative_slope(slope), bipartite(is_bipartite) {
   lin_source = register_module("lin_source", torch::nn::Linear(torch::nn::LinearOptions(in_source, out).bias(false)));
   lin_target = register_module("lin_target", torch::nn::Linear(torch::nn::LinearOptions(in_target, out).bias(false)));
   if (edge_dim > 0) lin_edge = register_module("lin_edge", torch::nn::Linear(torch::nn::LinearOptions(edge_dim, out).bias(false)));
+  if (edge_dim > 0 && edge_messages) {
+    lin_edge_message = register_module("lin_edge_message", torch::nn::Linear(torch::nn::LinearOptions(edge_dim, out).bias(false)));
+  }
   if (bipartite) lin_root = register_module("lin_root", torch::nn::Linear(torch::nn::LinearOptions(in_target, out).bias(false)));
   attention = register_parameter("attention", torch::empty({out}));
   torch::nn::init::normal_(attention, 0.0, 1.0 / std::sqrt(static_cast<double>(out)));
@@ -108,8 +112,9 @@ torch::Tensor GATv2ConvImpl::forward(const torch::Tensor& x_source, const torch:
   const torch::Tensor score = torch::leaky_relu(e, negative_slope).matmul(attention);
   const torch::Tensor alpha = segment_softmax(score, target, n_targets);
   last_attention = alpha.detach();
-  torch::Tensor out = torch::zeros({n_targets, h_source.size(1)}, h_source.options())
-                          .index_add(0, target, alpha.unsqueeze(1) * h_source.index_select(0, source));
+  torch::Tensor message = h_source.index_select(0, source);
+  if (lin_edge_message && attr.defined()) message = message + lin_edge_message(attr);
+  torch::Tensor out = torch::zeros({n_targets, h_source.size(1)}, h_source.options()).index_add(0, target, alpha.unsqueeze(1) * message);
   if (lin_root) out = out + lin_root(x_target);
   return out + bias;
 }
@@ -132,7 +137,7 @@ GraceEncoderImpl::GraceEncoderImpl(const GraceConfig& c) : config(c) {
   const auto fe = static_cast<int64_t>(grace_edge_feature_names().size());
   for (int64_t l = 0; l < c.surface_layers; ++l) {
     const int64_t in = l == 0 ? fs : c.hidden;
-    surface_convs.push_back(register_module("surface_conv" + std::to_string(l), GATv2Conv(in, in, c.hidden, fe, c.negative_slope, false)));
+    surface_convs.push_back(register_module("surface_conv" + std::to_string(l), GATv2Conv(in, in, c.hidden, fe, c.negative_slope, false, c.edge_messages)));
     surface_norms.push_back(register_module("surface_norm" + std::to_string(l), GraphInstanceNorm(c.hidden)));
   }
   part_conv = register_module("part_conv", GATv2Conv(c.surface_layers > 0 ? c.hidden : fs, fp, c.hidden, 0, c.negative_slope, true));

@@ -30,18 +30,22 @@ GraceBatch make_batch(const std::vector<const GraceGraph*>& graphs, const std::v
 // GATv2 (Brody et al.) with edge features: for each edge j → i,
 //   e_ij = aᵀ LeakyReLU(W_s x_j + W_t x_i + W_e a_ij),  α_ij = softmax over the edges into i,
 //   out_i = Σ_j α_ij W_s x_j + b.
+// With edge messages (an extension; off in the reference network) the edge features also enter
+// what is summed: out_i = Σ_j α_ij (W_s x_j + W_m a_ij) + b. Without them distances and contact
+// areas reach a surface's state only through the attention weights.
 // Homogeneous use adds a self-loop per node whose edge feature is the mean of its incoming ones.
 // Bipartite use (source and target node sets differ) adds no self-loops but a root term W_r x_i,
 // so the target's own features (the placed flag) reach its output.
 struct GATv2ConvImpl : torch::nn::Module {
-  GATv2ConvImpl(int64_t in_source, int64_t in_target, int64_t out, int64_t edge_dim, double negative_slope, bool bipartite);
+  GATv2ConvImpl(int64_t in_source, int64_t in_target, int64_t out, int64_t edge_dim, double negative_slope, bool bipartite,
+                bool edge_messages = false);
   // x_source [Ns, in_source], x_target [Nt, in_target], edge_index [2, E], edge_attr [E, edge_dim] or undefined.
   torch::Tensor forward(const torch::Tensor& x_source, const torch::Tensor& x_target, const torch::Tensor& edge_index,
                         const torch::Tensor& edge_attr);
   // The attention weights of the last forward call, one per edge (self-loops last).
   torch::Tensor last_attention;
 
-  torch::nn::Linear lin_source{nullptr}, lin_target{nullptr}, lin_edge{nullptr}, lin_root{nullptr};
+  torch::nn::Linear lin_source{nullptr}, lin_target{nullptr}, lin_edge{nullptr}, lin_root{nullptr}, lin_edge_message{nullptr};
   torch::Tensor attention, bias;
   double negative_slope;
   bool bipartite;
@@ -61,6 +65,7 @@ struct GraceConfig {
   int64_t hidden = 94;
   int64_t surface_layers = 3;
   double negative_slope = 0.15;
+  bool edge_messages = false;  // surface layers: edge features in the messages too (GATv2ConvImpl)
 };
 
 struct GraceOutput {

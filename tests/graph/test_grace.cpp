@@ -16,9 +16,10 @@ namespace {
 
 using graph::GATv2Conv;
 
-GATv2Conv hand_layer(double target_weight) {
-  GATv2Conv conv(1, 1, 1, 1, 0.15, false);
+GATv2Conv hand_layer(double target_weight, bool edge_messages = false) {
+  GATv2Conv conv(1, 1, 1, 1, 0.15, false, edge_messages);
   torch::NoGradGuard no_grad;
+  if (edge_messages) conv->lin_edge_message->weight.fill_(1.0);
   conv->lin_source->weight.fill_(1.0);
   conv->lin_target->weight.fill_(target_weight);
   conv->lin_edge->weight.fill_(1.0);
@@ -51,6 +52,21 @@ TEST(GATv2, MatchesValuesWorkedOutByHand) {
     EXPECT_NEAR(alpha[2].item<double>(), 1.0, 1e-6);
     EXPECT_NEAR(alpha[1].item<double>(), std::exp(s1) / z, 1e-6);
   }
+}
+
+// The same graph with edge messages (W_m = 1): each summed term is x_j + a_ij, the attention as
+// before; nodes 0 and 1 have no incoming edges, so their self-loops carry 0.
+TEST(GATv2, EdgeMessagesMatchValuesWorkedOutByHand) {
+  GATv2Conv conv = hand_layer(1.0, true);
+  const torch::Tensor x = torch::tensor({1.0F, 2.0F, 3.0F}).unsqueeze(1);
+  const torch::Tensor edges = torch::tensor({0, 1, 2, 2}, torch::kInt64).view({2, 2});
+  const torch::Tensor attr = torch::tensor({1.0F, 2.0F}).unsqueeze(1);
+  const torch::Tensor out = conv(x, x, edges, attr);
+  const double s0 = leaky(1 + 3 + 1), s1 = leaky(2 + 3 + 2), s2 = leaky(3 + 3 + 1.5);
+  const double z = std::exp(s0) + std::exp(s1) + std::exp(s2);
+  EXPECT_NEAR(out[2][0].item<double>(), (std::exp(s0) * (1 + 1) + std::exp(s1) * (2 + 2) + std::exp(s2) * (3 + 1.5)) / z, 1e-5);
+  EXPECT_NEAR(out[0][0].item<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(out[1][0].item<double>(), 2.0, 1e-6);
 }
 
 geometry::AssemblyGeometry sample_geometry(const std::string& name) {
@@ -89,15 +105,18 @@ graph::GraceBatch double_batch(const std::vector<const graph::GraceGraph*>& grap
 }
 
 TEST(GATv2, GradientsMatchFiniteDifferences) {
-  torch::manual_seed(3);
-  GATv2Conv conv(4, 4, 5, 2, 0.15, false);
-  conv->to(torch::kFloat64);
-  const torch::Tensor x = torch::randn({6, 4}, torch::kFloat64);
-  const torch::Tensor edges = torch::tensor({0, 1, 2, 3, 4, 5, 1, 2, 3, 0, 0, 4, 1, 3, 5, 2, 3, 0}, torch::kInt64).view({2, 9});
-  const torch::Tensor attr = torch::randn({9, 2}, torch::kFloat64);
-  const torch::Tensor weights = torch::randn({6, 5}, torch::kFloat64);
-  expect_gradient_matches([&](const torch::Tensor& v) { return (conv(v, v, edges, attr) * weights).sum(); }, x);
-  expect_gradient_matches([&](const torch::Tensor& a) { return (conv(x, x, edges, a) * weights).sum(); }, attr);
+  for (const bool edge_messages : {false, true}) {
+    SCOPED_TRACE(edge_messages ? "edge messages" : "attention only");
+    torch::manual_seed(3);
+    GATv2Conv conv(4, 4, 5, 2, 0.15, false, edge_messages);
+    conv->to(torch::kFloat64);
+    const torch::Tensor x = torch::randn({6, 4}, torch::kFloat64);
+    const torch::Tensor edges = torch::tensor({0, 1, 2, 3, 4, 5, 1, 2, 3, 0, 0, 4, 1, 3, 5, 2, 3, 0}, torch::kInt64).view({2, 9});
+    const torch::Tensor attr = torch::randn({9, 2}, torch::kFloat64);
+    const torch::Tensor weights = torch::randn({6, 5}, torch::kFloat64);
+    expect_gradient_matches([&](const torch::Tensor& v) { return (conv(v, v, edges, attr) * weights).sum(); }, x);
+    expect_gradient_matches([&](const torch::Tensor& a) { return (conv(x, x, edges, a) * weights).sum(); }, attr);
+  }
 }
 
 // Through the whole encoder, from the continuous input features to the assembly embedding.
@@ -212,6 +231,29 @@ TEST(GraceModel, TrainingDrivesTheLossDown) {
   options.on_epoch = [&](const graph::GraceEpochReport& r) { losses.push_back(r.train_loss); };
   const graph::GraceModel model = graph::GraceModel::train(train, val, options);
   EXPECT_LT(losses.back(), losses.front());
+}
+
+TEST(GraceModel, EdgeMessagesRoundTrip) {
+  test::TemporaryFolder folder;
+  const auto few = generated(folder, 2, 100);
+  graph::GraceTrainingOptions options;
+  options.hidden = 8;
+  options.epochs = 2;
+  options.edge_messages = true;
+  const graph::GraceModel model = graph::GraceModel::train(few, {}, options);
+  model.save(folder.path() / "model");
+  EXPECT_TRUE(nlohmann::json::parse(test::read_text(folder.path() / "model/model.json"))["config"]["edge_messages"].get<bool>());
+  std::vector<graph::GraceGraph> graphs;
+  for (const auto& a : few) graphs.push_back(a.graph);
+  EXPECT_EQ(model.embed(graphs), graph::GraceModel::load(folder.path() / "model").embed(graphs));
+  // A model.json that asks for edge messages over weights without them is an error, never a
+  // network with freshly initialised weights.
+  options.edge_messages = false;
+  graph::GraceModel::train(few, {}, options).save(folder.path() / "plain");
+  auto doc = nlohmann::json::parse(test::read_text(folder.path() / "plain/model.json"));
+  doc["config"]["edge_messages"] = true;
+  test::write_text(folder.path() / "plain/model.json", doc.dump());
+  EXPECT_THROW(graph::GraceModel::load(folder.path() / "plain"), geometry::InputError);
 }
 
 TEST(GraceModel, LoadRejectsAModelOfOtherFeatures) {
