@@ -1,5 +1,7 @@
 #include "analysis/feasibility_model.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -64,6 +66,12 @@ FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
   return model;
 }
 
+std::string to_string(const LayerCandidate& c) {
+  if (!c.failure.empty()) return fmt::format("{} layers: not trained ({}; {:.0f} s)", c.blocks, c.failure, c.seconds);
+  return fmt::format("{} layers: val AUROC {:.4f} (best epoch {}, {:.0f} s{})", c.blocks, c.val_auroc, c.best_epoch, c.seconds,
+                     c.diverged_epoch ? fmt::format("; training diverged in epoch {} and stopped", c.diverged_epoch) : "");
+}
+
 FeasibilityModel train_feasibility_model(graph::GraceModel encoder, const Eigen::MatrixXd& train, const Eigen::MatrixXd& val,
                                          const std::vector<bool>& val_feasible, flow::FlowConfig config,
                                          const std::vector<int>& layers, flow::FlowTrainingOptions options,
@@ -78,16 +86,31 @@ FeasibilityModel train_feasibility_model(graph::GraceModel encoder, const Eigen:
   for (int blocks : layers) {
     config.blocks = blocks;
     const auto start = std::chrono::steady_clock::now();
-    flow::FlowModel candidate = flow::FlowModel::train(train, val, config, options);
-    LayerCandidate c{blocks, candidate.training()["val_score"].get<double>(), candidate.training()["best_epoch"].get<int>(),
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
-    search.push_back({{"blocks", c.blocks}, {"val_auroc", c.val_auroc}, {"best_epoch", c.best_epoch}, {"seconds", c.seconds}});
+    LayerCandidate c;
+    c.blocks = blocks;
+    flow::FlowModel candidate;
+    try {
+      candidate = flow::FlowModel::train(train, val, config, options);
+      c.val_auroc = candidate.training()["val_score"].get<double>();
+      c.best_epoch = candidate.training()["best_epoch"].get<int>();
+      c.diverged_epoch = candidate.training().value("diverged_in_epoch", nlohmann::json()).is_number()
+                             ? candidate.training()["diverged_in_epoch"].get<int>()
+                             : 0;
+    } catch (const std::runtime_error& e) {
+      c.failure = e.what();
+    }
+    c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    search.push_back(c.failure.empty() ? nlohmann::json{{"blocks", c.blocks}, {"val_auroc", c.val_auroc}, {"best_epoch", c.best_epoch},
+                                                        {"diverged_in_epoch", c.diverged_epoch ? nlohmann::json(c.diverged_epoch) : nlohmann::json()},
+                                                        {"seconds", c.seconds}}
+                                       : nlohmann::json{{"blocks", c.blocks}, {"failure", c.failure}, {"seconds", c.seconds}});
     if (on_candidate) on_candidate(c);
-    if (c.val_auroc > best_auroc) {
+    if (c.failure.empty() && c.val_auroc > best_auroc) {
       best_auroc = c.val_auroc;
       best.flow = std::move(candidate);
     }
   }
+  if (best_auroc < 0.0) throw std::runtime_error("no flow could be trained at any layer count: " + search.dump());
   const std::vector<double> val_log_q = as_vector(best.flow.score(val).log_q);
   const ThresholdChoice youden = youden_threshold(val_log_q, val_feasible);
   const ThresholdChoice at_5 = threshold_at_false_positive_rate(val_log_q, val_feasible, 0.05);

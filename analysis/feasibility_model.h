@@ -45,11 +45,18 @@ struct LayerCandidate {
   double val_auroc = 0.0;
   int best_epoch = 0;
   double seconds = 0.0;
+  int diverged_epoch = 0;  // training stopped there, every step non-finite (0: it did not)
+  std::string failure;     // why no flow of this size could be trained (empty: one was)
 };
+
+// "749 layers: val AUROC 0.6520 (best epoch 12, 300 s)", with the divergence or failure if any.
+std::string to_string(const LayerCandidate& candidate);
 
 // Trains one flow per entry of layers (coupling blocks) on the training embeddings with early
 // stopping on validation AUROC, keeps the best, and sets δ by Youden's J on the validation set
-// (the report also holds the TPR at 5 % FPR). on_candidate is called after each flow.
+// (the report also holds the TPR at 5 % FPR). on_candidate is called after each flow. A layer count
+// whose training fails (diverged before any finite validation epoch) is reported and skipped;
+// std::runtime_error when every one fails.
 FeasibilityModel train_feasibility_model(graph::GraceModel encoder, const Eigen::MatrixXd& train, const Eigen::MatrixXd& val,
                                          const std::vector<bool>& val_feasible, flow::FlowConfig config,
                                          const std::vector<int>& layers, flow::FlowTrainingOptions options,

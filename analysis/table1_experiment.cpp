@@ -146,10 +146,8 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     config.base = base;
     stage = std::chrono::steady_clock::now();
     FeasibilityModel m = train_feasibility_model(graph::GraceModel::load(out / "grace"), train_embeddings, val_embeddings, val_labels,
-                                                 config, layers, options.flow_training, [&](const LayerCandidate& c) {
-                                                   log(fmt::format("  {} layers: val AUROC {:.3f} (epoch {}, {:.0f} s)", c.blocks,
-                                                                   c.val_auroc, c.best_epoch, c.seconds));
-                                                 });
+                                                 config, layers, options.flow_training,
+                                                 [&](const LayerCandidate& c) { log("  " + to_string(c)); });
     run["nf_" + base + "_seconds"] = seconds_since(stage);
     m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", (out / "data").string()}};
     m.save(out / ("nf_" + base));

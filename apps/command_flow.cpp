@@ -75,9 +75,7 @@ Command add_train_flow_command(CLI::App& app) {
             log_flow_epochs(o->training);
             analysis::FeasibilityModel model = analysis::train_feasibility_model(
                 std::move(encoder), train_embeddings, val_embeddings, val_labels, o->config, o->layers, o->training,
-                [](const analysis::LayerCandidate& c) {
-                  spdlog::info("{} layers: val AUROC {:.4f} (best epoch {}, {:.0f} s)", c.blocks, c.val_auroc, c.best_epoch, c.seconds);
-                });
+                [](const analysis::LayerCandidate& c) { spdlog::info("{}", analysis::to_string(c)); });
             model.report["provenance"] = {{"data", o->data}, {"encoder", o->encoder}};
             model.save(o->out);
             spdlog::info("kept {} layers (val AUROC {:.4f}); δ = {:.3f} (Youden: val TPR {:.3f}, FPR {:.3f}); wrote {}",

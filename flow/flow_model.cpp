@@ -70,6 +70,17 @@ NormalizingFlow build(const FlowConfig& c) {
   return make_real_nvp(c.dim, c.blocks, c.hidden, c.act_norm, c.scale_clamp, base);
 }
 
+// Whether every gradient the optimiser holds is finite (one reduction, one read back).
+bool gradients_are_finite(const torch::optim::Optimizer& optimiser) {
+  std::vector<torch::Tensor> finite;
+  for (const auto& group : optimiser.param_groups()) {
+    for (const auto& p : group.params()) {
+      if (p.grad().defined()) finite.push_back(torch::isfinite(p.grad()).all());
+    }
+  }
+  return finite.empty() || torch::stack(finite).all().item<bool>();
+}
+
 void check_input(const Eigen::MatrixXd& x, int dim, const char* what) {
   if (x.cols() != dim) {
     throw std::invalid_argument(std::string("flow: ") + what + " has " + std::to_string(x.cols()) + " columns, the flow models " +
@@ -169,7 +180,7 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
 
   std::stringstream best_weights;
   double best_score = -std::numeric_limits<double>::infinity();
-  int best_epoch = 0, since_best = 0;
+  int best_epoch = 0, since_best = 0, diverged_epoch = 0;
   nlohmann::json history = nlohmann::json::array();
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
     const auto start = std::chrono::steady_clock::now();
@@ -196,17 +207,23 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
         ++report.skipped_steps;
         continue;
       }
-      if (fused_trainer) {
-        fused_trainer->apply_adam();
-      } else {
-        loss.backward();
+      if (!fused_trainer) loss.backward();
+      // A finite loss whose backward pass overflowed: no update, as for a non-finite loss.
+      if (!(fused_trainer ? fused_trainer->gradients_are_finite() : true) || !gradients_are_finite(optimiser)) {
+        ++report.skipped_steps;
+        continue;
       }
+      if (fused_trainer) fused_trainer->apply_adam();
       optimiser.step();
       nll_sum += value;
       ++finite_steps;
     }
     if (finite_steps == 0) {
-      throw std::runtime_error("flow training diverged: no finite loss in epoch " + std::to_string(epoch));
+      // Every step of the epoch non-finite: training cannot recover (no step updates the
+      // weights), so it stops and the best epoch so far is kept.
+      if (best_epoch == 0) throw std::runtime_error("flow training diverged: no finite loss in epoch " + std::to_string(epoch));
+      diverged_epoch = epoch;
+      break;
     }
     report.step_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() /
                           static_cast<double>(finite_steps + report.skipped_steps);
@@ -248,6 +265,7 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
                 {"val_score", best_score},
                 {"val_score_kind", options.validation_score ? "caller's (e.g. AUROC)" : "mean log-likelihood"},
                 {"epochs_run", history.size()},
+                {"diverged_in_epoch", diverged_epoch > 0 ? nlohmann::json(diverged_epoch) : nlohmann::json()},
                 {"seed", options.seed},
                 {"learning_rate", options.learning_rate},
                 {"batch_size", options.batch_size},

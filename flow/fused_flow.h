@@ -86,6 +86,9 @@ class FusedFlowTrainer {
   // Loss −mean(log q) of the rows of x ([n, dim] row-major), and its gradients, kept for
   // apply_adam(). The loss is returned as computed; the caller checks that it is finite.
   double compute_gradients(const float* x, int n, const BaseTerm& base);
+  // Whether every kept gradient is finite: a finite loss can still overflow in the backward pass,
+  // and one Adam step with a non-finite gradient ruins every weight it touches.
+  bool gradients_are_finite() const;
   // One Adam step with the kept gradients (as torch.optim.Adam, no weight decay).
   void apply_adam();
 

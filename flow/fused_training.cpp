@@ -2,7 +2,10 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "flow/fused_flow.h"
 #include "flow/fused_kernels.h"
@@ -233,6 +236,27 @@ FusedFlowWeights FusedFlowTrainer::gradients() const {
       for (std::size_t i = 0; i < out[p]->size(); ++i) (*out[p])[i] += (*in[p])[i];
   }
   return sum;
+}
+
+bool FusedFlowTrainer::gradients_are_finite() const {
+  // An exponent test on the bits, not std::isfinite: -ffast-math lets the compiler assume that
+  // no value is infinite or NaN and drop such checks.
+  constexpr std::uint32_t kExponent = 0x7f800000u;
+  std::atomic<bool> finite{true};
+  for (const auto& chunk : chunks_) {
+    if (chunk->gradient.layers.size() != weights_.layers.size()) continue;
+    const std::vector<std::vector<float>*> grads = parameter_vectors(chunk->gradient);
+    tbb::parallel_for(std::size_t{0}, grads.size(), [&](std::size_t p) {
+      std::uint32_t non_finite = 0;
+      for (const float g : *grads[p]) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &g, sizeof bits);
+        non_finite |= static_cast<std::uint32_t>((bits & kExponent) == kExponent);
+      }
+      if (non_finite) finite.store(false, std::memory_order_relaxed);
+    });
+  }
+  return finite.load();
 }
 
 void FusedFlowTrainer::apply_adam() {

@@ -201,5 +201,36 @@ TEST(FlowModel, NonFiniteTrainingDataIsCaught) {
   EXPECT_THROW(FlowModel::train(train, correlated_gaussian(8, 7, 12), small_config("gaussian", false), options), std::runtime_error);
 }
 
+// Learning rates far too high: the weights overflow and from some epoch on no step is finite.
+// Training then stops and keeps the best epoch before it (or, when no epoch was good, says so);
+// across the rates, on both trainers, the kept-best path is taken at least once.
+TEST(FlowModel, DivergenceKeepsTheBestEpochBeforeIt) {
+  for (const bool fused : {true, false}) {
+    SCOPED_TRACE(fused ? "fused" : "libtorch");
+    int kept_best = 0;
+    for (const double learning_rate : {1.0, 2.0, 5.0, 10.0}) {
+      flow::FlowTrainingOptions options;
+      options.epochs = 40;
+      options.patience = 40;
+      options.learning_rate = learning_rate;
+      options.fused_training = fused;
+      int skipped = 0;
+      options.on_epoch = [&](const flow::FlowEpochReport& r) { skipped += r.skipped_steps; };
+      const Eigen::MatrixXd train = correlated_gaussian(256, 7, 11) * 100.0, val = correlated_gaussian(32, 7, 12);
+      try {
+        const FlowModel model = FlowModel::train(train, val, small_config("gaussian", false), options);
+        if (!model.training()["diverged_in_epoch"].is_number()) continue;
+        ++kept_best;
+        EXPECT_GT(skipped, 0);
+        EXPECT_LT(model.training()["best_epoch"].get<int>(), model.training()["diverged_in_epoch"].get<int>());
+        EXPECT_TRUE(model.score(val).log_q.allFinite());
+      } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("diverged"), std::string::npos) << e.what();
+      }
+    }
+    EXPECT_GT(kept_best, 0);
+  }
+}
+
 }  // namespace
 }  // namespace feasiflow
