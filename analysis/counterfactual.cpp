@@ -123,8 +123,8 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
   // search may pass through lower ones); moves beyond it are dropped.
   Evaluated best = current;
   std::size_t best_moves = 0;
-  // A design the flow already accepts may need no change at all.
-  if (current.log_q >= model.delta) run_planner(c, current, options.robot);
+  // A design the planner already accepts (the flow's false alarm) needs no change at all.
+  run_planner(c, current, options.robot);
   std::string best_status = c.planner_status;
   for (int move = 0; move < options.max_moves && !c.verified; ++move) {
     const GradientMap map = gradient_map(model, current.design, cache);
@@ -208,7 +208,8 @@ Counterfactual random_counterfactual(const FeasibilityModel& model, const geomet
   Counterfactual c = start("random", model, assembly, cache, current, options);
   std::mt19937_64 rng(options.seed);
   std::uniform_int_distribution<int> part(0, static_cast<int>(assembly.parts.size()) - 1), direction(0, 3);
-  for (int attempt = 0; attempt < 4 * options.max_moves && static_cast<int>(c.moves.size()) < options.max_moves; ++attempt) {
+  run_planner(c, current, options.robot);
+  for (int attempt = 0; !c.verified && attempt < 4 * options.max_moves && static_cast<int>(c.moves.size()) < options.max_moves; ++attempt) {
     if (c.total_mm + options.grid_mm > options.max_total_mm + 1e-9) break;
     Eigen::Vector2d t = Eigen::Vector2d::Zero();
     const int d = direction(rng);

@@ -2,9 +2,10 @@
 // part translations in the table plane that raises log q, guided by the gradient map; parts never
 // interpenetrate and a move never splits the parts into more groups of touching parts than before.
 // A counterfactual counts only when the planner, run on the re-derived geometry of the changed
-// design, says it can be assembled: the search asks it after every move and stops at the first
-// design it accepts. The random baseline spends the same budget (moves, displacement, planner
-// runs) on random moves of random parts.
+// design, says it can be assembled: the search asks it about the design as given (a false alarm of
+// the flow needs no change) and after every move, and stops at the first design it accepts. The
+// random baseline spends the same budget (moves, displacement, planner runs) on random moves of
+// random parts.
 #pragma once
 
 #include <Eigen/Core>
