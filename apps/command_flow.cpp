@@ -151,7 +151,7 @@ Command add_evaluate_command(CLI::App& app) {
 Command add_experiment_command(CLI::App& app) {
   struct Options {
     std::string out;
-    bool small = false, edge_messages = false;
+    bool small = false, edge_messages = true;
     std::vector<int> counts, gaussian_layers, resampled_layers;
     int grace_epochs = 0, flow_epochs = 0, threads = 0;
     double flow_lr = 0.0;
@@ -167,7 +167,8 @@ Command add_experiment_command(CLI::App& app) {
   table1->add_option("--gaussian-layers", o->gaussian_layers, "layer counts to try with the Gaussian base")->delimiter(',');
   table1->add_option("--resampled-layers", o->resampled_layers, "layer counts to try with the resampled base")->delimiter(',');
   table1->add_option("--grace-epochs", o->grace_epochs, "most GRACE epochs")->check(CLI::PositiveNumber);
-  table1->add_flag("--edge-messages", o->edge_messages, "GRACE with edge features in the surface layers' messages (train-grace)");
+  table1->add_flag("--edge-messages,!--no-edge-messages", o->edge_messages,
+                   "GRACE with edge features in the surface layers' messages (default; --no-edge-messages: the reference network)");
   table1->add_option("--flow-epochs", o->flow_epochs, "most epochs per flow")->check(CLI::PositiveNumber);
   table1->add_option("--flow-lr", o->flow_lr, "flow learning rate")->check(CLI::PositiveNumber);
   table1->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::NonNegativeNumber);

@@ -58,8 +58,10 @@ Command add_train_grace_command(CLI::App& app) {
   sub->add_option("--batch-size", o->training.batch_size, "states per step")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--lr", o->training.learning_rate, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--hidden", o->training.hidden, "hidden channels (part embedding size)")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_flag("--edge-messages", o->training.edge_messages,
-                "edge features (distances, contact areas) in the surface layers' messages, not only in their attention");
+  sub->add_flag("--edge-messages,!--no-edge-messages", o->training.edge_messages,
+                "edge features (distances, contact areas) in the surface layers' messages, not only in their attention; "
+                "--no-edge-messages: the reference network")
+      ->capture_default_str();
   sub->add_option("--seed", o->training.seed, "random seed")->capture_default_str();
   sub->add_option("--threads", o->training.threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
   return {sub, [o] {

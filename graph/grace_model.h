@@ -35,7 +35,10 @@ struct GraceTrainingOptions {
   int hidden = 94;
   int surface_layers = 3;
   double negative_slope = 0.15;
-  bool edge_messages = false;     // edge features in the surface layers' messages too (grace_network.h)
+  // Edge features in the surface layers' messages too (grace_network.h); off is the reference
+  // network. On by default: on the 2000 + 1000-design set it raised the flow's validation AUROC
+  // from 0.65 to 0.72 (README, "The GRACE encoder").
+  bool edge_messages = true;
   int epochs = 100;
   int patience = 10;              // early stopping on validation step accuracy
   int batch_size = 256;           // states per step

@@ -65,7 +65,8 @@ struct GraceConfig {
   int64_t hidden = 94;
   int64_t surface_layers = 3;
   double negative_slope = 0.15;
-  bool edge_messages = false;  // surface layers: edge features in the messages too (GATv2ConvImpl)
+  bool edge_messages = false;  // surface layers: edge features in the messages too (GATv2ConvImpl);
+                               // false is the reference network and what older model files hold
 };
 
 struct GraceOutput {
