@@ -195,10 +195,14 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
       }
       std::string moves;
       for (const auto& m : c.moves) moves += fmt::format("<code>{}</code> by ({:+.0f}, {:+.0f}) mm; ", escape(m.part), m.translation_mm.x(), m.translation_mm.y());
-      counterfactual_html = fmt::format(
-          "<p>Counterfactual: {} move(s), {:.0f} mm in all: {} log q {:.2f} → {:.2f}; planner: <b>{}</b>{}.</p>{}", c.moves.size(), c.total_mm,
-          moves, c.log_q_before, c.log_q_after, escape(c.planner_status), c.verified ? " (verified)" : "",
-          c.moves.empty() ? "" : img(stem + "-counterfactual.png", d.id + " before and after (top view)"));
+      if (c.verified && c.moves.empty()) {
+        counterfactual_html = "<p>Counterfactual: none needed — the planner can assemble the design as it is (the flow's verdict is a false alarm).</p>";
+      } else {
+        counterfactual_html = fmt::format(
+            "<p>Counterfactual: {} move(s), {:.0f} mm in all: {} log q {:.2f} → {:.2f}; planner: <b>{}</b>{}.</p>{}", c.moves.size(),
+            c.total_mm, moves, c.log_q_before, c.log_q_after, escape(c.planner_status), c.verified ? " (verified)" : "",
+            c.moves.empty() ? "" : img(stem + "-counterfactual.png", d.id + " before and after (top view)"));
+      }
     }
     summary_designs.push_back(entry);
     sections += fmt::format(
