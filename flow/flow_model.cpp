@@ -209,7 +209,7 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
       }
       if (!fused_trainer) loss.backward();
       // A finite loss whose backward pass overflowed: no update, as for a non-finite loss.
-      if (!(fused_trainer ? fused_trainer->gradients_are_finite() : true) || !gradients_are_finite(optimiser)) {
+      if ((fused_trainer && !fused_trainer->gradients_are_finite()) || !gradients_are_finite(optimiser)) {
         ++report.skipped_steps;
         continue;
       }
