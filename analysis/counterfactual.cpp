@@ -126,7 +126,7 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
   // A design the planner already accepts (the flow's false alarm) needs no change at all.
   run_planner(c, current, options.robot);
   std::string best_status = c.planner_status;
-  for (int move = 0; move < options.max_moves && !c.verified; ++move) {
+  for (int move = 0; move < options.max_moves && !c.verified && c.planner_runs < options.max_planner_runs; ++move) {
     const GradientMap map = gradient_map(model, current.design, cache);
     // The best by the flow's actual log q of the few unvisited candidates (each part along each
     // axis by ± step) that the gradient predicts to gain most; none when no candidate is valid.
@@ -209,7 +209,9 @@ Counterfactual random_counterfactual(const FeasibilityModel& model, const geomet
   std::mt19937_64 rng(options.seed);
   std::uniform_int_distribution<int> part(0, static_cast<int>(assembly.parts.size()) - 1), direction(0, 3);
   run_planner(c, current, options.robot);
-  for (int attempt = 0; !c.verified && attempt < 4 * options.max_moves && static_cast<int>(c.moves.size()) < options.max_moves; ++attempt) {
+  for (int attempt = 0; !c.verified && attempt < 4 * options.max_moves && static_cast<int>(c.moves.size()) < options.max_moves &&
+                       c.planner_runs < options.max_planner_runs;
+       ++attempt) {
     if (c.total_mm + options.grid_mm > options.max_total_mm + 1e-9) break;
     Eigen::Vector2d t = Eigen::Vector2d::Zero();
     const int d = direction(rng);

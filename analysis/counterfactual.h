@@ -3,9 +3,9 @@
 // interpenetrate and a move never splits the parts into more groups of touching parts than before.
 // A counterfactual counts only when the planner, run on the re-derived geometry of the changed
 // design, says it can be assembled: the search asks it about the design as given (a false alarm of
-// the flow needs no change) and after every move, and stops at the first design it accepts. The
-// random baseline spends the same budget (moves, displacement, planner runs) on random moves of
-// random parts.
+// the flow needs no change) and after every move, and stops at the first design it accepts or when
+// its planner runs are spent. The random baseline spends the same budget (planner runs, moves,
+// displacement) on random moves of random parts.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,6 +26,7 @@ struct CounterfactualOptions {
   double fine_mm = 5.0;           // fine steps when no coarse step raises log q
   int max_moves = 8;              // accepted moves
   double max_total_mm = 120.0;    // budget: total displacement of all moves
+  int max_planner_runs = 7;       // budget: designs the planner judges, the given one included
   int candidates = 6;             // moves tried per step, the most promising by the gradient
   std::uint64_t seed = 1;         // random baseline
   graph::RobotConfig robot;

@@ -120,9 +120,9 @@ TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
       EXPECT_LE(analysis::contact_components(changed),
                 analysis::contact_components(geometry::derive_assembly_geometry(design, {}, &cache)));
       EXPECT_NEAR(c.log_q_after, log_q(c.design, cache), 1e-9);
-      // Both ask the planner about the design as given and then at most once per move.
+      // Both ask the planner about the design as given, then within the same budget of runs.
       EXPECT_GE(c.planner_runs, 1);
-      EXPECT_LE(c.planner_runs, static_cast<int>(options.max_moves) + 1);
+      EXPECT_LE(c.planner_runs, options.max_planner_runs);
       // Unless the planner accepted a design on the way, the search returns the best it saw.
       if (!random && !c.verified) {
         EXPECT_GE(c.log_q_after, c.log_q_before);
@@ -136,6 +136,32 @@ TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
         EXPECT_FALSE(c.verified);
       }
     }
+  }
+}
+
+// The planner judges the design as given before any move: a buildable design needs none, and a
+// budget of one planner run leaves an unbuildable design unchanged.
+TEST(Counterfactual, TheDesignAsGivenIsJudgedFirst) {
+  geometry::SegmentedMeshCache cache;
+  analysis::CounterfactualOptions options;
+  for (const bool random : {false, true}) {
+    SCOPED_TRACE(random ? "random" : "gradient");
+    const auto search = [&](const geometry::Assembly& design) {
+      return random ? analysis::random_counterfactual(model(), design, cache, options)
+                    : analysis::search_counterfactual(model(), design, cache, options);
+    };
+    options.max_planner_runs = 7;
+    const analysis::Counterfactual frame = search(sample("frame"));
+    EXPECT_TRUE(frame.verified);
+    EXPECT_TRUE(frame.moves.empty());
+    EXPECT_EQ(frame.planner_runs, 1);
+    options.max_planner_runs = 1;
+    const analysis::Counterfactual floating = search(sample("floating_part"));
+    EXPECT_FALSE(floating.verified);
+    EXPECT_EQ(floating.planner_status, "infeasible");
+    EXPECT_TRUE(floating.moves.empty());
+    EXPECT_EQ(floating.planner_runs, 1);
+    EXPECT_DOUBLE_EQ(floating.log_q_after, floating.log_q_before);
   }
 }
 
