@@ -1,7 +1,8 @@
 // Benchmark: counterfactuals and diagnosis on the infeasible test assemblies of a data set.
 //  - the fraction for which a planner-verified counterfactual is found by the gradient search and
-//    by the random baseline with the same budget (moves, total displacement), the median total
-//    displacement of the verified ones, and the time per assembly;
+//    by the random baseline with the same budget (planner runs, moves, total displacement; its
+//    rate is the mean over several seeds, one draw being noisy), the median total displacement of
+//    the verified ones, and the time per assembly;
 //  - diagnosis: how often the part the gradient map blames most is one the planner names in its
 //    blocking reasons (the blocked part or the parts involved), against the rate of a part drawn
 //    at random.
@@ -9,6 +10,7 @@
 // 200 + 100 designs generated here, at most 40 assemblies)
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "analysis/counterfactual.h"
 #include "analysis/diagnosis.h"
@@ -51,12 +53,15 @@ int main(int argc, char** argv) {
   std::printf("model %s, %zu infeasible test assemblies of %s\n", model_folder.c_str(), infeasible.size(), data.c_str());
 
   geometry::SegmentedMeshCache cache;
-  analysis::CounterfactualOptions options;
+  constexpr int random_seeds = 5;
   int verified[2] = {0, 0}, agree = 0, diagnosed = 0;
   double chance = 0.0;
   std::vector<double> displacement[2], seconds[2];
   for (const auto& a : infeasible) {
-    for (int method = 0; method < 2; ++method) {
+    for (int run = 0; run <= random_seeds; ++run) {
+      analysis::CounterfactualOptions options;
+      options.seed = static_cast<std::uint64_t>(run);
+      const int method = run == 0 ? 0 : 1;
       const analysis::Counterfactual c = method == 0 ? analysis::search_counterfactual(model, a.assembly, cache, options)
                                                      : analysis::random_counterfactual(model, a.assembly, cache, options);
       seconds[method].push_back(c.seconds);
@@ -75,9 +80,10 @@ int main(int argc, char** argv) {
   }
   const double n = static_cast<double>(std::max<std::size_t>(1, infeasible.size()));
   std::printf("| search | verified counterfactuals | median displacement | time per assembly |\n| --- | --- | --- | --- |\n");
-  const char* names[2] = {"gradient-guided", "random moves, same budget"};
+  const std::string names[2] = {"gradient-guided", "random moves, same budget (mean of " + std::to_string(random_seeds) + " seeds)"};
   for (int m = 0; m < 2; ++m) {
-    std::printf("| %s | %d of %zu (%.0f %%) | %.0f mm | %.2f s |\n", names[m], verified[m], infeasible.size(), 100.0 * verified[m] / n,
+    const double found = m == 0 ? verified[0] : static_cast<double>(verified[1]) / random_seeds;
+    std::printf("| %s | %.1f of %zu (%.0f %%) | %.0f mm | %.2f s |\n", names[m].c_str(), found, infeasible.size(), 100.0 * found / n,
                 median(displacement[m]), median(seconds[m]));
   }
   std::printf("diagnosis: the most blamed part is named by the planner in %d of %d designs (%.0f %%; a random part: %.0f %%)\n", agree,
