@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -31,8 +32,10 @@ void add_flow_training_options(CLI::App* sub, flow::FlowConfig& config, flow::Fl
 
 void log_flow_epochs(flow::FlowTrainingOptions& training) {
   training.on_epoch = [](const flow::FlowEpochReport& r) {
-    spdlog::info("  epoch {:3d}: train NLL {:.3f} ({:.4f} bits/dim), val AUROC {:.4f}, {:.1f} s{}{}", r.epoch, r.train_nll,
-                 r.train_bits_per_dim, r.val_score, r.seconds, r.best ? " (best)" : "",
+    // A val log q that is not finite rates the epoch worst (never a silent score): say so.
+    const std::string val = std::isfinite(r.val_score) ? fmt::format("val AUROC {:.4f}", r.val_score) : "val log q not finite";
+    spdlog::info("  epoch {:3d}: train NLL {:.3f} ({:.4f} bits/dim), {}, {:.1f} s{}{}", r.epoch, r.train_nll, r.train_bits_per_dim, val,
+                 r.seconds, r.best ? " (best)" : "",
                  r.skipped_steps ? fmt::format(", {} non-finite steps skipped", r.skipped_steps) : "");
   };
 }
