@@ -3,6 +3,10 @@
 //    by the random baseline with the same budget (planner runs, moves, total displacement; its
 //    rate is the mean over several seeds, one draw being noisy), the median total displacement of
 //    the verified ones, and the time per assembly;
+//  - one move away: every valid 20 mm move of one part along x or y, scored by the flow and judged
+//    by the planner — how often a single move makes the design buildable at all, how often a
+//    random one does, and how often the move of highest log q (or of highest predicted gain by the
+//    gradient) does: the room the search has and how well log q ranks the moves;
 //  - diagnosis: how often the part the gradient map blames most is one the planner names in its
 //    blocking reasons (the blocked part or the parts involved), against the rate of a part drawn
 //    at random.
@@ -15,6 +19,8 @@
 #include "analysis/counterfactual.h"
 #include "analysis/diagnosis.h"
 #include "analysis/gradient_map.h"
+#include "graph/assembly_planner.h"
+#include "graph/grace_features.h"
 #include "graph/grace_model.h"
 #include "samples/generator/dataset_generation.h"
 #include "samples/generator/dataset_reading.h"
@@ -27,6 +33,45 @@ double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
+}
+
+struct ScoredMove {
+  double log_q = 0.0, predicted_gain = 0.0;
+  bool feasible = false;
+};
+
+// Every valid single move of a design by step_mm (valid as in the counterfactual search: no
+// interpenetration, no more groups of touching parts), with its log q and the planner's verdict.
+std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, const geometry::Assembly& design,
+                                     geometry::SegmentedMeshCache& cache, const graph::RobotConfig& robot, double step_mm) {
+  const analysis::GradientMap map = analysis::gradient_map(model, design, cache);
+  const int components = analysis::contact_components(geometry::derive_assembly_geometry(design, {}, &cache));
+  std::vector<ScoredMove> moves;
+  for (const auto& p : map.parts) {
+    for (int axis = 0; axis < 2; ++axis) {
+      for (const double sign : {1.0, -1.0}) {
+        Eigen::Vector2d t = Eigen::Vector2d::Zero();
+        t(axis) = sign * step_mm;
+        const geometry::Assembly changed = analysis::moved(design, p.part, t);
+        const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(changed, {}, &cache);
+        if (analysis::contact_components(g) > components || analysis::parts_interpenetrate(g, robot.touch_tolerance_mm)) continue;
+        ScoredMove m;
+        m.log_q = model.score({graph::make_grace_graph(graph::build_assembly_graph(g))}, {changed.name})[0].log_q;
+        m.predicted_gain = p.log_q_per_mm.dot(t);
+        m.feasible = graph::AssemblyPlanner(robot).plan(g).status == graph::PlanStatus::feasible;
+        moves.push_back(m);
+      }
+    }
+  }
+  return moves;
+}
+
+// Is a feasible move among the `top` moves of highest key?
+template <class Key>
+bool feasible_among_top(std::vector<ScoredMove> moves, std::size_t top, Key key) {
+  std::stable_sort(moves.begin(), moves.end(), [&](const ScoredMove& a, const ScoredMove& b) { return key(a) > key(b); });
+  moves.resize(std::min(top, moves.size()));
+  return std::any_of(moves.begin(), moves.end(), [](const ScoredMove& m) { return m.feasible; });
 }
 
 }  // namespace
@@ -56,6 +101,8 @@ int main(int argc, char** argv) {
   constexpr int random_seeds = 5;
   int verified[2] = {0, 0}, agree = 0, diagnosed = 0;
   double chance = 0.0;
+  int with_moves = 0, any_feasible = 0, top_log_q = 0, top_gradient = 0, top_six_log_q = 0;
+  double random_move = 0.0;
   std::vector<double> displacement[2], seconds[2];
   for (const auto& a : infeasible) {
     for (int run = 0; run <= random_seeds; ++run) {
@@ -69,6 +116,17 @@ int main(int argc, char** argv) {
         ++verified[method];
         displacement[method].push_back(c.total_mm);
       }
+    }
+    const std::vector<ScoredMove> moves = single_moves(model, a.assembly, cache, analysis::CounterfactualOptions().robot, 20.0);
+    if (!moves.empty()) {
+      const auto log_q = [](const ScoredMove& m) { return m.log_q; };
+      ++with_moves;
+      any_feasible += feasible_among_top(moves, moves.size(), log_q);
+      top_log_q += feasible_among_top(moves, 1, log_q);
+      top_six_log_q += feasible_among_top(moves, 6, log_q);
+      top_gradient += feasible_among_top(moves, 1, [](const ScoredMove& m) { return m.predicted_gain; });
+      random_move += static_cast<double>(std::count_if(moves.begin(), moves.end(), [](const ScoredMove& m) { return m.feasible; })) /
+                     static_cast<double>(moves.size());
     }
     const auto reasons = analysis::blocking_reasons(a.assembly.label->reasons);
     if (!reasons.empty()) {
@@ -86,6 +144,12 @@ int main(int argc, char** argv) {
     std::printf("| %s | %.1f of %zu (%.0f %%) | %.0f mm | %.2f s |\n", names[m].c_str(), found, infeasible.size(), 100.0 * found / n,
                 median(displacement[m]), median(seconds[m]));
   }
+  const double w = std::max(1, with_moves) / 100.0;
+  std::printf("one move away (every valid 20 mm move of one part, each judged by the planner), %d designs: a feasible move exists for %d "
+              "(%.0f %%); a random valid move is feasible %.0f %% of the time; the move of highest log q is feasible for %d (%.0f %%), the "
+              "one the gradient predicts best for %d (%.0f %%); a feasible move is among the 6 of highest log q for %d (%.0f %%)\n",
+              with_moves, any_feasible, any_feasible / w, random_move / w, top_log_q, top_log_q / w, top_gradient, top_gradient / w,
+              top_six_log_q, top_six_log_q / w);
   std::printf("diagnosis: the most blamed part is named by the planner in %d of %d designs (%.0f %%; a random part: %.0f %%)\n", agree,
               diagnosed, diagnosed ? 100.0 * agree / diagnosed : 0.0, diagnosed ? 100.0 * chance / diagnosed : 0.0);
   return 0;
