@@ -144,12 +144,12 @@ int main(int argc, char** argv) {
     std::printf("| %s | %.1f of %zu (%.0f %%) | %.0f mm | %.2f s |\n", names[m].c_str(), found, infeasible.size(), 100.0 * found / n,
                 median(displacement[m]), median(seconds[m]));
   }
-  const double w = std::max(1, with_moves) / 100.0;
+  const double one_per_cent = std::max(1, with_moves) / 100.0;  // of the designs with a valid move
   std::printf("one move away (every valid 20 mm move of one part, each judged by the planner), %d designs: a feasible move exists for %d "
               "(%.0f %%); a random valid move is feasible %.0f %% of the time; the move of highest log q is feasible for %d (%.0f %%), the "
               "one the gradient predicts best for %d (%.0f %%); a feasible move is among the 6 of highest log q for %d (%.0f %%)\n",
-              with_moves, any_feasible, any_feasible / w, random_move / w, top_log_q, top_log_q / w, top_gradient, top_gradient / w,
-              top_six_log_q, top_six_log_q / w);
+              with_moves, any_feasible, any_feasible / one_per_cent, random_move / one_per_cent, top_log_q, top_log_q / one_per_cent, top_gradient,
+              top_gradient / one_per_cent, top_six_log_q, top_six_log_q / one_per_cent);
   std::printf("diagnosis: the most blamed part is named by the planner in %d of %d designs (%.0f %%; a random part: %.0f %%)\n", agree,
               diagnosed, diagnosed ? 100.0 * agree / diagnosed : 0.0, diagnosed ? 100.0 * chance / diagnosed : 0.0);
   return 0;
