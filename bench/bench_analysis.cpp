@@ -41,10 +41,11 @@ struct ScoredMove {
 };
 
 // Every valid single move of a design by step_mm (valid as in the counterfactual search: no
-// interpenetration, no more groups of touching parts), with its log q and the planner's verdict.
+// interpenetration, no more groups of touching parts), with its log q, the gain the design's
+// gradient map predicts, and the planner's verdict.
 std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, const geometry::Assembly& design,
-                                     geometry::SegmentedMeshCache& cache, const graph::RobotConfig& robot, double step_mm) {
-  const analysis::GradientMap map = analysis::gradient_map(model, design, cache);
+                                     const analysis::GradientMap& map, geometry::SegmentedMeshCache& cache, const graph::RobotConfig& robot,
+                                     double step_mm) {
   const int components = analysis::contact_components(geometry::derive_assembly_geometry(design, {}, &cache));
   std::vector<ScoredMove> moves;
   for (const auto& p : map.parts) {
@@ -117,7 +118,10 @@ int main(int argc, char** argv) {
         displacement[method].push_back(c.total_mm);
       }
     }
-    const std::vector<ScoredMove> moves = single_moves(model, a.assembly, cache, analysis::CounterfactualOptions().robot, 20.0);
+    // One map serves both studies: the translation gradient for the moves, the sensitivities for
+    // the diagnosis.
+    const analysis::GradientMap map = analysis::gradient_map(model, a.assembly, cache);
+    const std::vector<ScoredMove> moves = single_moves(model, a.assembly, map, cache, analysis::CounterfactualOptions().robot, 20.0);
     if (!moves.empty()) {
       const auto log_q = [](const ScoredMove& m) { return m.log_q; };
       ++with_moves;
@@ -130,7 +134,7 @@ int main(int argc, char** argv) {
     }
     const auto reasons = analysis::blocking_reasons(a.assembly.label->reasons);
     if (!reasons.empty()) {
-      const analysis::Diagnosis d = analysis::diagnose(analysis::gradient_map(model, a.assembly, cache, {false, 0.5}), reasons);
+      const analysis::Diagnosis d = analysis::diagnose(map, reasons);
       agree += d.agree;
       chance += static_cast<double>(d.named.size()) / static_cast<double>(a.assembly.parts.size());
       ++diagnosed;
