@@ -50,7 +50,7 @@ std::vector<std::string> ids_of(const std::vector<samples::LoadedAssembly>& asse
 
 Command add_train_flow_command(CLI::App& app) {
   struct Options {
-    std::string data, encoder, out, base = "gaussian";
+    std::string data, encoder, out, base = "gaussian", embedding;
     std::vector<int> layers{109, 200, 400, 749};
     flow::FlowConfig config;
     flow::FlowTrainingOptions training;
@@ -64,16 +64,20 @@ Command add_train_flow_command(CLI::App& app) {
   sub->add_option("--base", o->base, "base distribution")->check(CLI::IsMember({"gaussian", "resampled"}))->capture_default_str();
   sub->add_option("--layers", o->layers, "coupling-block counts to try; the best val AUROC wins")
       ->delimiter(',')->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--embedding", o->embedding, "the flow's input, surface_messages or part_mean (default: the encoder's own)")
+      ->check(CLI::IsMember({"surface_messages", "part_mean"}));
   add_flow_training_options(sub, o->config, o->training);
   return {sub, [o] {
             const auto train = load_split(o->data, "train", true), val = load_split(o->data, "val", false);
             if (train.empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
             if (val.empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
             graph::GraceModel encoder = graph::GraceModel::load(o->encoder);
+            if (!o->embedding.empty()) encoder.set_embedding(graph::grace_embedding_from_string(o->embedding));
             const Eigen::MatrixXd train_embeddings = encoder.embed(analysis::graphs_of(train));
             const Eigen::MatrixXd val_embeddings = encoder.embed(analysis::graphs_of(val));
             const std::vector<bool> val_labels = analysis::feasible_labels(val);
-            spdlog::info("training flows ({} base) on {} embeddings, validating on {}", o->base, train.size(), val.size());
+            spdlog::info("training flows ({} base) on {} {} embeddings, validating on {}", o->base, train.size(),
+                         graph::to_string(encoder.embedding()), val.size());
             o->config.base = o->base;
             log_flow_epochs(o->training);
             analysis::FeasibilityModel model = analysis::train_feasibility_model(
@@ -153,7 +157,7 @@ Command add_evaluate_command(CLI::App& app) {
 
 Command add_experiment_command(CLI::App& app) {
   struct Options {
-    std::string out;
+    std::string out, embedding = graph::to_string(graph::GraceTrainingOptions().embedding);
     bool small = false, edge_messages = true;
     std::vector<int> counts, gaussian_layers, resampled_layers;
     int grace_epochs = 0, flow_epochs = 0, threads = 0;
@@ -172,6 +176,9 @@ Command add_experiment_command(CLI::App& app) {
   table1->add_option("--grace-epochs", o->grace_epochs, "most GRACE epochs")->check(CLI::PositiveNumber);
   table1->add_flag("--edge-messages,!--no-edge-messages", o->edge_messages,
                    "GRACE with edge features in the surface layers' messages (default; --no-edge-messages: the reference network)");
+  table1->add_option("--embedding", o->embedding, "the flows' input: surface_messages or part_mean (the reference)")
+      ->check(CLI::IsMember({"surface_messages", "part_mean"}))
+      ->capture_default_str();
   table1->add_option("--flow-epochs", o->flow_epochs, "most epochs per flow")->check(CLI::PositiveNumber);
   table1->add_option("--flow-lr", o->flow_lr, "flow learning rate")->check(CLI::PositiveNumber);
   table1->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::NonNegativeNumber);
@@ -187,6 +194,7 @@ Command add_experiment_command(CLI::App& app) {
             if (!o->resampled_layers.empty()) options.resampled_layers = o->resampled_layers;
             if (o->grace_epochs) options.grace.epochs = o->grace_epochs;
             options.grace.edge_messages = o->edge_messages;
+            options.grace.embedding = graph::grace_embedding_from_string(o->embedding);
             if (o->flow_epochs) options.flow_training.epochs = o->flow_epochs;
             if (o->flow_lr > 0) options.flow_training.learning_rate = o->flow_lr;
             options.dataset.threads = options.grace.threads = options.flow_training.threads = o->threads;

@@ -45,7 +45,7 @@ std::string npy(const Eigen::MatrixXd& m) {
 
 Command add_train_grace_command(CLI::App& app) {
   struct Options {
-    std::string data, out;
+    std::string data, out, embedding = graph::to_string(graph::GraceTrainingOptions().embedding);
     graph::GraceTrainingOptions training;
   };
   auto o = std::make_shared<Options>();
@@ -62,9 +62,15 @@ Command add_train_grace_command(CLI::App& app) {
                 "edge features (distances, contact areas) in the surface layers' messages, not only in their attention; "
                 "--no-edge-messages: the reference network")
       ->capture_default_str();
+  sub->add_option("--embedding", o->embedding,
+                  "what the model embeds a design as: surface_messages (the mean of the last surface layer's output before its "
+                  "instance norm) or part_mean (the reference: the mean of the final part embeddings)")
+      ->check(CLI::IsMember({"surface_messages", "part_mean"}))
+      ->capture_default_str();
   sub->add_option("--seed", o->training.seed, "random seed")->capture_default_str();
   sub->add_option("--threads", o->training.threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
   return {sub, [o] {
+            o->training.embedding = graph::grace_embedding_from_string(o->embedding);
             const auto train = training_set(load_split(o->data, "train", true));
             const auto val = training_set(load_split(o->data, "val", true));
             spdlog::info("training on {} assemblies, validating on {}", train.size(), val.size());

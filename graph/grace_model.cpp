@@ -57,6 +57,7 @@ std::vector<State> states_of(const std::vector<GraceTrainingAssembly>& assemblie
 
 struct GraceModel::Impl {
   GraceConfig config;
+  GraceEmbedding embedding = GraceEmbedding::part_mean;
   mutable GraceEncoder encoder{nullptr};  // forward() is not const in LibTorch
   FeatureNormalisation normalisation;
   double threshold = 0.87;
@@ -118,6 +119,8 @@ GraceModel::GraceModel(GraceModel&&) noexcept = default;
 GraceModel& GraceModel::operator=(GraceModel&&) noexcept = default;
 
 int GraceModel::hidden() const { return static_cast<int>(impl_->config.hidden); }
+GraceEmbedding GraceModel::embedding() const { return impl_->embedding; }
+void GraceModel::set_embedding(GraceEmbedding embedding) { impl_->embedding = embedding; }
 double GraceModel::threshold() const { return impl_->threshold; }
 const FeatureNormalisation& GraceModel::normalisation() const { return impl_->normalisation; }
 
@@ -130,6 +133,7 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
   Impl& m = *model.impl_;
   m.config = {options.hidden, options.surface_layers, options.negative_slope, options.edge_messages};
   m.threshold = options.threshold;
+  m.embedding = options.embedding;
   std::vector<GraceGraph> raw;
   for (const auto& a : train) raw.push_back(a.graph);
   m.normalisation = fit_normalisation(raw);
@@ -213,6 +217,7 @@ void GraceModel::save(const std::filesystem::path& folder) const {
                                             {"edge", grace_edge_feature_names()}}},
                               {"normalisation", normalisation_to_json(impl_->normalisation)},
                               {"threshold", impl_->threshold},
+                              {"embedding", to_string(impl_->embedding)},
                               {"training", impl_->training},
                               {"versions", {{"libtorch", TORCH_VERSION}}}};
   std::stringstream weights;
@@ -240,6 +245,11 @@ GraceModel GraceModel::load(const std::filesystem::path& folder) {
     m.training = doc.value("training", nlohmann::json());
   } catch (const nlohmann::json::exception& e) {
     throw geometry::InputError(file, "config", e.what());
+  }
+  try {
+    m.embedding = grace_embedding_from_string(doc.value("embedding", std::string("part_mean")));
+  } catch (const std::exception& e) {
+    throw geometry::InputError(file, "embedding", e.what());
   }
   m.encoder = GraceEncoder(m.config);
   try {
@@ -319,7 +329,7 @@ Eigen::MatrixXd GraceModel::embed(const std::vector<GraceGraph>& graphs) const {
     for (std::size_t i = begin; i < end; ++i) normalised_graphs.push_back(normalised(graphs[i], impl_->normalisation));
     std::vector<const GraceGraph*> members;
     for (const auto& g : normalised_graphs) members.push_back(&g);
-    const torch::Tensor e = impl_->encoder->graph_embedding(make_batch(members, {})).contiguous();
+    const torch::Tensor e = impl_->encoder->graph_embedding(make_batch(members, {}), impl_->embedding).contiguous();
     auto a = e.accessor<float, 2>();
     for (int64_t r = 0; r < e.size(0); ++r) {
       for (int64_t c = 0; c < e.size(1); ++c) out(static_cast<Eigen::Index>(begin) + r, c) = a[r][c];
@@ -335,7 +345,7 @@ GraceFeatureGradient GraceModel::embedding_gradient(const GraceGraph& graph, con
   batch.surface_x.requires_grad_(true);
   batch.part_x.requires_grad_(true);
   batch.edge_attr.requires_grad_(true);
-  const torch::Tensor e = impl_->encoder->graph_embedding(batch)[0];
+  const torch::Tensor e = impl_->encoder->graph_embedding(batch, impl_->embedding)[0];
   const torch::Tensor w = torch::from_blob(const_cast<double*>(weight.data()), {weight.size()}, torch::kFloat64).to(torch::kFloat32);
   const auto grads = torch::autograd::grad({(e * w).sum()}, {batch.surface_x, batch.part_x, batch.edge_attr}, {}, false, false, true);
   // Normalised features are (raw − mean) / std: ∂/∂raw = ∂/∂normalised / std.

@@ -1,7 +1,8 @@
 // GraceModel: the trained GRACE network with its feature normalisation, behind a header free of
 // LibTorch. It trains on the states of feasible sequences (which parts may come next), predicts
 // next-part probabilities, sequences assemblies by walking confident next parts (the paper's
-// "GRACE, feasible-only" baseline) and embeds assemblies (94 values each, the flow's input).
+// "GRACE, feasible-only" baseline) and embeds assemblies (94 values each, the flow's input; what
+// they are made of is the model's GraceEmbedding).
 #pragma once
 
 #include <Eigen/Core>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "graph/grace_embedding.h"
 #include "graph/grace_features.h"
 
 namespace feasiflow::graph {
@@ -39,6 +41,9 @@ struct GraceTrainingOptions {
   // network. On by default: on the 2000 + 1000-design set it raised the flow's validation AUROC
   // from 0.65 to 0.72 (README, "The GRACE encoder").
   bool edge_messages = true;
+  // What embed() returns (grace_embedding.h); stored with the model, and train-flow may choose
+  // another for the flow's copy of the encoder.
+  GraceEmbedding embedding = GraceEmbedding::surface_messages;
   int epochs = 100;
   int patience = 10;              // early stopping on validation step accuracy
   int batch_size = 256;           // states per step
@@ -102,12 +107,16 @@ class GraceModel {
   double step_accuracy(const std::vector<GraceTrainingAssembly>& assemblies) const;
   // Walks the tree of next parts whose probability exceeds threshold (model default when < 0).
   SequencingResult sequence(const GraceGraph& graph, double threshold = -1.0, std::size_t max_sequences = 1000) const;
-  // Mean of the final part embeddings of each unplaced graph: graphs.size() × hidden.
+  // The embedding() of each unplaced graph: graphs.size() × hidden.
   Eigen::MatrixXd embed(const std::vector<GraceGraph>& graphs) const;
   // The vector-Jacobian product of the embedding: ∂(weight · embed(graph))/∂(raw features), by
   // autograd through the network and the feature normalisation. weight: hidden values.
   GraceFeatureGradient embedding_gradient(const GraceGraph& graph, const Eigen::VectorXd& weight) const;
   int hidden() const;
+  // What embed() and embedding_gradient() compute. Models saved before the choice existed
+  // load as part_mean, the only embedding they had.
+  GraceEmbedding embedding() const;
+  void set_embedding(GraceEmbedding embedding);
   double threshold() const;
   const FeatureNormalisation& normalisation() const;
 

@@ -145,19 +145,30 @@ GraceEncoderImpl::GraceEncoderImpl(const GraceConfig& c) : config(c) {
   head = register_module("head", torch::nn::Linear(c.hidden, 1));
 }
 
-GraceOutput GraceEncoderImpl::forward(const GraceBatch& b) {
+torch::Tensor GraceEncoderImpl::surface_states(const GraceBatch& b, torch::Tensor* last_messages) {
   torch::Tensor s = b.surface_x;
   for (std::size_t l = 0; l < surface_convs.size(); ++l) {
-    s = torch::tanh(surface_norms[l](surface_convs[l](s, s, b.edge_index, b.edge_attr), b.surface_graph, b.n_graphs));
+    const torch::Tensor messages = surface_convs[l](s, s, b.edge_index, b.edge_attr);
+    if (last_messages != nullptr) *last_messages = messages;
+    s = torch::tanh(surface_norms[l](messages, b.surface_graph, b.n_graphs));
   }
+  return s;
+}
+
+GraceOutput GraceEncoderImpl::forward(const GraceBatch& b) {
+  const torch::Tensor s = surface_states(b, nullptr);
   const torch::Tensor membership =
       torch::stack({torch::arange(s.size(0), b.surface_part.options()), b.surface_part});
   const torch::Tensor parts = torch::tanh(part_norm(part_conv(s, b.part_x, membership, torch::Tensor()), b.part_graph, b.n_graphs));
   return {parts, head(parts).squeeze(1)};
 }
 
-torch::Tensor GraceEncoderImpl::graph_embedding(const GraceBatch& batch) {
-  return scatter_mean(forward(batch).part_embedding, batch.part_graph, batch.n_graphs);
+torch::Tensor GraceEncoderImpl::graph_embedding(const GraceBatch& batch, GraceEmbedding embedding) {
+  if (embedding == GraceEmbedding::part_mean) return scatter_mean(forward(batch).part_embedding, batch.part_graph, batch.n_graphs);
+  if (surface_convs.empty()) throw std::invalid_argument("the surface_messages embedding needs at least one surface layer");
+  torch::Tensor last_messages;
+  surface_states(batch, &last_messages);
+  return scatter_mean(last_messages, batch.surface_graph, batch.n_graphs);
 }
 
 }  // namespace feasiflow::graph

@@ -8,6 +8,7 @@
 
 #include <vector>
 
+#include "graph/grace_embedding.h"
 #include "graph/grace_features.h"
 
 namespace feasiflow::graph {
@@ -77,8 +78,8 @@ struct GraceOutput {
 struct GraceEncoderImpl : torch::nn::Module {
   explicit GraceEncoderImpl(const GraceConfig& config);
   GraceOutput forward(const GraceBatch& batch);
-  // Mean over each graph's part embeddings: [n_graphs, hidden].
-  torch::Tensor graph_embedding(const GraceBatch& batch);
+  // Each graph's embedding of the given kind (grace_embedding.h): [n_graphs, hidden].
+  torch::Tensor graph_embedding(const GraceBatch& batch, GraceEmbedding embedding);
 
   GraceConfig config;
   std::vector<GATv2Conv> surface_convs;
@@ -86,6 +87,11 @@ struct GraceEncoderImpl : torch::nn::Module {
   GATv2Conv part_conv{nullptr};
   GraphInstanceNorm part_norm{nullptr};
   torch::nn::Linear head{nullptr};
+
+ private:
+  // The surface layers' final states [S, hidden]; last_messages, when given, receives the last
+  // layer's output before its instance norm.
+  torch::Tensor surface_states(const GraceBatch& batch, torch::Tensor* last_messages);
 };
 TORCH_MODULE(GraceEncoder);
 

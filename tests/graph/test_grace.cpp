@@ -15,6 +15,7 @@ namespace feasiflow {
 namespace {
 
 using graph::GATv2Conv;
+constexpr graph::GraceEmbedding kEmbeddings[] = {graph::GraceEmbedding::part_mean, graph::GraceEmbedding::surface_messages};
 
 GATv2Conv hand_layer(double target_weight, bool edge_messages = false) {
   GATv2Conv conv(1, 1, 1, 1, 0.15, false, edge_messages);
@@ -130,16 +131,49 @@ TEST(GraceEncoder, EmbeddingGradientsMatchFiniteDifferences) {
   const graph::GraceGraph g = graph::normalised(raw, graph::fit_normalisation({raw}));
   const graph::GraceBatch b = double_batch({&g});
   const torch::Tensor weights = torch::randn({1, 8}, torch::kFloat64);
-  expect_gradient_matches([&](const torch::Tensor& s) {
-    graph::GraceBatch c = b;
-    c.surface_x = s;
-    return (encoder->graph_embedding(c) * weights).sum();
-  }, b.surface_x);
-  expect_gradient_matches([&](const torch::Tensor& e) {
-    graph::GraceBatch c = b;
-    c.edge_attr = e;
-    return (encoder->graph_embedding(c) * weights).sum();
-  }, b.edge_attr);
+  for (const auto kind : kEmbeddings) {
+    SCOPED_TRACE(graph::to_string(kind));
+    expect_gradient_matches([&](const torch::Tensor& s) {
+      graph::GraceBatch c = b;
+      c.surface_x = s;
+      return (encoder->graph_embedding(c, kind) * weights).sum();
+    }, b.surface_x);
+    expect_gradient_matches([&](const torch::Tensor& e) {
+      graph::GraceBatch c = b;
+      c.edge_attr = e;
+      return (encoder->graph_embedding(c, kind) * weights).sum();
+    }, b.edge_attr);
+  }
+}
+
+// The two embeddings by hand from the layers: the mean over parts of the part embeddings, and
+// the mean over surfaces of the last surface layer's output before its instance norm.
+TEST(GraceEncoder, EmbeddingsAreTheMeansTheirNamesSay) {
+  torch::manual_seed(4);
+  graph::GraceConfig config;
+  config.hidden = 6;
+  config.edge_messages = true;
+  graph::GraceEncoder encoder(config);
+  const auto a = sample_graph("l_joint"), b = sample_graph("frame");
+  const auto n = graph::fit_normalisation({a, b});
+  const auto na = graph::normalised(a, n), nb = graph::normalised(b, n);
+  const graph::GraceBatch batch = graph::make_batch({&na, &nb}, {});
+  torch::NoGradGuard no_grad;
+  torch::Tensor s = batch.surface_x, last;
+  for (std::size_t l = 0; l < encoder->surface_convs.size(); ++l) {
+    last = encoder->surface_convs[l](s, s, batch.edge_index, batch.edge_attr);
+    s = torch::tanh(encoder->surface_norms[l](last, batch.surface_graph, batch.n_graphs));
+  }
+  const torch::Tensor parts = encoder->forward(batch).part_embedding;
+  const torch::Tensor surface_messages = encoder->graph_embedding(batch, graph::GraceEmbedding::surface_messages);
+  const torch::Tensor part_mean = encoder->graph_embedding(batch, graph::GraceEmbedding::part_mean);
+  ASSERT_EQ(surface_messages.sizes(), (std::vector<int64_t>{2, 6}));
+  for (int64_t g = 0; g < 2; ++g) {
+    const torch::Tensor surfaces_of_g = (batch.surface_graph == g).nonzero().squeeze(1);
+    const torch::Tensor parts_of_g = (batch.part_graph == g).nonzero().squeeze(1);
+    EXPECT_LT((surface_messages[g] - last.index_select(0, surfaces_of_g).mean(0)).abs().max().item<double>(), 1e-5) << g;
+    EXPECT_LT((part_mean[g] - parts.index_select(0, parts_of_g).mean(0)).abs().max().item<double>(), 1e-5) << g;
+  }
 }
 
 TEST(GraceEncoder, ReorderingPartsLeavesTheEmbeddingUnchanged) {
@@ -153,9 +187,11 @@ TEST(GraceEncoder, ReorderingPartsLeavesTheEmbeddingUnchanged) {
   const auto n = graph::fit_normalisation({a});
   const auto na = graph::normalised(a, n), nb = graph::normalised(b, n);
   torch::NoGradGuard no_grad;
-  const torch::Tensor ea = encoder->graph_embedding(graph::make_batch({&na}, {}));
-  const torch::Tensor eb = encoder->graph_embedding(graph::make_batch({&nb}, {}));
-  EXPECT_LT((ea - eb).abs().max().item<double>(), 1e-5);
+  for (const auto kind : kEmbeddings) {
+    const torch::Tensor ea = encoder->graph_embedding(graph::make_batch({&na}, {}), kind);
+    const torch::Tensor eb = encoder->graph_embedding(graph::make_batch({&nb}, {}), kind);
+    EXPECT_LT((ea - eb).abs().max().item<double>(), 1e-5) << graph::to_string(kind);
+  }
 }
 
 TEST(GraceEncoder, BatchingGivesTheSameOutputsAsOneGraphAtATime) {
@@ -165,11 +201,13 @@ TEST(GraceEncoder, BatchingGivesTheSameOutputsAsOneGraphAtATime) {
   const auto n = graph::fit_normalisation({a, b, c});
   const auto na = graph::normalised(a, n), nb = graph::normalised(b, n), nc = graph::normalised(c, n);
   torch::NoGradGuard no_grad;
-  const torch::Tensor together = encoder->graph_embedding(graph::make_batch({&na, &nb, &nc}, {}));
-  const graph::GraceGraph* each[] = {&na, &nb, &nc};
-  for (int i = 0; i < 3; ++i) {
-    const torch::Tensor alone = encoder->graph_embedding(graph::make_batch({each[i]}, {}));
-    EXPECT_LT((together[i] - alone[0]).abs().max().item<double>(), 1e-5) << i;
+  for (const auto kind : kEmbeddings) {
+    const torch::Tensor together = encoder->graph_embedding(graph::make_batch({&na, &nb, &nc}, {}), kind);
+    const graph::GraceGraph* each[] = {&na, &nb, &nc};
+    for (int i = 0; i < 3; ++i) {
+      const torch::Tensor alone = encoder->graph_embedding(graph::make_batch({each[i]}, {}), kind);
+      EXPECT_LT((together[i] - alone[0]).abs().max().item<double>(), 1e-5) << graph::to_string(kind) << " " << i;
+    }
   }
 }
 
@@ -254,6 +292,40 @@ TEST(GraceModel, EdgeMessagesRoundTrip) {
   doc["config"]["edge_messages"] = true;
   test::write_text(folder.path() / "plain/model.json", doc.dump());
   EXPECT_THROW(graph::GraceModel::load(folder.path() / "plain"), geometry::InputError);
+}
+
+TEST(GraceModel, TheEmbeddingIsStoredWithTheModel) {
+  test::TemporaryFolder folder;
+  const auto few = generated(folder, 2, 100);
+  graph::GraceTrainingOptions options;
+  options.hidden = 8;
+  options.epochs = 1;
+  graph::GraceModel model = graph::GraceModel::train(few, {}, options);
+  EXPECT_EQ(model.embedding(), graph::GraceEmbedding::surface_messages);
+  std::vector<graph::GraceGraph> graphs;
+  for (const auto& a : few) graphs.push_back(a.graph);
+  const Eigen::MatrixXd surface_messages = model.embed(graphs);
+  model.set_embedding(graph::GraceEmbedding::part_mean);
+  const Eigen::MatrixXd part_mean = model.embed(graphs);
+  EXPECT_GT((surface_messages - part_mean).cwiseAbs().maxCoeff(), 1e-3);
+  model.save(folder.path() / "model");
+  const auto file = folder.path() / "model/model.json";
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(file))["embedding"], "part_mean");
+  EXPECT_EQ(graph::GraceModel::load(folder.path() / "model").embed(graphs), part_mean);
+
+  // Models written before the choice existed embed as they always did: part_mean.
+  auto doc = nlohmann::json::parse(test::read_text(file));
+  doc.erase("embedding");
+  test::write_text(file, doc.dump());
+  EXPECT_EQ(graph::GraceModel::load(folder.path() / "model").embedding(), graph::GraceEmbedding::part_mean);
+  doc["embedding"] = "part_max";
+  test::write_text(file, doc.dump());
+  try {
+    graph::GraceModel::load(folder.path() / "model");
+    ADD_FAILURE() << "an unknown embedding was accepted";
+  } catch (const geometry::InputError& e) {
+    EXPECT_EQ(e.field(), "embedding");
+  }
 }
 
 TEST(GraceModel, LoadRejectsAModelOfOtherFeatures) {

@@ -1,0 +1,17 @@
+#include "graph/grace_embedding.h"
+
+#include <stdexcept>
+
+namespace feasiflow::graph {
+
+std::string to_string(GraceEmbedding embedding) {
+  return embedding == GraceEmbedding::part_mean ? "part_mean" : "surface_messages";
+}
+
+GraceEmbedding grace_embedding_from_string(const std::string& name) {
+  if (name == "part_mean") return GraceEmbedding::part_mean;
+  if (name == "surface_messages") return GraceEmbedding::surface_messages;
+  throw std::invalid_argument("unknown embedding \"" + name + "\" (part_mean or surface_messages)");
+}
+
+}  // namespace feasiflow::graph
