@@ -20,6 +20,9 @@ namespace {
 void add_flow_training_options(CLI::App* sub, flow::FlowConfig& config, flow::FlowTrainingOptions& training) {
   sub->add_option("--hidden", config.hidden, "coupling MLP hidden channels")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_flag("--act-norm", config.act_norm, "ActNorm before each coupling");
+  sub->add_flag("--standardise,!--no-standardise", config.standardise_input,
+                "standardise the flow's input with the training set's mean and std (a fixed first layer)")
+      ->capture_default_str();
   sub->add_option("--epochs", training.epochs, "most epochs per flow")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--patience", training.patience, "epochs without a better val AUROC before stopping")->capture_default_str();
   sub->add_option("--batch-size", training.batch_size, "vectors per step")->check(CLI::PositiveNumber)->capture_default_str();

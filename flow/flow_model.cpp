@@ -41,7 +41,7 @@ Eigen::VectorXd to_vector(const torch::Tensor& t) {
 nlohmann::json config_to_json(const FlowConfig& c) {
   return {{"dim", c.dim},           {"blocks", c.blocks},           {"hidden", c.hidden},
           {"base", c.base},         {"act_norm", c.act_norm},       {"scale_clamp", c.scale_clamp},
-          {"truncation", c.truncation}, {"momentum", c.momentum}};
+          {"truncation", c.truncation}, {"momentum", c.momentum},   {"standardise_input", c.standardise_input}};
 }
 
 FlowConfig config_from_json(const nlohmann::json& j) {
@@ -54,6 +54,8 @@ FlowConfig config_from_json(const nlohmann::json& j) {
   c.scale_clamp = j.at("scale_clamp").get<double>();
   c.truncation = j.at("truncation").get<int>();
   c.momentum = j.at("momentum").get<double>();
+  // Flows saved before standardisation existed model their input as it is.
+  c.standardise_input = j.value("standardise_input", false);
   return c;
 }
 
@@ -95,6 +97,35 @@ struct FlowModel::Impl {
   mutable NormalizingFlow flow{nullptr};  // forward() is not const in LibTorch
   std::unique_ptr<FusedFlow> fused;
   nlohmann::json training = nlohmann::json::object(), metadata = nlohmann::json::object();
+  // The input standardisation (identity unless config.standardise_input and trained).
+  Eigen::RowVectorXd input_mean, input_std;
+
+  void set_identity_standardisation() {
+    input_mean = Eigen::RowVectorXd::Zero(config.dim);
+    input_std = Eigen::RowVectorXd::Ones(config.dim);
+  }
+  // From the training rows; a constant coordinate keeps scale 1 (it has no spread to divide by).
+  void fit_standardisation(const Eigen::MatrixXd& train) {
+    set_identity_standardisation();
+    if (!config.standardise_input) return;
+    input_mean = train.colwise().mean();
+    for (Eigen::Index c = 0; c < train.cols(); ++c) {
+      const double sd = std::sqrt((train.col(c).array() - input_mean(c)).square().mean());
+      if (sd > 0) input_std(c) = sd;
+    }
+  }
+  Eigen::MatrixXd standardised(const Eigen::MatrixXd& x) const {
+    return ((x.rowwise() - input_mean).array().rowwise() / input_std.array()).matrix();
+  }
+  // log|det| of the standardisation: −Σ log std.
+  double standardisation_log_det() const { return -input_std.array().log().sum(); }
+  // Adds the standardisation's log-determinant to scores of standardised inputs.
+  FlowScores with_standardisation(FlowScores s) const {
+    const double log_det = standardisation_log_det();
+    s.log_q.array() += log_det;
+    s.log_det.array() += log_det;
+    return s;
+  }
 
   // Ready for evaluation: eval mode, the resampled base's normaliser estimated, the fused weights
   // extracted.
@@ -134,6 +165,7 @@ FlowModel FlowModel::create(const FlowConfig& config, std::uint64_t seed) {
   FlowModel model;
   model.impl_->config = config;
   model.impl_->flow = build(config);
+  model.impl_->set_identity_standardisation();
   model.impl_->finalise();
   return model;
 }
@@ -151,7 +183,9 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
   Impl& m = *model.impl_;
   m.config = config;
   m.flow = build(config);
-  const torch::Tensor x_train = to_tensor(train), x_val = val.rows() > 0 ? to_tensor(val) : x_train;
+  m.fit_standardisation(train);
+  const torch::Tensor x_train = to_tensor(m.standardised(train)), x_val = val.rows() > 0 ? to_tensor(m.standardised(val)) : x_train;
+  const double standardisation_log_det = m.standardisation_log_det();
   const int64_t n = x_train.size(0), batch = options.batch_size;
   const torch::Tensor train_std = x_train.std(0, /*unbiased=*/false);
   std::unique_ptr<FusedFlowTrainer> fused_trainer;
@@ -227,13 +261,13 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
     }
     report.step_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() /
                           static_cast<double>(finite_steps + report.skipped_steps);
-    report.train_nll = nll_sum / static_cast<double>(finite_steps);
+    report.train_nll = nll_sum / static_cast<double>(finite_steps) - standardisation_log_det;
     report.train_bits_per_dim = report.train_nll * bits;
 
     if (fused_trainer) unfuse_layers(fused_trainer->weights(), m.flow);
     m.flow->eval();
     if (resampled) resampled->estimate_normaliser(kNormaliserProposals);
-    const Eigen::VectorXd val_log_q = to_vector(m.torch_log_likelihood(x_val).log_q);
+    const Eigen::VectorXd val_log_q = to_vector(m.torch_log_likelihood(x_val).log_q).array() + standardisation_log_det;
     const bool all_finite = val_log_q.allFinite();
     if (!all_finite) {
       report.val_score = -std::numeric_limits<double>::infinity();
@@ -281,30 +315,32 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
 FlowScores FlowModel::score(const Eigen::MatrixXd& x) const {
   check_input(x, impl_->config.dim, "the input");
   const int64_t n = x.rows(), d = x.cols();
-  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> xf = x.cast<float>();
+  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> xf = impl_->standardised(x).cast<float>();
   Eigen::VectorXf log_q(n), base(n), log_det(n);
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> latent(n, d);
   impl_->fused->log_likelihood(xf.data(), n, log_q.data(), base.data(), log_det.data(), latent.data());
-  return {log_q.cast<double>(), base.cast<double>(), log_det.cast<double>(), latent.cast<double>()};
+  return impl_->with_standardisation({log_q.cast<double>(), base.cast<double>(), log_det.cast<double>(), latent.cast<double>()});
 }
 
 FlowScores FlowModel::score_with_torch(const Eigen::MatrixXd& x) const {
   check_input(x, impl_->config.dim, "the input");
-  const LogLikelihood l = impl_->torch_log_likelihood(to_tensor(x));
-  return {to_vector(l.log_q), to_vector(l.base), to_vector(l.log_det), to_matrix(l.latent)};
+  const LogLikelihood l = impl_->torch_log_likelihood(to_tensor(impl_->standardised(x)));
+  return impl_->with_standardisation({to_vector(l.log_q), to_vector(l.base), to_vector(l.log_det), to_matrix(l.latent)});
 }
 
 Eigen::MatrixXd FlowModel::log_q_gradient(const Eigen::MatrixXd& x) const {
   check_input(x, impl_->config.dim, "the input");
-  const torch::Tensor t = to_tensor(x).requires_grad_(true);
+  const torch::Tensor t = to_tensor(impl_->standardised(x)).requires_grad_(true);
   const torch::Tensor log_q = impl_->flow->log_likelihood(t).log_q;
-  return to_matrix(torch::autograd::grad({log_q.sum()}, {t})[0]);
+  // Chain rule through the standardisation: ∂/∂x = ∂/∂x_std / std.
+  return (to_matrix(torch::autograd::grad({log_q.sum()}, {t})[0]).array().rowwise() / impl_->input_std.array()).matrix();
 }
 
 Eigen::MatrixXd FlowModel::sample(int n, std::uint64_t seed) const {
   torch::NoGradGuard no_grad;
   torch::manual_seed(seed);
-  return to_matrix(impl_->flow->sample(n));
+  const Eigen::MatrixXd standardised = to_matrix(impl_->flow->sample(n));
+  return ((standardised.array().rowwise() * impl_->input_std.array()).rowwise() + impl_->input_mean.array()).matrix();
 }
 
 void FlowModel::save(const std::filesystem::path& folder) const {
@@ -313,6 +349,8 @@ void FlowModel::save(const std::filesystem::path& folder) const {
                               {"format_version", kFormatVersion},
                               {"config", config_to_json(impl_->config)},
                               {"parameters", parameter_count()},
+                              {"input_standardisation", {{"mean", std::vector<double>(impl_->input_mean.data(), impl_->input_mean.data() + impl_->input_mean.size())},
+                                                         {"std", std::vector<double>(impl_->input_std.data(), impl_->input_std.data() + impl_->input_std.size())}}},
                               {"training", impl_->training},
                               {"metadata", impl_->metadata},
                               {"versions", {{"libtorch", TORCH_VERSION}}}};
@@ -335,6 +373,23 @@ FlowModel FlowModel::load(const std::filesystem::path& folder) {
   }
   m.training = doc.value("training", nlohmann::json::object());
   m.metadata = doc.value("metadata", nlohmann::json::object());
+  m.set_identity_standardisation();
+  if (m.config.standardise_input) {
+    try {
+      const auto mean = doc.at("input_standardisation").at("mean").get<std::vector<double>>();
+      const auto sd = doc.at("input_standardisation").at("std").get<std::vector<double>>();
+      if (static_cast<int>(mean.size()) != m.config.dim || static_cast<int>(sd.size()) != m.config.dim) {
+        throw std::invalid_argument("one mean and one std per input coordinate");
+      }
+      for (int c = 0; c < m.config.dim; ++c) {
+        if (!std::isfinite(mean[c]) || !(sd[c] > 0) || !std::isfinite(sd[c])) throw std::invalid_argument("non-finite or non-positive value");
+        m.input_mean(c) = mean[c];
+        m.input_std(c) = sd[c];
+      }
+    } catch (const std::exception& e) {
+      throw geometry::InputError(file, "input_standardisation", e.what());
+    }
+  }
   m.flow = build(m.config);
   try {
     torch::load(m.flow, (folder / "flow.pt").string());

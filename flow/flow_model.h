@@ -24,6 +24,11 @@ struct FlowConfig {
   std::string base = "gaussian"; // "gaussian" (trainable diagonal) or "resampled" (Stimper et al.)
   bool act_norm = false;         // ActNorm before each coupling
   double scale_clamp = 5.0;      // soft clamp of the log-scales (see AffineCoupling)
+  // A fixed affine map in front of the couplings, x ↦ (x − mean) / std with the training set's
+  // per-coordinate mean and standard deviation, and its log-determinant −Σ log std in log q.
+  // Embeddings whose coordinates differ in scale by orders of magnitude make a deep stack's first
+  // steps overflow; standardised, every flow starts from unit-scale inputs.
+  bool standardise_input = true;
   int truncation = 100;          // resampled base: T
   double momentum = 0.1;         // resampled base: ε of the running normaliser estimate
 };

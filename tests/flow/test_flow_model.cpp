@@ -119,6 +119,81 @@ TEST(FlowModel, GradientMatchesFiniteDifferences) {
   }
 }
 
+// Coordinates 300 and 0.01 wide around 1000 and −5: the standardisation's log-determinant must be
+// in log q for the density to integrate to one in the input's own units.
+TEST(FlowModel, StandardisationIsPartOfTheDensity) {
+  const Eigen::RowVector2d scale(300.0, 0.01), shift(1000.0, -5.0);
+  const auto data = [&](int n, std::uint64_t seed) {
+    return Eigen::MatrixXd((correlated_gaussian(n, 2, seed).array().rowwise() * scale.array()).rowwise() + shift.array());
+  };
+  FlowConfig config;
+  config.dim = 2;
+  config.blocks = 4;
+  config.hidden = 16;
+  ASSERT_TRUE(config.standardise_input);
+  flow::FlowTrainingOptions options;
+  options.epochs = 20;
+  options.learning_rate = 1e-3;
+  const FlowModel model = FlowModel::train(data(1024, 11), data(256, 12), config, options);
+
+  // Σ q · cell area over mean ± 8 std of each coordinate (the data's mean is shift + 0.5·scale,
+  // its std (1, √1.64)·scale).
+  const int cells = 400;
+  const Eigen::RowVector2d centre = shift.array() + 0.5 * scale.array();
+  const Eigen::RowVector2d half = 8.0 * Eigen::RowVector2d(1.0, std::sqrt(1.64)).array() * scale.array();
+  Eigen::MatrixXd grid(cells * cells, 2);
+  for (int i = 0; i < cells; ++i)
+    for (int j = 0; j < cells; ++j)
+      grid.row(i * cells + j) = centre.array() - half.array() + 2.0 * half.array() * Eigen::RowVector2d((i + 0.5) / cells, (j + 0.5) / cells).array();
+  const double cell_area = (2.0 * half(0) / cells) * (2.0 * half(1) / cells);
+  EXPECT_NEAR(model.score(grid).log_q.array().exp().sum() * cell_area, 1.0, 0.02);
+
+  // ∂log q/∂x in the input's units, against central differences a hundredth of a std wide.
+  const Eigen::MatrixXd x = data(3, 13);
+  const Eigen::MatrixXd gradient = model.log_q_gradient(x);
+  for (int r = 0; r < x.rows(); ++r) {
+    for (int c = 0; c < 2; ++c) {
+      const double h = 1e-2 * scale(c);
+      Eigen::MatrixXd plus = x.row(r), minus = x.row(r);
+      plus(0, c) += h;
+      minus(0, c) -= h;
+      const double numeric = (model.score_with_torch(plus).log_q(0) - model.score_with_torch(minus).log_q(0)) / (2 * h);
+      EXPECT_NEAR(gradient(r, c), numeric, 2e-2 * std::max(std::abs(numeric), 1.0 / scale(c))) << r << "," << c;
+    }
+  }
+  expect_same_scores(model.score(x), model.score_with_torch(x), 2e-4);
+
+  // Samples come back in the input's units.
+  const Eigen::MatrixXd samples = model.sample(4000, 14);
+  const Eigen::RowVectorXd sample_mean = samples.colwise().mean();
+  for (int c = 0; c < 2; ++c) EXPECT_NEAR(sample_mean(c), centre(c), 0.1 * scale(c)) << c;
+}
+
+TEST(FlowModel, StandardisationRoundTrips) {
+  test::TemporaryFolder folder;
+  const FlowModel model = trained(small_config("gaussian", false));
+  model.save(folder.path());
+  const Eigen::MatrixXd x = correlated_gaussian(40, 7, 5);
+  EXPECT_EQ(model.score(x).log_q, FlowModel::load(folder.path()).score(x).log_q);
+  auto doc = nlohmann::json::parse(test::read_text(folder.path() / "flow.json"));
+  ASSERT_TRUE(doc["config"]["standardise_input"].get<bool>());
+  // A flow saved before standardisation existed models its input as it is.
+  auto old = doc;
+  old["config"].erase("standardise_input");
+  old.erase("input_standardisation");
+  test::write_text(folder.path() / "flow.json", old.dump());
+  EXPECT_FALSE(FlowModel::load(folder.path()).config().standardise_input);
+  auto bad = doc;
+  bad["input_standardisation"]["std"][3] = -1.0;
+  test::write_text(folder.path() / "flow.json", bad.dump());
+  try {
+    FlowModel::load(folder.path());
+    ADD_FAILURE() << "a negative std was accepted";
+  } catch (const geometry::InputError& e) {
+    EXPECT_EQ(e.field(), "input_standardisation");
+  }
+}
+
 TEST(FlowModel, TrainingRaisesTheLikelihoodAndKeepsTheBestEpoch) {
   const FlowConfig config = small_config("gaussian", false);
   const Eigen::MatrixXd train = correlated_gaussian(512, 7, 7), val = correlated_gaussian(128, 7, 8);
@@ -172,6 +247,9 @@ TEST(FlowModel, InputNoiseKeepsTheDensityFromCollapsing) {
   config.dim = 2;
   config.blocks = 6;
   config.hidden = 16;
+  // Raw inputs: there this flow's density collapses onto the line within 40 epochs (standardised,
+  // it happens to keep an epoch that has not yet collapsed as its best).
+  config.standardise_input = false;
   flow::FlowTrainingOptions options;
   options.epochs = 40;
   options.patience = 40;
