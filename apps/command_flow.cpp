@@ -21,8 +21,7 @@ void add_flow_training_options(CLI::App* sub, flow::FlowConfig& config, flow::Fl
   sub->add_option("--hidden", config.hidden, "coupling MLP hidden channels")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_flag("--act-norm", config.act_norm, "ActNorm before each coupling");
   sub->add_flag("--standardise,!--no-standardise", config.standardise_input,
-                "standardise the flow's input with the training set's mean and std (a fixed first layer)")
-      ->capture_default_str();
+                "standardise the flow's input with the training set's mean and std, a fixed first layer (on by default)");
   sub->add_option("--epochs", training.epochs, "most epochs per flow")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--patience", training.patience, "epochs without a better val AUROC before stopping")->capture_default_str();
   sub->add_option("--batch-size", training.batch_size, "vectors per step")->check(CLI::PositiveNumber)->capture_default_str();
@@ -161,7 +160,7 @@ Command add_evaluate_command(CLI::App& app) {
 Command add_experiment_command(CLI::App& app) {
   struct Options {
     std::string out, embedding = graph::to_string(graph::GraceTrainingOptions().embedding);
-    bool small = false, edge_messages = true;
+    bool small = false, edge_messages = true, standardise = true;
     std::vector<int> counts, gaussian_layers, resampled_layers;
     int grace_epochs = 0, flow_epochs = 0, threads = 0;
     double flow_lr = 0.0;
@@ -182,6 +181,8 @@ Command add_experiment_command(CLI::App& app) {
   table1->add_option("--embedding", o->embedding, "the flows' input: surface_messages or part_mean (the reference)")
       ->check(CLI::IsMember({"surface_messages", "part_mean"}))
       ->capture_default_str();
+  table1->add_flag("--standardise,!--no-standardise", o->standardise,
+                   "standardise each flow's input with the training set's mean and std (on by default)");
   table1->add_option("--flow-epochs", o->flow_epochs, "most epochs per flow")->check(CLI::PositiveNumber);
   table1->add_option("--flow-lr", o->flow_lr, "flow learning rate")->check(CLI::PositiveNumber);
   table1->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::NonNegativeNumber);
@@ -198,6 +199,7 @@ Command add_experiment_command(CLI::App& app) {
             if (o->grace_epochs) options.grace.epochs = o->grace_epochs;
             options.grace.edge_messages = o->edge_messages;
             options.grace.embedding = graph::grace_embedding_from_string(o->embedding);
+            options.flow.standardise_input = o->standardise;
             if (o->flow_epochs) options.flow_training.epochs = o->flow_epochs;
             if (o->flow_lr > 0) options.flow_training.learning_rate = o->flow_lr;
             options.dataset.threads = options.grace.threads = options.flow_training.threads = o->threads;

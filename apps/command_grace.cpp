@@ -60,8 +60,7 @@ Command add_train_grace_command(CLI::App& app) {
   sub->add_option("--hidden", o->training.hidden, "hidden channels (part embedding size)")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_flag("--edge-messages,!--no-edge-messages", o->training.edge_messages,
                 "edge features (distances, contact areas) in the surface layers' messages, not only in their attention; "
-                "--no-edge-messages: the reference network")
-      ->capture_default_str();
+                "on by default; --no-edge-messages: the reference network");
   sub->add_option("--embedding", o->embedding,
                   "what the model embeds a design as: surface_messages (the mean of the last surface layer's output before its "
                   "instance norm) or part_mean (the reference: the mean of the final part embeddings)")
