@@ -67,7 +67,7 @@ Command add_train_flow_command(CLI::App& app) {
   sub->add_option("--layers", o->layers, "coupling-block counts to try; the best val AUROC wins")
       ->delimiter(',')->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--embedding", o->embedding, "the flow's input, surface_messages or part_mean (default: the encoder's own)")
-      ->check(CLI::IsMember({"surface_messages", "part_mean"}));
+      ->check(CLI::IsMember(graph::grace_embedding_names()));
   add_flow_training_options(sub, o->config, o->training);
   return {sub, [o] {
             const auto train = load_split(o->data, "train", true), val = load_split(o->data, "val", false);
@@ -179,7 +179,7 @@ Command add_experiment_command(CLI::App& app) {
   table1->add_flag("--edge-messages,!--no-edge-messages", o->edge_messages,
                    "GRACE with edge features in the surface layers' messages (default; --no-edge-messages: the reference network)");
   table1->add_option("--embedding", o->embedding, "the flows' input: surface_messages or part_mean (the reference)")
-      ->check(CLI::IsMember({"surface_messages", "part_mean"}))
+      ->check(CLI::IsMember(graph::grace_embedding_names()))
       ->capture_default_str();
   table1->add_flag("--standardise,!--no-standardise", o->standardise,
                    "standardise each flow's input with the training set's mean and std (on by default)");

@@ -64,7 +64,7 @@ Command add_train_grace_command(CLI::App& app) {
   sub->add_option("--embedding", o->embedding,
                   "what the model embeds a design as: surface_messages (the mean of the last surface layer's output before its "
                   "instance norm) or part_mean (the reference: the mean of the final part embeddings)")
-      ->check(CLI::IsMember({"surface_messages", "part_mean"}))
+      ->check(CLI::IsMember(graph::grace_embedding_names()))
       ->capture_default_str();
   sub->add_option("--seed", o->training.seed, "random seed")->capture_default_str();
   sub->add_option("--threads", o->training.threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();

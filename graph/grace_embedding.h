@@ -10,12 +10,15 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace feasiflow::graph {
 
 enum class GraceEmbedding { part_mean, surface_messages };
 
 std::string to_string(GraceEmbedding embedding);  // "part_mean", "surface_messages"
+// Every name to_string gives, for command-line checks: "surface_messages", "part_mean".
+const std::vector<std::string>& grace_embedding_names();
 // Throws std::invalid_argument naming the accepted values for any other name.
 GraceEmbedding grace_embedding_from_string(const std::string& name);
 
