@@ -66,6 +66,12 @@ FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
   return model;
 }
 
+flow::FlowTrainingOptions feasibility_flow_training() {
+  flow::FlowTrainingOptions options;
+  options.input_noise = 0.1;
+  return options;
+}
+
 std::string to_string(const LayerCandidate& c) {
   if (!c.failure.empty()) return fmt::format("{} layers: not trained ({}; {:.0f} s)", c.blocks, c.failure, c.seconds);
   return fmt::format("{} layers: val AUROC {:.4f} (best epoch {}, {:.0f} s{})", c.blocks, c.val_auroc, c.best_epoch, c.seconds,

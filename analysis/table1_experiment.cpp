@@ -89,7 +89,7 @@ Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& mode
   return e;
 }
 
-Table1Options::Table1Options() { dataset.counts = {6036, 2865}; }
+Table1Options::Table1Options() : flow_training(feasibility_flow_training()) { dataset.counts = {6036, 2865}; }
 
 Table1Options Table1Options::small() {
   Table1Options o;

@@ -55,7 +55,7 @@ Command add_train_flow_command(CLI::App& app) {
     std::string data, encoder, out, base = "gaussian", embedding;
     std::vector<int> layers{109, 200, 400, 749};
     flow::FlowConfig config;
-    flow::FlowTrainingOptions training;
+    flow::FlowTrainingOptions training = analysis::feasibility_flow_training();
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("train-flow", "Train the normalizing flow on the GRACE embeddings of the feasible train assemblies; "
@@ -163,7 +163,7 @@ Command add_experiment_command(CLI::App& app) {
     bool small = false, edge_messages = true, standardise = true;
     std::vector<int> counts, gaussian_layers, resampled_layers;
     int grace_epochs = 0, flow_epochs = 0, threads = 0;
-    double flow_lr = 0.0;
+    double flow_lr = 0.0, flow_noise = analysis::feasibility_flow_training().input_noise;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("experiment", "Run one of the paper's experiments from nothing.");
@@ -185,6 +185,9 @@ Command add_experiment_command(CLI::App& app) {
                    "standardise each flow's input with the training set's mean and std (on by default)");
   table1->add_option("--flow-epochs", o->flow_epochs, "most epochs per flow")->check(CLI::PositiveNumber);
   table1->add_option("--flow-lr", o->flow_lr, "flow learning rate")->check(CLI::PositiveNumber);
+  table1->add_option("--flow-noise", o->flow_noise, "flow training noise, a fraction of each coordinate's std")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   table1->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::NonNegativeNumber);
   return {sub, [o] {
             analysis::Table1Options options = o->small ? analysis::Table1Options::small() : analysis::Table1Options();
@@ -202,6 +205,7 @@ Command add_experiment_command(CLI::App& app) {
             options.flow.standardise_input = o->standardise;
             if (o->flow_epochs) options.flow_training.epochs = o->flow_epochs;
             if (o->flow_lr > 0) options.flow_training.learning_rate = o->flow_lr;
+            options.flow_training.input_noise = o->flow_noise;
             options.dataset.threads = options.grace.threads = options.flow_training.threads = o->threads;
             options.grace.on_epoch = [](const graph::GraceEpochReport& r) {
               spdlog::info("  GRACE epoch {:3d}: loss {:.4f}, val step accuracy {:.4f}, {:.1f} s", r.epoch, r.train_loss,
