@@ -1,5 +1,7 @@
 #include "analysis/diagnosis.h"
 
+#include <algorithm>
+
 namespace feasiflow::analysis {
 
 std::vector<BlockingReason> blocking_reasons(const nlohmann::json& reasons) {
@@ -18,7 +20,12 @@ std::vector<BlockingReason> blocking_reasons(const nlohmann::json& reasons) {
 
 Diagnosis diagnose(const GradientMap& map, const std::vector<BlockingReason>& reasons) {
   Diagnosis d;
-  if (!map.parts.empty()) d.most_blamed = map.parts[static_cast<std::size_t>(parts_by_sensitivity(map).front())].id;
+  if (!map.parts.empty()) {
+    const auto steepest = std::max_element(map.parts.begin(), map.parts.end(), [](const PartAttribution& a, const PartAttribution& b) {
+      return a.log_q_per_mm.norm() < b.log_q_per_mm.norm();
+    });
+    d.most_blamed = steepest->log_q_per_mm.norm() > 0.0 ? steepest->id : map.parts[static_cast<std::size_t>(parts_by_sensitivity(map).front())].id;
+  }
   for (const auto& r : reasons) {
     d.named.insert(r.part);
     d.named.insert(r.parts.begin(), r.parts.end());

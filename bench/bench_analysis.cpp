@@ -7,9 +7,10 @@
 //    by the planner — how often a single move makes the design buildable at all, how often a
 //    random one does, and how often the move of highest log q (or of highest predicted gain by the
 //    gradient) does: the room the search has and how well log q ranks the moves;
-//  - diagnosis: how often the part the gradient map blames most is one the planner names in its
-//    blocking reasons (the blocked part or the parts involved), against the rate of a part drawn
-//    at random.
+//  - diagnosis: how often the part the gradient map blames most (analysis::diagnose: the steepest
+//    translation gradient) is one the planner names in its blocking reasons (the blocked part or
+//    the parts involved), against the rate of a part drawn at random and of the part of largest
+//    feature sensitivity.
 // Usage: bench_analysis [MODEL DATA [MAX_ASSEMBLIES]]   (default: samples/model on a data set of
 // 200 + 100 designs generated here, at most 40 assemblies)
 #include <algorithm>
@@ -100,7 +101,7 @@ int main(int argc, char** argv) {
 
   geometry::SegmentedMeshCache cache;
   constexpr int random_seeds = 5;
-  int verified[2] = {0, 0}, agree = 0, diagnosed = 0;
+  int verified[2] = {0, 0}, agree = 0, agree_sensitivity = 0, diagnosed = 0;
   double chance = 0.0;
   int with_moves = 0, any_feasible = 0, top_log_q = 0, top_gradient = 0, top_six_log_q = 0;
   double random_move = 0.0;
@@ -136,6 +137,8 @@ int main(int argc, char** argv) {
     if (!reasons.empty()) {
       const analysis::Diagnosis d = analysis::diagnose(map, reasons);
       agree += d.agree;
+      // The other way to blame, by the largest feature sensitivity.
+      agree_sensitivity += d.named.count(map.parts[static_cast<std::size_t>(analysis::parts_by_sensitivity(map).front())].id) > 0;
       chance += static_cast<double>(d.named.size()) / static_cast<double>(a.assembly.parts.size());
       ++diagnosed;
     }
@@ -154,7 +157,9 @@ int main(int argc, char** argv) {
               "one the gradient predicts best for %d (%.0f %%); a feasible move is among the 6 of highest log q for %d (%.0f %%)\n",
               with_moves, any_feasible, any_feasible / one_per_cent, random_move / one_per_cent, top_log_q, top_log_q / one_per_cent, top_gradient,
               top_gradient / one_per_cent, top_six_log_q, top_six_log_q / one_per_cent);
-  std::printf("diagnosis: the most blamed part is named by the planner in %d of %d designs (%.0f %%; a random part: %.0f %%)\n", agree,
-              diagnosed, diagnosed ? 100.0 * agree / diagnosed : 0.0, diagnosed ? 100.0 * chance / diagnosed : 0.0);
+  std::printf("diagnosis: the most blamed part (steepest ∂log q/∂translation) is named by the planner in %d of %d designs (%.0f %%; a "
+              "random part: %.0f %%); the part of largest feature sensitivity in %d (%.0f %%)\n",
+              agree, diagnosed, diagnosed ? 100.0 * agree / diagnosed : 0.0, diagnosed ? 100.0 * chance / diagnosed : 0.0, agree_sensitivity,
+              diagnosed ? 100.0 * agree_sensitivity / diagnosed : 0.0);
   return 0;
 }

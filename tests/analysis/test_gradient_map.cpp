@@ -72,7 +72,9 @@ TEST(GradientMap, TranslationGradientPredictsTheChangeOfLogQ) {
       predicted.push_back(part.log_q_per_mm(axis));
       numeric.push_back((log_q(analysis::moved(frame, part.part, step), cache) - log_q(analysis::moved(frame, part.part, -step), cache)) / 1.0);
       const double p = predicted.back(), n = numeric.back();
-      if (std::abs(n) > 1e-3) EXPECT_GT(p * n, 0.0) << part.id << " axis " << axis;
+      if (std::abs(n) > 1e-3) {
+        EXPECT_GT(p * n, 0.0) << part.id << " axis " << axis;
+      }
       EXPECT_NEAR(p, n, 0.25 * std::abs(n) + 5e-4) << part.id << " axis " << axis;
     }
   }
@@ -198,6 +200,11 @@ TEST(Diagnosis, ReadsBothReasonFormsAndComparesWithTheMostBlamedPart) {
   map.parts.resize(3);
   map.parts[0].id = "p0", map.parts[1].id = "p1", map.parts[2].id = "p2";
   map.parts[0].sensitivity = 1, map.parts[1].sensitivity = 3, map.parts[2].sensitivity = 2;
+  // Without translation gradients the sensitivity decides; with them, the steepest translation.
+  EXPECT_EQ(analysis::diagnose(map, analysis::blocking_reasons(label)).most_blamed, "p1");
+  map.parts[0].log_q_per_mm = {0.5, 0.0}, map.parts[1].log_q_per_mm = {0.0, -0.3}, map.parts[2].log_q_per_mm = {0.2, 0.2};
+  EXPECT_EQ(analysis::diagnose(map, analysis::blocking_reasons(label)).most_blamed, "p0");
+  map.parts[1].log_q_per_mm = {0.0, -0.6};
   const analysis::Diagnosis d = analysis::diagnose(map, analysis::blocking_reasons(label));
   EXPECT_EQ(d.most_blamed, "p1");
   EXPECT_EQ(d.named, (std::set<std::string>{"p0", "p1"}));
