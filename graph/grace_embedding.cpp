@@ -9,13 +9,14 @@ std::string to_string(GraceEmbedding embedding) {
 }
 
 const std::vector<std::string>& grace_embedding_names() {
-  static const std::vector<std::string> names{"surface_messages", "part_mean"};
+  static const std::vector<std::string> names{to_string(GraceEmbedding::surface_messages), to_string(GraceEmbedding::part_mean)};
   return names;
 }
 
 GraceEmbedding grace_embedding_from_string(const std::string& name) {
-  if (name == "part_mean") return GraceEmbedding::part_mean;
-  if (name == "surface_messages") return GraceEmbedding::surface_messages;
+  for (const GraceEmbedding e : {GraceEmbedding::part_mean, GraceEmbedding::surface_messages}) {
+    if (name == to_string(e)) return e;
+  }
   throw std::invalid_argument("unknown embedding \"" + name + "\" (part_mean or surface_messages)");
 }
 
