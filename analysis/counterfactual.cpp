@@ -60,24 +60,75 @@ void run_planner(Counterfactual& c, const Evaluated& e, const graph::RobotConfig
   c.verified = plan.status == graph::PlanStatus::feasible;
 }
 
-Counterfactual start(const std::string& method, const FeasibilityModel& model, const geometry::Assembly& assembly,
-                     geometry::SegmentedMeshCache& cache, Evaluated& current, const CounterfactualOptions& options) {
+// A design of a walk, with the moves that lead to it from the given one.
+struct Reached {
+  Evaluated design;
+  std::vector<PartMove> moves;
+  double total_mm = 0.0;
+};
+
+// The walk of one search from the given design (its first entry), spending the budget of moves and
+// displacement; it counts the designs it scores.
+using WalkFrom = std::function<std::vector<Reached>(const Evaluated& given, int& designs_scored)>;
+
+enum class JudgingOrder {
+  highest_log_q,  // the planner judges the moved designs from the highest log q down; without a
+                  // verified one, the design of highest log q (the given one included) is returned
+  farthest_first  // from the last design of the walk back; without a verified one, the last
+};
+
+// What both searches share: the planner judges the design as given (a design it accepts, the
+// flow's false alarm, needs no change), then — while runs are left — the walk's designs in the
+// order given, stopping at the first it accepts.
+Counterfactual judge_walk(const std::string& method, const FeasibilityModel& model, const geometry::Assembly& assembly,
+                          geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options, const WalkFrom& walk_from,
+                          JudgingOrder judging) {
+  const auto began = Clock::now();
   Counterfactual c;
   c.method = method;
   c.delta = model.delta;
   c.planner_status = "not run";
-  current = evaluate(model, assembly, cache, options.robot.touch_tolerance_mm, static_cast<int>(assembly.parts.size()), c.designs_scored);
-  c.log_q_before = c.log_q_after = current.log_q;
-  return c;
-}
-
-void finish(Counterfactual& c, const Evaluated& current, Clock::time_point began) {
-  c.log_q_after = current.log_q;
-  c.reached_delta = current.log_q >= c.delta;
-  c.design = current.design;
+  std::vector<Reached> walk{{evaluate(model, assembly, cache, options.robot.touch_tolerance_mm, static_cast<int>(assembly.parts.size()),
+                                      c.designs_scored),
+                             {},
+                             0.0}};
+  c.log_q_before = walk.front().design.log_q;
+  run_planner(c, walk.front().design, options.robot);
+  std::size_t result = 0;
+  if (!c.verified && c.planner_runs < options.max_planner_runs) {
+    walk = walk_from(walk.front().design, c.designs_scored);
+    std::vector<std::size_t> order(walk.size() - 1);
+    std::iota(order.begin(), order.end(), std::size_t{1});
+    if (judging == JudgingOrder::highest_log_q) {
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return walk[a].design.log_q > walk[b].design.log_q; });
+    } else {
+      std::reverse(order.begin(), order.end());
+    }
+    // The design returned unless the planner accepts one, and its verdict.
+    if (judging == JudgingOrder::farthest_first && !order.empty()) result = order.front();
+    std::string result_status = result == 0 ? c.planner_status : "not run";
+    for (const std::size_t i : order) {
+      if (c.planner_runs >= options.max_planner_runs) break;
+      run_planner(c, walk[i].design, options.robot);
+      const bool better = judging == JudgingOrder::highest_log_q ? walk[i].design.log_q > walk[result].design.log_q : i == result;
+      if (c.verified || better) {
+        result = i;
+        result_status = c.planner_status;
+      }
+      if (c.verified) break;
+    }
+    c.planner_status = result_status;
+  }
+  const Reached& changed = walk[result];
+  c.moves = changed.moves;
+  c.total_mm = changed.total_mm;
+  c.log_q_after = changed.design.log_q;
+  c.reached_delta = c.log_q_after >= c.delta;
+  c.design = changed.design.design;
   c.design.name += "-counterfactual";
   c.design.label.reset();
   c.seconds = std::chrono::duration<double>(Clock::now() - began).count();
+  return c;
 }
 
 }  // namespace
@@ -113,120 +164,100 @@ bool parts_interpenetrate(const geometry::AssemblyGeometry& geometry, double tol
 
 Counterfactual search_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
                                      geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options) {
-  const auto began = Clock::now();
-  Evaluated current;
-  Counterfactual c = start("gradient", model, assembly, cache, current, options);
-  const double tolerance = options.robot.touch_tolerance_mm;
-  // Designs already visited (translations of every part), so that a step back is never taken.
-  std::vector<std::vector<Eigen::Vector2d>> visited{translations(current.design)};
-  // Unless the planner accepts a design on the way, the result is the one of highest log q (the
-  // search may pass through lower ones); moves beyond it are dropped.
-  Evaluated best = current;
-  std::size_t best_moves = 0;
-  // A design the planner already accepts (the flow's false alarm) needs no change at all.
-  run_planner(c, current, options.robot);
-  std::string best_status = c.planner_status;
-  for (int move = 0; move < options.max_moves && !c.verified && c.planner_runs < options.max_planner_runs; ++move) {
-    const GradientMap map = gradient_map(model, current.design, cache);
-    // The best by the flow's actual log q of the few unvisited candidates (each part along each
-    // axis by ± step) that the gradient predicts to gain most; none when no candidate is valid.
-    struct Step {
-      Evaluated design;
-      PartMove move;
-      bool found = false;
-    };
-    const auto best_step = [&](double step_mm) {
-      struct Candidate {
-        int part;
-        Eigen::Vector2d t;
-        double predicted;
+  const WalkFrom walk_from = [&](const Evaluated& given, int& designs_scored) {
+    std::vector<Reached> walk{{given, {}, 0.0}};
+    // Designs already visited (translations of every part), so that a step back is never taken.
+    std::vector<std::vector<Eigen::Vector2d>> visited{translations(given.design)};
+    for (int move = 0; move < options.max_moves; ++move) {
+      const Reached& current = walk.back();
+      const GradientMap map = gradient_map(model, current.design.design, cache);
+      // The best by the flow's actual log q of the few unvisited candidates (each part along each
+      // axis by ± step) that the gradient predicts to gain most; none when no candidate is valid.
+      // Judging only the gradient's few keeps the walk off moves of high log q that the gradient
+      // does not foresee, which the planner accepts less often (README).
+      struct Step {
+        Evaluated design;
+        PartMove move;
+        bool found = false;
       };
-      std::vector<Candidate> candidates;
-      if (c.total_mm + step_mm > options.max_total_mm + 1e-9) return Step{};
-      for (const auto& p : map.parts) {
-        for (int axis = 0; axis < 2; ++axis) {
-          for (const double sign : {1.0, -1.0}) {
-            Eigen::Vector2d t = Eigen::Vector2d::Zero();
-            t(axis) = sign * step_mm;
-            candidates.push_back({p.part, t, p.log_q_per_mm.dot(t)});
+      const auto best_step = [&](double step_mm) {
+        struct Candidate {
+          int part;
+          Eigen::Vector2d t;
+          double predicted;
+        };
+        if (current.total_mm + step_mm > options.max_total_mm + 1e-9) return Step{};
+        std::vector<Candidate> candidates;
+        for (const auto& p : map.parts) {
+          for (int axis = 0; axis < 2; ++axis) {
+            for (const double sign : {1.0, -1.0}) {
+              Eigen::Vector2d t = Eigen::Vector2d::Zero();
+              t(axis) = sign * step_mm;
+              candidates.push_back({p.part, t, p.log_q_per_mm.dot(t)});
+            }
           }
         }
-      }
-      std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.predicted > b.predicted; });
-      Step best;
-      int tried = 0;
-      for (const Candidate& cand : candidates) {
-        if (tried == options.candidates) break;
-        geometry::Assembly next = moved(current.design, cand.part, cand.t);
-        if (std::find(visited.begin(), visited.end(), translations(next)) != visited.end()) continue;
-        ++tried;
-        Evaluated e = evaluate(model, std::move(next), cache, tolerance, current.components, c.designs_scored);
-        if (e.valid && (!best.found || e.log_q > best.design.log_q)) {
-          best.design = std::move(e);
-          best.move = {current.design.parts[static_cast<std::size_t>(cand.part)].id, cand.t};
-          best.found = true;
+        std::stable_sort(candidates.begin(), candidates.end(),
+                         [](const Candidate& a, const Candidate& b) { return a.predicted > b.predicted; });
+        Step best;
+        int tried = 0;
+        for (const Candidate& cand : candidates) {
+          if (tried == options.candidates) break;
+          geometry::Assembly next = moved(current.design.design, cand.part, cand.t);
+          if (std::find(visited.begin(), visited.end(), translations(next)) != visited.end()) continue;
+          ++tried;
+          Evaluated e =
+              evaluate(model, std::move(next), cache, options.robot.touch_tolerance_mm, current.design.components, designs_scored);
+          if (e.valid && (!best.found || e.log_q > best.design.log_q)) {
+            best.design = std::move(e);
+            best.move = {current.design.design.parts[static_cast<std::size_t>(cand.part)].id, cand.t};
+            best.found = true;
+          }
         }
+        return best;
+      };
+      // A coarse step that raises log q, else a fine one that does; at a local maximum the best
+      // coarse step all the same, so the walk spends its budget rather than stopping early.
+      Step step = best_step(options.grid_mm);
+      if (!step.found || step.design.log_q <= current.design.log_q) {
+        Step fine = best_step(options.fine_mm);
+        if (fine.found && (fine.design.log_q > current.design.log_q || !step.found)) step = std::move(fine);
       }
-      return best;
-    };
-    // A coarse step that raises log q, else a fine one that does; at a local maximum the best
-    // coarse step all the same, so the search spends its budget rather than stopping early.
-    Step step = best_step(options.grid_mm);
-    if (!step.found || step.design.log_q <= current.log_q) {
-      Step fine = best_step(options.fine_mm);
-      if (fine.found && (fine.design.log_q > current.log_q || !step.found)) step = std::move(fine);
+      if (!step.found) break;
+      Reached next{std::move(step.design), current.moves, current.total_mm + step.move.translation_mm.norm()};
+      next.moves.push_back(step.move);
+      visited.push_back(translations(next.design.design));
+      walk.push_back(std::move(next));
     }
-    if (!step.found) break;
-    c.moves.push_back(step.move);
-    c.total_mm += step.move.translation_mm.norm();
-    current = std::move(step.design);
-    visited.push_back(translations(current.design));
-    if (current.log_q > best.log_q) {
-      best = current;
-      best_moves = c.moves.size();
-    }
-    // The planner judges every design the search moves to, as in the random baseline: log q
-    // guides, only the planner verifies.
-    run_planner(c, current, options.robot);
-    if (best_moves == c.moves.size()) best_status = c.planner_status;
-  }
-  if (!c.verified && best_moves < c.moves.size()) {
-    current = std::move(best);
-    c.moves.resize(best_moves);
-    c.total_mm = 0.0;
-    for (const auto& m : c.moves) c.total_mm += m.translation_mm.norm();
-    c.planner_status = best_status;  // the verdict on the design returned, not the last one seen
-  }
-  finish(c, current, began);
-  return c;
+    return walk;
+  };
+  return judge_walk("gradient", model, assembly, cache, options, walk_from, JudgingOrder::highest_log_q);
 }
 
 Counterfactual random_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
                                      geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options) {
-  const auto began = Clock::now();
-  Evaluated current;
-  Counterfactual c = start("random", model, assembly, cache, current, options);
-  std::mt19937_64 rng(options.seed);
-  std::uniform_int_distribution<int> part(0, static_cast<int>(assembly.parts.size()) - 1), direction(0, 3);
-  run_planner(c, current, options.robot);
-  for (int attempt = 0; !c.verified && attempt < 4 * options.max_moves && static_cast<int>(c.moves.size()) < options.max_moves &&
-                       c.planner_runs < options.max_planner_runs;
-       ++attempt) {
-    if (c.total_mm + options.grid_mm > options.max_total_mm + 1e-9) break;
-    Eigen::Vector2d t = Eigen::Vector2d::Zero();
-    const int d = direction(rng);
-    t(d / 2) = (d % 2 ? -1.0 : 1.0) * options.grid_mm;
-    const int p = part(rng);
-    Evaluated e = evaluate(model, moved(current.design, p, t), cache, options.robot.touch_tolerance_mm, current.components, c.designs_scored);
-    if (!e.valid) continue;
-    c.moves.push_back({current.design.parts[static_cast<std::size_t>(p)].id, t});
-    c.total_mm += t.norm();
-    current = std::move(e);
-    run_planner(c, current, options.robot);
-    if (c.verified) break;
-  }
-  finish(c, current, began);
-  return c;
+  const WalkFrom walk_from = [&](const Evaluated& given, int& designs_scored) {
+    std::mt19937_64 rng(options.seed);
+    std::uniform_int_distribution<int> part(0, static_cast<int>(assembly.parts.size()) - 1), direction(0, 3);
+    std::vector<Reached> walk{{given, {}, 0.0}};
+    for (int attempt = 0; attempt < 4 * options.max_moves && static_cast<int>(walk.size()) <= options.max_moves &&
+                          walk.back().total_mm + options.grid_mm <= options.max_total_mm + 1e-9;
+         ++attempt) {
+      const Reached& current = walk.back();
+      Eigen::Vector2d t = Eigen::Vector2d::Zero();
+      const int d = direction(rng);
+      t(d / 2) = (d % 2 ? -1.0 : 1.0) * options.grid_mm;
+      const int p = part(rng);
+      Evaluated e = evaluate(model, moved(current.design.design, p, t), cache, options.robot.touch_tolerance_mm, current.design.components,
+                             designs_scored);
+      if (!e.valid) continue;
+      Reached next{std::move(e), current.moves, current.total_mm + t.norm()};
+      next.moves.push_back({current.design.design.parts[static_cast<std::size_t>(p)].id, t});
+      walk.push_back(std::move(next));
+    }
+    return walk;
+  };
+  return judge_walk("random", model, assembly, cache, options, walk_from, JudgingOrder::farthest_first);
 }
 
 nlohmann::json to_json(const Counterfactual& c) {

@@ -2,10 +2,13 @@
 // part translations in the table plane that raises log q, guided by the gradient map; parts never
 // interpenetrate and a move never splits the parts into more groups of touching parts than before.
 // A counterfactual counts only when the planner, run on the re-derived geometry of the changed
-// design, says it can be assembled: the search asks it about the design as given (a false alarm of
-// the flow needs no change) and after every move, and stops at the first design it accepts or when
-// its planner runs are spent. The random baseline spends the same budget (planner runs, moves,
-// displacement) on random moves of random parts.
+// design, says it can be assembled. The planner first judges the design as given (a false alarm
+// of the flow needs no change); then the flow alone walks through the budget of moves and
+// displacement, and the planner judges the designs of the walk from the highest log q down until
+// it accepts one or its runs are spent — with a budget of two runs, the procedure: search,
+// then verify the result. The random baseline walks by random moves of random parts through the
+// same budget of moves and displacement, and the planner judges its designs from the farthest
+// moved back, with the same budget of runs.
 #pragma once
 
 #include <Eigen/Core>
@@ -41,11 +44,13 @@ struct Counterfactual {
   std::string method;                 // "gradient" or "random"
   bool reached_delta = false;         // log q ≥ δ at the end
   bool verified = false;              // the planner says the changed design is feasible
-  std::string planner_status;         // of the last planner run ("feasible", "infeasible", "unknown", "not run")
+  std::string planner_status;         // on the changed design ("feasible", "infeasible", "unknown", "not run")
   std::vector<PartMove> moves;        // accepted moves, in order
   double total_mm = 0.0;              // Σ |move|
   double log_q_before = 0.0, log_q_after = 0.0, delta = 0.0;
-  int designs_scored = 0, planner_runs = 0;
+  int designs_scored = 0;
+  int planner_runs = 0;               // the planner stops at the first design it accepts: a verified
+                                      // counterfactual within a budget of B runs has planner_runs ≤ B
   double seconds = 0.0;
   geometry::Assembly design;          // the changed design
 };

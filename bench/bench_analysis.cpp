@@ -1,8 +1,11 @@
 // Benchmark: counterfactuals and diagnosis on the infeasible test assemblies of a data set.
 //  - the fraction for which a planner-verified counterfactual is found by the gradient search and
-//    by the random baseline with the same budget (planner runs, moves, total displacement; its
+//    by the random baseline with the same budget (moves, total displacement, planner runs; its
 //    rate is the mean over several seeds, one draw being noisy), the median total displacement of
-//    the verified ones, and the time per assembly;
+//    the verified ones, and the time per assembly — with a budget of two planner runs (the design
+//    as given, then the search's result: the procedure) and of seven. One search with
+//    seven serves both: the planner stops at the first design it accepts, in the same order
+//    whatever the budget, so a design verified within two runs has planner_runs ≤ 2;
 //  - one move away: every valid 20 mm move of one part along x or y, scored by the flow and judged
 //    by the planner — how often a single move makes the design buildable at all, how often a
 //    random one does, and how often the move of highest log q (or of highest predicted gain by the
@@ -101,7 +104,8 @@ int main(int argc, char** argv) {
 
   geometry::SegmentedMeshCache cache;
   constexpr int random_seeds = 5;
-  int verified[2] = {0, 0}, agree = 0, agree_sensitivity = 0, diagnosed = 0;
+  constexpr int small_budget = 2;
+  int verified[2] = {0, 0}, verified_small[2] = {0, 0}, agree = 0, agree_sensitivity = 0, diagnosed = 0;
   double chance = 0.0;
   int with_moves = 0, any_feasible = 0, top_log_q = 0, top_gradient = 0, top_six_log_q = 0;
   double random_move = 0.0;
@@ -116,6 +120,7 @@ int main(int argc, char** argv) {
       seconds[method].push_back(c.seconds);
       if (c.verified) {
         ++verified[method];
+        verified_small[method] += c.planner_runs <= small_budget;
         displacement[method].push_back(c.total_mm);
       }
     }
@@ -144,12 +149,15 @@ int main(int argc, char** argv) {
     }
   }
   const double n = static_cast<double>(std::max<std::size_t>(1, infeasible.size()));
-  std::printf("| search | verified counterfactuals | median displacement | time per assembly |\n| --- | --- | --- | --- |\n");
+  std::printf("| search | verified, %d planner runs | verified, %d planner runs | median displacement | time per assembly |\n| --- | --- | "
+              "--- | --- | --- |\n",
+              small_budget, analysis::CounterfactualOptions().max_planner_runs);
   const std::string names[2] = {"gradient-guided", "random moves, same budget (mean of " + std::to_string(random_seeds) + " seeds)"};
   for (int m = 0; m < 2; ++m) {
-    const double found = m == 0 ? verified[0] : static_cast<double>(verified[1]) / random_seeds;
-    std::printf("| %s | %.1f of %zu (%.0f %%) | %.0f mm | %.2f s |\n", names[m].c_str(), found, infeasible.size(), 100.0 * found / n,
-                median(displacement[m]), median(seconds[m]));
+    const double runs = m == 0 ? 1.0 : random_seeds;
+    const double found = verified[m] / runs, found_small = verified_small[m] / runs;
+    std::printf("| %s | %.1f of %zu (%.0f %%) | %.1f (%.0f %%) | %.0f mm | %.2f s |\n", names[m].c_str(), found_small, infeasible.size(),
+                100.0 * found_small / n, found, 100.0 * found / n, median(displacement[m]), median(seconds[m]));
   }
   const double one_per_cent = std::max(1, with_moves) / 100.0;  // of the designs with a valid move
   std::printf("one move away (every valid 20 mm move of one part, each judged by the planner), %d designs: a feasible move exists for %d "

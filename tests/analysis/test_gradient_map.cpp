@@ -167,6 +167,40 @@ TEST(Counterfactual, TheDesignAsGivenIsJudgedFirst) {
   }
 }
 
+// The walk does not depend on the planner, and the planner judges its designs in a fixed order
+// (the search's from the highest log q down, the random baseline's from the farthest moved back),
+// stopping at the first it accepts: a smaller budget of runs sees a prefix of the same verdicts.
+TEST(Counterfactual, ASmallerPlannerBudgetJudgesAPrefixOfTheSameDesigns) {
+  geometry::SegmentedMeshCache cache;
+  const geometry::Assembly design = sample("floating_part");
+  for (const bool random : {false, true}) {
+    SCOPED_TRACE(random ? "random" : "gradient");
+    analysis::CounterfactualOptions options;
+    const auto search = [&](int runs) {
+      options.max_planner_runs = runs;
+      return random ? analysis::random_counterfactual(model(), design, cache, options)
+                    : analysis::search_counterfactual(model(), design, cache, options);
+    };
+    const analysis::Counterfactual two = search(2), seven = search(7);
+    EXPECT_EQ(two.designs_scored, seven.designs_scored);
+    EXPECT_EQ(two.planner_runs, 2);
+    if (two.verified) {
+      EXPECT_TRUE(seven.verified);
+      EXPECT_EQ(seven.planner_runs, 2);
+      EXPECT_NEAR(seven.total_mm, two.total_mm, 1e-9);
+    } else if (!random) {
+      // Two runs judge the walk's design of highest log q, and more runs go on to lower ones.
+      EXPECT_GT(two.log_q_after, two.log_q_before);
+      EXPECT_EQ(two.planner_status, "infeasible");
+      EXPECT_LE(seven.log_q_after, two.log_q_after + 1e-9);
+    } else {
+      // Two runs judge the random walk's last design, which is then the result.
+      EXPECT_EQ(two.planner_status, "infeasible");
+      EXPECT_GE(two.moves.size(), seven.moves.size());
+    }
+  }
+}
+
 TEST(Counterfactual, ContactComponents) {
   geometry::SegmentedMeshCache cache;
   EXPECT_EQ(analysis::contact_components(geometry::derive_assembly_geometry(sample("l_joint"), {}, &cache)), 1);
