@@ -119,7 +119,34 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
     }
     c.planner_status = result_status;
   }
-  const Reached& changed = walk[result];
+  Reached changed = walk[result];
+  if (c.verified && options.drop_unneeded_moves) {
+    // The planner's verdict may not need every move of the walk: drop, one at a time in order,
+    // each move without which the planner still accepts the design — a smaller change to make.
+    for (std::size_t m = 0; m < changed.moves.size();) {
+      std::vector<PartMove> fewer = changed.moves;
+      fewer.erase(fewer.begin() + static_cast<std::ptrdiff_t>(m));
+      geometry::Assembly design = assembly;
+      double total_mm = 0.0;
+      for (const PartMove& move : fewer) {
+        const auto part = std::find_if(design.parts.begin(), design.parts.end(), [&](const auto& p) { return p.id == move.part; });
+        design = moved(design, static_cast<int>(part - design.parts.begin()), move.translation_mm);
+        total_mm += move.translation_mm.norm();
+      }
+      Evaluated e = evaluate(model, std::move(design), cache, options.robot.touch_tolerance_mm, walk.front().design.components,
+                             c.designs_scored);
+      bool accepted = false;
+      if (e.valid) {
+        ++c.planner_runs_dropping;
+        accepted = graph::AssemblyPlanner(options.robot).plan(e.geometry).status == graph::PlanStatus::feasible;
+      }
+      if (accepted) {
+        changed = {std::move(e), std::move(fewer), total_mm};
+      } else {
+        ++m;
+      }
+    }
+  }
   c.moves = changed.moves;
   c.total_mm = changed.total_mm;
   c.log_q_after = changed.design.log_q;
@@ -266,7 +293,8 @@ nlohmann::json to_json(const Counterfactual& c) {
   return {{"method", c.method},         {"reached_delta", c.reached_delta}, {"verified", c.verified},
           {"planner", c.planner_status}, {"moves", moves},                  {"total_mm", c.total_mm},
           {"log_q_before", c.log_q_before}, {"log_q_after", c.log_q_after}, {"delta", c.delta},
-          {"designs_scored", c.designs_scored}, {"planner_runs", c.planner_runs}, {"seconds", c.seconds}};
+          {"designs_scored", c.designs_scored}, {"planner_runs", c.planner_runs}, {"planner_runs_dropping", c.planner_runs_dropping},
+          {"seconds", c.seconds}};
 }
 
 }  // namespace feasiflow::analysis

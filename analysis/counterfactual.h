@@ -8,7 +8,8 @@
 // it accepts one or its runs are spent — with a budget of two runs, the procedure: search,
 // then verify the result. The random baseline walks by random moves of random parts through the
 // same budget of moves and displacement, and the planner judges its designs from the farthest
-// moved back, with the same budget of runs.
+// moved back, with the same budget of runs. Once the planner accepts a design, both drop, one at
+// a time, the moves it accepts the design without (more planner runs, counted apart).
 #pragma once
 
 #include <Eigen/Core>
@@ -27,10 +28,11 @@ namespace feasiflow::analysis {
 struct CounterfactualOptions {
   double grid_mm = 20.0;          // coarse steps, the generator's grid
   double fine_mm = 5.0;           // fine steps when no coarse step raises log q
-  int max_moves = 8;              // accepted moves
+  int max_moves = 8;              // moves of a walk
   double max_total_mm = 120.0;    // budget: total displacement of all moves
   int max_planner_runs = 7;       // budget: designs the planner judges, the given one included
   int candidates = 6;             // moves tried per step, the most promising by the gradient
+  bool drop_unneeded_moves = true;  // once verified, drop the moves the planner's verdict does not need
   std::uint64_t seed = 1;         // random baseline
   graph::RobotConfig robot;
 };
@@ -45,12 +47,13 @@ struct Counterfactual {
   bool reached_delta = false;         // log q ≥ δ at the end
   bool verified = false;              // the planner says the changed design is feasible
   std::string planner_status;         // on the changed design ("feasible", "infeasible", "unknown", "not run")
-  std::vector<PartMove> moves;        // accepted moves, in order
+  std::vector<PartMove> moves;        // the moves that make the changed design, in order
   double total_mm = 0.0;              // Σ |move|
   double log_q_before = 0.0, log_q_after = 0.0, delta = 0.0;
   int designs_scored = 0;
   int planner_runs = 0;               // the planner stops at the first design it accepts: a verified
                                       // counterfactual within a budget of B runs has planner_runs ≤ B
+  int planner_runs_dropping = 0;      // further runs, after the verdict, to drop unneeded moves
   double seconds = 0.0;
   geometry::Assembly design;          // the changed design
 };

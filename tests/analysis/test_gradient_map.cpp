@@ -201,6 +201,45 @@ TEST(Counterfactual, ASmallerPlannerBudgetJudgesAPrefixOfTheSameDesigns) {
   }
 }
 
+// The L-joint with one profile pulled 40 mm away is not buildable; its verified counterfactual
+// keeps only moves the planner needs: without any one of them it rejects the design.
+TEST(Counterfactual, AVerifiedCounterfactualKeepsOnlyTheMovesThePlannerNeeds) {
+  geometry::SegmentedMeshCache cache;
+  const geometry::Assembly pulled = analysis::moved(sample("l_joint"), 0, {0, -40});
+  graph::AssemblyPlanner planner{graph::RobotConfig{}};
+  const auto buildable = [&](const geometry::Assembly& design) {
+    return planner.plan(geometry::derive_assembly_geometry(design, {}, &cache)).status == graph::PlanStatus::feasible;
+  };
+  ASSERT_FALSE(buildable(pulled));
+  analysis::CounterfactualOptions options;
+  options.drop_unneeded_moves = false;
+  const analysis::Counterfactual all = analysis::search_counterfactual(model(), pulled, cache, options);
+  options.drop_unneeded_moves = true;
+  const analysis::Counterfactual kept = analysis::search_counterfactual(model(), pulled, cache, options);
+  ASSERT_TRUE(all.verified);
+  ASSERT_TRUE(kept.verified);
+  EXPECT_EQ(all.planner_runs_dropping, 0);
+  EXPECT_GT(kept.planner_runs_dropping, 0);
+  EXPECT_LE(kept.total_mm, all.total_mm + 1e-9);
+  EXPECT_LE(kept.moves.size(), all.moves.size());
+  EXPECT_TRUE(buildable(kept.design));
+  EXPECT_NEAR(kept.log_q_after, log_q(kept.design, cache), 1e-9);
+  const auto part_index = [&](const std::string& id) {
+    for (std::size_t i = 0; i < pulled.parts.size(); ++i) {
+      if (pulled.parts[i].id == id) return static_cast<int>(i);
+    }
+    return -1;
+  };
+  for (std::size_t m = 0; m < kept.moves.size(); ++m) {
+    SCOPED_TRACE("without move " + std::to_string(m));
+    geometry::Assembly design = pulled;
+    for (std::size_t k = 0; k < kept.moves.size(); ++k) {
+      if (k != m) design = analysis::moved(design, part_index(kept.moves[k].part), kept.moves[k].translation_mm);
+    }
+    EXPECT_FALSE(buildable(design));
+  }
+}
+
 TEST(Counterfactual, ContactComponents) {
   geometry::SegmentedMeshCache cache;
   EXPECT_EQ(analysis::contact_components(geometry::derive_assembly_geometry(sample("l_joint"), {}, &cache)), 1);
