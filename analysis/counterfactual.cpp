@@ -77,6 +77,36 @@ enum class JudgingOrder {
   farthest_first  // from the last design of the walk back; without a verified one, the last
 };
 
+// The planner's verdict may not need every move of the walk: drops, one at a time in order, each
+// move without which the planner still accepts the design — a smaller change to make. Counts the
+// designs scored and the planner runs it takes.
+Reached without_unneeded_moves(const FeasibilityModel& model, const geometry::Assembly& assembly, Reached accepted, int max_components,
+                               geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options, Counterfactual& c) {
+  for (std::size_t m = 0; m < accepted.moves.size();) {
+    std::vector<PartMove> fewer = accepted.moves;
+    fewer.erase(fewer.begin() + static_cast<std::ptrdiff_t>(m));
+    geometry::Assembly design = assembly;
+    double total_mm = 0.0;
+    for (const PartMove& move : fewer) {
+      const auto part = std::find_if(design.parts.begin(), design.parts.end(), [&](const auto& p) { return p.id == move.part; });
+      design = moved(design, static_cast<int>(part - design.parts.begin()), move.translation_mm);
+      total_mm += move.translation_mm.norm();
+    }
+    Evaluated e = evaluate(model, std::move(design), cache, options.robot.touch_tolerance_mm, max_components, c.designs_scored);
+    bool still_accepted = false;
+    if (e.valid) {
+      ++c.planner_runs_dropping;
+      still_accepted = graph::AssemblyPlanner(options.robot).plan(e.geometry).status == graph::PlanStatus::feasible;
+    }
+    if (still_accepted) {
+      accepted = {std::move(e), std::move(fewer), total_mm};
+    } else {
+      ++m;
+    }
+  }
+  return accepted;
+}
+
 // What both searches share: the planner judges the design as given (a design it accepts, the
 // flow's false alarm, needs no change), then — while runs are left — the walk's designs in the
 // order given, stopping at the first it accepts.
@@ -121,31 +151,7 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
   }
   Reached changed = walk[result];
   if (c.verified && options.drop_unneeded_moves) {
-    // The planner's verdict may not need every move of the walk: drop, one at a time in order,
-    // each move without which the planner still accepts the design — a smaller change to make.
-    for (std::size_t m = 0; m < changed.moves.size();) {
-      std::vector<PartMove> fewer = changed.moves;
-      fewer.erase(fewer.begin() + static_cast<std::ptrdiff_t>(m));
-      geometry::Assembly design = assembly;
-      double total_mm = 0.0;
-      for (const PartMove& move : fewer) {
-        const auto part = std::find_if(design.parts.begin(), design.parts.end(), [&](const auto& p) { return p.id == move.part; });
-        design = moved(design, static_cast<int>(part - design.parts.begin()), move.translation_mm);
-        total_mm += move.translation_mm.norm();
-      }
-      Evaluated e = evaluate(model, std::move(design), cache, options.robot.touch_tolerance_mm, walk.front().design.components,
-                             c.designs_scored);
-      bool accepted = false;
-      if (e.valid) {
-        ++c.planner_runs_dropping;
-        accepted = graph::AssemblyPlanner(options.robot).plan(e.geometry).status == graph::PlanStatus::feasible;
-      }
-      if (accepted) {
-        changed = {std::move(e), std::move(fewer), total_mm};
-      } else {
-        ++m;
-      }
-    }
+    changed = without_unneeded_moves(model, assembly, std::move(changed), walk.front().design.components, cache, options, c);
   }
   c.moves = changed.moves;
   c.total_mm = changed.total_mm;
