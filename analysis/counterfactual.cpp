@@ -109,7 +109,8 @@ Reached without_unneeded_moves(const FeasibilityModel& model, const geometry::As
 
 // What both searches share: the planner judges the design as given (a design it accepts, the
 // flow's false alarm, needs no change), then — while runs are left — the walk's designs in the
-// order given, stopping at the first it accepts.
+// order given, stopping at the first it accepts; then the moves the accepted design does not need
+// are dropped.
 Counterfactual judge_walk(const std::string& method, const FeasibilityModel& model, const geometry::Assembly& assembly,
                           geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options, const WalkFrom& walk_from,
                           JudgingOrder judging) {
