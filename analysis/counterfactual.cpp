@@ -27,8 +27,9 @@ struct Evaluated {
   bool valid = false;
 };
 
-// A candidate is valid when no parts interpenetrate and the parts fall into no more groups of
-// touching parts than max_components (a move may not break the structure apart).
+// A candidate is valid when no parts interpenetrate, the parts fall into no more groups of
+// touching parts than max_components (a move may not break the structure apart), and the flow
+// scores it.
 Evaluated evaluate(const FeasibilityModel& model, geometry::Assembly design, geometry::SegmentedMeshCache& cache, double tolerance,
                    int max_components, int& scored) {
   Evaluated e;
@@ -37,7 +38,10 @@ Evaluated evaluate(const FeasibilityModel& model, geometry::Assembly design, geo
   e.components = contact_components(e.geometry);
   e.valid = e.components <= max_components && !parts_interpenetrate(e.geometry, tolerance);
   if (e.valid) {
-    e.log_q = model.score({graph::make_grace_graph(graph::build_assembly_graph(e.geometry))}, {e.design.name})[0].log_q;
+    // A flow of many layers can overflow far from its training data: a design it cannot score
+    // (log q not finite) is no candidate.
+    e.log_q = model.flow.score(model.embed({graph::make_grace_graph(graph::build_assembly_graph(e.geometry))})).log_q(0);
+    e.valid = std::isfinite(e.log_q);
     ++scored;
   }
   return e;
@@ -123,6 +127,10 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
                                       c.designs_scored),
                              {},
                              0.0}};
+  // The design as given must have a score; FeasibilityModel::score throws, naming it, when not.
+  if (!std::isfinite(walk.front().design.log_q)) {
+    model.score({graph::make_grace_graph(graph::build_assembly_graph(walk.front().design.geometry))}, {assembly.name});
+  }
   c.log_q_before = walk.front().design.log_q;
   run_planner(c, walk.front().design, options.robot);
   std::size_t result = 0;

@@ -17,6 +17,7 @@
 // Usage: bench_analysis [MODEL DATA [MAX_ASSEMBLIES]]   (default: samples/model on a data set of
 // 200 + 100 designs generated here, at most 40 assemblies)
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -45,8 +46,8 @@ struct ScoredMove {
 };
 
 // Every valid single move of a design by step_mm (valid as in the counterfactual search: no
-// interpenetration, no more groups of touching parts), with its log q, the gain the design's
-// gradient map predicts, and the planner's verdict.
+// interpenetration, no more groups of touching parts, a finite log q), with its log q, the gain
+// the design's gradient map predicts, and the planner's verdict.
 std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, const geometry::Assembly& design,
                                      const analysis::GradientMap& map, geometry::SegmentedMeshCache& cache, const graph::RobotConfig& robot,
                                      double step_mm) {
@@ -61,7 +62,8 @@ std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, co
         const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(changed, {}, &cache);
         if (analysis::contact_components(g) > components || analysis::parts_interpenetrate(g, robot.touch_tolerance_mm)) continue;
         ScoredMove m;
-        m.log_q = model.score({graph::make_grace_graph(graph::build_assembly_graph(g))}, {changed.name})[0].log_q;
+        m.log_q = model.flow.score(model.embed({graph::make_grace_graph(graph::build_assembly_graph(g))})).log_q(0);
+        if (!std::isfinite(m.log_q)) continue;  // as in the search: a design the flow cannot score is no move
         m.predicted_gain = p.log_q_per_mm.dot(t);
         m.feasible = graph::AssemblyPlanner(robot).plan(g).status == graph::PlanStatus::feasible;
         moves.push_back(m);
