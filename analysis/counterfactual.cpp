@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include "analysis/gradient_map.h"
@@ -27,21 +28,16 @@ struct Evaluated {
   bool valid = false;
 };
 
-// A candidate is valid when no parts interpenetrate, the parts fall into no more groups of
-// touching parts than max_components (a move may not break the structure apart), and the flow
-// scores it.
 Evaluated evaluate(const FeasibilityModel& model, geometry::Assembly design, geometry::SegmentedMeshCache& cache, double tolerance,
                    int max_components, int& scored) {
   Evaluated e;
   e.geometry = geometry::derive_assembly_geometry(design, {}, &cache);
   e.design = std::move(design);
   e.components = contact_components(e.geometry);
-  e.valid = e.components <= max_components && !parts_interpenetrate(e.geometry, tolerance);
+  const std::optional<double> log_q = candidate_log_q(model, e.geometry, max_components, tolerance);
+  e.valid = log_q.has_value();
   if (e.valid) {
-    // A flow of many layers can overflow far from its training data: a design it cannot score
-    // (log q not finite) is no candidate.
-    e.log_q = model.flow.score(model.embed({graph::make_grace_graph(graph::build_assembly_graph(e.geometry))})).log_q(0);
-    e.valid = std::isfinite(e.log_q);
+    e.log_q = *log_q;
     ++scored;
   }
   return e;
@@ -127,8 +123,9 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
                                       c.designs_scored),
                              {},
                              0.0}};
-  // The design as given must have a score; FeasibilityModel::score throws, naming it, when not.
-  if (!std::isfinite(walk.front().design.log_q)) {
+  // The design as given must have a score: when the flow could not score it (it is no candidate,
+  // yet its parts stay apart), FeasibilityModel::score throws, naming it.
+  if (!walk.front().design.valid && !parts_interpenetrate(walk.front().design.geometry, options.robot.touch_tolerance_mm)) {
     model.score({graph::make_grace_graph(graph::build_assembly_graph(walk.front().design.geometry))}, {assembly.name});
   }
   c.log_q_before = walk.front().design.log_q;
@@ -202,6 +199,16 @@ bool parts_interpenetrate(const geometry::AssemblyGeometry& geometry, double tol
     }
   }
   return false;
+}
+
+std::optional<double> candidate_log_q(const FeasibilityModel& model, const geometry::AssemblyGeometry& geometry, int max_components,
+                                      double tolerance_mm) {
+  if (contact_components(geometry) > max_components || parts_interpenetrate(geometry, tolerance_mm)) return std::nullopt;
+  // A flow of many layers can overflow far from its training data: a design it cannot score (log q
+  // not finite) is no candidate.
+  const double log_q = model.flow.score(model.embed({graph::make_grace_graph(graph::build_assembly_graph(geometry))})).log_q(0);
+  if (!std::isfinite(log_q)) return std::nullopt;
+  return log_q;
 }
 
 Counterfactual search_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,12 @@ int contact_components(const geometry::AssemblyGeometry& geometry);
 
 // Does any part of assembly overlap another by more than the planner's touching tolerance?
 bool parts_interpenetrate(const geometry::AssemblyGeometry& geometry, double tolerance_mm);
+
+// log q of a changed design, or nothing when the searches may not move to it: its parts
+// interpenetrate, they fall into more than max_components groups of touching parts (a move may not
+// break the structure apart), or the flow cannot score it (log q not finite).
+std::optional<double> candidate_log_q(const FeasibilityModel& model, const geometry::AssemblyGeometry& geometry, int max_components,
+                                      double tolerance_mm);
 
 nlohmann::json to_json(const Counterfactual& c);
 

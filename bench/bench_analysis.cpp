@@ -17,8 +17,8 @@
 // Usage: bench_analysis [MODEL DATA [MAX_ASSEMBLIES]]   (default: samples/model on a data set of
 // 200 + 100 designs generated here, at most 40 assemblies)
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "analysis/counterfactual.h"
@@ -45,9 +45,9 @@ struct ScoredMove {
   bool feasible = false;
 };
 
-// Every valid single move of a design by step_mm (valid as in the counterfactual search: no
-// interpenetration, no more groups of touching parts, a finite log q), with its log q, the gain
-// the design's gradient map predicts, and the planner's verdict.
+// Every single move of a design by step_mm that the counterfactual searches may take
+// (analysis::candidate_log_q), with its log q, the gain the design's gradient map predicts, and
+// the planner's verdict.
 std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, const geometry::Assembly& design,
                                      const analysis::GradientMap& map, geometry::SegmentedMeshCache& cache, const graph::RobotConfig& robot,
                                      double step_mm) {
@@ -60,10 +60,10 @@ std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, co
         t(axis) = sign * step_mm;
         const geometry::Assembly changed = analysis::moved(design, p.part, t);
         const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(changed, {}, &cache);
-        if (analysis::contact_components(g) > components || analysis::parts_interpenetrate(g, robot.touch_tolerance_mm)) continue;
+        const std::optional<double> log_q = analysis::candidate_log_q(model, g, components, robot.touch_tolerance_mm);
+        if (!log_q) continue;
         ScoredMove m;
-        m.log_q = model.flow.score(model.embed({graph::make_grace_graph(graph::build_assembly_graph(g))})).log_q(0);
-        if (!std::isfinite(m.log_q)) continue;  // as in the search: a design the flow cannot score is no move
+        m.log_q = *log_q;
         m.predicted_gain = p.log_q_per_mm.dot(t);
         m.feasible = graph::AssemblyPlanner(robot).plan(g).status == graph::PlanStatus::feasible;
         moves.push_back(m);
