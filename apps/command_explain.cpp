@@ -39,6 +39,7 @@ Command add_explain_command(CLI::App& app) {
   struct Options {
     std::string assembly, model, out, robot;
     bool plan = false, counterfactual = false;
+    analysis::CounterfactualOptions search;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("explain", "Explain a design's score: ∂log q per part, surface and contact and per part translation "
@@ -48,6 +49,12 @@ Command add_explain_command(CLI::App& app) {
   sub->add_option("--out", o->out, "folder for gradient_map.json (and counterfactual/)")->required();
   sub->add_flag("--plan", o->plan, "run the planner for its reasons (otherwise the design's label is used when it has one)");
   sub->add_flag("--counterfactual", o->counterfactual, "search part moves that make the design feasible (planner-verified)");
+  sub->add_option("--max-displacement", o->search.max_total_mm, "counterfactual budget: total displacement of all moves, mm")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--planner-runs", o->search.max_planner_runs, "counterfactual budget: designs the planner judges, the given one included")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   sub->add_option("--robot", o->robot, "robot config JSON for the planner (default: the built-in robot)");
   return {sub, [o] {
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
@@ -90,7 +97,7 @@ Command add_explain_command(CLI::App& app) {
                                   {"agree", diagnosis.agree}};
             }
             if (o->counterfactual) {
-              analysis::CounterfactualOptions options;
+              analysis::CounterfactualOptions options = o->search;
               options.robot = robot;
               const analysis::Counterfactual c = analysis::search_counterfactual(model, design, cache, options);
               doc["counterfactual"] = analysis::to_json(c);

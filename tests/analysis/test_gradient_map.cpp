@@ -300,5 +300,22 @@ TEST(ExplainCommand, WritesTheMapAndALoadableCounterfactual) {
   }
 }
 
+TEST(ExplainCommand, KeepsTheCounterfactualWithinTheGivenBudget) {
+  test::TemporaryFolder folder;
+  const auto r = test::run_cli({"explain", test::source_path("samples/assemblies/floating_part").string(), "--model",
+                                test::source_path("samples/model").string(), "--out", folder.path().string(), "--counterfactual",
+                                "--max-displacement", "25", "--planner-runs", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto c = nlohmann::json::parse(test::read_text(folder.path() / "gradient_map.json"))["counterfactual"];
+  EXPECT_LE(c["total_mm"].get<double>(), 25.0 + 1e-9);
+  EXPECT_LE(c["planner_runs"].get<int>(), 2);
+  EXPECT_GE(c["planner_runs"].get<int>(), 1);
+  const auto bad = test::run_cli({"explain", test::source_path("samples/assemblies/floating_part").string(), "--model",
+                                  test::source_path("samples/model").string(), "--out", (folder.path() / "bad").string(), "--counterfactual",
+                                  "--planner-runs", "0"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "bad"));
+}
+
 }  // namespace
 }  // namespace feasiflow
