@@ -2,10 +2,11 @@
 //  - the fraction for which a planner-verified counterfactual is found by the gradient search and
 //    by the random baseline with the same budget (moves, total displacement, planner runs; its
 //    rate is the mean over several seeds, one draw being noisy), the median total displacement of
-//    the verified ones, and the time per assembly — with a budget of two planner runs (the design
-//    as given, then the search's result: the procedure) and of seven. One search with
-//    seven serves both: the planner stops at the first design it accepts, in the same order
-//    whatever the budget, so a design verified within two runs has planner_runs ≤ 2;
+//    the verified ones, and the time per assembly — for budgets of total displacement of 40, 60
+//    and 120 mm (the default), each with two planner runs (the design as given, then the search's
+//    result: the procedure) and with seven. One search with seven serves both: the planner
+//    stops at the first design it accepts, in the same order whatever the budget of runs, so a
+//    design verified within two runs has planner_runs ≤ 2;
 //  - one move away: every valid 20 mm move of one part along x or y, scored by the flow and judged
 //    by the planner — how often a single move makes the design buildable at all, how often a
 //    random one does, and how often the move of highest log q (or of highest predicted gain by the
@@ -14,8 +15,8 @@
 //    translation gradient) is one the planner names in its blocking reasons (the blocked part or
 //    the parts involved), against the rate of a part drawn at random and of the part of largest
 //    feature sensitivity.
-// Usage: bench_analysis [MODEL DATA [MAX_ASSEMBLIES]]   (default: samples/model on a data set of
-// 200 + 100 designs generated here, at most 40 assemblies)
+// Usage: bench_analysis [MODEL DATA [MAX_ASSEMBLIES [SPLIT]]]   (default: samples/model on a data set
+// of 200 + 100 designs generated here, at most 40 assemblies; the infeasible designs of the test split)
 #include <algorithm>
 #include <cstdio>
 #include <optional>
@@ -97,33 +98,45 @@ int main(int argc, char** argv) {
     samples::generate_dataset(options, data);
   }
   const std::size_t max_assemblies = argc > 3 ? std::stoul(argv[3]) : 40;
+  const std::string split = argc > 4 ? argv[4] : "test";
   const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(model_folder);
   std::vector<samples::LoadedAssembly> infeasible;
-  for (auto& a : samples::load_assemblies(data, "test", false)) {
+  for (auto& a : samples::load_assemblies(data, split, false)) {
     if (a.row.feasible == "false" && infeasible.size() < max_assemblies) infeasible.push_back(std::move(a));
   }
-  std::printf("model %s, %zu infeasible test assemblies of %s\n", model_folder.c_str(), infeasible.size(), data.c_str());
+  std::printf("model %s, %zu infeasible %s assemblies of %s\n", model_folder.c_str(), infeasible.size(), split.c_str(), data.c_str());
 
   geometry::SegmentedMeshCache cache;
   constexpr int random_seeds = 5;
   constexpr int small_budget = 2;
-  int verified[2] = {0, 0}, verified_small[2] = {0, 0}, agree = 0, agree_sensitivity = 0, diagnosed = 0;
+  const double budgets_mm[] = {40.0, 60.0, analysis::CounterfactualOptions().max_total_mm};
+  constexpr int budgets = 3;
+  // Per budget of displacement and per method (gradient, random).
+  struct Tally {
+    int verified = 0, verified_small = 0;
+    std::vector<double> displacement, seconds;
+  };
+  Tally tally[budgets][2];
+  int agree = 0, agree_sensitivity = 0, diagnosed = 0;
   double chance = 0.0;
   int with_moves = 0, any_feasible = 0, top_log_q = 0, top_gradient = 0, top_six_log_q = 0;
   double random_move = 0.0;
-  std::vector<double> displacement[2], seconds[2];
   for (const auto& a : infeasible) {
-    for (int run = 0; run <= random_seeds; ++run) {
-      analysis::CounterfactualOptions options;
-      options.seed = static_cast<std::uint64_t>(run);
-      const int method = run == 0 ? 0 : 1;
-      const analysis::Counterfactual c = method == 0 ? analysis::search_counterfactual(model, a.assembly, cache, options)
-                                                     : analysis::random_counterfactual(model, a.assembly, cache, options);
-      seconds[method].push_back(c.seconds);
-      if (c.verified) {
-        ++verified[method];
-        verified_small[method] += c.planner_runs <= small_budget;
-        displacement[method].push_back(c.total_mm);
+    for (int b = 0; b < budgets; ++b) {
+      for (int run = 0; run <= random_seeds; ++run) {
+        analysis::CounterfactualOptions options;
+        options.max_total_mm = budgets_mm[b];
+        options.seed = static_cast<std::uint64_t>(run);
+        const int method = run == 0 ? 0 : 1;
+        const analysis::Counterfactual c = method == 0 ? analysis::search_counterfactual(model, a.assembly, cache, options)
+                                                       : analysis::random_counterfactual(model, a.assembly, cache, options);
+        Tally& t = tally[b][method];
+        t.seconds.push_back(c.seconds);
+        if (c.verified) {
+          ++t.verified;
+          t.verified_small += c.planner_runs <= small_budget;
+          t.displacement.push_back(c.total_mm);
+        }
       }
     }
     // One map serves both studies: the translation gradient for the moves, the sensitivities for
@@ -151,15 +164,18 @@ int main(int argc, char** argv) {
     }
   }
   const double n = static_cast<double>(std::max<std::size_t>(1, infeasible.size()));
-  std::printf("| search | verified, %d planner runs | verified, %d planner runs | median displacement | time per assembly |\n| --- | --- | "
-              "--- | --- | --- |\n",
-              small_budget, analysis::CounterfactualOptions().max_planner_runs);
-  const std::string names[2] = {"gradient-guided", "random moves, same budget (mean of " + std::to_string(random_seeds) + " seeds)"};
-  for (int m = 0; m < 2; ++m) {
-    const double runs = m == 0 ? 1.0 : random_seeds;
-    const double found = verified[m] / runs, found_small = verified_small[m] / runs;
-    std::printf("| %s | %.1f of %zu (%.0f %%) | %.1f (%.0f %%) | %.0f mm | %.2f s |\n", names[m].c_str(), found_small, infeasible.size(),
-                100.0 * found_small / n, found, 100.0 * found / n, median(displacement[m]), median(seconds[m]));
+  const int runs = analysis::CounterfactualOptions().max_planner_runs;
+  std::printf("verified counterfactuals, gradient-guided search against random moves with the same budget (mean of %d seeds):\n"
+              "| budget | gradient, %d planner runs | random, %d runs | ratio | gradient, %d runs | random, %d runs | ratio | median "
+              "displacement, gradient / random | time per assembly, gradient / random |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+              random_seeds, small_budget, small_budget, runs, runs);
+  for (int b = 0; b < budgets; ++b) {
+    const Tally &g = tally[b][0], &r = tally[b][1];
+    const double g_all = g.verified, gs = g.verified_small, rs = r.verified_small / static_cast<double>(random_seeds),
+                 ra = r.verified / static_cast<double>(random_seeds);
+    std::printf("| %.0f mm | %.0f of %zu (%.0f %%) | %.1f (%.0f %%) | %.2f× | %.0f (%.0f %%) | %.1f (%.0f %%) | %.2f× | %.0f / %.0f mm | %.2f / %.2f s |\n",
+                budgets_mm[b], gs, infeasible.size(), 100.0 * gs / n, rs, 100.0 * rs / n, rs > 0 ? gs / rs : 0.0, g_all, 100.0 * g_all / n, ra,
+                100.0 * ra / n, ra > 0 ? g_all / ra : 0.0, median(g.displacement), median(r.displacement), median(g.seconds), median(r.seconds));
   }
   const double one_per_cent = std::max(1, with_moves) / 100.0;  // of the designs with a valid move
   std::printf("one move away (every valid 20 mm move of one part, each judged by the planner), %d designs: a feasible move exists for %d "
