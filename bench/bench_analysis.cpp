@@ -18,6 +18,7 @@
 // Usage: bench_analysis [MODEL DATA [MAX_ASSEMBLIES [SPLIT]]]   (default: samples/model on a data set
 // of 200 + 100 designs generated here, at most 40 assemblies; the infeasible designs of the test split)
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -109,20 +110,19 @@ int main(int argc, char** argv) {
   geometry::SegmentedMeshCache cache;
   constexpr int random_seeds = 5;
   constexpr int small_budget = 2;
-  const double budgets_mm[] = {40.0, 60.0, analysis::CounterfactualOptions().max_total_mm};
-  constexpr int budgets = 3;
+  const std::vector<double> budgets_mm{40.0, 60.0, analysis::CounterfactualOptions().max_total_mm};
   // Per budget of displacement and per method (gradient, random).
   struct Tally {
     int verified = 0, verified_small = 0;
     std::vector<double> displacement, seconds;
   };
-  Tally tally[budgets][2];
+  std::vector<std::array<Tally, 2>> tally(budgets_mm.size());
   int agree = 0, agree_sensitivity = 0, diagnosed = 0;
   double chance = 0.0;
   int with_moves = 0, any_feasible = 0, top_log_q = 0, top_gradient = 0, top_six_log_q = 0;
   double random_move = 0.0;
   for (const auto& a : infeasible) {
-    for (int b = 0; b < budgets; ++b) {
+    for (std::size_t b = 0; b < budgets_mm.size(); ++b) {
       for (int run = 0; run <= random_seeds; ++run) {
         analysis::CounterfactualOptions options;
         options.max_total_mm = budgets_mm[b];
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
               "| budget | gradient, %d planner runs | random, %d runs | ratio | gradient, %d runs | random, %d runs | ratio | median "
               "displacement, gradient / random | time per assembly, gradient / random |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
               random_seeds, small_budget, small_budget, runs, runs);
-  for (int b = 0; b < budgets; ++b) {
+  for (std::size_t b = 0; b < budgets_mm.size(); ++b) {
     const Tally &g = tally[b][0], &r = tally[b][1];
     const double g_all = g.verified, gs = g.verified_small, rs = r.verified_small / static_cast<double>(random_seeds),
                  ra = r.verified / static_cast<double>(random_seeds);
