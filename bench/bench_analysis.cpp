@@ -3,7 +3,7 @@
 //    by the random baseline with the same budget (moves, total displacement, planner runs; its
 //    rate is the mean over several seeds, one draw being noisy), the median total displacement of
 //    the verified ones, and the time per assembly — for budgets of total displacement of 40, 60
-//    and 120 mm (the default), each with two planner runs (the design as given, then the search's
+//    and 120 mm (the default) or those given, each with two planner runs (the design as given, then the search's
 //    result: the procedure) and with seven. One search with seven serves both: the planner
 //    stops at the first design it accepts, in the same order whatever the budget of runs, so a
 //    design verified within two runs has planner_runs ≤ 2;
@@ -15,12 +15,15 @@
 //    translation gradient) is one the planner names in its blocking reasons (the blocked part or
 //    the parts involved), against the rate of a part drawn at random and of the part of largest
 //    feature sensitivity.
-// Usage: bench_analysis [MODEL DATA [MAX_ASSEMBLIES [SPLIT]]]   (default: samples/model on a data set
-// of 200 + 100 designs generated here, at most 40 assemblies; the infeasible designs of the test split)
+// Usage: bench_analysis [MODEL DATA [MAX_ASSEMBLIES [SPLIT [BUDGETS_MM]]]]   (default: samples/model on
+// a data set of 200 + 100 designs generated here, at most 40 assemblies; the infeasible designs of
+// the test split; budgets 40,60,120 — a comma-separated list, e.g. 40 alone for a quicker run on
+// more designs)
 #include <algorithm>
 #include <array>
 #include <cstdio>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "analysis/counterfactual.h"
@@ -110,7 +113,12 @@ int main(int argc, char** argv) {
   geometry::SegmentedMeshCache cache;
   constexpr int random_seeds = 5;
   constexpr int small_budget = 2;
-  const std::vector<double> budgets_mm{40.0, 60.0, analysis::CounterfactualOptions().max_total_mm};
+  std::vector<double> budgets_mm{40.0, 60.0, analysis::CounterfactualOptions().max_total_mm};
+  if (argc > 5) {
+    budgets_mm.clear();
+    std::stringstream list(argv[5]);
+    for (std::string mm; std::getline(list, mm, ',');) budgets_mm.push_back(std::stod(mm));
+  }
   // Per budget of displacement and per method (gradient, random).
   struct Tally {
     int verified = 0, verified_small = 0;
