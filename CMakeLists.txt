@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.22)
 # C is enabled because PCL's VTK dependency looks for MPI::MPI_C.
-project(feasiflow VERSION 0.1.0 LANGUAGES C CXX)
+project(feasiflow VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -9,7 +9,19 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(FEASIFLOW_NATIVE "Compile the fused flow kernels for this machine's CPU (-march=native -ffast-math); OFF gives a portable build" ON)
+option(FEASIFLOW_WERROR "Treat compiler warnings as errors (CI builds with it)" OFF)
+option(FEASIFLOW_TESTS "Build the tests" ON)
+option(FEASIFLOW_BENCH "Build the benchmarks and studies" ON)
+# Shared libraries, so that an installed feasiflow carries its private dependencies (CGAL, PCL,
+# assimp, FCL, OpenCV, OSMesa) inside itself and find_package(feasiflow) needs only the public ones.
+option(BUILD_SHARED_LIBS "Build the feasiflow libraries as shared libraries" ON)
+
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Eigen before PCL (PCL's config otherwise fails on MPI::MPI_C).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -23,11 +35,17 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core ml imgproc imgcodecs freetype)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
-find_package(GTest REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+if(FEASIFLOW_WERROR)
+  add_compile_options(-Werror)
+endif()
 
-# Each module folder is one library; dependencies point one way: geometry → graph → … → apps.
+include(cmake/feasiflow_library.cmake)
+
+# Each module folder is one library (feasiflow::<name>); dependencies point one way:
+# common → geometry → graph (graph, planner, encoder) → flow → samples → analysis → reports → apps.
+add_subdirectory(common)
 add_subdirectory(geometry)
 add_subdirectory(graph)
 add_subdirectory(flow)
@@ -35,7 +53,14 @@ add_subdirectory(samples)
 add_subdirectory(analysis)
 add_subdirectory(reports)
 add_subdirectory(apps)
-add_subdirectory(bench)
+if(FEASIFLOW_BENCH)
+  add_subdirectory(bench)
+endif()
 
-enable_testing()
-add_subdirectory(tests)
+include(cmake/feasiflow_install.cmake)
+
+if(FEASIFLOW_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,17 +1,20 @@
-add_library(feasiflow_analysis
-  cosine_similarity.cpp
-  counterfactual.cpp
-  diagnosis.cpp
-  evaluation.cpp
-  feasibility_model.cpp
-  gradient_map.cpp
-  likelihood_ablation.cpp
-  one_class_svm.cpp
-  roc.cpp
-  table1_experiment.cpp
-  threshold.cpp
-  tsne.cpp)
-target_include_directories(feasiflow_analysis PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(feasiflow_analysis PUBLIC feasiflow_flow feasiflow_graph feasiflow_samples
-                                         PRIVATE opencv_core opencv_ml fmt::fmt)
-target_include_directories(feasiflow_analysis PRIVATE ${OpenCV_INCLUDE_DIRS})
+# One library, one folder per job: the feasibility model, its metrics, the baselines, the Table 1
+# experiment, the analyses of the paper's discussion, and the explanations of a design's score.
+feasiflow_library(analysis
+  SOURCES
+    baselines/one_class_svm.cpp
+    discussion/cosine_similarity.cpp
+    discussion/likelihood_ablation.cpp
+    discussion/tsne.cpp
+    experiment/table1_experiment.cpp
+    explanations/counterfactual.cpp
+    explanations/diagnosis.cpp
+    explanations/gradient_map.cpp
+    metrics/evaluation.cpp
+    metrics/roc.cpp
+    metrics/threshold.cpp
+    model/feasibility_model.cpp
+  HEADERS baselines discussion experiment explanations metrics model
+  PUBLIC feasiflow::flow feasiflow::encoder feasiflow::planner feasiflow::dataset
+  PRIVATE opencv_core opencv_ml fmt::fmt)
+target_include_directories(feasiflow_analysis SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

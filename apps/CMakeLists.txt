@@ -9,4 +9,6 @@ add_executable(feasiflow
   command_parts.cpp
   command_plan.cpp
   command_report.cpp)
-target_link_libraries(feasiflow PRIVATE feasiflow_reports feasiflow_analysis feasiflow_graph feasiflow_samples CLI11::CLI11 spdlog::spdlog)
+add_executable(feasiflow::feasiflow ALIAS feasiflow)
+target_link_libraries(feasiflow PRIVATE feasiflow::reports feasiflow::catalog CLI11::CLI11 spdlog::spdlog)
+install(TARGETS feasiflow EXPORT feasiflowTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

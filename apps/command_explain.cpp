@@ -8,18 +8,19 @@
 #include <memory>
 #include <set>
 
-#include "analysis/cosine_similarity.h"
-#include "analysis/counterfactual.h"
-#include "analysis/diagnosis.h"
-#include "analysis/gradient_map.h"
-#include "analysis/likelihood_ablation.h"
-#include "analysis/table1_experiment.h"
-#include "analysis/tsne.h"
+#include "analysis/discussion/cosine_similarity.h"
+#include "analysis/discussion/likelihood_ablation.h"
+#include "analysis/discussion/tsne.h"
+#include "analysis/experiment/table1_experiment.h"
+#include "analysis/explanations/counterfactual.h"
+#include "analysis/explanations/diagnosis.h"
+#include "analysis/explanations/gradient_map.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
 #include "geometry/assembly.h"
-#include "geometry/input_error.h"
-#include "graph/assembly_planner.h"
+#include "graph/planner/assembly_planner.h"
 
 namespace feasiflow::apps {
 
@@ -107,12 +108,12 @@ Command add_explain_command(CLI::App& app) {
               if (!c.moves.empty()) {
                 const std::filesystem::path folder = out / "counterfactual";
                 std::filesystem::create_directories(folder);
-                geometry::write_file_atomically(folder / "assembly.json", geometry::assembly_to_json(relocated(c.design, folder)).dump(2) + "\n");
+                common::write_file_atomically(folder / "assembly.json", geometry::assembly_to_json(relocated(c.design, folder)).dump(2) + "\n");
                 doc["counterfactual"]["assembly"] = "counterfactual/assembly.json";
               }
             }
             std::filesystem::create_directories(out);
-            geometry::write_file_atomically(out / "gradient_map.json", doc.dump(2) + "\n");
+            common::write_file_atomically(out / "gradient_map.json", doc.dump(2) + "\n");
             spdlog::info("wrote {}", (out / "gradient_map.json").string());
             return 0;
           }};
@@ -139,7 +140,7 @@ Command add_analyse_command(CLI::App& app) {
             for (auto& a : load_split(o->data, o->split == "all" ? "" : o->split, false)) {
               if (a.row.feasible == "true" || a.row.feasible == "false") loaded.push_back(std::move(a));
             }
-            if (loaded.empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
+            if (loaded.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
             const std::vector<bool> feasible = analysis::feasible_labels(loaded);
             const Eigen::MatrixXd x = model.embed(analysis::graphs_of(loaded));
             const flow::FlowScores s = model.flow.score(x);
@@ -162,11 +163,11 @@ Command add_analyse_command(CLI::App& app) {
             const auto sim_input = analysis::cosine_similarity(x, feasible), sim_latent = analysis::cosine_similarity(s.latent, feasible);
             const std::filesystem::path out(o->out);
             std::filesystem::create_directories(out);
-            geometry::write_file_atomically(out / "ablation.json", nlohmann::json{{"assemblies", ids}, {"log_q", v(s.log_q)}, {"base", v(s.base)},
+            common::write_file_atomically(out / "ablation.json", nlohmann::json{{"assemblies", ids}, {"log_q", v(s.log_q)}, {"base", v(s.base)},
                                                                                   {"log_det", v(s.log_det)}, {"delta", model.delta},
                                                                                   {"terms", analysis::to_json(ablation)}}.dump(2) + "\n");
-            geometry::write_file_atomically(out / "tsne.json", tsne.dump(2) + "\n");
-            geometry::write_file_atomically(out / "similarity.json", nlohmann::json{{"input", analysis::to_json(sim_input, true)},
+            common::write_file_atomically(out / "tsne.json", tsne.dump(2) + "\n");
+            common::write_file_atomically(out / "similarity.json", nlohmann::json{{"input", analysis::to_json(sim_input, true)},
                                                                                     {"latent", analysis::to_json(sim_latent, true)}}.dump() + "\n");
             for (const auto& a : ablation) {
               std::cout << fmt::format("{:<8} feasible {:9.2f} ± {:6.2f}   infeasible {:9.2f} ± {:6.2f}   overlap {:.2f}   AUROC {:.3f}\n", a.term,

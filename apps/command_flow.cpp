@@ -6,11 +6,11 @@
 #include <iostream>
 #include <memory>
 
-#include "analysis/feasibility_model.h"
-#include "analysis/table1_experiment.h"
+#include "analysis/experiment/table1_experiment.h"
+#include "analysis/model/feasibility_model.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
-#include "geometry/input_error.h"
+#include "common/input_error.h"
 
 namespace feasiflow::apps {
 
@@ -71,8 +71,8 @@ Command add_train_flow_command(CLI::App& app) {
   add_flow_training_options(sub, o->config, o->training);
   return {sub, [o] {
             const auto train = load_split(o->data, "train", true), val = load_split(o->data, "val", false);
-            if (train.empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
-            if (val.empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
+            if (train.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
+            if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
             graph::GraceModel encoder = graph::GraceModel::load(o->encoder);
             if (!o->embedding.empty()) encoder.set_embedding(graph::grace_embedding_from_string(o->embedding));
             const Eigen::MatrixXd train_embeddings = encoder.embed(analysis::graphs_of(train));
@@ -145,7 +145,7 @@ Command add_evaluate_command(CLI::App& app) {
             analysis::DatasetSplits splits{load_split(o->data, "train", true), load_split(o->data, "val", false),
                                            load_split(o->data, "test", false)};
             for (const auto* split : {&splits.train, &splits.val, &splits.test}) {
-              if (split->empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "a train, val and test split are needed");
+              if (split->empty()) throw common::InputError(o->data + "/manifest.csv", "split", "a train, val and test split are needed");
             }
             std::vector<const analysis::FeasibilityModel*> pointers;
             for (const auto& m : models) pointers.push_back(&m);
@@ -193,7 +193,7 @@ Command add_experiment_command(CLI::App& app) {
             analysis::Table1Options options = o->small ? analysis::Table1Options::small() : analysis::Table1Options();
             if (!o->counts.empty()) {
               if (o->counts.size() != options.dataset.part_counts.size()) {
-                throw geometry::InputError("--counts", "", "one count per part count (5 and 6)");
+                throw common::InputError("--counts", "", "one count per part count (5 and 6)");
               }
               options.dataset.counts = o->counts;
             }

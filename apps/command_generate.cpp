@@ -5,8 +5,8 @@
 
 #include "apps/commands.h"
 #include "apps/progress.h"
-#include "geometry/input_error.h"
-#include "samples/generator/dataset_generation.h"
+#include "common/input_error.h"
+#include "samples/dataset/dataset_generation.h"
 
 namespace feasiflow::apps {
 
@@ -40,14 +40,14 @@ Command add_generate_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   return {sub, [o] {
             if (o->dataset.val_fraction + o->dataset.test_fraction > 1.0) {
-              throw geometry::InputError("--val-fraction", "", "val and test fractions add up to more than 1");
+              throw common::InputError("--val-fraction", "", "val and test fractions add up to more than 1");
             }
             for (int n : o->dataset.part_counts) {
-              if (n < 1 || n > 12) throw geometry::InputError("--parts", "", "part counts must be between 1 and 12");
+              if (n < 1 || n > 12) throw common::InputError("--parts", "", "part counts must be between 1 and 12");
             }
             if (o->counts.size() == 1) o->counts.assign(o->dataset.part_counts.size(), o->counts[0]);
             if (o->counts.size() != o->dataset.part_counts.size()) {
-              throw geometry::InputError("--count", "", "give one count, or one per part count");
+              throw common::InputError("--count", "", "give one count, or one per part count");
             }
             o->dataset.counts = o->counts;
             if (!o->robot.empty()) o->dataset.robot = graph::read_robot_config(o->robot);

@@ -8,10 +8,11 @@
 
 #include "apps/commands.h"
 #include "apps/progress.h"
-#include "samples/generator/dataset_reading.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
 #include "geometry/assembly.h"
-#include "geometry/input_error.h"
-#include "graph/grace_model.h"
+#include "graph/encoder/grace_model.h"
+#include "samples/dataset/dataset_reading.h"
 
 namespace feasiflow::apps {
 
@@ -134,7 +135,7 @@ Command add_embed_command(CLI::App& app) {
   return {sub, [o] {
             const std::filesystem::path out(o->out);
             if (out.extension() != ".csv" && out.extension() != ".npy") {
-              throw geometry::InputError(o->out, "--out", "the output must end in .csv or .npy");
+              throw common::InputError(o->out, "--out", "the output must end in .csv or .npy");
             }
             const graph::GraceModel model = graph::GraceModel::load(o->model);
             const auto loaded = load_split(o->data, o->split, false);
@@ -144,8 +145,8 @@ Command add_embed_command(CLI::App& app) {
             std::string ids = "id,n_parts,feasible,split\n";
             for (const auto& a : loaded) ids += fmt::format("{},{},{},{}\n", a.row.id, a.row.n_parts, a.row.feasible, a.row.split);
             if (out.extension() == ".npy") {
-              geometry::write_file_atomically(out, npy(e));
-              geometry::write_file_atomically(out.string() + ".ids.csv", ids);
+              common::write_file_atomically(out, npy(e));
+              common::write_file_atomically(out.string() + ".ids.csv", ids);
             } else {
               std::string csv = "id,n_parts,feasible,split";
               for (Eigen::Index c = 0; c < e.cols(); ++c) csv += ",e" + std::to_string(c);
@@ -155,7 +156,7 @@ Command add_embed_command(CLI::App& app) {
                 for (Eigen::Index c = 0; c < e.cols(); ++c) csv += fmt::format(",{:.9g}", e(static_cast<Eigen::Index>(i), c));
                 csv += "\n";
               }
-              geometry::write_file_atomically(out, csv);
+              common::write_file_atomically(out, csv);
             }
             spdlog::info("embedded {} assemblies ({} values each) into {}", loaded.size(), e.cols(), o->out);
             return 0;

@@ -4,9 +4,10 @@
 
 #include "apps/commands.h"
 #include "apps/progress.h"
-#include "geometry/grace_import.h"
-#include "geometry/input_error.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
 #include "samples/catalog/part_catalog.h"
+#include "samples/dataset/grace_import.h"
 
 namespace feasiflow::apps {
 
@@ -43,7 +44,7 @@ Command add_import_grace_command(CLI::App& app) {
               }
               std::sort(folders.begin(), folders.end());
             }
-            if (folders.empty()) throw geometry::InputError(*in, "", "no assembly.spec found");
+            if (folders.empty()) throw common::InputError(*in, "", "no assembly.spec found");
 
             std::map<std::string, std::string> mesh_ref;
             for (const auto& [raw, type] : catalog_type_of_raw_type()) mesh_ref[raw] = "../parts/" + type + ".obj";
@@ -52,7 +53,7 @@ Command add_import_grace_command(CLI::App& app) {
             {
               Progress progress("reading", folders.size());
               for (const auto& folder : folders) {
-                assemblies.push_back(geometry::import_grace_assembly(folder, mesh_ref, catalog_type_of_raw_type()));
+                assemblies.push_back(samples::import_grace_assembly(folder, mesh_ref, catalog_type_of_raw_type()));
                 progress.step();
               }
             }
@@ -61,7 +62,7 @@ Command add_import_grace_command(CLI::App& app) {
             Progress progress("writing", assemblies.size());
             for (const geometry::Assembly& assembly : assemblies) {
               std::filesystem::create_directories(root / assembly.name);
-              geometry::write_file_atomically(root / assembly.name / "assembly.json",
+              common::write_file_atomically(root / assembly.name / "assembly.json",
                                               geometry::assembly_to_json(assembly).dump(2) + "\n");
               progress.step();
             }

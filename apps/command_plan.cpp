@@ -5,7 +5,7 @@
 
 #include "apps/commands.h"
 #include "geometry/assembly_geometry.h"
-#include "graph/assembly_planner.h"
+#include "graph/planner/assembly_planner.h"
 
 namespace feasiflow::apps {
 

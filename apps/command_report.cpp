@@ -5,10 +5,10 @@
 #include <iostream>
 #include <memory>
 
-#include "analysis/table1_experiment.h"
+#include "analysis/experiment/table1_experiment.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
-#include "geometry/input_error.h"
+#include "common/input_error.h"
 #include "reports/report.h"
 
 namespace feasiflow::apps {
@@ -33,7 +33,7 @@ Command add_report_command(CLI::App& app) {
   sub->add_option("--robot", o->robot, "robot config JSON for the planner (counterfactuals)");
   return {sub, [o] {
             if (o->assemblies.empty() == o->data.empty()) {
-              throw geometry::InputError("report", "", "give either assembly folders or --data DIR");
+              throw common::InputError("report", "", "give either assembly folders or --data DIR");
             }
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
             std::vector<reports::ReportDesign> designs;
@@ -43,7 +43,7 @@ Command add_report_command(CLI::App& app) {
               const bool has_train_val = std::any_of(manifest.begin(), manifest.end(), [](const auto& r) { return r.split == "train"; }) &&
                                          std::any_of(manifest.begin(), manifest.end(), [](const auto& r) { return r.split == "val"; });
               auto chosen = load_split(o->data, o->split, false);
-              if (chosen.empty()) throw geometry::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
+              if (chosen.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
               if (has_train_val && o->split == "test") {
                 analysis::DatasetSplits splits{load_split(o->data, "train", true), load_split(o->data, "val", false), chosen};
                 evaluation = analysis::evaluate_classifiers({&model}, splits);

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "apps/commands.h"
-#include "geometry/input_error.h"
-#include "graph/grace_model.h"
+#include "common/input_error.h"
+#include "graph/encoder/grace_model.h"
 
 int main(int argc, char** argv) {
   feasiflow::graph::configure_process_for_torch();
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
       if (command.app->parsed()) return command.run();
     }
     return 1;
-  } catch (const feasiflow::geometry::InputError& e) {
+  } catch (const feasiflow::common::InputError& e) {
     std::cerr << "feasiflow: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "samples/generator/dataset_reading.h"
+#include "samples/dataset/dataset_reading.h"
 
 namespace feasiflow::apps {
 

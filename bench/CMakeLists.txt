@@ -1,20 +1,22 @@
-add_executable(bench_geometry bench_geometry.cpp)
-target_link_libraries(bench_geometry PRIVATE feasiflow_graph feasiflow_samples)
+# speed/: benchmarks that print how fast things run. studies/: research programs that print what
+# a method achieves on a data set (counterfactual rates, embedding probes).
+add_executable(bench_geometry speed/bench_geometry.cpp)
+target_link_libraries(bench_geometry PRIVATE feasiflow::graph feasiflow::catalog)
 target_compile_definitions(bench_geometry PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(bench_dataset bench_dataset.cpp)
-target_link_libraries(bench_dataset PRIVATE feasiflow_samples feasiflow_analysis)
+add_executable(bench_dataset speed/bench_dataset.cpp)
+target_link_libraries(bench_dataset PRIVATE feasiflow::dataset feasiflow::catalog feasiflow::analysis)
 
-add_executable(bench_grace bench_grace.cpp)
-target_link_libraries(bench_grace PRIVATE feasiflow_samples)
+add_executable(bench_grace speed/bench_grace.cpp)
+target_link_libraries(bench_grace PRIVATE feasiflow::dataset feasiflow::encoder)
 
-add_executable(bench_flow bench_flow.cpp)
-target_link_libraries(bench_flow PRIVATE feasiflow_flow feasiflow_graph)
+add_executable(bench_flow speed/bench_flow.cpp)
+target_link_libraries(bench_flow PRIVATE feasiflow::flow feasiflow::encoder)
 
-add_executable(bench_analysis bench_analysis.cpp)
-target_link_libraries(bench_analysis PRIVATE feasiflow_analysis)
-target_compile_definitions(bench_analysis PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(study_counterfactuals studies/study_counterfactuals.cpp)
+target_link_libraries(study_counterfactuals PRIVATE feasiflow::analysis)
+target_compile_definitions(study_counterfactuals PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(bench_embedding_probe bench_embedding_probe.cpp)
-target_link_libraries(bench_embedding_probe PRIVATE feasiflow_analysis opencv_core opencv_ml)
-target_include_directories(bench_embedding_probe SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+add_executable(study_embedding_probe studies/study_embedding_probe.cpp)
+target_link_libraries(study_embedding_probe PRIVATE feasiflow::analysis opencv_core opencv_ml)
+target_include_directories(study_embedding_probe SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

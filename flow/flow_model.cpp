@@ -7,11 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "common/json_file.h"
 #include "flow/fused_flow.h"
 #include "flow/normalizing_flow.h"
-#include "geometry/assembly.h"
-#include "geometry/input_error.h"
-#include "geometry/json_file.h"
 
 namespace feasiflow::flow {
 
@@ -356,20 +356,20 @@ void FlowModel::save(const std::filesystem::path& folder) const {
                               {"versions", {{"libtorch", TORCH_VERSION}}}};
   std::stringstream weights;
   torch::save(impl_->flow, weights);
-  geometry::write_file_atomically(folder / "flow.pt", weights.str());
-  geometry::write_file_atomically(folder / "flow.json", doc.dump(2) + "\n");
+  common::write_file_atomically(folder / "flow.pt", weights.str());
+  common::write_file_atomically(folder / "flow.json", doc.dump(2) + "\n");
 }
 
 FlowModel FlowModel::load(const std::filesystem::path& folder) {
   const std::string file = (folder / "flow.json").string();
-  const nlohmann::json doc = geometry::read_versioned_json_file(file, "a flow model", kFormat, kFormatVersion);
+  const nlohmann::json doc = common::read_versioned_json_file(file, "a flow model", kFormat, kFormatVersion);
   FlowModel model;
   Impl& m = *model.impl_;
   try {
     m.config = config_from_json(doc.at("config"));
     check_config(m.config);
   } catch (const std::exception& e) {
-    throw geometry::InputError(file, "config", e.what());
+    throw common::InputError(file, "config", e.what());
   }
   m.training = doc.value("training", nlohmann::json::object());
   m.metadata = doc.value("metadata", nlohmann::json::object());
@@ -387,14 +387,14 @@ FlowModel FlowModel::load(const std::filesystem::path& folder) {
         m.input_std(c) = sd[c];
       }
     } catch (const std::exception& e) {
-      throw geometry::InputError(file, "input_standardisation", e.what());
+      throw common::InputError(file, "input_standardisation", e.what());
     }
   }
   m.flow = build(m.config);
   try {
     torch::load(m.flow, (folder / "flow.pt").string());
   } catch (const c10::Error&) {
-    throw geometry::InputError((folder / "flow.pt").string(), "", "cannot load weights (do they match flow.json's config?)");
+    throw common::InputError((folder / "flow.pt").string(), "", "cannot load weights (do they match flow.json's config?)");
   }
   m.finalise();
   return model;

@@ -3,7 +3,7 @@
 // caller does (FlowModel::score).
 #include "flow/fused_flow.h"
 
-#include "flow/fused_kernels.h"
+#include "flow/internal/fused_kernels.h"
 
 #include <tbb/parallel_for.h>
 

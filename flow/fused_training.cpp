@@ -8,7 +8,7 @@
 #include <cstring>
 
 #include "flow/fused_flow.h"
-#include "flow/fused_kernels.h"
+#include "flow/internal/fused_kernels.h"
 
 namespace feasiflow::flow {
 

@@ -5,10 +5,12 @@
 #include <set>
 #include <sstream>
 
-#include "geometry/input_error.h"
-#include "geometry/json_file.h"
+#include "common/input_error.h"
+#include "common/json_file.h"
 
 namespace feasiflow::geometry {
+
+using common::InputError;
 
 namespace {
 
@@ -147,7 +149,7 @@ Assembly read_assembly(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path, ec)) throw InputError(path.string(), "", "no such assembly folder or file");
   const std::filesystem::path file =
       std::filesystem::is_directory(path, ec) ? path / "assembly.json" : path;
-  return parse_assembly(read_json_file(file, "assembly file"), file);
+  return parse_assembly(common::read_json_file(file, "assembly file"), file);
 }
 
 json assembly_to_json(const Assembly& assembly) {
@@ -175,17 +177,6 @@ json assembly_to_json(const Assembly& assembly) {
     doc["label"] = l;
   }
   return doc;
-}
-
-void write_file_atomically(const std::filesystem::path& file, const std::string& text) {
-  const std::filesystem::path temporary = file.string() + ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary);
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + temporary.string());
-  }
-  std::filesystem::rename(temporary, file);
 }
 
 }  // namespace feasiflow::geometry

@@ -50,7 +50,4 @@ Assembly parse_assembly(const nlohmann::json& doc, const std::filesystem::path& 
 // The assembly.json document of assembly (mesh paths written as mesh_ref).
 nlohmann::json assembly_to_json(const Assembly& assembly);
 
-// Writes text to file atomically: to a temporary name beside it, then renamed over it.
-void write_file_atomically(const std::filesystem::path& file, const std::string& text);
-
 }  // namespace feasiflow::geometry

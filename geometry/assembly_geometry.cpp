@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <functional>
 
-#include "geometry/input_error.h"
+#include "common/input_error.h"
 #include "geometry/load_mesh.h"
 
 namespace feasiflow::geometry {
+
+using common::InputError;
 
 const SegmentedMesh& SegmentedMeshCache::get(const std::filesystem::path& file, double scale_to_mm,
                                              const SurfaceSegmentationOptions& options) {

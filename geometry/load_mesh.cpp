@@ -14,10 +14,12 @@
 #include <fstream>
 #include <vector>
 
-#include "geometry/cgal_surface_mesh.h"
-#include "geometry/input_error.h"
+#include "common/input_error.h"
+#include "geometry/internal/cgal_surface_mesh.h"
 
 namespace feasiflow::geometry {
+
+using common::InputError;
 
 namespace PMP = CGAL::Polygon_mesh_processing;
 

@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "geometry/cgal_surface_mesh.h"
+#include "geometry/internal/cgal_surface_mesh.h"
 
 namespace feasiflow::geometry {
 

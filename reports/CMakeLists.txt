@@ -1,10 +1,6 @@
-add_library(feasiflow_reports
-  colours.cpp
-  image.cpp
-  plots.cpp
-  render.cpp
-  report.cpp)
-target_include_directories(feasiflow_reports PUBLIC ${PROJECT_SOURCE_DIR})
+feasiflow_library(reports
+  SOURCES colours.cpp image.cpp plots.cpp render.cpp report.cpp
+  HEADERS .
+  PUBLIC feasiflow::analysis
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_freetype fmt::fmt OSMesa GLU)
 target_include_directories(feasiflow_reports SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(feasiflow_reports PUBLIC feasiflow_analysis
-                                        PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_freetype fmt::fmt OSMesa GLU)

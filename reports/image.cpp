@@ -6,9 +6,10 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "common/atomic_file.h"
+#include "common/input_error.h"
 #include "geometry/assembly.h"
-#include "geometry/input_error.h"
-#include "reports/opencv_image.h"
+#include "reports/internal/opencv_image.h"
 
 namespace feasiflow::reports {
 
@@ -17,12 +18,12 @@ void write_png(const Image& image, const std::filesystem::path& file) {
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   std::vector<std::uint8_t> png;
   if (!cv::imencode(".png", bgr, png)) throw std::runtime_error("cannot encode " + file.string());
-  geometry::write_file_atomically(file, std::string(png.begin(), png.end()));
+  common::write_file_atomically(file, std::string(png.begin(), png.end()));
 }
 
 Image read_png(const std::filesystem::path& file) {
   const cv::Mat bgr = cv::imread(file.string(), cv::IMREAD_COLOR);
-  if (bgr.empty()) throw geometry::InputError(file.string(), "", "cannot read the image");
+  if (bgr.empty()) throw common::InputError(file.string(), "", "cannot read the image");
   return from_bgr(bgr);
 }
 

@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "reports/colours.h"
-#include "reports/opencv_image.h"
+#include "reports/internal/opencv_image.h"
 
 namespace feasiflow::reports {
 

@@ -6,13 +6,14 @@
 #include <cmath>
 #include <map>
 
-#include "analysis/cosine_similarity.h"
-#include "analysis/counterfactual.h"
-#include "analysis/diagnosis.h"
-#include "analysis/gradient_map.h"
-#include "analysis/roc.h"
-#include "analysis/table1_experiment.h"
-#include "analysis/tsne.h"
+#include "analysis/discussion/cosine_similarity.h"
+#include "analysis/discussion/tsne.h"
+#include "analysis/experiment/table1_experiment.h"
+#include "analysis/explanations/counterfactual.h"
+#include "analysis/explanations/diagnosis.h"
+#include "analysis/explanations/gradient_map.h"
+#include "analysis/metrics/roc.h"
+#include "common/atomic_file.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/grace_features.h"
 #include "reports/colours.h"
@@ -290,8 +291,8 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
       "<h1>feasiflow feasibility report</h1><p>{} designs: {} predicted feasible, {} predicted infeasible (δ = {:.2f} on log q).</p>"
       "<p id=\"image-status\">images not checked</p>{}<div class=\"grid\">{}</div>{}{}</body></html>\n",
       kStyle, designs.size(), summary.predicted_feasible, summary.predicted_infeasible, model.delta, table, figures, sections, kImageCheck);
-  geometry::write_file_atomically(folder / "index.html", html);
-  geometry::write_file_atomically(folder / "summary.json",
+  common::write_file_atomically(folder / "index.html", html);
+  common::write_file_atomically(folder / "summary.json",
                                   nlohmann::json{{"designs", summary_designs}, {"delta", model.delta},
                                                  {"predicted_feasible", summary.predicted_feasible},
                                                  {"predicted_infeasible", summary.predicted_infeasible},

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "analysis/evaluation.h"
-#include "analysis/feasibility_model.h"
+#include "analysis/metrics/evaluation.h"
+#include "analysis/model/feasibility_model.h"
 #include "geometry/assembly.h"
-#include "graph/robot_config.h"
+#include "graph/planner/robot_config.h"
 
 namespace feasiflow::reports {
 

@@ -1,6 +1,5 @@
-add_library(feasiflow_samples
-  catalog/part_catalog.cpp
-  generator/assembly_generator.cpp
-  generator/dataset_generation.cpp
-  generator/dataset_reading.cpp)
-target_link_libraries(feasiflow_samples PUBLIC feasiflow_graph PRIVATE CGAL::CGAL TBB::tbb)
+# Code: the part catalog, the random generator and the data set format. Data: samples/data/
+# (the catalog's meshes, the sample designs, the small shipped model).
+add_subdirectory(catalog)
+add_subdirectory(generator)
+add_subdirectory(dataset)

@@ -9,7 +9,7 @@ function(feasiflow_test name)
 endfunction()
 
 add_library(feasiflow_test_support support/test_support.cpp)
-target_link_libraries(feasiflow_test_support PUBLIC feasiflow_graph feasiflow_samples GTest::gtest
+target_link_libraries(feasiflow_test_support PUBLIC feasiflow::geometry GTest::gtest
                                              PRIVATE assimp::assimp)
 target_compile_definitions(feasiflow_test_support PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                           FEASIFLOW_CLI="$<TARGET_FILE:feasiflow>")
@@ -21,16 +21,18 @@ feasiflow_test(test_geometry
   geometry/test_planar_surfaces.cpp
   geometry/test_surface_contacts.cpp
   geometry/test_swept_collision.cpp)
+target_link_libraries(test_geometry PRIVATE feasiflow::dataset feasiflow::catalog)
 feasiflow_test(test_graph
   graph/test_assembly_graph.cpp
   graph/test_assembly_planner.cpp
   graph/test_grace.cpp)
+target_link_libraries(test_graph PRIVATE feasiflow::planner feasiflow::encoder feasiflow::dataset feasiflow::catalog)
 target_precompile_headers(test_graph PRIVATE <torch/torch.h>)
 feasiflow_test(test_flow
   flow/test_flow_model.cpp
   flow/test_fused_training.cpp
   flow/test_normalizing_flow.cpp)
-target_link_libraries(test_flow PRIVATE feasiflow_flow)
+target_link_libraries(test_flow PRIVATE feasiflow::flow)
 feasiflow_test(test_analysis
   analysis/test_evaluation.cpp
   analysis/test_flow_cli.cpp
@@ -38,11 +40,12 @@ feasiflow_test(test_analysis
   analysis/test_roc.cpp
   analysis/test_threshold_svm.cpp
   analysis/test_tsne_similarity.cpp)
-target_link_libraries(test_analysis PRIVATE feasiflow_analysis)
+target_link_libraries(test_analysis PRIVATE feasiflow::analysis)
 feasiflow_test(test_samples
   samples/test_part_catalog.cpp
   samples/test_cli.cpp
   samples/test_generator.cpp)
+target_link_libraries(test_samples PRIVATE feasiflow::dataset feasiflow::catalog)
 feasiflow_test(test_reports
   reports/test_reports.cpp)
-target_link_libraries(test_reports PRIVATE feasiflow_reports)
+target_link_libraries(test_reports PRIVATE feasiflow::reports)

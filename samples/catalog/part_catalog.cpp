@@ -8,6 +8,7 @@
 #include <list>
 #include <sstream>
 
+#include "common/atomic_file.h"
 #include "geometry/assembly.h"
 
 namespace feasiflow::samples {
@@ -173,7 +174,7 @@ void write_obj(const geometry::TriangleMesh& mesh, const std::filesystem::path& 
   for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
     out << "f " << mesh.faces(f, 0) + 1 << ' ' << mesh.faces(f, 1) + 1 << ' ' << mesh.faces(f, 2) + 1 << '\n';
   }
-  geometry::write_file_atomically(file, out.str());
+  common::write_file_atomically(file, out.str());
 }
 
 std::vector<std::filesystem::path> write_part_catalog(const std::filesystem::path& folder) {

@@ -3,8 +3,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "analysis/evaluation.h"
-#include "analysis/roc.h"
+#include "analysis/metrics/evaluation.h"
+#include "analysis/metrics/roc.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {

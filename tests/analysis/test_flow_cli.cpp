@@ -1,14 +1,14 @@
-// The flow commands end to end with the small model shipped in samples/model (made by
+// The flow commands end to end with the small model shipped in samples/data/model (made by
 // scripts/train-small-model: `feasiflow experiment table1 --small`).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "analysis/feasibility_model.h"
-#include "analysis/roc.h"
-#include "graph/grace_model.h"
-#include "samples/generator/dataset_reading.h"
+#include "analysis/metrics/roc.h"
+#include "analysis/model/feasibility_model.h"
+#include "graph/encoder/grace_model.h"
+#include "samples/dataset/dataset_reading.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
@@ -17,8 +17,8 @@ namespace {
 using test::expect_one_line_error;
 using test::run_cli;
 
-std::string sample(const std::string& name) { return test::source_path("samples/assemblies/" + name).string(); }
-std::string shipped_model() { return test::source_path("samples/model").string(); }
+std::string sample(const std::string& name) { return test::source_path("samples/data/assemblies/" + name).string(); }
+std::string shipped_model() { return test::source_path("samples/data/model").string(); }
 
 TEST(ScoreCommand, ReportsLogQWithItsTermsAndGatesOnDelta) {
   const auto r = run_cli({"score", sample("l_joint"), sample("frame"), sample("floating_part"), "--model", shipped_model(), "--json"});

@@ -3,22 +3,22 @@
 
 #include <cmath>
 
-#include "analysis/counterfactual.h"
-#include "analysis/diagnosis.h"
-#include "analysis/gradient_map.h"
-#include "graph/assembly_planner.h"
+#include "analysis/explanations/counterfactual.h"
+#include "analysis/explanations/diagnosis.h"
+#include "analysis/explanations/gradient_map.h"
 #include "graph/grace_features.h"
+#include "graph/planner/assembly_planner.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
 namespace {
 
 const analysis::FeasibilityModel& model() {
-  static const analysis::FeasibilityModel m = analysis::FeasibilityModel::load(test::source_path("samples/model"));
+  static const analysis::FeasibilityModel m = analysis::FeasibilityModel::load(test::source_path("samples/data/model"));
   return m;
 }
 
-geometry::Assembly sample(const std::string& name) { return geometry::read_assembly(test::source_path("samples/assemblies/" + name)); }
+geometry::Assembly sample(const std::string& name) { return geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)); }
 
 double log_q(const geometry::Assembly& a, geometry::SegmentedMeshCache& cache) {
   return model().score({graph::grace_graph_of_assembly(a, &cache)}, {a.name})[0].log_q;
@@ -286,8 +286,8 @@ TEST(Diagnosis, ReadsBothReasonFormsAndComparesWithTheMostBlamedPart) {
 
 TEST(ExplainCommand, WritesTheMapAndALoadableCounterfactual) {
   test::TemporaryFolder folder;
-  const auto r = test::run_cli({"explain", test::source_path("samples/assemblies/floating_part").string(), "--model",
-                                test::source_path("samples/model").string(), "--out", folder.path().string(), "--plan", "--counterfactual"});
+  const auto r = test::run_cli({"explain", test::source_path("samples/data/assemblies/floating_part").string(), "--model",
+                                test::source_path("samples/data/model").string(), "--out", folder.path().string(), "--plan", "--counterfactual"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("not_connected"), std::string::npos) << r.out;
   const auto doc = nlohmann::json::parse(test::read_text(folder.path() / "gradient_map.json"));
@@ -302,16 +302,16 @@ TEST(ExplainCommand, WritesTheMapAndALoadableCounterfactual) {
 
 TEST(ExplainCommand, KeepsTheCounterfactualWithinTheGivenBudget) {
   test::TemporaryFolder folder;
-  const auto r = test::run_cli({"explain", test::source_path("samples/assemblies/floating_part").string(), "--model",
-                                test::source_path("samples/model").string(), "--out", folder.path().string(), "--counterfactual",
+  const auto r = test::run_cli({"explain", test::source_path("samples/data/assemblies/floating_part").string(), "--model",
+                                test::source_path("samples/data/model").string(), "--out", folder.path().string(), "--counterfactual",
                                 "--max-displacement", "25", "--planner-runs", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto c = nlohmann::json::parse(test::read_text(folder.path() / "gradient_map.json"))["counterfactual"];
   EXPECT_LE(c["total_mm"].get<double>(), 25.0 + 1e-9);
   EXPECT_LE(c["planner_runs"].get<int>(), 2);
   EXPECT_GE(c["planner_runs"].get<int>(), 1);
-  const auto bad = test::run_cli({"explain", test::source_path("samples/assemblies/floating_part").string(), "--model",
-                                  test::source_path("samples/model").string(), "--out", (folder.path() / "bad").string(), "--counterfactual",
+  const auto bad = test::run_cli({"explain", test::source_path("samples/data/assemblies/floating_part").string(), "--model",
+                                  test::source_path("samples/data/model").string(), "--out", (folder.path() / "bad").string(), "--counterfactual",
                                   "--planner-runs", "0"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "bad"));

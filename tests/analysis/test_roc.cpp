@@ -2,7 +2,7 @@
 
 #include <random>
 
-#include "analysis/roc.h"
+#include "analysis/metrics/roc.h"
 
 namespace feasiflow {
 namespace {

@@ -2,9 +2,9 @@
 
 #include <random>
 
-#include "analysis/one_class_svm.h"
-#include "analysis/roc.h"
-#include "analysis/threshold.h"
+#include "analysis/baselines/one_class_svm.h"
+#include "analysis/metrics/roc.h"
+#include "analysis/metrics/threshold.h"
 
 namespace feasiflow {
 namespace {

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <random>
 
-#include "analysis/cosine_similarity.h"
-#include "analysis/likelihood_ablation.h"
-#include "analysis/tsne.h"
+#include "analysis/discussion/cosine_similarity.h"
+#include "analysis/discussion/likelihood_ablation.h"
+#include "analysis/discussion/tsne.h"
 
 namespace feasiflow {
 namespace {

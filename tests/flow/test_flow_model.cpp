@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
+#include "common/input_error.h"
 #include "flow/flow_model.h"
-#include "geometry/input_error.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
@@ -95,11 +95,11 @@ TEST(FlowModel, LoadRejectsAConfigThatDoesNotMatchTheWeights) {
   try {
     FlowModel::load(folder.path());
     FAIL() << "loaded weights of 6 blocks as 7";
-  } catch (const geometry::InputError& e) {
+  } catch (const common::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("flow.pt"), std::string::npos) << e.what();
   }
   test::write_text(folder.path() / "flow.json", "{\"format\": \"feasiflow-grace\"}");
-  EXPECT_THROW(FlowModel::load(folder.path()), geometry::InputError);
+  EXPECT_THROW(FlowModel::load(folder.path()), common::InputError);
 }
 
 TEST(FlowModel, GradientMatchesFiniteDifferences) {
@@ -189,7 +189,7 @@ TEST(FlowModel, StandardisationRoundTrips) {
   try {
     FlowModel::load(folder.path());
     ADD_FAILURE() << "a negative std was accepted";
-  } catch (const geometry::InputError& e) {
+  } catch (const common::InputError& e) {
     EXPECT_EQ(e.field(), "input_standardisation");
   }
 }

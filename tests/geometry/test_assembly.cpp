@@ -1,14 +1,14 @@
 #include <gtest/gtest.h>
 
+#include "common/input_error.h"
 #include "geometry/assembly.h"
 #include "geometry/assembly_geometry.h"
-#include "geometry/input_error.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
 namespace {
 
-using geometry::InputError;
+using common::InputError;
 
 // Writes an assembly.json with the given parts JSON (and optional extra top-level fields).
 std::filesystem::path write_assembly(const test::TemporaryFolder& folder, const std::string& parts,

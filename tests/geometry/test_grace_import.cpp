@@ -1,13 +1,13 @@
 #include <gtest/gtest.h>
 
-#include "geometry/grace_import.h"
-#include "geometry/input_error.h"
+#include "common/input_error.h"
+#include "samples/dataset/grace_import.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
 namespace {
 
-using geometry::InputError;
+using common::InputError;
 
 const std::map<std::string, std::string> kMeshRef{{"item_profile_200", "../parts/profile_200.obj"},
                                                   {"item_profile_300", "../parts/profile_300.obj"},
@@ -20,7 +20,7 @@ const std::map<std::string, std::string> kType{{"item_profile_200", "profile_200
 const std::filesystem::path kFixture = test::source_path("tests/geometry/grace_fixture/a-000001");
 
 TEST(GraceImport, ReadsPartsPosesAndSolutions) {
-  const geometry::Assembly a = geometry::import_grace_assembly(kFixture, kMeshRef, kType);
+  const geometry::Assembly a = samples::import_grace_assembly(kFixture, kMeshRef, kType);
   EXPECT_EQ(a.name, "a-000001");
   ASSERT_EQ(a.parts.size(), 3u);
   EXPECT_EQ(a.parts[0].id, "Part1");
@@ -47,7 +47,7 @@ std::filesystem::path broken_fixture(const test::TemporaryFolder& folder, const 
 
 std::string import_error(const std::filesystem::path& folder) {
   try {
-    geometry::import_grace_assembly(folder, kMeshRef, kType);
+    samples::import_grace_assembly(folder, kMeshRef, kType);
   } catch (const InputError& e) {
     return std::filesystem::path(e.file()).filename().string() + "|" + e.field();
   }
@@ -59,7 +59,7 @@ TEST(GraceImport, InfeasibleAssemblyKeepsPartialSequences) {
   test::TemporaryFolder folder;
   const auto copy = broken_fixture(folder, "solutions.csv", "");
   test::write_text(copy / "inter_solutions.csv", "Part1,Part2\n");
-  const geometry::Assembly a = geometry::import_grace_assembly(copy, kMeshRef, kType);
+  const geometry::Assembly a = samples::import_grace_assembly(copy, kMeshRef, kType);
   EXPECT_FALSE(a.label->feasible);
   EXPECT_EQ(a.label->sequences, (std::vector<std::vector<std::string>>{{"Part1", "Part2"}}));
 }

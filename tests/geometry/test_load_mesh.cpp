@@ -1,13 +1,13 @@
 #include <gtest/gtest.h>
 
-#include "geometry/input_error.h"
+#include "common/input_error.h"
 #include "geometry/load_mesh.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
 namespace {
 
-using geometry::InputError;
+using common::InputError;
 using geometry::load_mesh;
 
 class LoadMeshFormat : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};

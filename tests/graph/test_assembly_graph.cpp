@@ -4,17 +4,17 @@
 #include <map>
 
 #include "geometry/assembly_geometry.h"
-#include "geometry/grace_import.h"
 #include "graph/assembly_graph.h"
 #include "graph/graph_output.h"
 #include "samples/catalog/part_catalog.h"
+#include "samples/dataset/grace_import.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
 namespace {
 
 graph::AssemblyGraph sample_graph(const std::string& name) {
-  const auto assembly = geometry::read_assembly(test::source_path("samples/assemblies/" + name));
+  const auto assembly = geometry::read_assembly(test::source_path("samples/data/assemblies/" + name));
   return graph::build_assembly_graph(geometry::derive_assembly_geometry(assembly));
 }
 
@@ -99,7 +99,7 @@ std::vector<std::string> canonical(const graph::AssemblyGraph& g) {
 }
 
 TEST(AssemblyGraph, RelabellingAndReorderingPartsGivesAnIsomorphicGraph) {
-  auto assembly = geometry::read_assembly(test::source_path("samples/assemblies/frame"));
+  auto assembly = geometry::read_assembly(test::source_path("samples/data/assemblies/frame"));
   const auto original = graph::build_assembly_graph(geometry::derive_assembly_geometry(assembly));
   std::reverse(assembly.parts.begin(), assembly.parts.end());
   std::swap(assembly.parts[1], assembly.parts[5]);
@@ -150,7 +150,7 @@ TEST(AssemblyGraph, ImportedGraceFixtureGivesTheExpectedGraph) {
   std::map<std::string, std::string> type{{"item_profile_200", "profile_200"},
                                           {"item_profile_300", "profile_300"},
                                           {"item_angle_bracket", "angle_bracket"}};
-  geometry::Assembly a = geometry::import_grace_assembly(
+  geometry::Assembly a = samples::import_grace_assembly(
       test::source_path("tests/geometry/grace_fixture/a-000001"), mesh_ref, type);
   const auto file = folder.path() / "a-000001/assembly.json";
   test::write_text(file, geometry::assembly_to_json(a).dump());

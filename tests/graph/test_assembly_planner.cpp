@@ -3,7 +3,7 @@
 #include <set>
 
 #include "geometry/assembly_geometry.h"
-#include "graph/assembly_planner.h"
+#include "graph/planner/assembly_planner.h"
 #include "samples/catalog/part_catalog.h"
 #include "samples/generator/assembly_generator.h"
 #include "tests/support/test_support.h"
@@ -32,7 +32,7 @@ geometry::AssemblyGeometry catalog_assembly(const test::TemporaryFolder& folder,
 }
 
 geometry::AssemblyGeometry sample(const std::string& name) {
-  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/assemblies/" + name)));
+  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)));
 }
 
 // Every returned sequence passes the independent step-by-step check.

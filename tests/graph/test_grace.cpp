@@ -2,11 +2,11 @@
 
 #include <cmath>
 
+#include "common/input_error.h"
 #include "geometry/assembly_geometry.h"
-#include "geometry/input_error.h"
-#include "graph/assembly_planner.h"
-#include "graph/grace_model.h"
-#include "graph/grace_network.h"
+#include "graph/encoder/grace_model.h"
+#include "graph/encoder/grace_network.h"
+#include "graph/planner/assembly_planner.h"
 #include "samples/catalog/part_catalog.h"
 #include "samples/generator/assembly_generator.h"
 #include "tests/support/test_support.h"
@@ -71,7 +71,7 @@ TEST(GATv2, EdgeMessagesMatchValuesWorkedOutByHand) {
 }
 
 geometry::AssemblyGeometry sample_geometry(const std::string& name) {
-  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/assemblies/" + name)));
+  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)));
 }
 
 graph::GraceGraph sample_graph(const std::string& name) {
@@ -179,7 +179,7 @@ TEST(GraceEncoder, EmbeddingsAreTheMeansTheirNamesSay) {
 TEST(GraceEncoder, ReorderingPartsLeavesTheEmbeddingUnchanged) {
   torch::manual_seed(1);
   graph::GraceEncoder encoder(graph::GraceConfig{});
-  auto assembly = geometry::read_assembly(test::source_path("samples/assemblies/frame"));
+  auto assembly = geometry::read_assembly(test::source_path("samples/data/assemblies/frame"));
   const auto a = graph::make_grace_graph(graph::build_assembly_graph(geometry::derive_assembly_geometry(assembly)));
   std::reverse(assembly.parts.begin(), assembly.parts.end());
   std::swap(assembly.parts[0], assembly.parts[3]);
@@ -291,7 +291,7 @@ TEST(GraceModel, EdgeMessagesRoundTrip) {
   auto doc = nlohmann::json::parse(test::read_text(folder.path() / "plain/model.json"));
   doc["config"]["edge_messages"] = true;
   test::write_text(folder.path() / "plain/model.json", doc.dump());
-  EXPECT_THROW(graph::GraceModel::load(folder.path() / "plain"), geometry::InputError);
+  EXPECT_THROW(graph::GraceModel::load(folder.path() / "plain"), common::InputError);
 }
 
 TEST(GraceModel, TheEmbeddingIsStoredWithTheModel) {
@@ -323,7 +323,7 @@ TEST(GraceModel, TheEmbeddingIsStoredWithTheModel) {
   try {
     graph::GraceModel::load(folder.path() / "model");
     ADD_FAILURE() << "an unknown embedding was accepted";
-  } catch (const geometry::InputError& e) {
+  } catch (const common::InputError& e) {
     EXPECT_EQ(e.field(), "embedding");
   }
 }
@@ -341,7 +341,7 @@ TEST(GraceModel, LoadRejectsAModelOfOtherFeatures) {
   try {
     graph::GraceModel::load(folder.path() / "model");
     FAIL();
-  } catch (const geometry::InputError& e) {
+  } catch (const common::InputError& e) {
     EXPECT_EQ(e.field(), "features");
   }
 }

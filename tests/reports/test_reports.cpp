@@ -13,7 +13,7 @@ namespace feasiflow {
 namespace {
 
 geometry::AssemblyGeometry sample_geometry(const std::string& name) {
-  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/assemblies/" + name)), {}, nullptr);
+  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)), {}, nullptr);
 }
 
 // Fraction of pixels that are not the background white.
@@ -62,15 +62,15 @@ TEST(Colours, PaletteAndMaps) {
 
 TEST(ReportCommand, ExitCodesForCi) {
   test::TemporaryFolder folder;
-  const std::string model = test::source_path("samples/model").string();
-  const auto all = test::run_cli({"report", test::source_path("samples/assemblies/l_joint").string(),
-                                  test::source_path("samples/assemblies/frame").string(), "--model", model, "--out",
+  const std::string model = test::source_path("samples/data/model").string();
+  const auto all = test::run_cli({"report", test::source_path("samples/data/assemblies/l_joint").string(),
+                                  test::source_path("samples/data/assemblies/frame").string(), "--model", model, "--out",
                                   (folder.path() / "a").string(), "--no-counterfactuals", "--quiet"});
   ASSERT_EQ(all.exit_code, 0) << all.err;
   const auto summary = nlohmann::json::parse(test::read_text(folder.path() / "a" / "summary.json"));
   const bool any_infeasible = summary["predicted_infeasible"].get<int>() > 0;
-  const auto gated = test::run_cli({"report", test::source_path("samples/assemblies/l_joint").string(),
-                                    test::source_path("samples/assemblies/frame").string(), "--model", model, "--out",
+  const auto gated = test::run_cli({"report", test::source_path("samples/data/assemblies/l_joint").string(),
+                                    test::source_path("samples/data/assemblies/frame").string(), "--model", model, "--out",
                                     (folder.path() / "b").string(), "--no-counterfactuals", "--fail-on-infeasible", "--quiet"});
   EXPECT_EQ(gated.exit_code, any_infeasible ? 3 : 0) << gated.err;
   test::expect_one_line_error(test::run_cli({"report", "--model", model, "--out", (folder.path() / "c").string()}), "report");
@@ -86,7 +86,7 @@ TEST(ReportCommand, LabelledDesignsGetTheFlowsRocAndRow) {
   for (const auto& entry : std::filesystem::directory_iterator(data)) {
     if (std::filesystem::exists(entry.path() / "assembly.json")) args.push_back(entry.path().string());
   }
-  for (const std::string& a : std::vector<std::string>{"--model", test::source_path("samples/model").string(), "--out",
+  for (const std::string& a : std::vector<std::string>{"--model", test::source_path("samples/data/model").string(), "--out",
                                                        (folder.path() / "r").string(), "--no-counterfactuals", "--quiet"}) {
     args.push_back(a);
   }
@@ -104,10 +104,10 @@ TEST(ReportCommand, LabelledDesignsGetTheFlowsRocAndRow) {
 TEST(ReportCommand, EveryImageLoadsInChromium) {
   test::TemporaryFolder folder;
   const std::filesystem::path out = folder.path() / "report";
-  const auto r = test::run_cli({"report", test::source_path("samples/assemblies/l_joint").string(),
-                                test::source_path("samples/assemblies/frame").string(),
-                                test::source_path("samples/assemblies/floating_part").string(), "--model",
-                                test::source_path("samples/model").string(), "--out", out.string(), "--quiet"});
+  const auto r = test::run_cli({"report", test::source_path("samples/data/assemblies/l_joint").string(),
+                                test::source_path("samples/data/assemblies/frame").string(),
+                                test::source_path("samples/data/assemblies/floating_part").string(), "--model",
+                                test::source_path("samples/data/model").string(), "--out", out.string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string chromium = "chromium --headless=new --no-sandbox --disable-gpu --hide-scrollbars ";
   const std::string url = "file://" + std::filesystem::absolute(out / "index.html").string();

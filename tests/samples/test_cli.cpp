@@ -10,7 +10,7 @@ namespace {
 using test::expect_one_line_error;
 using test::run_cli;
 
-std::string sample(const std::string& name) { return test::source_path("samples/assemblies/" + name).string(); }
+std::string sample(const std::string& name) { return test::source_path("samples/data/assemblies/" + name).string(); }
 
 TEST(Cli, HelpListsEveryCommand) {
   const auto r = run_cli({"--help"});
@@ -59,7 +59,7 @@ TEST(Cli, PartsWritesTheCatalog) {
   const auto r = run_cli({"parts", "--out", (folder.path() / "parts").string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* name : {"profile_200.obj", "profile_300.obj", "angle_bracket.obj"}) {
-    EXPECT_EQ(test::read_text(folder.path() / "parts" / name), test::read_text(test::source_path("samples/parts") / name));
+    EXPECT_EQ(test::read_text(folder.path() / "parts" / name), test::read_text(test::source_path("samples/data/parts") / name));
   }
 }
 

@@ -4,12 +4,12 @@
 #include <map>
 #include <set>
 
+#include "common/input_error.h"
 #include "geometry/assembly_geometry.h"
-#include "geometry/input_error.h"
 #include "geometry/swept_collision.h"
 #include "samples/catalog/part_catalog.h"
+#include "samples/dataset/dataset_generation.h"
 #include "samples/generator/assembly_generator.h"
-#include "samples/generator/dataset_generation.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
@@ -149,7 +149,7 @@ TEST(Dataset, RefusesAFolderMadeWithOtherOptions) {
   samples::generate_dataset(small_options(2), folder.path());
   samples::DatasetOptions other = small_options(2);
   other.seed = 12;
-  EXPECT_THROW(samples::generate_dataset(other, folder.path()), geometry::InputError);
+  EXPECT_THROW(samples::generate_dataset(other, folder.path()), common::InputError);
 }
 
 }  // namespace

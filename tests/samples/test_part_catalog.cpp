@@ -45,12 +45,12 @@ TEST(PartCatalog, AngleBracketIsAWatertightL) {
   EXPECT_TRUE(mesh.vertices_mm.colwise().maxCoeff().isApprox(Eigen::RowVector3d(40, 40, 40)));
 }
 
-// The committed samples/parts/*.obj are what the catalog writes, and load back unchanged.
+// The committed samples/data/parts/*.obj are what the catalog writes, and load back unchanged.
 TEST(PartCatalog, CommittedMeshesAreUpToDate) {
   test::TemporaryFolder folder;
   for (const auto& file : samples::write_part_catalog(folder.path())) {
-    const auto committed = test::source_path("samples/parts") / file.filename();
-    EXPECT_EQ(test::read_text(file), test::read_text(committed)) << committed << " is stale: run feasiflow parts --out samples/parts";
+    const auto committed = test::source_path("samples/data/parts") / file.filename();
+    EXPECT_EQ(test::read_text(file), test::read_text(committed)) << committed << " is stale: run feasiflow parts --out samples/data/parts";
     const geometry::TriangleMesh loaded = geometry::load_mesh(committed);
     EXPECT_GT(geometry::enclosed_volume(loaded), 0.0);
   }

@@ -1,0 +1,166 @@
+#include "analysis/experiment/table1_experiment.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <stdexcept>
+
+#include "common/input_error.h"
+
+namespace feasiflow::analysis {
+
+namespace {
+
+std::vector<double> as_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+DatasetSplits load_splits(const std::filesystem::path& data,
+                          const std::function<void(const std::string&, std::size_t, std::size_t)>& progress) {
+  DatasetSplits s;
+  auto read = [&](const std::string& split, bool feasible_only) {
+    auto out = samples::load_assemblies(data, split, feasible_only, [&](std::size_t done, std::size_t total) {
+      if (progress) progress(split, done, total);
+    });
+    if (out.empty()) throw common::InputError((data / "manifest.csv").string(), "split", "no " + split + " assemblies");
+    return out;
+  };
+  s.train = read("train", true);
+  s.val = read("val", false);
+  s.test = read("test", false);
+  return s;
+}
+
+std::vector<graph::GraceGraph> graphs_of(const std::vector<samples::LoadedAssembly>& assemblies) {
+  std::vector<graph::GraceGraph> out;
+  for (const auto& a : assemblies) out.push_back(a.graph);
+  return out;
+}
+
+std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& assemblies) {
+  std::vector<bool> out;
+  for (const auto& a : assemblies) {
+    if (a.row.feasible != "true" && a.row.feasible != "false") {
+      throw common::InputError(a.row.id, "feasible", "the evaluation needs a label (true or false), got '" + a.row.feasible + "'");
+    }
+    out.push_back(a.row.feasible == "true");
+  }
+  return out;
+}
+
+std::string classifier_name(const FeasibilityModel& model) {
+  const auto& c = model.flow.config();
+  return fmt::format("GRACE + NF, {} base, {} layers", c.base == "resampled" ? "resampled" : "Gaussian", c.blocks);
+}
+
+std::string classifier_column(const FeasibilityModel& model) { return "nf_" + model.flow.config().base; }
+
+Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
+                                const OneClassSvmGrid& svm_grid) {
+  if (models.empty()) throw std::invalid_argument("no models to evaluate");
+  Evaluation e;
+  const std::vector<bool> test_labels = feasible_labels(splits.test), val_labels = feasible_labels(splits.val);
+  for (std::size_t i = 0; i < splits.test.size(); ++i) {
+    e.rows.push_back({splits.test[i].row.id, splits.test[i].row.n_parts, test_labels[i]});
+  }
+  const std::vector<graph::GraceGraph> test_graphs = graphs_of(splits.test);
+  std::vector<std::string> ids;
+  for (const auto& r : e.rows) ids.push_back(r.id);
+  for (const FeasibilityModel* m : models) {
+    ClassifierScores c{classifier_name(*m), classifier_column(*m), {}, m->delta, m->report};
+    for (const FeasibilityScore& s : m->score(test_graphs, ids)) c.scores.push_back(s.log_q);
+    e.classifiers.push_back(std::move(c));
+  }
+  const graph::GraceModel& encoder = models.front()->encoder;
+  const OneClassSvm svm = OneClassSvm::fit_on_grid(encoder.embed(graphs_of(splits.train)), encoder.embed(graphs_of(splits.val)),
+                                                   val_labels, svm_grid);
+  e.classifiers.push_back({"OC-SVM on GRACE embeddings", "oc_svm", as_vector(svm.score(encoder.embed(test_graphs))), 0.0,
+                           {{"nu", svm.choice().nu}, {"gamma", svm.choice().gamma}, {"val_auroc", svm.choice().val_auroc},
+                            {"kernel", "rbf"}, {"inputs", "standardised on the train split"}}});
+  ClassifierScores grace{"GRACE sequencing, feasible-only training", "grace_sequencing", {}, encoder.threshold(),
+                         {{"confidence_threshold", encoder.threshold()},
+                          {"score", "smallest step probability of the most probable complete sequence, 0 if none"}}};
+  for (const auto& g : test_graphs) grace.scores.push_back(encoder.sequence(g).feasibility_score);
+  e.classifiers.push_back(std::move(grace));
+  return e;
+}
+
+Table1Options::Table1Options() : flow_training(feasibility_flow_training()) { dataset.counts = {6036, 2865}; }
+
+Table1Options Table1Options::small() {
+  Table1Options o;
+  o.preset = "small";
+  o.dataset.counts = {300, 150};
+  o.grace.epochs = 15;
+  o.grace.patience = 5;
+  o.flow.hidden = 94;
+  o.flow_training.epochs = 40;
+  o.flow_training.patience = 10;
+  o.flow_training.learning_rate = 1e-4;  // few layers and few epochs: a larger step than the paper's
+  o.gaussian_layers = {8, 16};
+  o.resampled_layers = {4};
+  o.svm_grid.nu = {0.05, 0.2};
+  o.svm_grid.gamma_factor = {0.3, 1.0};
+  return o;
+}
+
+Evaluation run_table1_experiment(const Table1Options& options, const std::filesystem::path& out,
+                                 const std::function<void(const std::string&)>& log) {
+  const auto start = std::chrono::steady_clock::now();
+  nlohmann::json run = {{"preset", options.preset}, {"seed", options.dataset.seed}};
+  log(fmt::format("generating the data set ({} designs) into {}", fmt::join(options.dataset.counts, " + "), (out / "data").string()));
+  auto stage = std::chrono::steady_clock::now();
+  const samples::DatasetSummary summary = samples::generate_dataset(options.dataset, out / "data");
+  run["dataset_seconds"] = seconds_since(stage);
+  for (const auto& p : summary.per_part_count) {
+    run["dataset"][std::to_string(p.n_parts)] = {{"designs", p.designs}, {"feasible", p.feasible}, {"infeasible", p.infeasible},
+                                                  {"unknown", p.unknown}};
+  }
+  log("reading the splits (geometry and graphs)");
+  stage = std::chrono::steady_clock::now();
+  const DatasetSplits splits = load_splits(out / "data");
+  run["loading_seconds"] = seconds_since(stage);
+  log(fmt::format("training GRACE on {} feasible assemblies", splits.train.size()));
+  std::vector<graph::GraceTrainingAssembly> train, val;
+  for (const auto& a : splits.train) train.push_back({a.row.id, a.graph, a.assembly.label->sequences});
+  for (const auto& a : splits.val) {
+    if (a.row.feasible == "true") val.push_back({a.row.id, a.graph, a.assembly.label->sequences});
+  }
+  stage = std::chrono::steady_clock::now();
+  const graph::GraceModel encoder = graph::GraceModel::train(train, val, options.grace);
+  run["grace_seconds"] = seconds_since(stage);
+  encoder.save(out / "grace");
+
+  const Eigen::MatrixXd train_embeddings = encoder.embed(graphs_of(splits.train)), val_embeddings = encoder.embed(graphs_of(splits.val));
+  const std::vector<bool> val_labels = feasible_labels(splits.val);
+  std::vector<FeasibilityModel> models;
+  for (const std::string base : {"gaussian", "resampled"}) {
+    const std::vector<int>& layers = base == "gaussian" ? options.gaussian_layers : options.resampled_layers;
+    if (layers.empty()) continue;
+    log(fmt::format("training NF, {} base, layers {}", base, fmt::join(layers, ",")));
+    flow::FlowConfig config = options.flow;
+    config.base = base;
+    stage = std::chrono::steady_clock::now();
+    FeasibilityModel m = train_feasibility_model(graph::GraceModel::load(out / "grace"), train_embeddings, val_embeddings, val_labels,
+                                                 config, layers, options.flow_training,
+                                                 [&](const LayerCandidate& c) { log("  " + to_string(c)); });
+    run["nf_" + base + "_seconds"] = seconds_since(stage);
+    m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", (out / "data").string()}};
+    m.save(out / ("nf_" + base));
+    models.push_back(std::move(m));
+  }
+  if (models.empty()) throw std::invalid_argument("no flow to train: both layer lists are empty");
+  log("evaluating on the test split");
+  std::vector<const FeasibilityModel*> pointers;
+  for (const auto& m : models) pointers.push_back(&m);
+  const Evaluation evaluation = evaluate_classifiers(pointers, splits, options.svm_grid);
+  run["total_seconds"] = seconds_since(start);
+  write_evaluation(evaluation, run, out);
+  return evaluation;
+}
+
+}  // namespace feasiflow::analysis

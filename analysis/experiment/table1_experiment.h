@@ -1,0 +1,65 @@
+// The paper's experiment (Table 1) on a data set: embed the splits with the GRACE encoder, score
+// the test split with every classifier (the NF models, OC-SVM on the same embeddings, GRACE
+// sequencing trained on feasible assemblies only), and the whole pipeline from nothing.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analysis/baselines/one_class_svm.h"
+#include "analysis/metrics/evaluation.h"
+#include "analysis/model/feasibility_model.h"
+#include "graph/encoder/grace_model.h"
+#include "samples/dataset/dataset_generation.h"
+#include "samples/dataset/dataset_reading.h"
+
+namespace feasiflow::analysis {
+
+// A data set's splits as the experiment needs them: graphs, labels, ids.
+struct DatasetSplits {
+  std::vector<samples::LoadedAssembly> train, val, test;  // train: feasible only
+};
+
+// Reads the train (feasible), val and test splits; progress(stage, done, total).
+DatasetSplits load_splits(const std::filesystem::path& data,
+                          const std::function<void(const std::string&, std::size_t, std::size_t)>& progress = {});
+
+std::vector<graph::GraceGraph> graphs_of(const std::vector<samples::LoadedAssembly>& assemblies);
+std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& assemblies);
+
+// Scores the test split with each model (each through its own encoder), OC-SVM on the first
+// model's embeddings (ν, γ chosen on val), and GRACE sequencing with the first model's encoder
+// (score: the smallest step probability of its most probable complete sequence, threshold the
+// encoder's confidence threshold).
+Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
+                                const OneClassSvmGrid& svm_grid = {});
+
+// The display name and scores.csv column of a feasibility model ("GRACE + NF, Gaussian base, 749
+// layers", "nf_gaussian").
+std::string classifier_name(const FeasibilityModel& model);
+std::string classifier_column(const FeasibilityModel& model);
+
+struct Table1Options {
+  samples::DatasetOptions dataset;  // default: the paper's sizes, 6036 five-part + 2865 six-part
+  graph::GraceTrainingOptions grace;
+  flow::FlowConfig flow;
+  flow::FlowTrainingOptions flow_training;
+  std::vector<int> gaussian_layers{109, 200, 400, 749};
+  std::vector<int> resampled_layers{109};
+  OneClassSvmGrid svm_grid;
+  std::string preset = "paper";
+  Table1Options();
+  // Finishes in minutes on two cores: 300 + 150 designs, short training, small flows.
+  static Table1Options small();
+};
+
+// Into out: data/ (the generated data set; complete designs are reused on a rerun), grace/ (the
+// encoder), nf_gaussian/ and nf_resampled/ (feasibility models), and table1.md, results.json,
+// scores.csv. log(message) reports each stage.
+Evaluation run_table1_experiment(const Table1Options& options, const std::filesystem::path& out,
+                                 const std::function<void(const std::string&)>& log);
+
+}  // namespace feasiflow::analysis

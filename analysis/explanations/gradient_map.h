@@ -1,0 +1,78 @@
+// Gradient maps: ∂log q/∂(input geometry) of a design, through the flow and the GRACE encoder
+// down to the graph's continuous features, aggregated per surface, per contact (part pair) and per
+// part; and ∂log q/∂(part translation in the table plane), the features being functions of the
+// part poses. A positive derivative says that increasing the quantity raises log q, i.e. makes the
+// design look more like the feasible ones.
+//
+// Sensitivities are unit-free: Σ_features |∂log q/∂f| · σ_f, the change of log q per one
+// training-set standard deviation σ_f of each feature. The pose derivative chains the autograd
+// gradient with the features' derivatives by central differences of the geometry (contacts and
+// distances are computed by CGAL and PCL, not by differentiable code): ∂f/∂t ≈ (f(t + h) −
+// f(t − h)) / 2h over the edges present at both.
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "analysis/model/feasibility_model.h"
+#include "geometry/assembly.h"
+#include "geometry/assembly_geometry.h"
+
+namespace feasiflow::analysis {
+
+struct FeatureDerivative {
+  std::string feature;
+  double per_unit = 0.0;  // ∂log q/∂f (per mm, per mm², …)
+  double per_std = 0.0;   // ∂log q/∂f · σ_f
+};
+
+struct SurfaceAttribution {
+  int surface = 0;  // index in the graph (surfaces grouped by part)
+  int part = 0;
+  double sensitivity = 0.0;
+  std::vector<FeatureDerivative> features;  // its own surface features
+};
+
+// The surface–surface edges between two parts (or within one part, a == b), summed.
+struct ContactAttribution {
+  int part_a = 0, part_b = 0;
+  bool in_contact = false;
+  double sensitivity = 0.0;
+  std::vector<FeatureDerivative> features;
+};
+
+struct PartAttribution {
+  int part = 0;
+  std::string id;
+  // Its part features, its surfaces and its share (half) of the edges it takes part in.
+  double sensitivity = 0.0;
+  Eigen::Vector2d log_q_per_mm = Eigen::Vector2d::Zero();  // ∂log q/∂(x, y) of its translation
+};
+
+struct GradientMap {
+  FeasibilityScore score;
+  double delta = 0.0;
+  std::vector<SurfaceAttribution> surfaces;
+  std::vector<ContactAttribution> contacts;
+  std::vector<PartAttribution> parts;
+};
+
+struct GradientMapOptions {
+  bool translations = true;    // also ∂log q/∂(part translation)
+  double step_mm = 0.5;        // h of the central differences
+};
+
+GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly& assembly, geometry::SegmentedMeshCache& cache,
+                         const GradientMapOptions& options = {});
+
+// Part indices by decreasing sensitivity: the parts the map blames most first.
+std::vector<int> parts_by_sensitivity(const GradientMap& map);
+
+nlohmann::json to_json(const GradientMap& map);
+
+// The design with part `part` translated by translation_mm in the table plane.
+geometry::Assembly moved(const geometry::Assembly& assembly, int part, const Eigen::Vector2d& translation_mm);
+
+}  // namespace feasiflow::analysis

@@ -1,0 +1,137 @@
+#include "analysis/model/feasibility_model.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "analysis/metrics/roc.h"
+#include "analysis/metrics/threshold.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "common/json_file.h"
+#include "geometry/assembly.h"
+
+namespace feasiflow::analysis {
+
+namespace {
+
+constexpr const char* kFormat = "feasiflow-model";
+constexpr int kFormatVersion = 1;
+
+std::vector<double> as_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+}  // namespace
+
+std::vector<FeasibilityScore> FeasibilityModel::score(const std::vector<graph::GraceGraph>& graphs,
+                                                      const std::vector<std::string>& ids) const {
+  if (graphs.empty()) return {};
+  return verdicts(flow.score(encoder.embed(graphs)), ids);
+}
+
+std::vector<FeasibilityScore> FeasibilityModel::verdicts(const flow::FlowScores& s, const std::vector<std::string>& ids) const {
+  std::vector<FeasibilityScore> out(static_cast<std::size_t>(s.log_q.size()));
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    if (!std::isfinite(s.log_q(r))) {
+      throw std::runtime_error((i < ids.size() ? ids[i] : "assembly " + std::to_string(i)) + ": log q is not finite");
+    }
+    out[i] = {s.log_q(r), s.base(r), s.log_det(r), s.log_q(r) >= delta};
+  }
+  return out;
+}
+
+void FeasibilityModel::save(const std::filesystem::path& folder) const {
+  std::filesystem::create_directories(folder);
+  encoder.save(folder / "encoder");
+  flow.save(folder / "flow");
+  const nlohmann::json doc = {{"format", kFormat}, {"format_version", kFormatVersion}, {"delta", delta},
+                              {"encoder", "encoder"}, {"flow", "flow"}, {"report", report}};
+  common::write_file_atomically(folder / "model.json", doc.dump(2) + "\n");
+}
+
+FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
+  const std::string file = (folder / "model.json").string();
+  const nlohmann::json doc = common::read_versioned_json_file(file, "a feasibility model (from train-flow)", kFormat, kFormatVersion);
+  if (!doc.contains("delta") || !doc["delta"].is_number()) throw common::InputError(file, "delta", "missing or not a number");
+  FeasibilityModel model;
+  model.delta = doc["delta"].get<double>();
+  model.report = doc.value("report", nlohmann::json::object());
+  model.encoder = graph::GraceModel::load(folder / doc.value("encoder", "encoder"));
+  model.flow = flow::FlowModel::load(folder / doc.value("flow", "flow"));
+  if (model.flow.config().dim != model.encoder.hidden()) {
+    throw common::InputError((folder / "flow" / "flow.json").string(), "config.dim", "differs from the encoder's embedding size");
+  }
+  return model;
+}
+
+flow::FlowTrainingOptions feasibility_flow_training() {
+  flow::FlowTrainingOptions options;
+  options.input_noise = 0.1;
+  return options;
+}
+
+std::string to_string(const LayerCandidate& c) {
+  if (!c.failure.empty()) return fmt::format("{} layers: not trained ({}; {:.0f} s)", c.blocks, c.failure, c.seconds);
+  return fmt::format("{} layers: val AUROC {:.4f} (best epoch {}, {:.0f} s{})", c.blocks, c.val_auroc, c.best_epoch, c.seconds,
+                     c.diverged_epoch ? fmt::format("; training diverged in epoch {} and stopped", c.diverged_epoch) : "");
+}
+
+FeasibilityModel train_feasibility_model(graph::GraceModel encoder, const Eigen::MatrixXd& train, const Eigen::MatrixXd& val,
+                                         const std::vector<bool>& val_feasible, flow::FlowConfig config,
+                                         const std::vector<int>& layers, flow::FlowTrainingOptions options,
+                                         const std::function<void(const LayerCandidate&)>& on_candidate) {
+  if (layers.empty()) throw std::invalid_argument("no layer counts to try");
+  if (static_cast<std::size_t>(val.rows()) != val_feasible.size()) throw std::invalid_argument("validation labels differ in count");
+  options.validation_score = [&](const Eigen::VectorXd& log_q) { return auroc(as_vector(log_q), val_feasible); };
+  config.dim = encoder.hidden();
+  FeasibilityModel best;
+  double best_auroc = -1.0;
+  nlohmann::json search = nlohmann::json::array();
+  for (int blocks : layers) {
+    config.blocks = blocks;
+    const auto start = std::chrono::steady_clock::now();
+    LayerCandidate c;
+    c.blocks = blocks;
+    flow::FlowModel candidate;
+    try {
+      candidate = flow::FlowModel::train(train, val, config, options);
+      c.val_auroc = candidate.training()["val_score"].get<double>();
+      c.best_epoch = candidate.training()["best_epoch"].get<int>();
+      c.diverged_epoch = candidate.training().value("diverged_in_epoch", nlohmann::json()).is_number()
+                             ? candidate.training()["diverged_in_epoch"].get<int>()
+                             : 0;
+    } catch (const std::runtime_error& e) {
+      c.failure = e.what();
+    }
+    c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    search.push_back(c.failure.empty() ? nlohmann::json{{"blocks", c.blocks}, {"val_auroc", c.val_auroc}, {"best_epoch", c.best_epoch},
+                                                        {"diverged_in_epoch", c.diverged_epoch ? nlohmann::json(c.diverged_epoch) : nlohmann::json()},
+                                                        {"seconds", c.seconds}}
+                                       : nlohmann::json{{"blocks", c.blocks}, {"failure", c.failure}, {"seconds", c.seconds}});
+    if (on_candidate) on_candidate(c);
+    if (c.failure.empty() && c.val_auroc > best_auroc) {
+      best_auroc = c.val_auroc;
+      best.flow = std::move(candidate);
+    }
+  }
+  if (best_auroc < 0.0) throw std::runtime_error("no flow could be trained at any layer count: " + search.dump());
+  const std::vector<double> val_log_q = as_vector(best.flow.score(val).log_q);
+  const ThresholdChoice youden = youden_threshold(val_log_q, val_feasible);
+  const ThresholdChoice at_5 = threshold_at_false_positive_rate(val_log_q, val_feasible, 0.05);
+  best.delta = youden.threshold;
+  best.encoder = std::move(encoder);
+  best.report = {{"layer_search", search},
+                 {"blocks", best.flow.config().blocks},
+                 {"base", best.flow.config().base},
+                 {"val_auroc", best_auroc},
+                 {"delta", {{"method", "youden"}, {"value", youden.threshold}, {"val_tpr", youden.true_positive_rate},
+                            {"val_fpr", youden.false_positive_rate}}},
+                 {"at_5_percent_fpr", {{"threshold", at_5.threshold}, {"val_tpr", at_5.true_positive_rate},
+                                       {"val_fpr", at_5.false_positive_rate}}}};
+  return best;
+}
+
+}  // namespace feasiflow::analysis

@@ -1,0 +1,71 @@
+// FeasibilityModel: the paper's classifier. The GRACE encoder embeds an assembly graph (94
+// values), the flow gives log q of the embedding, and a design is predicted feasible when
+// log q ≥ δ, δ chosen on the validation set. train_feasibility_model() runs the layer search.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "flow/flow_model.h"
+#include "graph/encoder/grace_model.h"
+
+namespace feasiflow::analysis {
+
+struct FeasibilityScore {
+  double log_q = 0.0;    // log q(embedding), nats
+  double base = 0.0;     // its base-distribution term
+  double log_det = 0.0;  // its log|det J| term
+  bool feasible = false; // log_q ≥ δ
+};
+
+struct FeasibilityModel {
+  graph::GraceModel encoder;
+  flow::FlowModel flow;
+  double delta = 0.0;     // threshold on log q
+  nlohmann::json report;  // how it was chosen: the layer search, δ's method and rates, provenance
+
+  // Scores graphs through embedding and flow. Throws std::runtime_error naming the id of the
+  // first graph whose log q is not finite (never a silent score).
+  std::vector<FeasibilityScore> score(const std::vector<graph::GraceGraph>& graphs, const std::vector<std::string>& ids) const;
+  // The same from the flow's scores of already embedded designs (ids name them in the error).
+  std::vector<FeasibilityScore> verdicts(const flow::FlowScores& scores, const std::vector<std::string>& ids) const;
+  Eigen::MatrixXd embed(const std::vector<graph::GraceGraph>& graphs) const { return encoder.embed(graphs); }
+
+  // Folder: model.json (δ, report, versions), encoder/ (GraceModel), flow/ (FlowModel).
+  void save(const std::filesystem::path& folder) const;
+  static FeasibilityModel load(const std::filesystem::path& folder);
+};
+
+struct LayerCandidate {
+  int blocks = 0;
+  double val_auroc = 0.0;
+  int best_epoch = 0;
+  double seconds = 0.0;
+  int diverged_epoch = 0;  // training stopped there, every step non-finite (0: it did not)
+  std::string failure;     // why no flow of this size could be trained (empty: one was)
+};
+
+// The flow training settings a feasibility model starts from (train-flow, the Table 1 experiment):
+// FlowTrainingOptions' defaults (the paper's) plus training noise of 0.1 of each coordinate's std.
+// The noise keeps the density from tightening onto the 3674 training embeddings: at the paper's
+// size it raised the test AUROC on 6 parts from 0.755–0.766 to 0.783–0.792 (three seeds; README).
+flow::FlowTrainingOptions feasibility_flow_training();
+
+// "749 layers: val AUROC 0.6520 (best epoch 12, 300 s)", with the divergence or failure if any.
+std::string to_string(const LayerCandidate& candidate);
+
+// Trains one flow per entry of layers (coupling blocks) on the training embeddings with early
+// stopping on validation AUROC, keeps the best, and sets δ by Youden's J on the validation set
+// (the report also holds the TPR at 5 % FPR). on_candidate is called after each flow. A layer count
+// whose training fails (diverged before any finite validation epoch) is reported and skipped;
+// std::runtime_error when every one fails.
+FeasibilityModel train_feasibility_model(graph::GraceModel encoder, const Eigen::MatrixXd& train, const Eigen::MatrixXd& val,
+                                         const std::vector<bool>& val_feasible, flow::FlowConfig config,
+                                         const std::vector<int>& layers, flow::FlowTrainingOptions options,
+                                         const std::function<void(const LayerCandidate&)>& on_candidate = {});
+
+}  // namespace feasiflow::analysis

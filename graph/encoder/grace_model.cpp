@@ -1,0 +1,367 @@
+#include "graph/encoder/grace_model.h"
+
+#include <dlfcn.h>
+#include <malloc.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <random>
+#include <set>
+#include <stdexcept>
+
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "common/json_file.h"
+#include "geometry/assembly.h"
+#include "graph/encoder/grace_network.h"
+
+namespace feasiflow::graph {
+
+namespace {
+
+constexpr const char* kFormat = "feasiflow-grace";
+constexpr int kFormatVersion = 1;
+
+// A training state: graph index, placed flags, valid next parts.
+struct State {
+  std::size_t graph;
+  std::vector<bool> placed;
+  std::vector<bool> next;
+};
+
+// Every state along the sequences, with the union of the parts that come next from it.
+std::vector<State> states_of(const std::vector<GraceTrainingAssembly>& assemblies) {
+  std::vector<State> states;
+  for (std::size_t a = 0; a < assemblies.size(); ++a) {
+    const auto& ids = assemblies[a].graph.part_ids;
+    std::map<std::vector<bool>, std::vector<bool>> next_of;
+    for (const auto& sequence : assemblies[a].sequences) {
+      std::vector<bool> placed(ids.size(), false);
+      for (const std::string& id : sequence) {
+        const auto p = static_cast<std::size_t>(std::find(ids.begin(), ids.end(), id) - ids.begin());
+        if (p >= ids.size()) throw common::InputError(assemblies[a].id, "label.sequences", "unknown part '" + id + "'");
+        auto& next = next_of.try_emplace(placed, std::vector<bool>(ids.size(), false)).first->second;
+        next[p] = true;
+        placed[p] = true;
+      }
+    }
+    for (auto& [placed, next] : next_of) states.push_back({a, placed, next});
+  }
+  return states;
+}
+
+}  // namespace
+
+struct GraceModel::Impl {
+  GraceConfig config;
+  GraceEmbedding embedding = GraceEmbedding::part_mean;
+  mutable GraceEncoder encoder{nullptr};  // forward() is not const in LibTorch
+  FeatureNormalisation normalisation;
+  double threshold = 0.87;
+  nlohmann::json training;
+
+  // Logits of every part for a batch of states.
+  torch::Tensor logits(const std::vector<GraceGraph>& graphs, const std::vector<State>& states, std::size_t begin, std::size_t end) const {
+    std::vector<const GraceGraph*> members;
+    std::vector<std::vector<bool>> placed;
+    for (std::size_t i = begin; i < end; ++i) {
+      members.push_back(&graphs[states[i].graph]);
+      placed.push_back(states[i].placed);
+    }
+    return encoder->forward(make_batch(members, placed)).next_part_logit;
+  }
+
+  double accuracy(const std::vector<GraceGraph>& graphs, const std::vector<State>& states) const {
+    if (states.empty()) return 0.0;
+    torch::NoGradGuard no_grad;
+    std::size_t right = 0;
+    for (std::size_t begin = 0; begin < states.size(); begin += 512) {
+      const std::size_t end = std::min(states.size(), begin + 512);
+      const torch::Tensor l = logits(graphs, states, begin, end);
+      auto a = l.accessor<float, 1>();
+      int64_t offset = 0;
+      for (std::size_t i = begin; i < end; ++i) {
+        const auto n = static_cast<int64_t>(states[i].placed.size());
+        int64_t best = -1;
+        for (int64_t p = 0; p < n; ++p) {
+          if (!states[i].placed[static_cast<std::size_t>(p)] && (best < 0 || a[offset + p] > a[offset + best])) best = p;
+        }
+        if (best >= 0 && states[i].next[static_cast<std::size_t>(best)]) ++right;
+        offset += n;
+      }
+    }
+    return static_cast<double>(right) / static_cast<double>(states.size());
+  }
+
+  std::vector<GraceGraph> normalise(const std::vector<GraceTrainingAssembly>& assemblies) const {
+    std::vector<GraceGraph> graphs;
+    for (const auto& a : assemblies) graphs.push_back(normalised(a.graph, normalisation));
+    return graphs;
+  }
+};
+
+void configure_process_for_torch() {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+  if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) {
+    using SetThreads = void (*)(int);
+    if (auto set_threads = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set_threads(1);
+  }
+}
+
+GraceModel::GraceModel() : impl_(std::make_unique<Impl>()) {}
+GraceModel::~GraceModel() = default;
+GraceModel::GraceModel(GraceModel&&) noexcept = default;
+GraceModel& GraceModel::operator=(GraceModel&&) noexcept = default;
+
+int GraceModel::hidden() const { return static_cast<int>(impl_->config.hidden); }
+GraceEmbedding GraceModel::embedding() const { return impl_->embedding; }
+void GraceModel::set_embedding(GraceEmbedding embedding) { impl_->embedding = embedding; }
+double GraceModel::threshold() const { return impl_->threshold; }
+const FeatureNormalisation& GraceModel::normalisation() const { return impl_->normalisation; }
+
+GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, const std::vector<GraceTrainingAssembly>& val,
+                             const GraceTrainingOptions& options) {
+  if (train.empty()) throw common::InputError("train split", "", "no feasible training assemblies");
+  if (options.threads > 0) torch::set_num_threads(options.threads);
+  torch::manual_seed(options.seed);
+  GraceModel model;
+  Impl& m = *model.impl_;
+  m.config = {options.hidden, options.surface_layers, options.negative_slope, options.edge_messages};
+  m.threshold = options.threshold;
+  m.embedding = options.embedding;
+  std::vector<GraceGraph> raw;
+  for (const auto& a : train) raw.push_back(a.graph);
+  m.normalisation = fit_normalisation(raw);
+  m.encoder = GraceEncoder(m.config);
+  const std::vector<GraceGraph> train_graphs = m.normalise(train), val_graphs = m.normalise(val);
+  std::vector<State> train_states = states_of(train);
+  const std::vector<State> val_states = states_of(val);
+  if (train_states.empty()) throw common::InputError("train split", "label.sequences", "no sequences to learn from");
+
+  torch::optim::Adam optimiser(m.encoder->parameters(), torch::optim::AdamOptions(options.learning_rate));
+  std::mt19937_64 rng(options.seed);
+  std::stringstream best_weights;
+  double best_accuracy = -1.0;
+  int best_epoch = 0, since_best = 0;
+  nlohmann::json history = nlohmann::json::array();
+  for (int epoch = 1; epoch <= options.epochs; ++epoch) {
+    const auto start = std::chrono::steady_clock::now();
+    std::shuffle(train_states.begin(), train_states.end(), rng);
+    m.encoder->train();
+    double loss_sum = 0.0;
+    std::size_t batches = 0;
+    for (std::size_t begin = 0; begin < train_states.size(); begin += static_cast<std::size_t>(options.batch_size)) {
+      const std::size_t end = std::min(train_states.size(), begin + static_cast<std::size_t>(options.batch_size));
+      std::vector<float> target, placed;
+      for (std::size_t i = begin; i < end; ++i) {
+        for (std::size_t p = 0; p < train_states[i].next.size(); ++p) {
+          target.push_back(train_states[i].next[p] ? 1.0F : 0.0F);
+          placed.push_back(train_states[i].placed[p] ? 1.0F : 0.0F);
+        }
+      }
+      const torch::Tensor logit = m.logits(train_graphs, train_states, begin, end);
+      const torch::Tensor t = torch::tensor(target), is_placed = torch::tensor(placed);
+      const torch::Tensor bce = torch::binary_cross_entropy_with_logits(logit, t);
+      const torch::Tensor penalty = (torch::sigmoid(logit) * is_placed).sum() / is_placed.sum().clamp_min(1.0);
+      const torch::Tensor loss = (1.0 - options.placed_penalty) * bce + options.placed_penalty * penalty;
+      optimiser.zero_grad();
+      loss.backward();
+      optimiser.step();
+      loss_sum += loss.item<double>();
+      ++batches;
+    }
+    m.encoder->eval();
+    GraceEpochReport report;
+    report.epoch = epoch;
+    report.train_loss = loss_sum / static_cast<double>(batches);
+    report.val_step_accuracy = val_states.empty() ? m.accuracy(train_graphs, train_states) : m.accuracy(val_graphs, val_states);
+    if (!std::isfinite(report.train_loss)) throw std::runtime_error("training diverged: non-finite loss at epoch " + std::to_string(epoch));
+    report.best = report.val_step_accuracy > best_accuracy;
+    if (report.best) {
+      best_accuracy = report.val_step_accuracy;
+      best_epoch = epoch;
+      since_best = 0;
+      best_weights.str("");
+      torch::save(m.encoder, best_weights);
+    } else {
+      ++since_best;
+    }
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    history.push_back({{"epoch", epoch}, {"train_loss", report.train_loss}, {"val_step_accuracy", report.val_step_accuracy},
+                       {"seconds", report.seconds}});
+    if (options.on_epoch) options.on_epoch(report);
+    if (since_best >= options.patience) break;
+  }
+  torch::load(m.encoder, best_weights);
+  m.encoder->eval();
+  m.training = {{"best_epoch", best_epoch}, {"val_step_accuracy", best_accuracy}, {"seed", options.seed},
+                {"train_assemblies", train.size()}, {"train_states", train_states.size()}, {"val_states", val_states.size()},
+                {"learning_rate", options.learning_rate}, {"batch_size", options.batch_size},
+                {"placed_penalty", options.placed_penalty}, {"history", history}};
+  return model;
+}
+
+void GraceModel::save(const std::filesystem::path& folder) const {
+  std::filesystem::create_directories(folder);
+  const nlohmann::json doc = {{"format", kFormat},
+                              {"format_version", kFormatVersion},
+                              {"config", {{"hidden", impl_->config.hidden}, {"surface_layers", impl_->config.surface_layers},
+                                          {"negative_slope", impl_->config.negative_slope},
+                                          {"edge_messages", impl_->config.edge_messages}}},
+                              {"features", {{"surface", grace_surface_feature_names()}, {"part", grace_part_feature_names()},
+                                            {"edge", grace_edge_feature_names()}}},
+                              {"normalisation", normalisation_to_json(impl_->normalisation)},
+                              {"threshold", impl_->threshold},
+                              {"embedding", to_string(impl_->embedding)},
+                              {"training", impl_->training},
+                              {"versions", {{"libtorch", TORCH_VERSION}}}};
+  std::stringstream weights;
+  torch::save(impl_->encoder, weights);
+  common::write_file_atomically(folder / "grace.pt", weights.str());
+  common::write_file_atomically(folder / "model.json", doc.dump(2) + "\n");
+}
+
+GraceModel GraceModel::load(const std::filesystem::path& folder) {
+  const std::string file = (folder / "model.json").string();
+  const nlohmann::json doc = common::read_versioned_json_file(file, "a GRACE model", kFormat, kFormatVersion);
+  const nlohmann::json expected = {{"surface", grace_surface_feature_names()}, {"part", grace_part_feature_names()},
+                                   {"edge", grace_edge_feature_names()}};
+  if (doc.value("features", nlohmann::json()) != expected) {
+    throw common::InputError(file, "features", "the model was trained on other features than this build computes");
+  }
+  GraceModel model;
+  Impl& m = *model.impl_;
+  try {
+    // Models written before edge messages existed have none.
+    m.config = {doc.at("config").at("hidden").get<int64_t>(), doc.at("config").at("surface_layers").get<int64_t>(),
+                doc.at("config").at("negative_slope").get<double>(), doc.at("config").value("edge_messages", false)};
+    m.normalisation = normalisation_from_json(doc.at("normalisation"));
+    m.threshold = doc.at("threshold").get<double>();
+    m.training = doc.value("training", nlohmann::json());
+  } catch (const nlohmann::json::exception& e) {
+    throw common::InputError(file, "config", e.what());
+  }
+  try {
+    m.embedding = grace_embedding_from_string(doc.value("embedding", std::string("part_mean")));
+  } catch (const std::exception& e) {
+    throw common::InputError(file, "embedding", e.what());
+  }
+  m.encoder = GraceEncoder(m.config);
+  try {
+    torch::load(m.encoder, (folder / "grace.pt").string());
+  } catch (const c10::Error&) {
+    throw common::InputError((folder / "grace.pt").string(), "", "cannot load weights (do they match model.json's config?)");
+  }
+  m.encoder->eval();
+  return model;
+}
+
+std::vector<std::vector<double>> GraceModel::next_part_probabilities(const GraceGraph& graph,
+                                                                     const std::vector<std::vector<bool>>& states) const {
+  torch::NoGradGuard no_grad;
+  const GraceGraph g = normalised(graph, impl_->normalisation);
+  std::vector<const GraceGraph*> members(states.size(), &g);
+  const torch::Tensor p = torch::sigmoid(impl_->encoder->forward(make_batch(members, states)).next_part_logit);
+  auto a = p.accessor<float, 1>();
+  std::vector<std::vector<double>> out;
+  const auto n = static_cast<int64_t>(g.part_ids.size());
+  for (std::size_t s = 0; s < states.size(); ++s) {
+    std::vector<double> row;
+    for (int64_t k = 0; k < n; ++k) row.push_back(a[static_cast<int64_t>(s) * n + k]);
+    out.push_back(row);
+  }
+  return out;
+}
+
+double GraceModel::step_accuracy(const std::vector<GraceTrainingAssembly>& assemblies) const {
+  return impl_->accuracy(impl_->normalise(assemblies), states_of(assemblies));
+}
+
+SequencingResult GraceModel::sequence(const GraceGraph& graph, double threshold, std::size_t max_sequences) const {
+  const double t = threshold < 0 ? impl_->threshold : threshold;
+  const std::size_t n = graph.part_ids.size();
+  SequencingResult result;
+  std::vector<std::size_t> order;
+  std::vector<double> steps;
+  std::function<void(const std::vector<bool>&)> walk = [&](const std::vector<bool>& placed) {
+    if (result.sequences.size() >= max_sequences) return;
+    if (order.size() == n) {
+      SequencePrediction s;
+      for (std::size_t p : order) s.parts.push_back(graph.part_ids[p]);
+      s.step_probabilities = steps;
+      s.probability = std::accumulate(steps.begin(), steps.end(), 1.0, std::multiplies<double>());
+      result.sequences.push_back(s);
+      return;
+    }
+    const std::vector<double> probability = next_part_probabilities(graph, {placed}).front();
+    for (std::size_t p = 0; p < n; ++p) {
+      if (placed[p] || probability[p] <= t) continue;
+      std::vector<bool> next = placed;
+      next[p] = true;
+      order.push_back(p);
+      steps.push_back(probability[p]);
+      walk(next);
+      order.pop_back();
+      steps.pop_back();
+    }
+  };
+  walk(std::vector<bool>(n, false));
+  std::stable_sort(result.sequences.begin(), result.sequences.end(),
+                   [](const SequencePrediction& a, const SequencePrediction& b) { return a.probability > b.probability; });
+  if (!result.sequences.empty()) {
+    const auto& best = result.sequences.front().step_probabilities;
+    result.feasibility_score = *std::min_element(best.begin(), best.end());
+  }
+  return result;
+}
+
+Eigen::MatrixXd GraceModel::embed(const std::vector<GraceGraph>& graphs) const {
+  torch::NoGradGuard no_grad;
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(graphs.size()), impl_->config.hidden);
+  for (std::size_t begin = 0; begin < graphs.size(); begin += 256) {
+    const std::size_t end = std::min(graphs.size(), begin + 256);
+    std::vector<GraceGraph> normalised_graphs;
+    for (std::size_t i = begin; i < end; ++i) normalised_graphs.push_back(normalised(graphs[i], impl_->normalisation));
+    std::vector<const GraceGraph*> members;
+    for (const auto& g : normalised_graphs) members.push_back(&g);
+    const torch::Tensor e = impl_->encoder->graph_embedding(make_batch(members, {}), impl_->embedding).contiguous();
+    auto a = e.accessor<float, 2>();
+    for (int64_t r = 0; r < e.size(0); ++r) {
+      for (int64_t c = 0; c < e.size(1); ++c) out(static_cast<Eigen::Index>(begin) + r, c) = a[r][c];
+    }
+  }
+  return out;
+}
+
+GraceFeatureGradient GraceModel::embedding_gradient(const GraceGraph& graph, const Eigen::VectorXd& weight) const {
+  if (weight.size() != impl_->config.hidden) throw std::invalid_argument("embedding_gradient: one weight per embedding value");
+  const GraceGraph g = normalised(graph, impl_->normalisation);
+  GraceBatch batch = make_batch({&g}, {});
+  batch.surface_x.requires_grad_(true);
+  batch.part_x.requires_grad_(true);
+  batch.edge_attr.requires_grad_(true);
+  const torch::Tensor e = impl_->encoder->graph_embedding(batch, impl_->embedding)[0];
+  const torch::Tensor w = torch::from_blob(const_cast<double*>(weight.data()), {weight.size()}, torch::kFloat64).to(torch::kFloat32);
+  const auto grads = torch::autograd::grad({(e * w).sum()}, {batch.surface_x, batch.part_x, batch.edge_attr}, {}, false, false, true);
+  // Normalised features are (raw − mean) / std: ∂/∂raw = ∂/∂normalised / std.
+  auto to_raw = [](const torch::Tensor& grad, Eigen::Index rows, const Eigen::RowVectorXd& std_dev) {
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(rows, std_dev.size());
+    if (!grad.defined()) return out;
+    const torch::Tensor c = grad.to(torch::kFloat64).contiguous();
+    auto a = c.accessor<double, 2>();
+    for (Eigen::Index r = 0; r < rows; ++r)
+      for (Eigen::Index k = 0; k < std_dev.size(); ++k) out(r, k) = a[r][k] / std_dev(k);
+    return out;
+  };
+  const FeatureNormalisation& n = impl_->normalisation;
+  return {to_raw(grads[0], graph.surface_features.rows(), n.surface_std), to_raw(grads[1], graph.part_features.rows(), n.part_std),
+          to_raw(grads[2], graph.edge_features.rows(), n.edge_std)};
+}
+
+}  // namespace feasiflow::graph

@@ -1,0 +1,128 @@
+// GraceModel: the trained GRACE network with its feature normalisation, behind a header free of
+// LibTorch. It trains on the states of feasible sequences (which parts may come next), predicts
+// next-part probabilities, sequences assemblies by walking confident next parts (the paper's
+// "GRACE, feasible-only" baseline) and embeds assemblies (94 values each, the flow's input; what
+// they are made of is the model's GraceEmbedding).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graph/encoder/grace_embedding.h"
+#include "graph/grace_features.h"
+
+namespace feasiflow::graph {
+
+// A feasible assembly for training: its graph and its valid sequences (part ids).
+struct GraceTrainingAssembly {
+  std::string id;
+  GraceGraph graph;
+  std::vector<std::vector<std::string>> sequences;
+};
+
+struct GraceEpochReport {
+  int epoch = 0;
+  double train_loss = 0.0;
+  double val_step_accuracy = 0.0;  // states whose most probable unplaced part is a valid next part
+  double seconds = 0.0;
+  bool best = false;
+};
+
+struct GraceTrainingOptions {
+  int hidden = 94;
+  int surface_layers = 3;
+  double negative_slope = 0.15;
+  // Edge features in the surface layers' messages too (grace_network.h); off is the reference
+  // network. On by default: on the 2000 + 1000-design set it raised the flow's validation AUROC
+  // from 0.65 to 0.72 (README, "The GRACE encoder").
+  bool edge_messages = true;
+  // What embed() returns (grace_embedding.h); stored with the model, and train-flow may choose
+  // another for the flow's copy of the encoder.
+  GraceEmbedding embedding = GraceEmbedding::surface_messages;
+  int epochs = 100;
+  int patience = 10;              // early stopping on validation step accuracy
+  int batch_size = 256;           // states per step
+  double learning_rate = 2e-3;    // Adam
+  double placed_penalty = 0.3;    // δ: loss = (1 − δ)·BCE + δ·mean probability of placed parts
+  std::uint64_t seed = 1;
+  int threads = 0;                // 0: LibTorch's default
+  double threshold = 0.87;        // stored with the model for sequencing
+  std::function<void(const GraceEpochReport&)> on_epoch;
+};
+
+// ∂(objective)/∂(raw input features) of one graph, shaped like GraceGraph's matrices (units: per
+// unit of each feature, e.g. per mm). Only continuous columns are meaningful; one-hot and flag
+// columns hold the formal derivative.
+struct GraceFeatureGradient {
+  Eigen::MatrixXd surface;  // #S × surface features
+  Eigen::MatrixXd part;     // #P × part features
+  Eigen::MatrixXd edge;     // #E × edge features (directed edges, as in GraceGraph)
+};
+
+struct SequencePrediction {
+  std::vector<std::string> parts;
+  std::vector<double> step_probabilities;
+  double probability = 1.0;  // product of the step probabilities
+};
+
+struct SequencingResult {
+  std::vector<SequencePrediction> sequences;  // complete sequences, most probable first
+  double feasibility_score = 0.0;             // smallest step probability of the most probable one; 0 if none
+};
+
+// Call once at program start, before any tensor work. LibTorch allocates and frees large tensors
+// at every step; glibc would hand them back to the system each time (page faults), which doubles
+// training time: freed memory is kept for reuse. LibTorch runs its own threads; OpenBLAS's
+// threads would spin against them (half the CPU time in sched_yield): OpenBLAS gets one thread
+// unless OPENBLAS_NUM_THREADS says otherwise.
+void configure_process_for_torch();
+
+class GraceModel {
+ public:
+  GraceModel();
+  ~GraceModel();
+  GraceModel(GraceModel&&) noexcept;
+  GraceModel& operator=(GraceModel&&) noexcept;
+
+  // Trains on the states of the train assemblies' sequences; keeps the epoch with the best
+  // validation step accuracy (val: feasible assemblies too). Throws InputError when train is empty.
+  static GraceModel train(const std::vector<GraceTrainingAssembly>& train, const std::vector<GraceTrainingAssembly>& val,
+                          const GraceTrainingOptions& options);
+
+  // Folder: model.json (config, feature names, normalisation, threshold, training figures,
+  // versions) and grace.pt (weights). load() checks model.json against this code's features and
+  // sizes and throws InputError naming the file and field on any mismatch.
+  void save(const std::filesystem::path& folder) const;
+  static GraceModel load(const std::filesystem::path& folder);
+
+  // Probability that each part can be assembled next, for each state (placed flags per part).
+  std::vector<std::vector<double>> next_part_probabilities(const GraceGraph& graph,
+                                                           const std::vector<std::vector<bool>>& states) const;
+  // Fraction of the states of the assemblies' sequences whose most probable unplaced part is valid.
+  double step_accuracy(const std::vector<GraceTrainingAssembly>& assemblies) const;
+  // Walks the tree of next parts whose probability exceeds threshold (model default when < 0).
+  SequencingResult sequence(const GraceGraph& graph, double threshold = -1.0, std::size_t max_sequences = 1000) const;
+  // The embedding() of each unplaced graph: graphs.size() × hidden.
+  Eigen::MatrixXd embed(const std::vector<GraceGraph>& graphs) const;
+  // The vector-Jacobian product of the embedding: ∂(weight · embed(graph))/∂(raw features), by
+  // autograd through the network and the feature normalisation. weight: hidden values.
+  GraceFeatureGradient embedding_gradient(const GraceGraph& graph, const Eigen::VectorXd& weight) const;
+  int hidden() const;
+  // What embed() and embedding_gradient() compute. Models saved before the choice existed
+  // load as part_mean, the only embedding they had.
+  GraceEmbedding embedding() const;
+  void set_embedding(GraceEmbedding embedding);
+  double threshold() const;
+  const FeatureNormalisation& normalisation() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace feasiflow::graph

@@ -1,0 +1,4 @@
+feasiflow_library(planner
+  SOURCES assembly_planner.cpp robot_config.cpp
+  HEADERS .
+  PUBLIC feasiflow::geometry)

@@ -1,0 +1,480 @@
+#include "graph/planner/assembly_planner.h"
+
+#include <algorithm>
+#include <bitset>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <unordered_map>
+
+#include "common/input_error.h"
+#include "geometry/swept_collision.h"
+
+namespace feasiflow::graph {
+
+namespace {
+
+using Mask = std::uint64_t;
+constexpr int kMaxParts = 58;  // the memo key holds the placed set and the first part (6 bits)
+
+Mask bit(int i) { return Mask{1} << i; }
+int popcount(Mask m) { return static_cast<int>(std::bitset<64>(m).count()); }
+
+// A grasp: two finger plates, boxes in the part frame.
+struct Grasp {
+  std::array<Eigen::AlignedBox3d, 2> fingers;
+  std::string description;
+};
+
+// The grasps of a part with part-frame bounding box `box`: fingers across the shorter horizontal
+// side (both sides when equal), at each configured offset along the other side.
+std::vector<Grasp> grasps_of(const Eigen::AlignedBox3d& box, const RobotConfig& robot) {
+  const Eigen::Vector3d size = box.sizes();
+  std::vector<int> pinch_axes;
+  if (size.x() <= size.y() + 1e-9) pinch_axes.push_back(0);
+  if (size.y() <= size.x() + 1e-9) pinch_axes.push_back(1);
+  std::vector<Grasp> grasps;
+  const double top = box.max().z();
+  for (int axis : pinch_axes) {
+    const int along = 1 - axis;
+    const double length = size[along];
+    for (double offset : robot.grasp_offsets) {
+      const double centre = box.center()[along] + offset * length;
+      if (std::abs(offset * length) + robot.finger_width_mm / 2.0 > length / 2.0 + 1e-9) continue;
+      Grasp g;
+      for (int side = 0; side < 2; ++side) {
+        Eigen::Vector3d lo, hi;
+        lo[along] = centre - robot.finger_width_mm / 2.0;
+        hi[along] = centre + robot.finger_width_mm / 2.0;
+        lo[axis] = side == 0 ? box.min()[axis] - robot.finger_thickness_mm : box.max()[axis];
+        hi[axis] = side == 0 ? box.min()[axis] : box.max()[axis] + robot.finger_thickness_mm;
+        lo.z() = top - robot.finger_depth_mm;
+        hi.z() = top + robot.finger_height_mm;
+        g.fingers[side] = Eigen::AlignedBox3d(lo, hi);
+      }
+      g.description = std::string("fingers on the part's ") + (axis == 0 ? "x" : "y") + " sides at " +
+                      std::to_string(static_cast<int>(std::lround(offset * 100))) + "% of its length";
+      grasps.push_back(g);
+    }
+  }
+  return grasps;
+}
+
+struct Approach {
+  std::string name;
+  Eigen::Vector3d from_mm;  // world: the part starts at its final pose + from_mm and moves back
+};
+
+std::vector<Approach> approaches_of(const Eigen::Isometry3d& pose, const Eigen::AlignedBox3d& box,
+                                    const RobotConfig& robot) {
+  const int long_axis = box.sizes().x() >= box.sizes().y() ? 0 : 1;
+  const Eigen::Vector3d axial = pose.linear().col(long_axis), lateral = pose.linear().col(1 - long_axis);
+  const double l = robot.approach_length_mm;
+  std::vector<Approach> out;
+  for (const std::string& kind : robot.approach_directions) {
+    if (kind == "top") out.push_back({"top", Eigen::Vector3d(0, 0, l)});
+    if (kind == "axial") {
+      out.push_back({"+axial", l * axial});
+      out.push_back({"-axial", -l * axial});
+    }
+    if (kind == "lateral") {
+      out.push_back({"+lateral", l * lateral});
+      out.push_back({"-lateral", -l * lateral});
+    }
+  }
+  return out;
+}
+
+// Which placed parts are fastened: the first part (fixture) and the stable ones, then repeatedly
+// brackets touching a fastened part, parts touching a fastened bracket, and parts touching enough
+// fastened parts.
+Mask fastened_parts(int first, Mask placed, Mask stable, const std::vector<Mask>& touching, Mask brackets,
+                    int contacts_to_fasten) {
+  Mask fastened = bit(first) | (placed & stable);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int p = 0; p < 64; ++p) {
+      if (!(placed & bit(p)) || (fastened & bit(p))) continue;
+      const Mask fixed_neighbours = touching[p] & fastened;
+      const bool is_fastened = (brackets & bit(p)) ? fixed_neighbours != 0
+                                                   : (fixed_neighbours & brackets) != 0 ||
+                                                         popcount(fixed_neighbours) >= contacts_to_fasten;
+      if (is_fastened) {
+        fastened |= bit(p);
+        changed = true;
+      }
+    }
+  }
+  return fastened;
+}
+
+std::vector<Mask> touching_parts(const geometry::AssemblyGeometry& g) {
+  std::vector<Mask> touching(g.parts.size(), 0);
+  for (const auto& c : g.contacts) {
+    const int a = g.surface_part[c.surface_a], b = g.surface_part[c.surface_b];
+    touching[a] |= bit(b);
+    touching[b] |= bit(a);
+  }
+  return touching;
+}
+
+std::vector<std::string> names(const geometry::AssemblyGeometry& g, Mask m) {
+  std::vector<std::string> out;
+  for (std::size_t p = 0; p < g.parts.size(); ++p) {
+    if (m & bit(static_cast<int>(p))) out.push_back(g.parts[p].id);
+  }
+  return out;
+}
+
+// Parts whose lowest point lies on the table (z = 0 within the tolerance), when the robot config
+// lets the table hold parts.
+Mask table_supported(const geometry::AssemblyGeometry& g, const RobotConfig& robot) {
+  Mask stable = 0;
+  if (!robot.table_holds_parts) return stable;
+  for (std::size_t p = 0; p < g.parts.size(); ++p) {
+    if (std::abs(g.parts[p].world_mesh.vertices_mm.col(2).minCoeff()) <= robot.touch_tolerance_mm) stable |= bit(static_cast<int>(p));
+  }
+  return stable;
+}
+
+// Parts whose catalog type the robot config calls a bracket.
+Mask bracket_parts(const geometry::AssemblyGeometry& g, const RobotConfig& robot) {
+  Mask brackets = 0;
+  for (std::size_t p = 0; p < g.parts.size(); ++p) {
+    const auto& types = robot.bracket_types;
+    if (std::find(types.begin(), types.end(), g.parts[p].type) != types.end()) brackets |= bit(static_cast<int>(p));
+  }
+  return brackets;
+}
+
+struct BudgetExceeded {};
+
+}  // namespace
+
+std::string to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::feasible: return "feasible";
+    case PlanStatus::infeasible: return "infeasible";
+    case PlanStatus::unknown: break;
+  }
+  return "unknown";
+}
+
+struct AssemblyPlanner::Impl {
+  // Collision models of one mesh (shared by every part that uses it).
+  struct MeshModel {
+    int solid = -1;
+    Eigen::AlignedBox3d box;
+    std::vector<Grasp> grasps;
+    std::vector<std::array<int, 2>> finger_solids;
+  };
+
+  RobotConfig robot;
+  geometry::SweptCollisionChecker checker;
+  std::map<std::string, MeshModel> models;
+
+  explicit Impl(RobotConfig r) : robot(std::move(r)), checker(robot.touch_tolerance_mm) {}
+
+  const MeshModel& model(const geometry::PartGeometry& part) {
+    auto it = models.find(part.mesh_key);
+    if (it != models.end()) return it->second;
+    MeshModel m;
+    const geometry::TriangleMesh local = geometry::transformed(part.world_mesh, part.pose.inverse());
+    m.solid = checker.add_solid(local);
+    m.box = Eigen::AlignedBox3d(local.vertices_mm.colwise().minCoeff().transpose(),
+                                local.vertices_mm.colwise().maxCoeff().transpose());
+    m.grasps = grasps_of(m.box, robot);
+    for (const Grasp& g : m.grasps) {
+      m.finger_solids.push_back({checker.add_solid(geometry::box_mesh(g.fingers[0].min(), g.fingers[0].max())),
+                                 checker.add_solid(geometry::box_mesh(g.fingers[1].min(), g.fingers[1].max()))});
+    }
+    return models.emplace(part.mesh_key, std::move(m)).first->second;
+  }
+
+  bool finger_hits_table(const geometry::PartGeometry& part, const Grasp& grasp) const {
+    for (const auto& finger : grasp.fingers) {
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d p = part.pose * finger.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+        if (p.z() < -robot.touch_tolerance_mm / 2.0) return true;
+      }
+    }
+    return false;
+  }
+
+  bool fingers_hit(const MeshModel& m, std::size_t grasp, const geometry::PartGeometry& part, const Approach& a,
+                   const MeshModel& other_model, const geometry::PartGeometry& other) {
+    for (int side = 0; side < 2; ++side) {
+      if (checker.sweep_hits(m.finger_solids[grasp][side], part.pose, a.from_mm, other_model.solid, other.pose)) return true;
+    }
+    return false;
+  }
+};
+
+AssemblyPlanner::AssemblyPlanner(RobotConfig robot) : impl_(std::make_unique<Impl>(std::move(robot))) {}
+AssemblyPlanner::~AssemblyPlanner() = default;
+const RobotConfig& AssemblyPlanner::robot() const { return impl_->robot; }
+
+PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
+  const int n = static_cast<int>(g.parts.size());
+  if (n == 0) throw common::InputError(g.name, "parts", "assembly has no parts");
+  if (n > kMaxParts) throw common::InputError(g.name, "parts", "the planner handles at most 58 parts");
+  const RobotConfig& robot = impl_->robot;
+
+  // Pairwise tables.
+  std::vector<const Impl::MeshModel*> model(n);
+  for (int p = 0; p < n; ++p) model[p] = &impl_->model(g.parts[p]);
+  std::vector<std::vector<Approach>> approaches(n);
+  std::vector<std::vector<Mask>> part_blockers(n);                  // [p][a]
+  std::vector<std::vector<std::vector<Mask>>> finger_blockers(n);   // [p][a][grasp]
+  std::vector<std::vector<bool>> grasp_hits_table(n);
+  const Mask brackets = bracket_parts(g, robot);
+  for (int p = 0; p < n; ++p) {
+    const auto& part = g.parts[p];
+    approaches[p] = approaches_of(part.pose, model[p]->box, robot);
+    for (const Grasp& grasp : model[p]->grasps) grasp_hits_table[p].push_back(impl_->finger_hits_table(part, grasp));
+    for (const Approach& a : approaches[p]) {
+      Mask blockers = 0;
+      std::vector<Mask> fingers(model[p]->grasps.size(), 0);
+      for (int q = 0; q < n; ++q) {
+        if (q == p) continue;
+        if (impl_->checker.sweep_hits(model[p]->solid, part.pose, a.from_mm, model[q]->solid, g.parts[q].pose)) blockers |= bit(q);
+        for (std::size_t k = 0; k < fingers.size(); ++k) {
+          if (impl_->fingers_hit(*model[p], k, part, a, *model[q], g.parts[q])) fingers[k] |= bit(q);
+        }
+      }
+      part_blockers[p].push_back(blockers);
+      finger_blockers[p].push_back(fingers);
+    }
+  }
+  const std::vector<Mask> touching = touching_parts(g);
+  const Mask stable = table_supported(g, robot);
+  const Mask all = n == 64 ? ~Mask{0} : bit(n) - 1;
+
+  // First (approach, grasp) that brings p into the placed set, or (-1, -1).
+  auto way_in = [&](int p, Mask placed) -> std::pair<int, int> {
+    for (std::size_t a = 0; a < approaches[p].size(); ++a) {
+      if (part_blockers[p][a] & placed) continue;
+      for (std::size_t k = 0; k < finger_blockers[p][a].size(); ++k) {
+        if (!(finger_blockers[p][a][k] & placed) && !grasp_hits_table[p][k]) return {static_cast<int>(a), static_cast<int>(k)};
+      }
+    }
+    return {-1, -1};
+  };
+  auto unfastened = [&](int first, Mask placed) {
+    return placed & ~fastened_parts(first, placed, stable, touching, brackets, robot.contacts_to_fasten);
+  };
+  auto addable = [&](int first, Mask placed, int p) {
+    if (placed != 0 && !(touching[p] & placed)) return false;
+    if (way_in(p, placed).first < 0) return false;
+    return popcount(unfastened(first, placed | bit(p))) <= robot.holding_limit;
+  };
+
+  PlanResult result;
+  std::unordered_map<Mask, bool> memo;  // key: placed set with the first part's index in the top bits
+  auto key = [&](int first, Mask placed) { return placed | (static_cast<Mask>(first) << n); };
+  std::function<bool(int, Mask)> completes = [&](int first, Mask placed) -> bool {
+    if (placed == all) return true;
+    const Mask k = key(first, placed);
+    if (auto it = memo.find(k); it != memo.end()) return it->second;
+    if (++result.states_visited > robot.state_budget) throw BudgetExceeded{};
+    bool ok = false;
+    for (int p = 0; p < n && !ok; ++p) {
+      if (!(placed & bit(p)) && addable(first, placed, p)) ok = completes(first, placed | bit(p));
+    }
+    memo[k] = ok;
+    return ok;
+  };
+
+  try {
+    bool feasible = false;
+    for (int first = 0; first < n; ++first) {
+      if (addable(first, 0, first) && completes(first, bit(first))) feasible = true;
+    }
+    result.status = feasible ? PlanStatus::feasible : PlanStatus::infeasible;
+  } catch (const BudgetExceeded&) {
+    result.status = PlanStatus::unknown;
+  }
+
+  auto step_of = [&](int p, Mask placed) {
+    const auto [a, k] = way_in(p, placed);
+    return PlanStep{g.parts[p].id, approaches[p][a].name, k, model[p]->grasps[k].description};
+  };
+
+  if (result.status == PlanStatus::feasible) {
+    std::vector<std::string> sequence;
+    std::vector<PlanStep> steps;
+    std::function<void(int, Mask)> enumerate = [&](int first, Mask placed) {
+      if (placed == all) {
+        if (static_cast<long>(result.sequences.size()) >= robot.max_sequences) {
+          result.sequences_truncated = true;
+          return;
+        }
+        result.sequences.push_back(sequence);
+        result.steps.push_back(steps);
+        return;
+      }
+      for (int p = 0; p < n && !result.sequences_truncated; ++p) {
+        if ((placed & bit(p)) || !addable(first, placed, p) || !completes(first, placed | bit(p))) continue;
+        sequence.push_back(g.parts[p].id);
+        steps.push_back(step_of(p, placed));
+        enumerate(first, placed | bit(p));
+        sequence.pop_back();
+        steps.pop_back();
+      }
+    };
+    for (int first = 0; first < n && !result.sequences_truncated; ++first) {
+      if (!addable(first, 0, first) || !completes(first, bit(first))) continue;
+      sequence = {g.parts[first].id};
+      steps = {step_of(first, 0)};
+      enumerate(first, bit(first));
+    }
+    return result;
+  }
+
+  // Infeasible or unknown: the deepest reachable partial assemblies (breadth first, within the
+  // budget), a sequence reaching each, and why each remaining part cannot follow.
+  struct State {
+    int first;
+    Mask placed;
+  };
+  std::map<std::pair<int, Mask>, std::pair<int, Mask>> parent;  // state → previous state
+  std::deque<State> queue;
+  std::vector<State> deepest;
+  int depth = 0;
+  for (int first = 0; first < n; ++first) {
+    if (!addable(first, 0, first)) continue;
+    parent[{first, bit(first)}] = {first, 0};
+    queue.push_back({first, bit(first)});
+  }
+  long explored = 0;
+  while (!queue.empty() && explored++ < robot.state_budget) {
+    const State s = queue.front();
+    queue.pop_front();
+    if (popcount(s.placed) > depth) {
+      depth = popcount(s.placed);
+      deepest.clear();
+    }
+    if (popcount(s.placed) == depth && deepest.size() < 8) deepest.push_back(s);
+    for (int p = 0; p < n; ++p) {
+      if ((s.placed & bit(p)) || !addable(s.first, s.placed, p)) continue;
+      const auto next = std::make_pair(s.first, s.placed | bit(p));
+      if (parent.emplace(next, std::make_pair(s.first, s.placed)).second) queue.push_back({s.first, next.second});
+    }
+  }
+  for (const State& s : deepest) {
+    std::vector<std::string> sequence;
+    for (std::pair<int, Mask> at{s.first, s.placed}; at.second != 0; at = parent.at(at)) {
+      const Mask added = at.second & ~parent.at(at).second;
+      sequence.insert(sequence.begin(), g.parts[static_cast<std::size_t>(__builtin_ctzll(added))].id);
+    }
+    result.deepest_partial.push_back(sequence);
+    std::vector<BlockedPart> blocked;
+    for (int p = 0; p < n; ++p) {
+      if (s.placed & bit(p)) continue;
+      BlockedPart b{g.parts[p].id, "", {}};
+      if (!(touching[p] & s.placed)) {
+        b.constraint = "not_connected";
+      } else if (way_in(p, s.placed).first < 0) {
+        Mask part_hits = 0, finger_hits = 0;
+        bool any_clear_approach = false;
+        for (std::size_t a = 0; a < approaches[p].size(); ++a) {
+          if (part_blockers[p][a] & s.placed) {
+            part_hits |= part_blockers[p][a] & s.placed;
+            continue;
+          }
+          any_clear_approach = true;
+          for (std::size_t k = 0; k < finger_blockers[p][a].size(); ++k) {
+            finger_hits |= finger_blockers[p][a][k] & s.placed;
+          }
+        }
+        b.constraint = !any_clear_approach ? "part_collision" : finger_hits != 0 ? "gripper_collision" : "finger_hits_table";
+        b.parts = names(g, any_clear_approach ? finger_hits : part_hits);
+      } else {
+        b.constraint = "holding_limit";
+        b.parts = names(g, unfastened(s.first, s.placed | bit(p)));
+      }
+      blocked.push_back(b);
+    }
+    result.reasons.push_back(blocked);
+  }
+  return result;
+}
+
+std::optional<std::string> AssemblyPlanner::check_sequence(const geometry::AssemblyGeometry& g,
+                                                           const std::vector<PlanStep>& steps) {
+  const RobotConfig& robot = impl_->robot;
+  const int n = static_cast<int>(g.parts.size());
+  if (static_cast<int>(steps.size()) != n) return "the sequence does not place every part";
+  std::vector<int> index;
+  for (const PlanStep& step : steps) {
+    const auto it = std::find_if(g.parts.begin(), g.parts.end(), [&](const auto& p) { return p.id == step.part; });
+    if (it == g.parts.end()) return "unknown part " + step.part;
+    index.push_back(static_cast<int>(it - g.parts.begin()));
+  }
+  // A checker of its own: nothing from plan()'s tables or caches is used.
+  geometry::SweptCollisionChecker checker(robot.touch_tolerance_mm);
+  std::vector<int> solid(n);
+  std::vector<Eigen::AlignedBox3d> box(n);
+  for (int p = 0; p < n; ++p) {
+    const geometry::TriangleMesh local = geometry::transformed(g.parts[p].world_mesh, g.parts[p].pose.inverse());
+    solid[p] = checker.add_solid(local);
+    box[p] = Eigen::AlignedBox3d(local.vertices_mm.colwise().minCoeff().transpose(), local.vertices_mm.colwise().maxCoeff().transpose());
+  }
+  const std::vector<Mask> touching = touching_parts(g);
+  const Mask stable = table_supported(g, robot);
+  const Mask brackets = bracket_parts(g, robot);
+  Mask placed = 0;
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const int p = index[s];
+    const auto& part = g.parts[p];
+    const std::string at = "step " + std::to_string(s + 1) + " (" + part.id + "): ";
+    if (placed & bit(p)) return at + "placed twice";
+    if (placed != 0 && !(touching[p] & placed)) return at + "touches no placed part";
+    const auto approaches = approaches_of(part.pose, box[p], robot);
+    const auto approach = std::find_if(approaches.begin(), approaches.end(), [&](const Approach& a) { return a.name == steps[s].approach; });
+    if (approach == approaches.end()) return at + "approach " + steps[s].approach + " is not allowed";
+    const auto grasps = grasps_of(box[p], robot);
+    if (steps[s].grasp < 0 || steps[s].grasp >= static_cast<int>(grasps.size())) return at + "no such grasp";
+    const Grasp& grasp = grasps[static_cast<std::size_t>(steps[s].grasp)];
+    if (impl_->finger_hits_table(part, grasp)) return at + "a finger goes below the table";
+    const std::array<int, 2> fingers{checker.add_solid(geometry::box_mesh(grasp.fingers[0].min(), grasp.fingers[0].max())),
+                                     checker.add_solid(geometry::box_mesh(grasp.fingers[1].min(), grasp.fingers[1].max()))};
+    for (int q = 0; q < n; ++q) {
+      if (!(placed & bit(q))) continue;
+      if (checker.sweep_hits(solid[p], part.pose, approach->from_mm, solid[q], g.parts[q].pose)) return at + "the part hits " + g.parts[q].id;
+      for (int f : fingers) {
+        if (checker.sweep_hits(f, part.pose, approach->from_mm, solid[q], g.parts[q].pose)) return at + "a finger hits " + g.parts[q].id;
+      }
+    }
+    placed |= bit(p);
+    const Mask loose = placed & ~fastened_parts(index[0], placed, stable, touching, brackets, robot.contacts_to_fasten);
+    if (popcount(loose) > robot.holding_limit) return at + std::to_string(popcount(loose)) + " parts unfastened";
+  }
+  return std::nullopt;
+}
+
+nlohmann::json plan_to_json(const PlanResult& r) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const auto& sequence : r.steps) {
+    nlohmann::json s = nlohmann::json::array();
+    for (const PlanStep& step : sequence) {
+      s.push_back({{"part", step.part}, {"approach", step.approach}, {"grasp", step.grasp}, {"grasp_description", step.grasp_description}});
+    }
+    steps.push_back(s);
+  }
+  nlohmann::json blocked = nlohmann::json::array();
+  for (const auto& list : r.reasons) {
+    nlohmann::json l = nlohmann::json::array();
+    for (const BlockedPart& b : list) l.push_back({{"part", b.part}, {"constraint", b.constraint}, {"parts", b.parts}});
+    blocked.push_back(l);
+  }
+  return {{"status", to_string(r.status)},
+          {"feasible", r.status == PlanStatus::unknown ? nlohmann::json() : nlohmann::json(r.status == PlanStatus::feasible)},
+          {"sequences", r.sequences},
+          {"sequences_truncated", r.sequences_truncated},
+          {"steps", steps},
+          {"reasons", {{"deepest_partial", r.deepest_partial}, {"blocked", blocked}}},
+          {"states_visited", r.states_visited}};
+}
+
+}  // namespace feasiflow::graph

@@ -1,0 +1,80 @@
+// AssemblyPlanner: the feasibility oracle. Exhaustive search over assembly orders, memoised on
+// (first part, set of placed parts), with geometry computed on the meshes: each part reaches its
+// final pose along a straight approach, held by parallel-jaw fingers, and neither the part nor the
+// fingers may hit a placed part on the way (touching allowed); the placed parts stay connected
+// through contacts; the second arm holds at most RobotConfig::holding_limit unfastened parts.
+// Pairwise blocking (part p along approach a hits part q; the fingers of grasp g hit q) is computed
+// once per assembly and reused by the search.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/assembly_geometry.h"
+#include "graph/planner/robot_config.h"
+
+namespace feasiflow::graph {
+
+enum class PlanStatus { feasible, infeasible, unknown };
+std::string to_string(PlanStatus status);
+
+// One insertion: the part, the approach it comes along and the grasp that holds it.
+struct PlanStep {
+  std::string part;
+  std::string approach;  // "top", "+axial", "-axial", "+lateral", "-lateral": where the part comes from
+  int grasp = 0;         // index into the part's grasps (see grasp_description)
+  std::string grasp_description;
+};
+
+// Why a part could not be added to a partial assembly.
+struct BlockedPart {
+  std::string part;
+  // "not_connected", "part_collision", "gripper_collision", "finger_hits_table", "holding_limit"
+  std::string constraint;
+  std::vector<std::string> parts;  // the parts involved (blockers, or the parts left unfastened)
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::unknown;
+  std::vector<std::vector<std::string>> sequences;  // every feasible sequence (up to max_sequences)
+  std::vector<std::vector<PlanStep>> steps;         // per sequence, how each part goes in
+  bool sequences_truncated = false;
+  // Infeasible (or unknown): the deepest partial sequences reached, and for each the reason every
+  // remaining part could not be added.
+  std::vector<std::vector<std::string>> deepest_partial;
+  std::vector<std::vector<BlockedPart>> reasons;
+  long states_visited = 0;
+};
+
+class AssemblyPlanner {
+ public:
+  explicit AssemblyPlanner(RobotConfig robot);
+  ~AssemblyPlanner();
+  AssemblyPlanner(const AssemblyPlanner&) = delete;
+  AssemblyPlanner& operator=(const AssemblyPlanner&) = delete;
+
+  // Plans the assembly. Collision geometry of each mesh is cached across calls (one planner per
+  // thread).
+  PlanResult plan(const geometry::AssemblyGeometry& geometry);
+
+  // Re-checks a sequence step by step against the geometry of the parts placed before each step
+  // (not the pairwise tables of plan()): connectivity, the recorded approach and grasp free of
+  // collisions, the holding limit. Returns what is wrong, or nothing when the sequence is valid.
+  std::optional<std::string> check_sequence(const geometry::AssemblyGeometry& geometry,
+                                            const std::vector<PlanStep>& steps);
+
+  const RobotConfig& robot() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// {"status", "feasible" (null when unknown), "sequences", "steps", "reasons": {"deepest_partial",
+//  "blocked": [[{"part", "constraint", "parts"}]]}, "states_visited", "sequences_truncated"}
+nlohmann::json plan_to_json(const PlanResult& result);
+
+}  // namespace feasiflow::graph

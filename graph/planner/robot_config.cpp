@@ -1,0 +1,93 @@
+#include "graph/planner/robot_config.h"
+
+#include <fstream>
+#include <set>
+
+#include "common/input_error.h"
+#include "common/json_file.h"
+
+namespace feasiflow::graph {
+
+using common::InputError;
+using nlohmann::json;
+
+json robot_config_to_json(const RobotConfig& c) {
+  return {{"finger_thickness_mm", c.finger_thickness_mm}, {"finger_width_mm", c.finger_width_mm},
+          {"finger_depth_mm", c.finger_depth_mm},         {"finger_height_mm", c.finger_height_mm},
+          {"grasp_offsets", c.grasp_offsets},             {"approach_directions", c.approach_directions},
+          {"approach_length_mm", c.approach_length_mm},   {"touch_tolerance_mm", c.touch_tolerance_mm},
+          {"holding_limit", c.holding_limit},             {"contacts_to_fasten", c.contacts_to_fasten},
+          {"table_holds_parts", c.table_holds_parts},
+          {"bracket_types", c.bracket_types},             {"state_budget", c.state_budget},
+          {"max_sequences", c.max_sequences}};
+}
+
+RobotConfig parse_robot_config(const json& doc, const std::string& file) {
+  if (!doc.is_object()) throw InputError(file, "", "expected a JSON object");
+  RobotConfig c;
+  const json defaults = robot_config_to_json(c);
+  for (const auto& [key, value] : doc.items()) {
+    if (!defaults.contains(key)) throw InputError(file, key, "unknown field");
+    const json& d = defaults.at(key);
+    const bool same_kind = (d.is_number() && value.is_number()) || (d.is_array() && value.is_array()) ||
+                           (d.is_boolean() && value.is_boolean());
+    if (!same_kind) throw InputError(file, key, std::string("expected ") + d.type_name());
+  }
+  auto number = [&](const char* key, double& out, double lo) {
+    if (!doc.contains(key)) return;
+    out = doc.at(key).get<double>();
+    if (!(out >= lo)) throw InputError(file, key, "must be at least " + std::to_string(lo));
+  };
+  auto integer = [&](const char* key, auto& out, long lo) {
+    if (!doc.contains(key)) return;
+    if (!doc.at(key).is_number_integer()) throw InputError(file, key, "expected an integer");
+    out = doc.at(key).get<std::decay_t<decltype(out)>>();
+    if (out < lo) throw InputError(file, key, "must be at least " + std::to_string(lo));
+  };
+  number("finger_thickness_mm", c.finger_thickness_mm, 0.0);
+  number("finger_width_mm", c.finger_width_mm, 0.0);
+  number("finger_depth_mm", c.finger_depth_mm, 0.0);
+  number("finger_height_mm", c.finger_height_mm, 0.0);
+  number("approach_length_mm", c.approach_length_mm, 0.0);
+  number("touch_tolerance_mm", c.touch_tolerance_mm, 0.0);
+  integer("holding_limit", c.holding_limit, 0);
+  if (doc.contains("table_holds_parts")) c.table_holds_parts = doc.at("table_holds_parts").get<bool>();
+  integer("contacts_to_fasten", c.contacts_to_fasten, 1);
+  integer("state_budget", c.state_budget, 1);
+  integer("max_sequences", c.max_sequences, 1);
+  if (doc.contains("grasp_offsets")) {
+    c.grasp_offsets.clear();
+    for (const json& v : doc.at("grasp_offsets")) {
+      if (!v.is_number() || v.get<double>() < -0.5 || v.get<double>() > 0.5) {
+        throw InputError(file, "grasp_offsets", "entries must be numbers in [-0.5, 0.5]");
+      }
+      c.grasp_offsets.push_back(v.get<double>());
+    }
+    if (c.grasp_offsets.empty()) throw InputError(file, "grasp_offsets", "needs at least one grasp");
+  }
+  if (doc.contains("approach_directions")) {
+    c.approach_directions.clear();
+    const std::set<std::string> known{"top", "axial", "lateral"};
+    for (const json& v : doc.at("approach_directions")) {
+      if (!v.is_string() || known.count(v.get<std::string>()) == 0) {
+        throw InputError(file, "approach_directions", "entries must be \"top\", \"axial\" or \"lateral\"");
+      }
+      c.approach_directions.push_back(v.get<std::string>());
+    }
+    if (c.approach_directions.empty()) throw InputError(file, "approach_directions", "needs at least one direction");
+  }
+  if (doc.contains("bracket_types")) {
+    c.bracket_types.clear();
+    for (const json& v : doc.at("bracket_types")) {
+      if (!v.is_string()) throw InputError(file, "bracket_types", "entries must be strings");
+      c.bracket_types.push_back(v.get<std::string>());
+    }
+  }
+  return c;
+}
+
+RobotConfig read_robot_config(const std::filesystem::path& file) {
+  return parse_robot_config(common::read_json_file(file, "robot config"), file.string());
+}
+
+}  // namespace feasiflow::graph

@@ -1,0 +1,5 @@
+feasiflow_library(catalog
+  SOURCES part_catalog.cpp
+  HEADERS .
+  PUBLIC feasiflow::geometry
+  PRIVATE CGAL::CGAL)

@@ -1,0 +1,5 @@
+feasiflow_library(dataset
+  SOURCES dataset_generation.cpp dataset_reading.cpp grace_import.cpp
+  HEADERS .
+  PUBLIC feasiflow::generator feasiflow::planner feasiflow::graph
+  PRIVATE feasiflow::catalog TBB::tbb)

@@ -1,0 +1,49 @@
+// generate_dataset: a labelled data set like the paper's, written in the data set format of
+// DESIGN.md: <out>/parts/ (catalog meshes), <out>/<id>/assembly.json (design + planner label),
+// <out>/manifest.csv (id,n_parts,feasible,n_sequences,split) and <out>/dataset.json (generator
+// version, seed, options, robot config).
+//
+// Splits per part count, as the paper's: of the smaller class (m designs), test and val each take
+// round(fraction·m) feasible and as many infeasible designs; the remaining feasible ones are train,
+// the remaining infeasible ones "unused". Designs the planner could not decide are "unused" too.
+//
+// Deterministic: design i comes from a seed derived from (seed, part count, i) alone, so the output
+// is byte-identical at any thread count. Interruptible: each assembly folder appears by an atomic
+// rename once complete; a rerun with the same options keeps the complete ones and makes the rest.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <vector>
+
+#include "graph/planner/robot_config.h"
+#include "samples/generator/assembly_generator.h"
+
+namespace feasiflow::samples {
+
+struct DatasetOptions {
+  std::vector<int> part_counts = {5, 6};
+  std::vector<int> counts = {100, 100};  // designs per part count (same order)
+  std::uint64_t seed = 1;
+  int threads = 0;                       // 0: all cores
+  double val_fraction = 0.25;
+  double test_fraction = 0.25;
+  graph::RobotConfig robot;
+  GeneratorOptions generator;
+};
+
+struct DatasetSummary {
+  struct PerPartCount {
+    int n_parts = 0, designs = 0, feasible = 0, infeasible = 0, unknown = 0, reused = 0;
+  };
+  std::vector<PerPartCount> per_part_count;
+  double seconds = 0.0;
+};
+
+// Writes the data set into out (created if needed). progress(done, total) is called after each
+// design, from any thread. Throws InputError when out holds a data set made with other options.
+DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesystem::path& out,
+                                const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+}  // namespace feasiflow::samples

@@ -1,0 +1,85 @@
+#include "samples/dataset/dataset_reading.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "common/input_error.h"
+#include "geometry/assembly_geometry.h"
+#include "graph/assembly_graph.h"
+
+namespace feasiflow::samples {
+
+std::vector<ManifestRow> read_manifest(const std::filesystem::path& data) {
+  const std::filesystem::path file = data / "manifest.csv";
+  std::ifstream in(file);
+  if (!in) throw common::InputError(file.string(), "", "cannot open data set manifest");
+  std::string line;
+  if (!std::getline(in, line) || line != "id,n_parts,feasible,n_sequences,split") {
+    throw common::InputError(file.string(), "line 1", "expected header id,n_parts,feasible,n_sequences,split");
+  }
+  std::vector<ManifestRow> rows;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    std::stringstream fields(line);
+    ManifestRow r;
+    std::string n_parts, n_sequences;
+    std::getline(fields, r.id, ',');
+    std::getline(fields, n_parts, ',');
+    std::getline(fields, r.feasible, ',');
+    std::getline(fields, n_sequences, ',');
+    std::getline(fields, r.split, ',');
+    try {
+      r.n_parts = std::stoi(n_parts);
+      r.n_sequences = std::stoi(n_sequences);
+    } catch (const std::logic_error&) {
+      throw common::InputError(file.string(), "line " + std::to_string(number), "n_parts and n_sequences must be integers");
+    }
+    if (r.id.empty() || (r.feasible != "true" && r.feasible != "false" && r.feasible != "unknown") || r.split.empty()) {
+      throw common::InputError(file.string(), "line " + std::to_string(number), "malformed row");
+    }
+    rows.push_back(r);
+  }
+  if (rows.empty()) throw common::InputError(file.string(), "", "the data set is empty");
+  return rows;
+}
+
+namespace {
+
+LoadedAssembly load_one(const ManifestRow& row, const std::filesystem::path& path, geometry::SegmentedMeshCache& cache) {
+  LoadedAssembly a;
+  a.row = row;
+  a.assembly = geometry::read_assembly(path);
+  a.graph = graph::grace_graph_of_assembly(a.assembly, &cache);
+  return a;
+}
+
+}  // namespace
+
+std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, const std::string& split, bool feasible_only,
+                                            const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::vector<ManifestRow> rows;
+  for (const ManifestRow& r : read_manifest(data)) {
+    if ((split.empty() || r.split == split) && (!feasible_only || r.feasible == "true")) rows.push_back(r);
+  }
+  geometry::SegmentedMeshCache cache;
+  std::vector<LoadedAssembly> out;
+  for (const ManifestRow& r : rows) {
+    out.push_back(load_one(r, data / r.id, cache));
+    if (progress) progress(out.size(), rows.size());
+  }
+  return out;
+}
+
+std::vector<LoadedAssembly> load_assembly_paths(const std::vector<std::string>& paths) {
+  geometry::SegmentedMeshCache cache;
+  std::vector<LoadedAssembly> out;
+  for (const std::string& p : paths) {
+    ManifestRow row;
+    out.push_back(load_one(row, p, cache));
+    out.back().row.id = out.back().assembly.name;
+    out.back().row.n_parts = static_cast<int>(out.back().assembly.parts.size());
+  }
+  return out;
+}
+
+}  // namespace feasiflow::samples

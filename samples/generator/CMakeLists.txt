@@ -1,0 +1,4 @@
+feasiflow_library(generator
+  SOURCES assembly_generator.cpp
+  HEADERS .
+  PUBLIC feasiflow::geometry)
