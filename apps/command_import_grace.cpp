@@ -11,18 +11,6 @@
 
 namespace feasiflow::apps {
 
-namespace {
-
-// The raw type → catalog type of the paper's three parts.
-const std::map<std::string, std::string>& catalog_type_of_raw_type() {
-  static const std::map<std::string, std::string> types{{"item_profile_200", "profile_200"},
-                                                        {"item_profile_300", "profile_300"},
-                                                        {"item_angle_bracket", "angle_bracket"}};
-  return types;
-}
-
-}  // namespace
-
 Command add_import_grace_command(CLI::App& app) {
   auto in = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
@@ -46,14 +34,12 @@ Command add_import_grace_command(CLI::App& app) {
             }
             if (folders.empty()) throw common::InputError(*in, "", "no assembly.spec found");
 
-            std::map<std::string, std::string> mesh_ref;
-            for (const auto& [raw, type] : catalog_type_of_raw_type()) mesh_ref[raw] = "../parts/" + type + ".obj";
             // Everything is read and validated before anything is written.
             std::vector<geometry::Assembly> assemblies;
             {
               Progress progress("reading", folders.size());
               for (const auto& folder : folders) {
-                assemblies.push_back(samples::import_grace_assembly(folder, mesh_ref, catalog_type_of_raw_type()));
+                assemblies.push_back(samples::import_grace_assembly(folder, "../parts"));
                 progress.step();
               }
             }

@@ -3,23 +3,18 @@
 #include <algorithm>
 #include <map>
 
-namespace feasiflow::graph {
+#include "common/part_types.h"
 
-const std::vector<std::string>& catalog_part_types() {
-  static const std::vector<std::string> types{"profile_200", "profile_300", "angle_bracket"};
-  return types;
-}
+namespace feasiflow::graph {
 
 AssemblyGraph build_assembly_graph(const geometry::AssemblyGeometry& geometry) {
   AssemblyGraph graph;
   graph.name = geometry.name;
-  const std::vector<std::string>& types = catalog_part_types();
   for (const geometry::PartGeometry& p : geometry.parts) {
     PartNode node;
     node.id = p.id;
     node.type = p.type;
-    const auto it = std::find(types.begin(), types.end(), p.type);
-    node.type_id = it == types.end() ? -1 : static_cast<int>(it - types.begin());
+    node.type_id = common::part_type_id(p.type).value_or(-1);
     node.extents_mm = p.extents_mm;
     node.volume_mm3 = p.volume_mm3;
     node.area_mm2 = p.area_mm2;
@@ -70,7 +65,7 @@ AssemblyGraph build_assembly_graph(const geometry::AssemblyGeometry& geometry) {
 std::vector<std::string> part_feature_names() {
   std::vector<std::string> names{"extent_0_mm", "extent_1_mm", "extent_2_mm", "volume_mm3",
                                  "area_mm2", "surface_count"};
-  for (const std::string& t : catalog_part_types()) names.push_back("type_" + t);
+  for (const common::PartType& t : common::part_types()) names.push_back("type_" + t.name);
   names.push_back("type_unknown");
   return names;
 }
@@ -84,7 +79,7 @@ std::vector<std::string> surface_edge_feature_names() {
 }
 
 Eigen::MatrixXd part_features(const AssemblyGraph& graph) {
-  const int n_types = static_cast<int>(catalog_part_types().size());
+  const int n_types = static_cast<int>(common::part_types().size());
   Eigen::MatrixXd f = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(graph.parts.size()), 7 + n_types);
   for (std::size_t i = 0; i < graph.parts.size(); ++i) {
     const PartNode& p = graph.parts[i];

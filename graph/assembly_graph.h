@@ -11,13 +11,10 @@
 
 namespace feasiflow::graph {
 
-// Catalog part types known to the graph; their index is the part type id (GRACE's order).
-const std::vector<std::string>& catalog_part_types();  // profile_200, profile_300, angle_bracket
-
 struct PartNode {
   std::string id;
   std::string type;                 // catalog type, empty when unknown
-  int type_id = -1;                 // index in catalog_part_types(), -1 when unknown
+  int type_id = -1;                 // index in common::part_types(), -1 when unknown
   Eigen::Vector3d extents_mm;       // part-frame bounding box, largest first
   double volume_mm3 = 0.0;
   double area_mm2 = 0.0;

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/part_types.h"
+
 namespace feasiflow::graph {
 
 namespace {
-
-constexpr int kTypes = 3;  // catalog_part_types().size(); one more column for "unknown"
 
 // Which columns are continuous (normalised).
 std::vector<bool> continuous(const std::vector<std::string>& names) {
@@ -47,7 +47,7 @@ Eigen::RowVectorXd row(const nlohmann::json& j) {
 
 std::vector<std::string> grace_surface_feature_names() {
   std::vector<std::string> names = surface_feature_names();
-  for (const auto& t : catalog_part_types()) names.push_back("type_" + t);
+  for (const common::PartType& t : common::part_types()) names.push_back("type_" + t.name);
   names.push_back("type_unknown");
   return names;
 }
@@ -69,7 +69,8 @@ GraceGraph make_grace_graph(const AssemblyGraph& graph) {
   for (std::size_t s = 0; s < graph.surfaces.size(); ++s) {
     g.surface_part.push_back(graph.surfaces[s].part);
     const int type_id = graph.parts[graph.surfaces[s].part].type_id;
-    g.surface_features(static_cast<Eigen::Index>(s), surfaces.cols() + (type_id < 0 ? kTypes : type_id)) = 1.0;
+    const int unknown = static_cast<int>(common::part_types().size());  // the "type_unknown" column
+    g.surface_features(static_cast<Eigen::Index>(s), surfaces.cols() + (type_id < 0 ? unknown : type_id)) = 1.0;
   }
   g.part_features = part_features(graph);
 

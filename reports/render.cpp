@@ -7,15 +7,15 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
+#include "common/part_types.h"
 #include "reports/colours.h"
 
 namespace feasiflow::reports {
 
 namespace {
-
-const std::map<std::string, int> kTypeColour{{"profile_200", 0}, {"profile_300", 2}, {"angle_bracket", 1}};
 
 void set_colour(const Colour& c, float alpha = 1.0f) { glColor4f(c.r / 255.0f, c.g / 255.0f, c.b / 255.0f, alpha); }
 
@@ -111,8 +111,8 @@ Image render_assembly(const geometry::AssemblyGeometry& geometry, const RenderOp
 
   for (std::size_t i = 0; i < geometry.parts.size(); ++i) {
     const auto& p = geometry.parts[i];
-    const auto type = kTypeColour.find(p.type);
-    set_colour(i < options.part_colours.size() ? options.part_colours[i] : palette(type == kTypeColour.end() ? 5 : type->second));
+    const std::optional<int> type = common::part_type_id(p.type);
+    set_colour(i < options.part_colours.size() ? options.part_colours[i] : palette(type ? common::part_types()[*type].colour : 5));
     draw_mesh(p.world_mesh);
   }
 

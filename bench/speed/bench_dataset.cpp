@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "analysis/metrics/roc.h"
+#include "common/part_types.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/planner/assembly_planner.h"
 #include "samples/catalog/part_catalog.h"
@@ -85,8 +86,8 @@ int main(int argc, char** argv) {
     const auto g = geometry::derive_assembly_geometry(a, contacts_only, &cache);
     const int n = static_cast<int>(a.parts.size());
     auto& s = statistic[n];
-    for (const std::string type : {"profile_200", "profile_300", "angle_bracket"}) {
-      s["count of " + type].push_back(static_cast<double>(std::count_if(a.parts.begin(), a.parts.end(), [&](const auto& p) { return p.type == type; })));
+    for (const common::PartType& type : common::part_types()) {
+      s["count of " + type.name].push_back(static_cast<double>(std::count_if(a.parts.begin(), a.parts.end(), [&](const auto& p) { return p.type == type.name; })));
     }
     Eigen::AlignedBox3d box;
     for (const auto& p : g.parts) {

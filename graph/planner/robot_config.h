@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "common/part_types.h"
+
 namespace feasiflow::graph {
 
 struct RobotConfig {
@@ -32,7 +34,7 @@ struct RobotConfig {
   int contacts_to_fasten = 2;
   // Parts lying on the table are stable and need no holding (they count as fastened).
   bool table_holds_parts = true;
-  std::vector<std::string> bracket_types = {"angle_bracket"};
+  std::vector<std::string> bracket_types = common::part_types_with_role(common::PartRole::connector);
   // Search limits: states visited before the answer is "unknown"; sequences listed at most.
   long state_budget = 1L << 22;
   long max_sequences = 10000;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/part_types.h"
 #include "geometry/assembly.h"
 
 namespace feasiflow::samples {
@@ -157,10 +158,18 @@ geometry::TriangleMesh make_angle_bracket_mesh() {
   return extrude(outline, {}, 0.0, height, Eigen::Matrix3d::Identity());
 }
 
+std::string catalog_mesh_file_name(const std::string& type) { return type + ".obj"; }
+
 std::vector<CatalogPart> part_catalog() {
-  return {{"profile_200", "profile_200.obj", make_profile_mesh(200.0)},
-          {"profile_300", "profile_300.obj", make_profile_mesh(300.0)},
-          {"angle_bracket", "angle_bracket.obj", make_angle_bracket_mesh()}};
+  using namespace common::part_type;
+  std::vector<CatalogPart> parts;
+  for (const common::PartType& t : common::part_types()) {
+    const geometry::TriangleMesh mesh = t.name == profile_200   ? make_profile_mesh(200.0)
+                                        : t.name == profile_300 ? make_profile_mesh(300.0)
+                                                                : make_angle_bracket_mesh();
+    parts.push_back({t.name, catalog_mesh_file_name(t.name), mesh});
+  }
+  return parts;
 }
 
 void write_obj(const geometry::TriangleMesh& mesh, const std::filesystem::path& file,

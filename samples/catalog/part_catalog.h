@@ -25,12 +25,15 @@ geometry::TriangleMesh make_profile_mesh(double length_mm);
 geometry::TriangleMesh make_angle_bracket_mesh();
 
 struct CatalogPart {
-  std::string type;        // "profile_200", "profile_300", "angle_bracket"
-  std::string file_name;   // "<type>.obj"
+  std::string type;        // a name of common::part_types()
+  std::string file_name;   // catalog_mesh_file_name(type)
   geometry::TriangleMesh mesh;
 };
 
-// All catalog parts, in type order.
+// The file name of a type's mesh in a catalog folder: "<type>.obj".
+std::string catalog_mesh_file_name(const std::string& type);
+
+// All catalog parts, in the type order of common::part_types().
 std::vector<CatalogPart> part_catalog();
 
 // Writes every catalog part as OBJ into folder (created if needed), each file atomically.

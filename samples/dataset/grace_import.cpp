@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "common/input_error.h"
+#include "common/part_types.h"
+#include "samples/catalog/part_catalog.h"
 
 namespace feasiflow::samples {
 
@@ -71,15 +73,8 @@ std::vector<std::vector<std::string>> read_sequences(const std::filesystem::path
 
 }  // namespace
 
-const std::map<std::string, int>& grace_part_surface_counts() {
-  static const std::map<std::string, int> counts{
-      {"item_profile_200", 4}, {"item_profile_300", 4}, {"item_angle_bracket", 2}};
-  return counts;
-}
-
 geometry::Assembly import_grace_assembly(const std::filesystem::path& folder,
-                               const std::map<std::string, std::string>& mesh_ref_of_type,
-                               const std::map<std::string, std::string>& type_of_raw_type) {
+                                         const std::string& parts_folder_ref) {
   const std::filesystem::path spec = folder / "assembly.spec";
   const std::string spec_name = spec.string();
   const std::vector<std::string> lines = read_lines(spec);
@@ -99,7 +94,7 @@ geometry::Assembly import_grace_assembly(const std::filesystem::path& folder,
   geometry::Assembly assembly;
   assembly.name = folder.filename().string();
   if (assembly.name.empty()) assembly.name = folder.parent_path().filename().string();
-  std::map<std::string, std::string> raw_type_of_part;
+  std::map<std::string, const common::PartType*> type_of_part;
   std::set<std::string> names;
   for (std::size_t i = 1; i + 1 < content.size(); ++i) {
     const std::string where = "line " + std::to_string(line_number[i]);
@@ -108,9 +103,8 @@ geometry::Assembly import_grace_assembly(const std::filesystem::path& folder,
     if (!(fields >> name >> raw_type >> matrix) || (fields >> extra)) {
       throw InputError(spec_name, where, "expected '<part_name> <part_type> <matrix>'");
     }
-    if (grace_part_surface_counts().count(raw_type) == 0 || mesh_ref_of_type.count(raw_type) == 0) {
-      throw InputError(spec_name, where, "unknown part type '" + raw_type + "'");
-    }
+    const common::PartType* type = common::part_type_of_grace_name(raw_type);
+    if (type == nullptr) throw InputError(spec_name, where, "unknown part type '" + raw_type + "'");
     if (!names.insert(name).second) throw InputError(spec_name, where, "duplicate part '" + name + "'");
     const std::vector<std::string> rows = split(matrix, '&');
     if (rows.size() != 4) throw InputError(spec_name, where, "matrix must have 4 rows separated by '&'");
@@ -122,11 +116,11 @@ geometry::Assembly import_grace_assembly(const std::filesystem::path& folder,
     }
     geometry::AssemblyPart part;
     part.id = name;
-    part.type = type_of_raw_type.at(raw_type);
-    part.mesh_ref = mesh_ref_of_type.at(raw_type);
+    part.type = type->name;
+    part.mesh_ref = parts_folder_ref + "/" + catalog_mesh_file_name(type->name);
     part.mesh_file = part.mesh_ref;
     part.pose = geometry::rigid_transform_from_matrix(m, spec_name, where + " matrix");
-    raw_type_of_part[name] = raw_type;
+    type_of_part[name] = type;
     assembly.parts.push_back(std::move(part));
   }
 
@@ -136,12 +130,12 @@ geometry::Assembly import_grace_assembly(const std::filesystem::path& folder,
     const auto at = text.rfind("_surface_");
     if (at == std::string::npos) throw InputError(distances.string(), where, "'" + text + "' is not <part>_surface_<k>");
     const std::string part = text.substr(0, at);
-    if (raw_type_of_part.count(part) == 0) throw InputError(distances.string(), where, "unknown part '" + part + "'");
+    if (type_of_part.count(part) == 0) throw InputError(distances.string(), where, "unknown part '" + part + "'");
     const std::string k = text.substr(at + 9);
-    const int count = grace_part_surface_counts().at(raw_type_of_part.at(part));
+    const int count = type_of_part.at(part)->grace_surface_count;
     if (k.empty() || k.size() > 3 || k.find_first_not_of("0123456789") != std::string::npos || std::stoi(k) < 1 ||
         std::stoi(k) > count) {
-      throw InputError(distances.string(), where, "no surface '" + text + "' on a " + raw_type_of_part.at(part));
+      throw InputError(distances.string(), where, "no surface '" + text + "' on a " + type_of_part.at(part)->grace_name);
     }
     return part;
   };

@@ -11,19 +11,15 @@
 
 namespace feasiflow::samples {
 
-// The raw part types and the number of surfaces each has in the raw data.
-// "item_profile_200" → 4, "item_profile_300" → 4, "item_angle_bracket" → 2.
-const std::map<std::string, int>& grace_part_surface_counts();
-
-// Inputs: folder, one raw assembly folder; mesh_ref_of_type maps each raw type to the mesh path to
-// write in assembly.json (e.g. "item_profile_200" → "../parts/profile_200.obj"), and
-// type_of_raw_type maps it to the catalog type ("profile_200").
+// Inputs: folder, one raw assembly folder; parts_folder_ref, the path from the assembly folder
+// that will hold the assembly.json to the catalog meshes (e.g. "../parts"). Raw part types are
+// the grace_name of common::part_types() ("item_profile_200" → profile_200, mesh
+// <parts_folder_ref>/profile_200.obj), with the surface counts given there.
 // Output: the Assembly (name = folder name, parts in spec order, poses in mm) with its label:
 // feasible with the solutions when solutions.csv has any, else infeasible with the partial
 // sequences of inter_solutions.csv. distances.csv is validated (known parts and surfaces, numbers).
 // Throws InputError naming the file and line for anything malformed.
 geometry::Assembly import_grace_assembly(const std::filesystem::path& folder,
-                               const std::map<std::string, std::string>& mesh_ref_of_type,
-                               const std::map<std::string, std::string>& type_of_raw_type);
+                                         const std::string& parts_folder_ref);
 
 }  // namespace feasiflow::samples

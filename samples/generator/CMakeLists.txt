@@ -1,4 +1,5 @@
 feasiflow_library(generator
   SOURCES assembly_generator.cpp
   HEADERS .
-  PUBLIC feasiflow::geometry)
+  PUBLIC feasiflow::geometry
+  PRIVATE feasiflow::catalog)

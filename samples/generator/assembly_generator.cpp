@@ -5,6 +5,9 @@
 #include <optional>
 #include <random>
 
+#include "common/part_types.h"
+#include "samples/catalog/part_catalog.h"
+
 namespace feasiflow::samples {
 
 namespace {
@@ -29,7 +32,7 @@ Eigen::AlignedBox3d profile_box(int axis, double length, const Eigen::Vector3d& 
 
 Placed make_profile(double length, int axis, const Eigen::Vector3d& c) {
   Placed p;
-  p.type = length > 250 ? "profile_300" : "profile_200";
+  p.type = length > 250 ? common::part_type::profile_300 : common::part_type::profile_200;
   p.axis = axis;
   p.length = length;
   p.centre = c;
@@ -41,7 +44,7 @@ Placed make_profile(double length, int axis, const Eigen::Vector3d& c) {
 // A bracket with its outer corner at c, legs reaching into the quadrant (sx, sy).
 Placed make_bracket(const Eigen::Vector3d& c, int sx, int sy) {
   Placed b;
-  b.type = "angle_bracket";
+  b.type = common::part_type::angle_bracket;
   b.profile = false;
   b.centre = c;
   b.angle_deg = sx > 0 ? (sy > 0 ? 0.0 : -90.0) : (sy > 0 ? 90.0 : 180.0);
@@ -214,7 +217,7 @@ geometry::Assembly generate_assembly(int n_parts, std::uint64_t seed, const std:
     geometry::AssemblyPart part;
     part.id = p.profile ? "p" + std::to_string(profiles++) : "b" + std::to_string(brackets++);
     part.type = p.type;
-    part.mesh_ref = mesh_folder_ref + "/" + p.type + ".obj";
+    part.mesh_ref = mesh_folder_ref + "/" + catalog_mesh_file_name(p.type);
     part.mesh_file = part.mesh_ref;
     part.pose = Eigen::Translation3d(p.centre) * Eigen::AngleAxisd(p.angle_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ());
     // Exact zeros and ones for the quarter turns, so that files are clean and identical everywhere.

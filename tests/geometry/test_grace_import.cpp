@@ -9,18 +9,13 @@ namespace {
 
 using common::InputError;
 
-const std::map<std::string, std::string> kMeshRef{{"item_profile_200", "../parts/profile_200.obj"},
-                                                  {"item_profile_300", "../parts/profile_300.obj"},
-                                                  {"item_angle_bracket", "../parts/angle_bracket.obj"}};
-const std::map<std::string, std::string> kType{{"item_profile_200", "profile_200"},
-                                               {"item_profile_300", "profile_300"},
-                                               {"item_angle_bracket", "angle_bracket"}};
+const std::string kMeshRef = "../parts";
 
 // The hand-written 3-part fixture of tests/geometry/grace_fixture: the L joint of the samples.
 const std::filesystem::path kFixture = test::source_path("tests/geometry/grace_fixture/a-000001");
 
 TEST(GraceImport, ReadsPartsPosesAndSolutions) {
-  const geometry::Assembly a = samples::import_grace_assembly(kFixture, kMeshRef, kType);
+  const geometry::Assembly a = samples::import_grace_assembly(kFixture, kMeshRef);
   EXPECT_EQ(a.name, "a-000001");
   ASSERT_EQ(a.parts.size(), 3u);
   EXPECT_EQ(a.parts[0].id, "Part1");
@@ -47,7 +42,7 @@ std::filesystem::path broken_fixture(const test::TemporaryFolder& folder, const 
 
 std::string import_error(const std::filesystem::path& folder) {
   try {
-    samples::import_grace_assembly(folder, kMeshRef, kType);
+    samples::import_grace_assembly(folder, kMeshRef);
   } catch (const InputError& e) {
     return std::filesystem::path(e.file()).filename().string() + "|" + e.field();
   }
@@ -59,7 +54,7 @@ TEST(GraceImport, InfeasibleAssemblyKeepsPartialSequences) {
   test::TemporaryFolder folder;
   const auto copy = broken_fixture(folder, "solutions.csv", "");
   test::write_text(copy / "inter_solutions.csv", "Part1,Part2\n");
-  const geometry::Assembly a = samples::import_grace_assembly(copy, kMeshRef, kType);
+  const geometry::Assembly a = samples::import_grace_assembly(copy, kMeshRef);
   EXPECT_FALSE(a.label->feasible);
   EXPECT_EQ(a.label->sequences, (std::vector<std::vector<std::string>>{{"Part1", "Part2"}}));
 }

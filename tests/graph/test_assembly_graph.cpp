@@ -144,14 +144,7 @@ TEST(AssemblyGraph, JsonListsPartsSurfacesContactsAndEdges) {
 TEST(AssemblyGraph, ImportedGraceFixtureGivesTheExpectedGraph) {
   test::TemporaryFolder folder;
   samples::write_part_catalog(folder.path() / "parts");
-  std::map<std::string, std::string> mesh_ref{{"item_profile_200", "../parts/profile_200.obj"},
-                                              {"item_profile_300", "../parts/profile_300.obj"},
-                                              {"item_angle_bracket", "../parts/angle_bracket.obj"}};
-  std::map<std::string, std::string> type{{"item_profile_200", "profile_200"},
-                                          {"item_profile_300", "profile_300"},
-                                          {"item_angle_bracket", "angle_bracket"}};
-  geometry::Assembly a = samples::import_grace_assembly(
-      test::source_path("tests/geometry/grace_fixture/a-000001"), mesh_ref, type);
+  geometry::Assembly a = samples::import_grace_assembly(test::source_path("tests/geometry/grace_fixture/a-000001"), "../parts");
   const auto file = folder.path() / "a-000001/assembly.json";
   test::write_text(file, geometry::assembly_to_json(a).dump());
   const auto g = graph::build_assembly_graph(geometry::derive_assembly_geometry(geometry::read_assembly(file)));
