@@ -17,7 +17,7 @@ namespace feasiflow::apps {
 namespace {
 
 // Options shared by train-flow and experiment: the flow's shape and its training.
-void add_flow_training_options(CLI::App* sub, flow::FlowConfig& config, flow::FlowTrainingOptions& training) {
+void add_flow_training_options(CLI::App* sub, flow::FlowConfig& config, flow::FlowTrainingOptions& training, int& threads) {
   sub->add_option("--hidden", config.hidden, "coupling MLP hidden channels")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_flag("--act-norm", config.act_norm, "ActNorm before each coupling");
   sub->add_flag("--standardise,!--no-standardise", config.standardise_input,
@@ -29,7 +29,7 @@ void add_flow_training_options(CLI::App* sub, flow::FlowConfig& config, flow::Fl
   sub->add_option("--seed", training.seed, "random seed")->capture_default_str();
   sub->add_option("--noise", training.input_noise, "training noise, a fraction of each coordinate's std")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub->add_option("--threads", training.threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub->add_option("--threads", threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
 }
 
 void log_flow_epochs(flow::FlowTrainingOptions& training) {
@@ -56,6 +56,7 @@ Command add_train_flow_command(CLI::App& app) {
     std::vector<int> layers{109, 200, 400, 749};
     flow::FlowConfig config;
     flow::FlowTrainingOptions training = analysis::feasibility_flow_training();
+    int threads = 0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("train-flow", "Train the normalizing flow on the GRACE embeddings of the feasible train assemblies; "
@@ -68,8 +69,9 @@ Command add_train_flow_command(CLI::App& app) {
       ->delimiter(',')->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--embedding", o->embedding, "the flow's input, surface_messages or part_mean (default: the encoder's own)")
       ->check(CLI::IsMember(graph::grace_embedding_names()));
-  add_flow_training_options(sub, o->config, o->training);
+  add_flow_training_options(sub, o->config, o->training, o->threads);
   return {sub, [o] {
+            graph::set_torch_threads(o->threads);
             const auto train = load_split(o->data, "train", true), val = load_split(o->data, "val", false);
             if (train.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
             if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
@@ -206,7 +208,8 @@ Command add_experiment_command(CLI::App& app) {
             if (o->flow_epochs) options.flow_training.epochs = o->flow_epochs;
             if (o->flow_lr > 0) options.flow_training.learning_rate = o->flow_lr;
             options.flow_training.input_noise = o->flow_noise;
-            options.dataset.threads = options.grace.threads = options.flow_training.threads = o->threads;
+            options.dataset.threads = o->threads;
+            graph::set_torch_threads(o->threads);
             options.grace.on_epoch = [](const graph::GraceEpochReport& r) {
               spdlog::info("  GRACE epoch {:3d}: loss {:.4f}, val step accuracy {:.4f}, {:.1f} s", r.epoch, r.train_loss,
                            r.val_step_accuracy, r.seconds);

@@ -48,6 +48,7 @@ Command add_train_grace_command(CLI::App& app) {
   struct Options {
     std::string data, out, embedding = graph::to_string(graph::GraceTrainingOptions().embedding);
     graph::GraceTrainingOptions training;
+    int threads = 0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("train-grace", "Train the GRACE encoder on the feasible sequences of a data set's train split "
@@ -68,8 +69,9 @@ Command add_train_grace_command(CLI::App& app) {
       ->check(CLI::IsMember(graph::grace_embedding_names()))
       ->capture_default_str();
   sub->add_option("--seed", o->training.seed, "random seed")->capture_default_str();
-  sub->add_option("--threads", o->training.threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub->add_option("--threads", o->threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
   return {sub, [o] {
+            graph::set_torch_threads(o->threads);
             o->training.embedding = graph::grace_embedding_from_string(o->embedding);
             const auto train = training_set(load_split(o->data, "train", true));
             const auto val = training_set(load_split(o->data, "val", true));

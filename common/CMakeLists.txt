@@ -1,4 +1,4 @@
 feasiflow_library(common
-  SOURCES atomic_file.cpp json_file.cpp part_types.cpp
+  SOURCES atomic_file.cpp early_stopping.cpp json_file.cpp part_types.cpp
   HEADERS .
   PUBLIC nlohmann_json::nlohmann_json)

@@ -4,12 +4,16 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "common/atomic_file.h"
+#include "common/early_stopping.h"
 #include "common/input_error.h"
 #include "common/json_file.h"
+#include "common/scoped_torch_seed.h"
 #include "flow/fused_flow.h"
 #include "flow/normalizing_flow.h"
 
@@ -66,10 +70,26 @@ void check_config(const FlowConfig& c) {
   if (c.base != "gaussian" && c.base != "resampled") throw std::invalid_argument("flow: base must be gaussian or resampled");
 }
 
-NormalizingFlow build(const FlowConfig& c) {
+// The flow of config c; with c.standardise_input its last layer standardises by mean and std
+// (rows [d]).
+NormalizingFlow build(const FlowConfig& c, const Eigen::RowVectorXd& mean, const Eigen::RowVectorXd& std) {
   BaseDistribution base = c.base == "resampled" ? as<BaseDistribution>(ResampledGaussian(c.dim, c.truncation, c.momentum))
                                                 : as<BaseDistribution>(DiagonalGaussian(c.dim));
-  return make_real_nvp(c.dim, c.blocks, c.hidden, c.act_norm, c.scale_clamp, base);
+  Standardise standardise{nullptr};
+  if (c.standardise_input) standardise = Standardise(to_tensor(mean).reshape({c.dim}), to_tensor(std).reshape({c.dim}));
+  return make_real_nvp(c.dim, c.blocks, c.hidden, c.act_norm, c.scale_clamp, base, standardise);
+}
+
+// Per-coordinate mean and standard deviation of the training rows; a constant coordinate keeps
+// scale 1 (it has no spread to divide by).
+std::pair<Eigen::RowVectorXd, Eigen::RowVectorXd> standardisation_of(const Eigen::MatrixXd& train) {
+  const Eigen::RowVectorXd mean = train.colwise().mean();
+  Eigen::RowVectorXd sd = Eigen::RowVectorXd::Ones(train.cols());
+  for (Eigen::Index c = 0; c < train.cols(); ++c) {
+    const double s = std::sqrt((train.col(c).array() - mean(c)).square().mean());
+    if (s > 0) sd(c) = s;
+  }
+  return {mean, sd};
 }
 
 // Whether every gradient the optimiser holds is finite (one reduction, one read back).
@@ -97,35 +117,8 @@ struct FlowModel::Impl {
   mutable NormalizingFlow flow{nullptr};  // forward() is not const in LibTorch
   std::unique_ptr<FusedFlow> fused;
   nlohmann::json training = nlohmann::json::object(), metadata = nlohmann::json::object();
-  // The input standardisation (identity unless config.standardise_input and trained).
+  // The input standardisation, the flow's last layer (identity unless config.standardise_input).
   Eigen::RowVectorXd input_mean, input_std;
-
-  void set_identity_standardisation() {
-    input_mean = Eigen::RowVectorXd::Zero(config.dim);
-    input_std = Eigen::RowVectorXd::Ones(config.dim);
-  }
-  // From the training rows; a constant coordinate keeps scale 1 (it has no spread to divide by).
-  void fit_standardisation(const Eigen::MatrixXd& train) {
-    set_identity_standardisation();
-    if (!config.standardise_input) return;
-    input_mean = train.colwise().mean();
-    for (Eigen::Index c = 0; c < train.cols(); ++c) {
-      const double sd = std::sqrt((train.col(c).array() - input_mean(c)).square().mean());
-      if (sd > 0) input_std(c) = sd;
-    }
-  }
-  Eigen::MatrixXd standardised(const Eigen::MatrixXd& x) const {
-    return ((x.rowwise() - input_mean).array().rowwise() / input_std.array()).matrix();
-  }
-  // log|det| of the standardisation: −Σ log std.
-  double standardisation_log_det() const { return -input_std.array().log().sum(); }
-  // Adds the standardisation's log-determinant to scores of standardised inputs.
-  FlowScores with_standardisation(FlowScores s) const {
-    const double log_det = standardisation_log_det();
-    s.log_q.array() += log_det;
-    s.log_det.array() += log_det;
-    return s;
-  }
 
   // Ready for evaluation: eval mode, the resampled base's normaliser estimated, the fused weights
   // extracted.
@@ -161,12 +154,14 @@ std::int64_t FlowModel::parameter_count() const {
 
 FlowModel FlowModel::create(const FlowConfig& config, std::uint64_t seed) {
   check_config(config);
-  torch::manual_seed(seed);
+  const common::ScopedTorchSeed seeded(seed);
   FlowModel model;
-  model.impl_->config = config;
-  model.impl_->flow = build(config);
-  model.impl_->set_identity_standardisation();
-  model.impl_->finalise();
+  Impl& m = *model.impl_;
+  m.config = config;
+  m.input_mean = Eigen::RowVectorXd::Zero(config.dim);
+  m.input_std = Eigen::RowVectorXd::Ones(config.dim);
+  m.flow = build(config, m.input_mean, m.input_std);
+  m.finalise();
   return model;
 }
 
@@ -177,15 +172,17 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
   check_input(train, config.dim, "the training set");
   if (val.rows() > 0) check_input(val, config.dim, "the validation set");
   if (options.batch_size < 1 || options.epochs < 1) throw std::invalid_argument("flow: batch size and epochs must be positive");
-  if (options.threads > 0) torch::set_num_threads(options.threads);
-  torch::manual_seed(options.seed);
+  const common::ScopedTorchSeed seeded(options.seed);
   FlowModel model;
   Impl& m = *model.impl_;
   m.config = config;
-  m.flow = build(config);
-  m.fit_standardisation(train);
-  const torch::Tensor x_train = to_tensor(m.standardised(train)), x_val = val.rows() > 0 ? to_tensor(m.standardised(val)) : x_train;
-  const double standardisation_log_det = m.standardisation_log_det();
+  std::tie(m.input_mean, m.input_std) = standardisation_of(train);
+  if (!config.standardise_input) {
+    m.input_mean.setZero();
+    m.input_std.setOnes();
+  }
+  m.flow = build(config, m.input_mean, m.input_std);
+  const torch::Tensor x_train = to_tensor(train), x_val = val.rows() > 0 ? to_tensor(val) : x_train;
   const int64_t n = x_train.size(0), batch = options.batch_size;
   const torch::Tensor train_std = x_train.std(0, /*unbiased=*/false);
   std::unique_ptr<FusedFlowTrainer> fused_trainer;
@@ -213,16 +210,18 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
   const double bits = std::log2(std::exp(1.0)) / config.dim;
 
   std::stringstream best_weights;
-  double best_score = -std::numeric_limits<double>::infinity();
-  int best_epoch = 0, since_best = 0, diverged_epoch = 0;
+  int best_epoch = 0, diverged_epoch = 0;
   nlohmann::json history = nlohmann::json::array();
-  for (int epoch = 1; epoch <= options.epochs; ++epoch) {
-    const auto start = std::chrono::steady_clock::now();
+  FlowEpochReport report;
+  std::chrono::steady_clock::time_point start;
+  bool val_finite = false;
+  auto train_epoch = [&](int epoch) -> std::optional<double> {
+    start = std::chrono::steady_clock::now();
     m.flow->train();
     const torch::Tensor order = torch::randperm(n, torch::kInt64);
     double nll_sum = 0.0;
     int64_t finite_steps = 0;
-    FlowEpochReport report;
+    report = FlowEpochReport{};
     report.epoch = epoch;
     for (int64_t begin = 0; begin < n; begin += batch) {
       torch::Tensor x = x_train.index_select(0, order.slice(0, begin, std::min(n, begin + batch)));
@@ -257,48 +256,47 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
       // weights), so it stops and the best epoch so far is kept.
       if (best_epoch == 0) throw std::runtime_error("flow training diverged: no finite loss in epoch " + std::to_string(epoch));
       diverged_epoch = epoch;
-      break;
+      return std::nullopt;
     }
     report.step_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() /
                           static_cast<double>(finite_steps + report.skipped_steps);
-    report.train_nll = nll_sum / static_cast<double>(finite_steps) - standardisation_log_det;
+    report.train_nll = nll_sum / static_cast<double>(finite_steps);
     report.train_bits_per_dim = report.train_nll * bits;
 
     if (fused_trainer) unfuse_layers(fused_trainer->weights(), m.flow);
     m.flow->eval();
     if (resampled) resampled->estimate_normaliser(kNormaliserProposals);
-    const Eigen::VectorXd val_log_q = to_vector(m.torch_log_likelihood(x_val).log_q).array() + standardisation_log_det;
-    const bool all_finite = val_log_q.allFinite();
-    if (!all_finite) {
+    const Eigen::VectorXd val_log_q = to_vector(m.torch_log_likelihood(x_val).log_q);
+    val_finite = val_log_q.allFinite();
+    if (!val_finite) {
       report.val_score = -std::numeric_limits<double>::infinity();
     } else if (options.validation_score) {
       report.val_score = options.validation_score(val_log_q);
     } else {
       report.val_score = val_log_q.mean();
     }
-    report.best = report.val_score > best_score;
-    if (report.best) {
-      best_score = report.val_score;
+    return report.val_score;
+  };
+  auto epoch_done = [&](int epoch, double, bool best) {
+    report.best = best;
+    if (best) {
       best_epoch = epoch;
-      since_best = 0;
       best_weights.str("");
       torch::save(m.flow, best_weights);
-    } else {
-      ++since_best;
     }
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     history.push_back({{"epoch", epoch}, {"train_nll", report.train_nll}, {"train_bits_per_dim", report.train_bits_per_dim},
-                       {"val_score", all_finite ? nlohmann::json(report.val_score) : nlohmann::json("non-finite log q")},
+                       {"val_score", val_finite ? nlohmann::json(report.val_score) : nlohmann::json("non-finite log q")},
                        {"skipped_steps", report.skipped_steps}, {"seconds", report.seconds}});
     if (options.on_epoch) options.on_epoch(report);
-    if (since_best >= options.patience) break;
-  }
+  };
+  const common::EarlyStoppingResult stopped = common::train_with_early_stopping(options.epochs, options.patience, train_epoch, epoch_done);
   if (best_epoch == 0) throw std::runtime_error("flow training: the validation log q was never finite");
   torch::load(m.flow, best_weights);
   m.training = {{"best_epoch", best_epoch},
-                {"val_score", best_score},
+                {"val_score", stopped.best_score},
                 {"val_score_kind", options.validation_score ? "caller's (e.g. AUROC)" : "mean log-likelihood"},
-                {"epochs_run", history.size()},
+                {"epochs_run", stopped.epochs_run},
                 {"diverged_in_epoch", diverged_epoch > 0 ? nlohmann::json(diverged_epoch) : nlohmann::json()},
                 {"seed", options.seed},
                 {"learning_rate", options.learning_rate},
@@ -315,32 +313,30 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
 FlowScores FlowModel::score(const Eigen::MatrixXd& x) const {
   check_input(x, impl_->config.dim, "the input");
   const int64_t n = x.rows(), d = x.cols();
-  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> xf = impl_->standardised(x).cast<float>();
+  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> xf = x.cast<float>();
   Eigen::VectorXf log_q(n), base(n), log_det(n);
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> latent(n, d);
   impl_->fused->log_likelihood(xf.data(), n, log_q.data(), base.data(), log_det.data(), latent.data());
-  return impl_->with_standardisation({log_q.cast<double>(), base.cast<double>(), log_det.cast<double>(), latent.cast<double>()});
+  return {log_q.cast<double>(), base.cast<double>(), log_det.cast<double>(), latent.cast<double>()};
 }
 
 FlowScores FlowModel::score_with_torch(const Eigen::MatrixXd& x) const {
   check_input(x, impl_->config.dim, "the input");
-  const LogLikelihood l = impl_->torch_log_likelihood(to_tensor(impl_->standardised(x)));
-  return impl_->with_standardisation({to_vector(l.log_q), to_vector(l.base), to_vector(l.log_det), to_matrix(l.latent)});
+  const LogLikelihood l = impl_->torch_log_likelihood(to_tensor(x));
+  return {to_vector(l.log_q), to_vector(l.base), to_vector(l.log_det), to_matrix(l.latent)};
 }
 
 Eigen::MatrixXd FlowModel::log_q_gradient(const Eigen::MatrixXd& x) const {
   check_input(x, impl_->config.dim, "the input");
-  const torch::Tensor t = to_tensor(impl_->standardised(x)).requires_grad_(true);
+  const torch::Tensor t = to_tensor(x).requires_grad_(true);
   const torch::Tensor log_q = impl_->flow->log_likelihood(t).log_q;
-  // Chain rule through the standardisation: ∂/∂x = ∂/∂x_std / std.
-  return (to_matrix(torch::autograd::grad({log_q.sum()}, {t})[0]).array().rowwise() / impl_->input_std.array()).matrix();
+  return to_matrix(torch::autograd::grad({log_q.sum()}, {t})[0]);
 }
 
 Eigen::MatrixXd FlowModel::sample(int n, std::uint64_t seed) const {
   torch::NoGradGuard no_grad;
-  torch::manual_seed(seed);
-  const Eigen::MatrixXd standardised = to_matrix(impl_->flow->sample(n));
-  return ((standardised.array().rowwise() * impl_->input_std.array()).rowwise() + impl_->input_mean.array()).matrix();
+  const common::ScopedTorchSeed seeded(seed);
+  return to_matrix(impl_->flow->sample(n));
 }
 
 void FlowModel::save(const std::filesystem::path& folder) const {
@@ -373,7 +369,8 @@ FlowModel FlowModel::load(const std::filesystem::path& folder) {
   }
   m.training = doc.value("training", nlohmann::json::object());
   m.metadata = doc.value("metadata", nlohmann::json::object());
-  m.set_identity_standardisation();
+  m.input_mean = Eigen::RowVectorXd::Zero(m.config.dim);
+  m.input_std = Eigen::RowVectorXd::Ones(m.config.dim);
   if (m.config.standardise_input) {
     try {
       const auto mean = doc.at("input_standardisation").at("mean").get<std::vector<double>>();
@@ -390,7 +387,7 @@ FlowModel FlowModel::load(const std::filesystem::path& folder) {
       throw common::InputError(file, "input_standardisation", e.what());
     }
   }
-  m.flow = build(m.config);
+  m.flow = build(m.config, m.input_mean, m.input_std);
   try {
     torch::load(m.flow, (folder / "flow.pt").string());
   } catch (const c10::Error&) {

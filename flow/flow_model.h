@@ -50,7 +50,6 @@ struct FlowTrainingOptions {
   int batch_size = 32;
   double learning_rate = 1e-5;
   std::uint64_t seed = 1;
-  int threads = 0;            // LibTorch threads, 0: its default
   // The layers' gradients by the fused path (FusedFlowTrainer: hand-written backward, Adam on the
   // fused weights); false: LibTorch's autograd and optimiser for everything. The base
   // distribution is trained by LibTorch either way.

@@ -66,6 +66,7 @@ void FusedFlow::block(const float* x_rows, int n, float* log_q, float* base, flo
         break;
       }
       case FusedLayer::Kind::act_norm:
+      case FusedLayer::Kind::standardise:
         for (int i = 0; i < d; ++i) {
           const float loc = layer.loc[i], inv = std::exp(-layer.log_scale[i]);
           float* row = x.data() + static_cast<std::size_t>(i) * B;

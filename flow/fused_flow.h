@@ -21,13 +21,13 @@ struct FusedLinear {
 };
 
 struct FusedLayer {
-  enum class Kind { affine_coupling, swap, act_norm } kind = Kind::swap;
+  enum class Kind { affine_coupling, swap, act_norm, standardise } kind = Kind::swap;
   int passive = 0;  // affine_coupling and swap: d1 = ⌊d/2⌋, the coordinates that pass through
   // affine_coupling: MLP passive (d1) → hidden → hidden → 2·d2, LeakyReLU between, the last
   // layer's rows reordered so that rows [0, d2) are the shift and [d2, 2·d2) the raw log-scale.
   FusedLinear mlp[3];
   float scale_clamp = 0.0f;  // log-scale = c · tanh(raw / c); 0: raw
-  // act_norm: per coordinate
+  // act_norm and standardise (fixed, never trained): x = z · exp(log_scale) + loc per coordinate
   std::vector<float> loc, log_scale;
 };
 

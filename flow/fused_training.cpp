@@ -96,12 +96,13 @@ double FusedFlowTrainer::compute_gradients(const float* x_rows, int n, const Bas
           std::rotate(k.x.begin(), k.x.begin() + static_cast<std::ptrdiff_t>(size(d - layer.passive)), k.x.end());
           break;
         case FusedLayer::Kind::act_norm:
+        case FusedLayer::Kind::standardise:
           for (int i = 0; i < d; ++i) {
             const float loc = layer.loc[i], inv = std::exp(-layer.log_scale[i]);
             for (int b = 0; b < B; ++b) k.x[size(i) + b] = (k.x[size(i) + b] - loc) * inv;
             for (int b = 0; b < B; ++b) k.ld[b] -= layer.log_scale[i];
           }
-          cache.out = k.x;
+          if (layer.kind == FusedLayer::Kind::act_norm) cache.out = k.x;  // for its parameters' gradients
           break;
         case FusedLayer::Kind::affine_coupling: {
           const int d1 = layer.passive, d2 = d - d1;
@@ -189,6 +190,13 @@ double FusedFlowTrainer::compute_gradients(const float* x_rows, int n, const Bas
             }
             grad.loc[i] += g_loc;
             grad.log_scale[i] += g_log_scale;
+          }
+          break;
+        case FusedLayer::Kind::standardise:
+          // Fixed: the gradient passes through to the input, nothing is trained.
+          for (int i = 0; i < d; ++i) {
+            const float inv = std::exp(-layer.log_scale[i]);
+            for (int b = 0; b < B; ++b) k.g[size(i) + b] *= inv;
           }
           break;
         case FusedLayer::Kind::affine_coupling: {

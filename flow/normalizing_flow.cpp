@@ -65,6 +65,16 @@ FlowResult ActNormImpl::inverse(const torch::Tensor& x) {
   return {(x - loc) * (-log_scale).exp(), (-log_scale).sum().expand({x.size(0)})};
 }
 
+StandardiseImpl::StandardiseImpl(torch::Tensor m, torch::Tensor s) : mean(std::move(m)), std(std::move(s)) {}
+
+FlowResult StandardiseImpl::forward(const torch::Tensor& z) {
+  return {z * std + mean, std.log().sum().expand({z.size(0)})};
+}
+
+FlowResult StandardiseImpl::inverse(const torch::Tensor& x) {
+  return {(x - mean) / std, -std.log().sum().expand({x.size(0)})};
+}
+
 DiagonalGaussianImpl::DiagonalGaussianImpl(int64_t dim, bool trainable) {
   loc = register_parameter("loc", torch::zeros({dim}), trainable);
   log_scale = register_parameter("log_scale", torch::zeros({dim}), trainable);
@@ -131,7 +141,9 @@ torch::Tensor ResampledGaussianImpl::sample(int64_t n) {
 
 NormalizingFlowImpl::NormalizingFlowImpl(std::vector<FlowLayer> flow_layers, BaseDistribution base_distribution)
     : layers(std::move(flow_layers)), base(std::move(base_distribution)) {
-  for (std::size_t i = 0; i < layers.size(); ++i) register_module("layer" + std::to_string(i), layers[i]);
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    if (!layers[i]->parameters().empty() || !layers[i]->buffers().empty()) register_module("layer" + std::to_string(i), layers[i]);
+  }
   register_module("base", base);
 }
 
@@ -164,13 +176,14 @@ LogLikelihood NormalizingFlowImpl::log_likelihood(const torch::Tensor& x) {
 torch::Tensor NormalizingFlowImpl::sample(int64_t n) { return forward(base->sample(n)).first; }
 
 NormalizingFlow make_real_nvp(int64_t dim, int64_t n_blocks, int64_t hidden, bool act_norm, double scale_clamp,
-                              BaseDistribution base) {
+                              BaseDistribution base, Standardise input_standardisation) {
   std::vector<FlowLayer> layers;
   for (int64_t b = 0; b < n_blocks; ++b) {
     if (act_norm) layers.push_back(as<FlowLayer>(ActNorm(dim)));
     layers.push_back(as<FlowLayer>(AffineCoupling(dim, hidden, scale_clamp)));
     layers.push_back(as<FlowLayer>(Swap(dim)));
   }
+  if (!input_standardisation.is_empty()) layers.push_back(as<FlowLayer>(input_standardisation));
   if (base.is_empty()) base = as<BaseDistribution>(DiagonalGaussian(dim));
   return NormalizingFlow(std::move(layers), std::move(base));
 }
@@ -238,6 +251,10 @@ FusedFlowWeights fuse(const NormalizingFlow& flow) {
       f.kind = FusedLayer::Kind::act_norm;
       f.loc = values(act_norm->loc);
       f.log_scale = values(act_norm->log_scale);
+    } else if (const auto* standardise = dynamic_cast<const StandardiseImpl*>(layer.get())) {
+      f.kind = FusedLayer::Kind::standardise;
+      f.loc = values(standardise->mean);
+      f.log_scale = values(standardise->std.log());
     } else {
       throw std::logic_error("fused flow: unknown layer type");
     }

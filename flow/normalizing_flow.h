@@ -63,6 +63,20 @@ struct ActNormImpl : FlowLayerImpl {
 };
 TORCH_MODULE(ActNorm);
 
+// Standardise: a fixed affine layer, x = z · std + mean per coordinate, inverse (x − mean) / std
+// with log-determinant −Σ log std; nothing is trained. As a flow's last layer (the first one the
+// data meets) it gives the couplings unit-scale inputs, while log q stays a density of the input
+// in its own units: embeddings whose coordinates differ in scale by orders of magnitude otherwise
+// make a deep stack's first steps overflow. mean and std are constants of the model (its config
+// stores them), so the layer holds no parameters or buffers.
+struct StandardiseImpl : FlowLayerImpl {
+  StandardiseImpl(torch::Tensor mean, torch::Tensor std);
+  FlowResult forward(const torch::Tensor& z) override;
+  FlowResult inverse(const torch::Tensor& x) override;
+  torch::Tensor mean, std;  // [d], std > 0
+};
+TORCH_MODULE(Standardise);
+
 // Base distributions: log-density and sampling.
 struct BaseDistributionImpl : torch::nn::Module {
   virtual torch::Tensor log_prob(const torch::Tensor& z) = 0;  // [batch]
@@ -106,7 +120,9 @@ struct LogLikelihood {
 };
 
 // The composed flow: layers applied to a base sample in order (latent → data); their inverses in
-// reverse order take data to the latent space.
+// reverse order take data to the latent space. Layers with parameters or buffers are registered as
+// submodules "layer<i>" (i: the position in the list); layers without any (swaps, the fixed
+// standardisation) have nothing to save and are not.
 struct NormalizingFlowImpl : torch::nn::Module {
   NormalizingFlowImpl(std::vector<FlowLayer> layers, BaseDistribution base);
   LogLikelihood log_likelihood(const torch::Tensor& x);
@@ -120,9 +136,11 @@ struct NormalizingFlowImpl : torch::nn::Module {
 TORCH_MODULE(NormalizingFlow);
 
 // The paper's Real-NVP: n_blocks × (affine coupling, swap), optionally with ActNorm before each
-// coupling, over base (a trainable diagonal Gaussian when null).
+// coupling, over base (a trainable diagonal Gaussian when null), and, when input_standardisation
+// is given, a last Standardise layer.
 NormalizingFlow make_real_nvp(int64_t dim, int64_t n_blocks, int64_t hidden, bool act_norm = false,
-                              double scale_clamp = 5.0, BaseDistribution base = nullptr);
+                              double scale_clamp = 5.0, BaseDistribution base = nullptr,
+                              Standardise input_standardisation = nullptr);
 
 // A concrete layer or base held through its abstract interface (ModuleHolder's forwarding
 // constructor would otherwise try to build the interface itself).

@@ -9,13 +9,16 @@
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <set>
 #include <stdexcept>
 
 #include "common/atomic_file.h"
+#include "common/early_stopping.h"
 #include "common/input_error.h"
 #include "common/json_file.h"
+#include "common/scoped_torch_seed.h"
 #include "geometry/assembly.h"
 #include "graph/encoder/grace_network.h"
 
@@ -114,6 +117,10 @@ void configure_process_for_torch() {
   }
 }
 
+void set_torch_threads(int threads) {
+  if (threads > 0) torch::set_num_threads(threads);
+}
+
 GraceModel::GraceModel() : impl_(std::make_unique<Impl>()) {}
 GraceModel::~GraceModel() = default;
 GraceModel::GraceModel(GraceModel&&) noexcept = default;
@@ -128,8 +135,7 @@ const FeatureNormalisation& GraceModel::normalisation() const { return impl_->no
 GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, const std::vector<GraceTrainingAssembly>& val,
                              const GraceTrainingOptions& options) {
   if (train.empty()) throw common::InputError("train split", "", "no feasible training assemblies");
-  if (options.threads > 0) torch::set_num_threads(options.threads);
-  torch::manual_seed(options.seed);
+  const common::ScopedTorchSeed seeded(options.seed);
   GraceModel model;
   Impl& m = *model.impl_;
   m.config = {options.hidden, options.surface_layers, options.negative_slope, options.edge_messages};
@@ -147,11 +153,11 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
   torch::optim::Adam optimiser(m.encoder->parameters(), torch::optim::AdamOptions(options.learning_rate));
   std::mt19937_64 rng(options.seed);
   std::stringstream best_weights;
-  double best_accuracy = -1.0;
-  int best_epoch = 0, since_best = 0;
   nlohmann::json history = nlohmann::json::array();
-  for (int epoch = 1; epoch <= options.epochs; ++epoch) {
-    const auto start = std::chrono::steady_clock::now();
+  GraceEpochReport report;
+  std::chrono::steady_clock::time_point start;
+  auto train_epoch = [&](int epoch) -> std::optional<double> {
+    start = std::chrono::steady_clock::now();
     std::shuffle(train_states.begin(), train_states.end(), rng);
     m.encoder->train();
     double loss_sum = 0.0;
@@ -177,30 +183,28 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
       ++batches;
     }
     m.encoder->eval();
-    GraceEpochReport report;
+    report = GraceEpochReport{};
     report.epoch = epoch;
     report.train_loss = loss_sum / static_cast<double>(batches);
     report.val_step_accuracy = val_states.empty() ? m.accuracy(train_graphs, train_states) : m.accuracy(val_graphs, val_states);
     if (!std::isfinite(report.train_loss)) throw std::runtime_error("training diverged: non-finite loss at epoch " + std::to_string(epoch));
-    report.best = report.val_step_accuracy > best_accuracy;
-    if (report.best) {
-      best_accuracy = report.val_step_accuracy;
-      best_epoch = epoch;
-      since_best = 0;
+    return report.val_step_accuracy;
+  };
+  auto epoch_done = [&](int, double, bool best) {
+    report.best = best;
+    if (best) {
       best_weights.str("");
       torch::save(m.encoder, best_weights);
-    } else {
-      ++since_best;
     }
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    history.push_back({{"epoch", epoch}, {"train_loss", report.train_loss}, {"val_step_accuracy", report.val_step_accuracy},
+    history.push_back({{"epoch", report.epoch}, {"train_loss", report.train_loss}, {"val_step_accuracy", report.val_step_accuracy},
                        {"seconds", report.seconds}});
     if (options.on_epoch) options.on_epoch(report);
-    if (since_best >= options.patience) break;
-  }
+  };
+  const common::EarlyStoppingResult stopped = common::train_with_early_stopping(options.epochs, options.patience, train_epoch, epoch_done);
   torch::load(m.encoder, best_weights);
   m.encoder->eval();
-  m.training = {{"best_epoch", best_epoch}, {"val_step_accuracy", best_accuracy}, {"seed", options.seed},
+  m.training = {{"best_epoch", stopped.best_epoch}, {"val_step_accuracy", stopped.best_score}, {"seed", options.seed},
                 {"train_assemblies", train.size()}, {"train_states", train_states.size()}, {"val_states", val_states.size()},
                 {"learning_rate", options.learning_rate}, {"batch_size", options.batch_size},
                 {"placed_penalty", options.placed_penalty}, {"history", history}};

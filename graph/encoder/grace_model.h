@@ -50,7 +50,6 @@ struct GraceTrainingOptions {
   double learning_rate = 2e-3;    // Adam
   double placed_penalty = 0.3;    // δ: loss = (1 − δ)·BCE + δ·mean probability of placed parts
   std::uint64_t seed = 1;
-  int threads = 0;                // 0: LibTorch's default
   double threshold = 0.87;        // stored with the model for sequencing
   std::function<void(const GraceEpochReport&)> on_epoch;
 };
@@ -81,6 +80,10 @@ struct SequencingResult {
 // threads would spin against them (half the CPU time in sched_yield): OpenBLAS gets one thread
 // unless OPENBLAS_NUM_THREADS says otherwise.
 void configure_process_for_torch();
+
+// LibTorch's intra-op threads for the whole process (0: leave its default). Trainers never set
+// it: the program does, once (the CLI's --threads).
+void set_torch_threads(int threads);
 
 class GraceModel {
  public:
