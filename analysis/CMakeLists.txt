@@ -9,6 +9,7 @@ feasiflow_library(analysis
     experiment/table1_experiment.cpp
     explanations/counterfactual.cpp
     explanations/diagnosis.cpp
+    explanations/explain_design.cpp
     explanations/gradient_map.cpp
     metrics/evaluation.cpp
     metrics/roc.cpp

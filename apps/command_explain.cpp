@@ -12,15 +12,12 @@
 #include "analysis/discussion/likelihood_ablation.h"
 #include "analysis/discussion/tsne.h"
 #include "analysis/experiment/table1_experiment.h"
-#include "analysis/explanations/counterfactual.h"
-#include "analysis/explanations/diagnosis.h"
-#include "analysis/explanations/gradient_map.h"
+#include "analysis/explanations/explain_design.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "geometry/assembly.h"
-#include "graph/planner/assembly_planner.h"
 
 namespace feasiflow::apps {
 
@@ -32,6 +29,34 @@ geometry::Assembly relocated(geometry::Assembly design, const std::filesystem::p
     part.mesh_ref = std::filesystem::relative(std::filesystem::absolute(part.mesh_file), std::filesystem::absolute(folder)).generic_string();
   }
   return design;
+}
+
+// The explanation on stdout: log q against δ, the parts by blame, the planner's reasons, the
+// counterfactual's moves.
+void print_explanation(const analysis::DesignExplanation& e) {
+  const analysis::GradientMap& map = e.map;
+  std::cout << fmt::format("{}: log q {:.2f} (base {:.2f}, log-det {:.2f}) {} δ {:.2f}: {}\n", e.design, map.score.log_q, map.score.base,
+                           map.score.log_det, map.score.feasible ? "≥" : "<", map.delta, map.score.feasible ? "feasible" : "INFEASIBLE");
+  std::cout << "parts by blame (sensitivity: |Δlog q| per σ of each feature; ∂log q/∂x, ∂y per mm):\n";
+  for (int p : analysis::parts_by_sensitivity(map)) {
+    const auto& a = map.parts[static_cast<std::size_t>(p)];
+    const bool named = e.diagnosis && e.diagnosis->named.count(a.id) > 0;
+    std::cout << fmt::format("  {:<8} {:8.3f}   {:+.4f} {:+.4f}{}\n", a.id, a.sensitivity, a.log_q_per_mm.x(), a.log_q_per_mm.y(),
+                             named ? "   ← named by the planner" : "");
+  }
+  if (!e.reasons.empty()) {
+    std::cout << "planner's reasons (deepest partial sequence):\n";
+    for (const auto& r : e.reasons) {
+      std::cout << fmt::format("  {}: {}{}\n", r.part, graph::to_string(r.constraint),
+                               r.parts.empty() ? "" : fmt::format(" ({})", fmt::join(r.parts, ", ")));
+    }
+  }
+  if (e.counterfactual) {
+    const analysis::Counterfactual& c = *e.counterfactual;
+    std::cout << fmt::format("counterfactual: {} move(s), {:.0f} mm in all, log q {:.2f} → {:.2f}, planner: {}{}\n", c.moves.size(), c.total_mm,
+                             c.log_q_before, c.log_q_after, analysis::planner_status_name(c), c.verified ? " (verified)" : "");
+    for (const auto& m : c.moves) std::cout << fmt::format("  move {} by ({:+.0f}, {:+.0f}) mm\n", m.part, m.translation_mm.x(), m.translation_mm.y());
+  }
 }
 
 }  // namespace
@@ -60,57 +85,22 @@ Command add_explain_command(CLI::App& app) {
   return {sub, [o] {
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
             const geometry::Assembly design = geometry::read_assembly(o->assembly);
-            const graph::RobotConfig robot = o->robot.empty() ? graph::RobotConfig{} : graph::read_robot_config(o->robot);
+            analysis::ExplainOptions options;
+            options.plan = o->plan;
+            options.counterfactual = o->counterfactual ? analysis::CounterfactualSearch::always : analysis::CounterfactualSearch::none;
+            options.search = o->search;
+            if (!o->robot.empty()) options.search.robot = graph::read_robot_config(o->robot);
             geometry::SegmentedMeshCache cache;
-            const analysis::GradientMap map = analysis::gradient_map(model, design, cache);
+            const analysis::DesignExplanation e = analysis::explain_design(model, design, cache, options);
+            print_explanation(e);
             const std::filesystem::path out(o->out);
-            nlohmann::json doc = analysis::to_json(map);
-            doc["assembly"] = design.name;
-
-            std::cout << fmt::format("{}: log q {:.2f} (base {:.2f}, log-det {:.2f}) {} δ {:.2f}: {}\n", design.name, map.score.log_q,
-                                     map.score.base, map.score.log_det, map.score.feasible ? "≥" : "<", map.delta,
-                                     map.score.feasible ? "feasible" : "INFEASIBLE");
-            nlohmann::json reasons;
-            if (o->plan) {
-              graph::AssemblyPlanner planner(robot);
-              const graph::PlanResult plan = planner.plan(geometry::derive_assembly_geometry(design, {}, &cache));
-              doc["planner"] = {{"status", graph::to_string(plan.status)}};
-              reasons = graph::plan_to_json(plan)["reasons"];
-            } else if (design.label) {
-              doc["planner"] = {{"status", design.label->feasible ? "feasible" : "infeasible"}, {"from", "label"}};
-              reasons = design.label->reasons;
-            }
-            const std::vector<analysis::BlockingReason> blocking = analysis::blocking_reasons(reasons);
-            const analysis::Diagnosis diagnosis = analysis::diagnose(map, blocking);
-            std::cout << "parts by blame (sensitivity: |Δlog q| per σ of each feature; ∂log q/∂x, ∂y per mm):\n";
-            for (int p : analysis::parts_by_sensitivity(map)) {
-              const auto& a = map.parts[static_cast<std::size_t>(p)];
-              std::cout << fmt::format("  {:<8} {:8.3f}   {:+.4f} {:+.4f}{}\n", a.id, a.sensitivity, a.log_q_per_mm.x(), a.log_q_per_mm.y(),
-                                       diagnosis.named.count(a.id) ? "   ← named by the planner" : "");
-            }
-            if (!blocking.empty()) {
-              std::cout << "planner's reasons (deepest partial sequence):\n";
-              for (const auto& r : blocking) {
-                std::cout << fmt::format("  {}: {}{}\n", r.part, r.constraint, r.parts.empty() ? "" : fmt::format(" ({})", fmt::join(r.parts, ", ")));
-              }
-              doc["diagnosis"] = {{"most_blamed", diagnosis.most_blamed},
-                                  {"named_by_planner", std::vector<std::string>(diagnosis.named.begin(), diagnosis.named.end())},
-                                  {"agree", diagnosis.agree}};
-            }
-            if (o->counterfactual) {
-              analysis::CounterfactualOptions options = o->search;
-              options.robot = robot;
-              const analysis::Counterfactual c = analysis::search_counterfactual(model, design, cache, options);
-              doc["counterfactual"] = analysis::to_json(c);
-              std::cout << fmt::format("counterfactual: {} move(s), {:.0f} mm in all, log q {:.2f} → {:.2f}, planner: {}{}\n", c.moves.size(),
-                                       c.total_mm, c.log_q_before, c.log_q_after, c.planner_status, c.verified ? " (verified)" : "");
-              for (const auto& m : c.moves) std::cout << fmt::format("  move {} by ({:+.0f}, {:+.0f}) mm\n", m.part, m.translation_mm.x(), m.translation_mm.y());
-              if (!c.moves.empty()) {
-                const std::filesystem::path folder = out / "counterfactual";
-                std::filesystem::create_directories(folder);
-                common::write_file_atomically(folder / "assembly.json", geometry::assembly_to_json(relocated(c.design, folder)).dump(2) + "\n");
-                doc["counterfactual"]["assembly"] = "counterfactual/assembly.json";
-              }
+            nlohmann::json doc = analysis::to_json(e);
+            if (e.counterfactual && !e.counterfactual->moves.empty()) {
+              const std::filesystem::path folder = out / "counterfactual";
+              std::filesystem::create_directories(folder);
+              common::write_file_atomically(folder / "assembly.json",
+                                            geometry::assembly_to_json(relocated(e.counterfactual->design, folder)).dump(2) + "\n");
+              doc["counterfactual"]["assembly"] = "counterfactual/assembly.json";
             }
             std::filesystem::create_directories(out);
             common::write_file_atomically(out / "gradient_map.json", doc.dump(2) + "\n");

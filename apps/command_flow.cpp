@@ -82,7 +82,7 @@ Command add_train_flow_command(CLI::App& app) {
             const std::vector<bool> val_labels = analysis::feasible_labels(val);
             spdlog::info("training flows ({} base) on {} {} embeddings, validating on {}", o->base, train.size(),
                          graph::to_string(encoder.embedding()), val.size());
-            o->config.base = o->base;
+            o->config.base = flow::flow_base_from_string(o->base);
             log_flow_epochs(o->training);
             analysis::FeasibilityModel model = analysis::train_feasibility_model(
                 std::move(encoder), train_embeddings, val_embeddings, val_labels, o->config, o->layers, o->training,

@@ -30,7 +30,7 @@ void print_text(const std::string& name, const graph::PlanResult& r) {
     std::cout << ", " << r.sequences.size() << (r.sequences_truncated ? "+" : "") << " sequences\n";
     for (std::size_t s = 0; s < r.steps.size() && s < 10; ++s) {
       std::vector<std::string> steps;
-      for (const auto& step : r.steps[s]) steps.push_back(step.part + " (" + step.approach + ")");
+      for (const auto& step : r.steps[s]) steps.push_back(step.part + " (" + graph::to_string(step.approach) + ")");
       std::cout << "  " << joined(steps, " → ") << "\n";
     }
     if (r.steps.size() > 10) std::cout << "  … " << r.steps.size() - 10 << " more (--json lists all)\n";
@@ -40,7 +40,7 @@ void print_text(const std::string& name, const graph::PlanResult& r) {
   for (std::size_t d = 0; d < r.deepest_partial.size(); ++d) {
     std::cout << "  stuck after " << joined(r.deepest_partial[d], " → ") << ":\n";
     for (const auto& b : r.reasons[d]) {
-      std::cout << "    " << b.part << ": " << b.constraint << (b.parts.empty() ? "" : " (" + joined(b.parts, ", ") + ")") << "\n";
+      std::cout << "    " << b.part << ": " << graph::to_string(b.constraint) << (b.parts.empty() ? "" : " (" + joined(b.parts, ", ") + ")") << "\n";
     }
   }
 }

@@ -6,9 +6,11 @@
 #include <memory>
 
 #include "analysis/experiment/table1_experiment.h"
+#include "analysis/explanations/explain_design.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "common/input_error.h"
+#include "graph/planner/robot_config.h"
 #include "reports/report.h"
 
 namespace feasiflow::apps {
@@ -48,18 +50,29 @@ Command add_report_command(CLI::App& app) {
                 analysis::DatasetSplits splits{load_split(o->data, "train", true), load_split(o->data, "val", false), chosen};
                 evaluation = analysis::evaluate_classifiers({&model}, splits);
               }
-              for (auto& a : chosen) designs.push_back({a.row.id, std::move(a.assembly)});
+              for (auto& a : chosen) designs.push_back({a.row.id, std::move(a.assembly), {}});
             } else {
               for (const auto& path : o->assemblies) {
                 geometry::Assembly a = geometry::read_assembly(path);
-                designs.push_back({a.name, std::move(a)});
+                designs.push_back({a.name, std::move(a), {}});
               }
             }
-            reports::ReportOptions options;
-            options.counterfactuals = !o->no_counterfactuals;
-            if (!o->robot.empty()) options.robot = graph::read_robot_config(o->robot);
+            // The explanations first (the report presents them): the labels' reasons, and a
+            // counterfactual for each design the flow scores infeasible.
+            analysis::ExplainOptions explain;
+            explain.counterfactual = o->no_counterfactuals ? analysis::CounterfactualSearch::none
+                                                           : analysis::CounterfactualSearch::if_predicted_infeasible;
+            if (!o->robot.empty()) explain.search.robot = graph::read_robot_config(o->robot);
+            {
+              geometry::SegmentedMeshCache cache;
+              Progress progress("explaining", designs.size());
+              for (auto& d : designs) {
+                d.explanation = analysis::explain_design(model, d.assembly, cache, explain);
+                progress.step();
+              }
+            }
             std::unique_ptr<Progress> progress;
-            const reports::ReportSummary s = reports::write_report(model, designs, evaluation, options, o->out, [&](std::size_t, std::size_t total) {
+            const reports::ReportSummary s = reports::write_report(model, designs, evaluation, {}, o->out, [&](std::size_t, std::size_t total) {
               if (!progress) progress = std::make_unique<Progress>("reporting", total);
               progress->step();
             });

@@ -44,7 +44,7 @@ Eigen::VectorXd to_vector(const torch::Tensor& t) {
 
 nlohmann::json config_to_json(const FlowConfig& c) {
   return {{"dim", c.dim},           {"blocks", c.blocks},           {"hidden", c.hidden},
-          {"base", c.base},         {"act_norm", c.act_norm},       {"scale_clamp", c.scale_clamp},
+          {"base", to_string(c.base)},         {"act_norm", c.act_norm},       {"scale_clamp", c.scale_clamp},
           {"truncation", c.truncation}, {"momentum", c.momentum},   {"standardise_input", c.standardise_input}};
 }
 
@@ -53,7 +53,7 @@ FlowConfig config_from_json(const nlohmann::json& j) {
   c.dim = j.at("dim").get<int>();
   c.blocks = j.at("blocks").get<int>();
   c.hidden = j.at("hidden").get<int>();
-  c.base = j.at("base").get<std::string>();
+  c.base = flow_base_from_string(j.at("base").get<std::string>());
   c.act_norm = j.at("act_norm").get<bool>();
   c.scale_clamp = j.at("scale_clamp").get<double>();
   c.truncation = j.at("truncation").get<int>();
@@ -67,13 +67,12 @@ void check_config(const FlowConfig& c) {
   if (c.dim < 2) throw std::invalid_argument("flow: dim must be at least 2");
   if (c.blocks < 1) throw std::invalid_argument("flow: blocks must be at least 1");
   if (c.hidden < 1) throw std::invalid_argument("flow: hidden must be at least 1");
-  if (c.base != "gaussian" && c.base != "resampled") throw std::invalid_argument("flow: base must be gaussian or resampled");
 }
 
 // The flow of config c; with c.standardise_input its last layer standardises by mean and std
 // (rows [d]).
 NormalizingFlow build(const FlowConfig& c, const Eigen::RowVectorXd& mean, const Eigen::RowVectorXd& std) {
-  BaseDistribution base = c.base == "resampled" ? as<BaseDistribution>(ResampledGaussian(c.dim, c.truncation, c.momentum))
+  BaseDistribution base = c.base == FlowBase::resampled ? as<BaseDistribution>(ResampledGaussian(c.dim, c.truncation, c.momentum))
                                                 : as<BaseDistribution>(DiagonalGaussian(c.dim));
   Standardise standardise{nullptr};
   if (c.standardise_input) standardise = Standardise(to_tensor(mean).reshape({c.dim}), to_tensor(std).reshape({c.dim}));
@@ -111,6 +110,14 @@ void check_input(const Eigen::MatrixXd& x, int dim, const char* what) {
 }
 
 }  // namespace
+
+std::string to_string(FlowBase base) { return base == FlowBase::resampled ? "resampled" : "gaussian"; }
+
+FlowBase flow_base_from_string(const std::string& name) {
+  if (name == "gaussian") return FlowBase::gaussian;
+  if (name == "resampled") return FlowBase::resampled;
+  throw std::invalid_argument("flow: base must be gaussian or resampled");
+}
 
 struct FlowModel::Impl {
   FlowConfig config;

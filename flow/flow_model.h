@@ -17,11 +17,18 @@
 
 namespace feasiflow::flow {
 
+// The base distribution: a trainable diagonal Gaussian, or the resampled Gaussian of Stimper et
+// al. (2022).
+enum class FlowBase { gaussian, resampled };
+std::string to_string(FlowBase base);  // "gaussian", "resampled"
+// Throws std::invalid_argument for any other name.
+FlowBase flow_base_from_string(const std::string& name);
+
 struct FlowConfig {
   int dim = 94;
   int blocks = 109;              // coupling blocks, each followed by a swap
   int hidden = 94;               // coupling MLP: d/2 → hidden → hidden → d
-  std::string base = "gaussian"; // "gaussian" (trainable diagonal) or "resampled" (Stimper et al.)
+  FlowBase base = FlowBase::gaussian;
   bool act_norm = false;         // ActNorm before each coupling
   double scale_clamp = 5.0;      // soft clamp of the log-scales (see AffineCoupling)
   // A fixed affine map in front of the couplings, x ↦ (x − mean) / std with the training set's

@@ -4,14 +4,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
+#include <utility>
 
 #include "analysis/discussion/cosine_similarity.h"
 #include "analysis/discussion/tsne.h"
 #include "analysis/experiment/table1_experiment.h"
-#include "analysis/explanations/counterfactual.h"
-#include "analysis/explanations/diagnosis.h"
-#include "analysis/explanations/gradient_map.h"
 #include "analysis/metrics/roc.h"
 #include "common/atomic_file.h"
 #include "geometry/assembly_geometry.h"
@@ -81,6 +80,197 @@ window.addEventListener('load', function () {
 });
 </script>)";
 
+// Scores, embeddings and latents of all designs at once, and their classes.
+struct ScoredDesigns {
+  std::vector<geometry::AssemblyGeometry> geometries;
+  Eigen::MatrixXd embeddings;
+  flow::FlowScores flow_scores;
+  std::vector<analysis::FeasibilityScore> scores;
+  std::vector<bool> labelled, feasible;
+  bool both_classes = false;  // labelled designs of both classes
+};
+
+ScoredDesigns score_designs(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs,
+                            geometry::SegmentedMeshCache& cache) {
+  ScoredDesigns s;
+  std::vector<graph::GraceGraph> graphs;
+  std::vector<std::string> ids;
+  for (const auto& d : designs) {
+    s.geometries.push_back(geometry::derive_assembly_geometry(d.assembly, {}, &cache));
+    graphs.push_back(graph::make_grace_graph(graph::build_assembly_graph(s.geometries.back())));
+    ids.push_back(d.id);
+  }
+  s.embeddings = model.embed(graphs);
+  s.flow_scores = model.flow.score(s.embeddings);
+  s.scores = model.verdicts(s.flow_scores, ids);
+  bool seen[2] = {false, false};
+  for (const auto& d : designs) {
+    s.labelled.push_back(d.assembly.label.has_value());
+    s.feasible.push_back(d.assembly.label && d.assembly.label->feasible);
+    if (s.labelled.back()) seen[s.feasible.back() ? 1 : 0] = true;
+  }
+  s.both_classes = seen[0] && seen[1];
+  return s;
+}
+
+// Labels without a data set to fit baselines on: the flow's own row of the table and its ROC.
+analysis::Evaluation own_evaluation(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& s) {
+  analysis::Evaluation own;
+  analysis::ClassifierScores nf{analysis::classifier_name(model), analysis::classifier_column(model), {}, model.delta, {}};
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    if (!s.labelled[i]) continue;
+    own.rows.push_back({designs[i].id, static_cast<int>(designs[i].assembly.parts.size()), s.feasible[i]});
+    nf.scores.push_back(s.scores[i].log_q);
+  }
+  own.classifiers.push_back(nf);
+  return own;
+}
+
+// A design's section of the page and its summary.json entry; writes its PNGs.
+std::pair<std::string, nlohmann::json> design_section(const analysis::FeasibilityModel& model, const ReportDesign& d, const ScoredDesigns& scored,
+                                                      std::size_t i, geometry::SegmentedMeshCache& cache, const std::filesystem::path& folder) {
+  const analysis::FeasibilityScore& s = scored.scores[i];
+  const analysis::DesignExplanation& e = d.explanation;
+  const std::string stem = "designs/" + d.id;
+  const geometry::AssemblyGeometry& geometry = scored.geometries[i];
+  RenderOptions view;
+  const Image three_quarter = render_assembly(geometry, view);
+  view.view = RenderOptions::View::top;
+  const Image top = render_assembly(geometry, view);
+  write_png(side_by_side({three_quarter, top}), folder / (stem + ".png"));
+
+  std::vector<double> sensitivity;
+  for (const auto& p : e.map.parts) sensitivity.push_back(p.sensitivity);
+  RenderOptions gradient_view;
+  gradient_view.part_colours = colours_for_values(sensitivity);
+  gradient_view.highlight_contacts = false;
+  for (const auto& p : e.map.parts) {
+    // The move that raises log q most by 20 mm, drawn where it is worth at least 0.05 nats.
+    const Eigen::Vector2d g = p.log_q_per_mm;
+    if (g.norm() * 20.0 >= 0.05) gradient_view.arrows.push_back({p.part, g.normalized() * 40.0});
+  }
+  write_png(side_by_side({render_assembly(geometry, gradient_view), colour_bar(sensitivity, "sensitivity", gradient_view.height)}),
+            folder / (stem + "-gradient.png"));
+
+  nlohmann::json entry = {{"id", d.id}, {"n_parts", d.assembly.parts.size()}, {"log_q", s.log_q}, {"base", s.base},
+                          {"log_det", s.log_det}, {"delta", model.delta}, {"predicted_feasible", s.feasible},
+                          {"explanation", analysis::to_json(e)}, {"images", {stem + ".png", stem + "-gradient.png"}}};
+  if (scored.labelled[i]) entry["label_feasible"] = scored.feasible[i];
+  std::string reasons_html;
+  if (e.diagnosis) {
+    reasons_html = "<p>Planner's reasons (deepest partial sequence):</p><ul>";
+    for (const auto& r : e.reasons) {
+      reasons_html += fmt::format("<li><code>{}</code>: {}{}</li>", escape(r.part), escape(graph::to_string(r.constraint)),
+                                  r.parts.empty() ? "" : " (" + escape(fmt::format("{}", fmt::join(r.parts, ", "))) + ")");
+    }
+    reasons_html += fmt::format("</ul><p>Most blamed by the gradient map: <code>{}</code> ({}).</p>", escape(e.diagnosis->most_blamed),
+                                e.diagnosis->agree ? "named by the planner" : "not named by the planner");
+  }
+  std::string counterfactual_html;
+  if (e.counterfactual) {
+    const analysis::Counterfactual& c = *e.counterfactual;
+    if (!c.moves.empty()) {
+      const geometry::AssemblyGeometry after = geometry::derive_assembly_geometry(c.design, {}, &cache);
+      RenderOptions before_view;
+      before_view.view = RenderOptions::View::top;
+      std::map<std::string, Eigen::Vector2d> total;
+      for (const auto& m : c.moves) total[m.part] += m.translation_mm;
+      for (const auto& [part, t] : total) {
+        for (std::size_t p = 0; p < d.assembly.parts.size(); ++p) {
+          if (d.assembly.parts[p].id == part) before_view.arrows.push_back({static_cast<int>(p), t});
+        }
+      }
+      RenderOptions after_view;
+      after_view.view = RenderOptions::View::top;
+      write_png(side_by_side({render_assembly(geometry, before_view), render_assembly(after, after_view)}),
+                folder / (stem + "-counterfactual.png"));
+      entry["images"].push_back(stem + "-counterfactual.png");
+    }
+    std::string moves;
+    for (const auto& m : c.moves) moves += fmt::format("<code>{}</code> by ({:+.0f}, {:+.0f}) mm; ", escape(m.part), m.translation_mm.x(), m.translation_mm.y());
+    if (c.verified && c.moves.empty()) {
+      counterfactual_html = "<p>Counterfactual: none needed — the planner can assemble the design as it is (the flow's verdict is a false alarm).</p>";
+    } else {
+      counterfactual_html = fmt::format(
+          "<p>Counterfactual: {} move(s), {:.0f} mm in all: {} log q {:.2f} → {:.2f}; planner: <b>{}</b>{}.</p>{}", c.moves.size(),
+          c.total_mm, moves, c.log_q_before, c.log_q_after, escape(analysis::planner_status_name(c)), c.verified ? " (verified)" : "",
+          c.moves.empty() ? "" : img(stem + "-counterfactual.png", d.id + " before and after (top view)"));
+    }
+  }
+  const std::string html = fmt::format(
+      "<h2 id=\"{0}\">{0}</h2><p>log q = {1:.2f} (base {2:.2f}, log-det {3:.2f}) {4} δ = {5:.2f}: <span class=\"{6}\">{7}</span>{8}</p>"
+      "<div class=\"grid\">{9}{10}</div>{11}{12}",
+      escape(d.id), s.log_q, s.base, s.log_det, s.feasible ? "≥" : "<", model.delta, s.feasible ? "feasible" : "infeasible",
+      s.feasible ? "predicted feasible" : "predicted infeasible",
+      scored.labelled[i] ? fmt::format(" — planner label: {}", scored.feasible[i] ? "feasible" : "infeasible") : "",
+      img(stem + ".png", d.id + " three-quarter and top view"), img(stem + "-gradient.png", d.id + " gradient map"), reasons_html,
+      counterfactual_html);
+  return {html, entry};
+}
+
+// The summary figures (histograms of log q and its terms, ROC, t-SNE and similarity maps of input
+// and latent space) as PNGs, and their <img> tags.
+std::string summary_figures(const analysis::FeasibilityModel& model, const ScoredDesigns& s, const std::optional<analysis::Evaluation>& evaluation,
+                            const ReportOptions& options, const std::filesystem::path& folder) {
+  const std::size_t n = s.scores.size();
+  std::string figures;
+  // Labelled designs split by class, or all designs as one group.
+  auto by_class = [&](const std::function<void(Series&, std::size_t)>& add) {
+    if (!s.both_classes) {
+      Series all{"designs", {}, {}, kFeasibleColour};
+      for (std::size_t i = 0; i < n; ++i) add(all, i);
+      return std::vector<Series>{all};
+    }
+    Series f{"feasible", {}, {}, kFeasibleColour}, inf{"infeasible", {}, {}, kInfeasibleColour};
+    for (std::size_t i = 0; i < n; ++i) {
+      if (s.labelled[i]) add(s.feasible[i] ? f : inf, i);
+    }
+    return std::vector<Series>{f, inf};
+  };
+  auto terms = [&](const Eigen::VectorXd& v, const std::string& name, const std::string& file, std::optional<double> marker) {
+    const auto series = by_class([&](Series& g, std::size_t i) { g.values.push_back(v(static_cast<Eigen::Index>(i))); });
+    write_png(histogram_plot(series, {s.both_classes ? name + " by class" : name, name, "density"}, 30, marker, marker ? "δ" : ""), folder / file);
+    figures += img(file, name + " histogram");
+  };
+  terms(s.flow_scores.log_q, "log q", "log_q.png", model.delta);
+  terms(s.flow_scores.base, "base term log p(z)", "base.png", std::nullopt);
+  terms(s.flow_scores.log_det, "log-det term", "log_det.png", std::nullopt);
+
+  if (evaluation) {
+    std::vector<bool> positive;
+    for (const auto& r : evaluation->rows) positive.push_back(r.feasible);
+    std::vector<Series> curves;
+    int colour = 0;
+    for (const auto& classifier : evaluation->classifiers) {
+      const auto curve = analysis::roc_curve(classifier.scores, positive);
+      Series c{fmt::format("{} ({:.3f})", classifier.column, analysis::auroc(classifier.scores, positive)), {}, {}, colour++};
+      for (const auto& p : curve) c.x.push_back(p.false_positive_rate), c.values.push_back(p.true_positive_rate);
+      curves.push_back(c);
+    }
+    write_png(roc_plot(curves, {"ROC (legend: AUROC)", "false positive rate", "true positive rate"}), folder / "roc.png");
+    figures += img("roc.png", "ROC curves");
+  }
+  if (n >= 8) {
+    analysis::TsneOptions t;
+    t.iterations = options.tsne_iterations;
+    for (const auto& [space, x] : {std::pair<std::string, const Eigen::MatrixXd*>{"input", &s.embeddings}, {"latent", &s.flow_scores.latent}}) {
+      const Eigen::MatrixXd map2d = analysis::tsne(*x, t);
+      const auto groups = by_class([&](Series& g, std::size_t i) {
+        g.x.push_back(map2d(static_cast<Eigen::Index>(i), 0));
+        g.values.push_back(map2d(static_cast<Eigen::Index>(i), 1));
+      });
+      write_png(scatter_plot(groups, {"t-SNE of the " + space + " space", "t-SNE 1", "t-SNE 2"}), folder / ("tsne_" + space + ".png"));
+      figures += img("tsne_" + space + ".png", "t-SNE " + space);
+      const analysis::SimilarityMatrix sim = analysis::cosine_similarity(*x, s.feasible);
+      write_png(heatmap_plot(sim.matrix, {fmt::format("cosine similarity, {} space (feasible first)", space), "samples", "cosine similarity"}, -1.0, 1.0,
+                             s.both_classes ? std::optional<int>(static_cast<int>(sim.n_feasible)) : std::nullopt),
+                folder / ("similarity_" + space + ".png"));
+      figures += img("similarity_" + space + ".png", "similarity " + space);
+    }
+  }
+  return figures;
+}
+
 }  // namespace
 
 ReportSummary write_report(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs,
@@ -90,199 +280,22 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
   if (designs.empty()) throw std::invalid_argument("report: no designs");
   std::filesystem::create_directories(folder / "designs");
   geometry::SegmentedMeshCache cache;
-
-  // Scores, embeddings and latents of all designs at once.
-  std::vector<geometry::AssemblyGeometry> geometries;
-  std::vector<graph::GraceGraph> graphs;
-  std::vector<std::string> ids;
-  for (const auto& d : designs) {
-    geometries.push_back(geometry::derive_assembly_geometry(d.assembly, {}, &cache));
-    graphs.push_back(graph::make_grace_graph(graph::build_assembly_graph(geometries.back())));
-    ids.push_back(d.id);
-  }
-  const Eigen::MatrixXd embeddings = model.embed(graphs);
-  const flow::FlowScores flow_scores = model.flow.score(embeddings);
-  const std::vector<analysis::FeasibilityScore> scores = model.verdicts(flow_scores, ids);
-  std::vector<bool> labelled(designs.size()), feasible(designs.size());
-  bool both_classes[2] = {false, false};
-  for (std::size_t i = 0; i < designs.size(); ++i) {
-    labelled[i] = designs[i].assembly.label.has_value();
-    feasible[i] = labelled[i] && designs[i].assembly.label->feasible;
-    if (labelled[i]) both_classes[feasible[i] ? 1 : 0] = true;
-  }
-  const bool classes = both_classes[0] && both_classes[1];
-  if (!evaluation && classes) {
-    // Labels without a data set to fit baselines on: the flow's own row of the table and its ROC.
-    analysis::Evaluation own;
-    analysis::ClassifierScores nf{analysis::classifier_name(model), analysis::classifier_column(model), {}, model.delta, {}};
-    for (std::size_t i = 0; i < designs.size(); ++i) {
-      if (!labelled[i]) continue;
-      own.rows.push_back({designs[i].id, static_cast<int>(designs[i].assembly.parts.size()), feasible[i]});
-      nf.scores.push_back(scores[i].log_q);
-    }
-    own.classifiers.push_back(nf);
-    evaluation = own;
-  }
+  const ScoredDesigns scored = score_designs(model, designs, cache);
+  if (!evaluation && scored.both_classes) evaluation = own_evaluation(model, designs, scored);
 
   nlohmann::json summary_designs = nlohmann::json::array();
   std::string sections;
   ReportSummary summary;
   summary.designs = designs.size();
   for (std::size_t i = 0; i < designs.size(); ++i) {
-    const ReportDesign& d = designs[i];
-    const analysis::FeasibilityScore& s = scores[i];
-    (s.feasible ? summary.predicted_feasible : summary.predicted_infeasible)++;
-    const std::string stem = "designs/" + d.id;
-    const geometry::AssemblyGeometry& geometry = geometries[i];
-    RenderOptions view;
-    const Image three_quarter = render_assembly(geometry, view);
-    view.view = RenderOptions::View::top;
-    const Image top = render_assembly(geometry, view);
-    write_png(side_by_side({three_quarter, top}), folder / (stem + ".png"));
-
-    const analysis::GradientMap map = analysis::gradient_map(model, d.assembly, cache);
-    std::vector<double> sensitivity;
-    for (const auto& p : map.parts) sensitivity.push_back(p.sensitivity);
-    RenderOptions gradient_view;
-    gradient_view.part_colours = colours_for_values(sensitivity);
-    gradient_view.highlight_contacts = false;
-    for (const auto& p : map.parts) {
-      // The move that raises log q most by 20 mm, drawn where it is worth at least 0.05 nats.
-      const Eigen::Vector2d g = p.log_q_per_mm;
-      if (g.norm() * 20.0 >= 0.05) gradient_view.arrows.push_back({p.part, g.normalized() * 40.0});
-    }
-    write_png(side_by_side({render_assembly(geometry, gradient_view), colour_bar(sensitivity, "sensitivity", gradient_view.height)}),
-              folder / (stem + "-gradient.png"));
-
-    nlohmann::json entry = {{"id", d.id}, {"n_parts", d.assembly.parts.size()}, {"log_q", s.log_q}, {"base", s.base},
-                            {"log_det", s.log_det}, {"delta", model.delta}, {"predicted_feasible", s.feasible},
-                            {"gradient_map", analysis::to_json(map)}, {"images", {stem + ".png", stem + "-gradient.png"}}};
-    if (labelled[i]) entry["label_feasible"] = feasible[i];
-    const auto reasons = labelled[i] ? analysis::blocking_reasons(d.assembly.label->reasons) : std::vector<analysis::BlockingReason>{};
-    std::string reasons_html;
-    if (!reasons.empty()) {
-      const analysis::Diagnosis diagnosis = analysis::diagnose(map, reasons);
-      entry["diagnosis"] = {{"most_blamed", diagnosis.most_blamed}, {"agree", diagnosis.agree}};
-      reasons_html = "<p>Planner's reasons (deepest partial sequence):</p><ul>";
-      for (const auto& r : reasons) {
-        reasons_html += fmt::format("<li><code>{}</code>: {}{}</li>", escape(r.part), escape(r.constraint),
-                                    r.parts.empty() ? "" : " (" + escape(fmt::format("{}", fmt::join(r.parts, ", "))) + ")");
-      }
-      reasons_html += fmt::format("</ul><p>Most blamed by the gradient map: <code>{}</code> ({}).</p>", escape(diagnosis.most_blamed),
-                                  diagnosis.agree ? "named by the planner" : "not named by the planner");
-    }
-    std::string counterfactual_html;
-    if (options.counterfactuals && !s.feasible) {
-      analysis::CounterfactualOptions co;
-      co.robot = options.robot;
-      const analysis::Counterfactual c = analysis::search_counterfactual(model, d.assembly, cache, co);
-      entry["counterfactual"] = analysis::to_json(c);
-      if (!c.moves.empty()) {
-        const geometry::AssemblyGeometry after = geometry::derive_assembly_geometry(c.design, {}, &cache);
-        RenderOptions before_view;
-        before_view.view = RenderOptions::View::top;
-        std::map<std::string, Eigen::Vector2d> total;
-        for (const auto& m : c.moves) total[m.part] += m.translation_mm;
-        for (const auto& [part, t] : total) {
-          for (std::size_t p = 0; p < d.assembly.parts.size(); ++p) {
-            if (d.assembly.parts[p].id == part) before_view.arrows.push_back({static_cast<int>(p), t});
-          }
-        }
-        RenderOptions after_view;
-        after_view.view = RenderOptions::View::top;
-        write_png(side_by_side({render_assembly(geometry, before_view), render_assembly(after, after_view)}),
-                  folder / (stem + "-counterfactual.png"));
-        entry["images"].push_back(stem + "-counterfactual.png");
-      }
-      std::string moves;
-      for (const auto& m : c.moves) moves += fmt::format("<code>{}</code> by ({:+.0f}, {:+.0f}) mm; ", escape(m.part), m.translation_mm.x(), m.translation_mm.y());
-      if (c.verified && c.moves.empty()) {
-        counterfactual_html = "<p>Counterfactual: none needed — the planner can assemble the design as it is (the flow's verdict is a false alarm).</p>";
-      } else {
-        counterfactual_html = fmt::format(
-            "<p>Counterfactual: {} move(s), {:.0f} mm in all: {} log q {:.2f} → {:.2f}; planner: <b>{}</b>{}.</p>{}", c.moves.size(),
-            c.total_mm, moves, c.log_q_before, c.log_q_after, escape(c.planner_status), c.verified ? " (verified)" : "",
-            c.moves.empty() ? "" : img(stem + "-counterfactual.png", d.id + " before and after (top view)"));
-      }
-    }
-    summary_designs.push_back(entry);
-    sections += fmt::format(
-        "<h2 id=\"{0}\">{0}</h2><p>log q = {1:.2f} (base {2:.2f}, log-det {3:.2f}) {4} δ = {5:.2f}: <span class=\"{6}\">{7}</span>{8}</p>"
-        "<div class=\"grid\">{9}{10}</div>{11}{12}",
-        escape(d.id), s.log_q, s.base, s.log_det, s.feasible ? "≥" : "<", model.delta, s.feasible ? "feasible" : "infeasible",
-        s.feasible ? "predicted feasible" : "predicted infeasible",
-        labelled[i] ? fmt::format(" — planner label: {}", feasible[i] ? "feasible" : "infeasible") : "",
-        img(stem + ".png", d.id + " three-quarter and top view"), img(stem + "-gradient.png", d.id + " gradient map"), reasons_html,
-        counterfactual_html);
+    (scored.scores[i].feasible ? summary.predicted_feasible : summary.predicted_infeasible)++;
+    auto [html, entry] = design_section(model, designs[i], scored, i, cache, folder);
+    sections += html;
+    summary_designs.push_back(std::move(entry));
     if (progress) progress(i + 1, designs.size());
   }
-
-  // Summary figures.
-  std::string figures;
-  auto terms = [&](const Eigen::VectorXd& v, const std::string& name, const std::string& file, std::optional<double> marker) {
-    std::vector<Series> series;
-    if (classes) {
-      Series f{"feasible", {}, {}, kFeasibleColour}, n{"infeasible", {}, {}, kInfeasibleColour};
-      for (std::size_t i = 0; i < designs.size(); ++i) {
-        if (labelled[i]) (feasible[i] ? f : n).values.push_back(v(static_cast<Eigen::Index>(i)));
-      }
-      series = {f, n};
-    } else {
-      series = {{"designs", std::vector<double>(v.data(), v.data() + v.size()), {}, kFeasibleColour}};
-    }
-    write_png(histogram_plot(series, {classes ? name + " by class" : name, name, "density"}, 30, marker, marker ? "δ" : ""), folder / file);
-    figures += img(file, name + " histogram");
-  };
-  terms(flow_scores.log_q, "log q", "log_q.png", model.delta);
-  terms(flow_scores.base, "base term log p(z)", "base.png", std::nullopt);
-  terms(flow_scores.log_det, "log-det term", "log_det.png", std::nullopt);
-
-  std::string table;
-  if (evaluation) {
-    const nlohmann::json metrics = analysis::evaluation_metrics(*evaluation);
-    table = table_html(metrics);
-    std::vector<bool> positive;
-    for (const auto& r : evaluation->rows) positive.push_back(r.feasible);
-    std::vector<Series> curves;
-    int colour = 0;
-    for (std::size_t c = 0; c < evaluation->classifiers.size(); ++c) {
-      const auto curve = analysis::roc_curve(evaluation->classifiers[c].scores, positive);
-      Series s{fmt::format("{} ({:.3f})", evaluation->classifiers[c].column, analysis::auroc(evaluation->classifiers[c].scores, positive)), {}, {}, colour++};
-      for (const auto& p : curve) s.x.push_back(p.false_positive_rate), s.values.push_back(p.true_positive_rate);
-      curves.push_back(s);
-    }
-    write_png(roc_plot(curves, {"ROC (legend: AUROC)", "false positive rate", "true positive rate"}), folder / "roc.png");
-    figures += img("roc.png", "ROC curves");
-  }
-  if (designs.size() >= 8) {
-    analysis::TsneOptions t;
-    t.iterations = options.tsne_iterations;
-    for (const auto& [space, x] : {std::pair<std::string, const Eigen::MatrixXd*>{"input", &embeddings}, {"latent", &flow_scores.latent}}) {
-      const Eigen::MatrixXd map2d = analysis::tsne(*x, t);
-      std::vector<Series> groups;
-      if (classes) {
-        Series f{"feasible", {}, {}, kFeasibleColour}, n{"infeasible", {}, {}, kInfeasibleColour};
-        for (std::size_t i = 0; i < designs.size(); ++i) {
-          if (!labelled[i]) continue;
-          Series& g = feasible[i] ? f : n;
-          g.x.push_back(map2d(static_cast<Eigen::Index>(i), 0));
-          g.values.push_back(map2d(static_cast<Eigen::Index>(i), 1));
-        }
-        groups = {f, n};
-      } else {
-        Series all{"designs", {}, {}, kFeasibleColour};
-        for (Eigen::Index i = 0; i < map2d.rows(); ++i) all.x.push_back(map2d(i, 0)), all.values.push_back(map2d(i, 1));
-        groups = {all};
-      }
-      write_png(scatter_plot(groups, {"t-SNE of the " + space + " space", "t-SNE 1", "t-SNE 2"}), folder / ("tsne_" + space + ".png"));
-      figures += img("tsne_" + space + ".png", "t-SNE " + space);
-      const analysis::SimilarityMatrix sim = analysis::cosine_similarity(*x, feasible);
-      write_png(heatmap_plot(sim.matrix, {fmt::format("cosine similarity, {} space (feasible first)", space), "samples", "cosine similarity"}, -1.0, 1.0,
-                             classes ? std::optional<int>(static_cast<int>(sim.n_feasible)) : std::nullopt),
-                folder / ("similarity_" + space + ".png"));
-      figures += img("similarity_" + space + ".png", "similarity " + space);
-    }
-  }
+  const std::string figures = summary_figures(model, scored, evaluation, options, folder);
+  const std::string table = evaluation ? table_html(analysis::evaluation_metrics(*evaluation)) : "";
 
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.seconds_per_design = summary.seconds / static_cast<double>(designs.size());
@@ -293,12 +306,12 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
       kStyle, designs.size(), summary.predicted_feasible, summary.predicted_infeasible, model.delta, table, figures, sections, kImageCheck);
   common::write_file_atomically(folder / "index.html", html);
   common::write_file_atomically(folder / "summary.json",
-                                  nlohmann::json{{"designs", summary_designs}, {"delta", model.delta},
-                                                 {"predicted_feasible", summary.predicted_feasible},
-                                                 {"predicted_infeasible", summary.predicted_infeasible},
-                                                 {"evaluation", evaluation ? analysis::evaluation_metrics(*evaluation) : nlohmann::json()},
-                                                 {"seconds", summary.seconds}, {"seconds_per_design", summary.seconds_per_design}}
-                                      .dump(2) + "\n");
+                                nlohmann::json{{"designs", summary_designs}, {"delta", model.delta},
+                                               {"predicted_feasible", summary.predicted_feasible},
+                                               {"predicted_infeasible", summary.predicted_infeasible},
+                                               {"evaluation", evaluation ? analysis::evaluation_metrics(*evaluation) : nlohmann::json()},
+                                               {"seconds", summary.seconds}, {"seconds_per_design", summary.seconds_per_design}}
+                                    .dump(2) + "\n");
   return summary;
 }
 

@@ -1,6 +1,8 @@
-// The batch report: for a set of designs scored by a feasibility model, index.html (summary, then
-// one section per design), summary.json and the PNGs it links, all in one folder, self-contained
-// (relative links, no external resources, readable without a server).
+// The batch report: for a set of designs scored by a feasibility model and explained by
+// analysis::explain_design, index.html (summary, then one section per design), summary.json and
+// the PNGs it links, all in one folder, self-contained (relative links, no external resources,
+// readable without a server). The report presents; the explanations (gradient maps, searches for
+// counterfactuals) are computed before it.
 #pragma once
 
 #include <filesystem>
@@ -9,21 +11,20 @@
 #include <string>
 #include <vector>
 
+#include "analysis/explanations/explain_design.h"
 #include "analysis/metrics/evaluation.h"
 #include "analysis/model/feasibility_model.h"
 #include "geometry/assembly.h"
-#include "graph/planner/robot_config.h"
 
 namespace feasiflow::reports {
 
 struct ReportDesign {
   std::string id;
-  geometry::Assembly assembly;  // its label, when present, gives the class and the planner's reasons
+  geometry::Assembly assembly;              // its label, when present, gives the class
+  analysis::DesignExplanation explanation;  // of assembly, by analysis::explain_design
 };
 
 struct ReportOptions {
-  bool counterfactuals = true;  // search one for each design the flow scores infeasible
-  graph::RobotConfig robot;
   int tsne_iterations = 1000;
 };
 

@@ -54,10 +54,10 @@ std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& as
 
 std::string classifier_name(const FeasibilityModel& model) {
   const auto& c = model.flow.config();
-  return fmt::format("GRACE + NF, {} base, {} layers", c.base == "resampled" ? "resampled" : "Gaussian", c.blocks);
+  return fmt::format("GRACE + NF, {} base, {} layers", c.base == flow::FlowBase::resampled ? "resampled" : "Gaussian", c.blocks);
 }
 
-std::string classifier_column(const FeasibilityModel& model) { return "nf_" + model.flow.config().base; }
+std::string classifier_column(const FeasibilityModel& model) { return "nf_" + flow::to_string(model.flow.config().base); }
 
 Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
                                 const OneClassSvmGrid& svm_grid) {
@@ -138,19 +138,19 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
   const Eigen::MatrixXd train_embeddings = encoder.embed(graphs_of(splits.train)), val_embeddings = encoder.embed(graphs_of(splits.val));
   const std::vector<bool> val_labels = feasible_labels(splits.val);
   std::vector<FeasibilityModel> models;
-  for (const std::string base : {"gaussian", "resampled"}) {
-    const std::vector<int>& layers = base == "gaussian" ? options.gaussian_layers : options.resampled_layers;
+  for (const flow::FlowBase base : {flow::FlowBase::gaussian, flow::FlowBase::resampled}) {
+    const std::vector<int>& layers = base == flow::FlowBase::gaussian ? options.gaussian_layers : options.resampled_layers;
     if (layers.empty()) continue;
-    log(fmt::format("training NF, {} base, layers {}", base, fmt::join(layers, ",")));
+    log(fmt::format("training NF, {} base, layers {}", flow::to_string(base), fmt::join(layers, ",")));
     flow::FlowConfig config = options.flow;
     config.base = base;
     stage = std::chrono::steady_clock::now();
     FeasibilityModel m = train_feasibility_model(graph::GraceModel::load(out / "grace"), train_embeddings, val_embeddings, val_labels,
                                                  config, layers, options.flow_training,
                                                  [&](const LayerCandidate& c) { log("  " + to_string(c)); });
-    run["nf_" + base + "_seconds"] = seconds_since(stage);
+    run["nf_" + flow::to_string(base) + "_seconds"] = seconds_since(stage);
     m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", (out / "data").string()}};
-    m.save(out / ("nf_" + base));
+    m.save(out / ("nf_" + flow::to_string(base)));
     models.push_back(std::move(m));
   }
   if (models.empty()) throw std::invalid_argument("no flow to train: both layer lists are empty");

@@ -56,7 +56,7 @@ void run_planner(Counterfactual& c, const Evaluated& e, const graph::RobotConfig
   graph::AssemblyPlanner planner(robot);
   const graph::PlanResult plan = planner.plan(e.geometry);
   ++c.planner_runs;
-  c.planner_status = graph::to_string(plan.status);
+  c.planner_status = plan.status;
   c.verified = plan.status == graph::PlanStatus::feasible;
 }
 
@@ -118,7 +118,6 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
   Counterfactual c;
   c.method = method;
   c.delta = model.delta;
-  c.planner_status = "not run";
   std::vector<Reached> walk{{evaluate(model, assembly, cache, options.robot.touch_tolerance_mm, static_cast<int>(assembly.parts.size()),
                                       c.designs_scored),
                              {},
@@ -142,7 +141,7 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
     }
     // The design returned unless the planner accepts one, and its verdict.
     if (judging == JudgingOrder::farthest_first && !order.empty()) result = order.front();
-    std::string result_status = result == 0 ? c.planner_status : "not run";
+    std::optional<graph::PlanStatus> result_status = result == 0 ? c.planner_status : std::nullopt;
     for (const std::size_t i : order) {
       if (c.planner_runs >= options.max_planner_runs) break;
       run_planner(c, walk[i].design, options.robot);
@@ -309,11 +308,15 @@ Counterfactual random_counterfactual(const FeasibilityModel& model, const geomet
   return judge_walk("random", model, assembly, cache, options, walk_from, JudgingOrder::farthest_first);
 }
 
+std::string planner_status_name(const Counterfactual& c) {
+  return c.planner_status ? graph::to_string(*c.planner_status) : "not run";
+}
+
 nlohmann::json to_json(const Counterfactual& c) {
   nlohmann::json moves = nlohmann::json::array();
   for (const auto& m : c.moves) moves.push_back({{"part", m.part}, {"translation_mm", {m.translation_mm.x(), m.translation_mm.y()}}});
   return {{"method", c.method},         {"reached_delta", c.reached_delta}, {"verified", c.verified},
-          {"planner", c.planner_status}, {"moves", moves},                  {"total_mm", c.total_mm},
+          {"planner", planner_status_name(c)}, {"moves", moves},                  {"total_mm", c.total_mm},
           {"log_q_before", c.log_q_before}, {"log_q_after", c.log_q_after}, {"delta", c.delta},
           {"designs_scored", c.designs_scored}, {"planner_runs", c.planner_runs}, {"planner_runs_dropping", c.planner_runs_dropping},
           {"seconds", c.seconds}};

@@ -22,6 +22,7 @@
 #include "analysis/model/feasibility_model.h"
 #include "geometry/assembly.h"
 #include "geometry/assembly_geometry.h"
+#include "graph/planner/assembly_planner.h"
 #include "graph/planner/robot_config.h"
 
 namespace feasiflow::analysis {
@@ -47,7 +48,7 @@ struct Counterfactual {
   std::string method;                 // "gradient" or "random"
   bool reached_delta = false;         // log q ≥ δ at the end
   bool verified = false;              // the planner says the changed design is feasible
-  std::string planner_status;         // on the changed design ("feasible", "infeasible", "unknown", "not run")
+  std::optional<graph::PlanStatus> planner_status;  // the planner's verdict on the changed design; nothing: not run
   std::vector<PartMove> moves;        // the moves that make the changed design, in order
   double total_mm = 0.0;              // Σ |move|
   double log_q_before = 0.0, log_q_after = 0.0, delta = 0.0;
@@ -76,6 +77,9 @@ bool parts_interpenetrate(const geometry::AssemblyGeometry& geometry, double tol
 // break the structure apart), or the flow cannot score it (log q not finite).
 std::optional<double> candidate_log_q(const FeasibilityModel& model, const geometry::AssemblyGeometry& geometry, int max_components,
                                       double tolerance_mm);
+
+// The planner's verdict as written in the JSON form: "feasible", "infeasible", "unknown", "not run".
+std::string planner_status_name(const Counterfactual& c);
 
 nlohmann::json to_json(const Counterfactual& c);
 

@@ -1,24 +1,29 @@
 #include "analysis/explanations/diagnosis.h"
 
 #include <algorithm>
+#include <optional>
+#include <stdexcept>
 
 namespace feasiflow::analysis {
 
-std::vector<BlockingReason> blocking_reasons(const nlohmann::json& reasons) {
+std::vector<graph::BlockedPart> blocking_reasons(const nlohmann::json& reasons) {
   const nlohmann::json* per_partial = nullptr;
   if (reasons.is_array()) per_partial = &reasons;
   if (reasons.is_object() && reasons.contains("blocked") && reasons["blocked"].is_array()) per_partial = &reasons["blocked"];
-  std::vector<BlockingReason> out;
+  std::vector<graph::BlockedPart> out;
   if (!per_partial || per_partial->empty() || !(*per_partial)[0].is_array()) return out;
   for (const auto& b : (*per_partial)[0]) {
-    BlockingReason r{b.value("part", ""), b.value("constraint", ""), {}};
+    const std::string constraint = b.value("constraint", "");
+    const std::optional<graph::Constraint> c = graph::constraint_from_string(constraint);
+    if (!c) throw std::invalid_argument("unknown planner constraint '" + constraint + "'");
+    graph::BlockedPart r{b.value("part", ""), *c, {}};
     for (const auto& p : b.value("parts", nlohmann::json::array())) r.parts.push_back(p.get<std::string>());
     out.push_back(r);
   }
   return out;
 }
 
-Diagnosis diagnose(const GradientMap& map, const std::vector<BlockingReason>& reasons) {
+Diagnosis diagnose(const GradientMap& map, const std::vector<graph::BlockedPart>& reasons) {
   Diagnosis d;
   if (!map.parts.empty()) {
     const auto steepest = std::max_element(map.parts.begin(), map.parts.end(), [](const PartAttribution& a, const PartAttribution& b) {

@@ -7,18 +7,14 @@
 #include <vector>
 
 #include "analysis/explanations/gradient_map.h"
+#include "graph/planner/assembly_planner.h"
 
 namespace feasiflow::analysis {
 
-struct BlockingReason {
-  std::string part;                // the part that could not be added
-  std::string constraint;          // not_connected, part_collision, gripper_collision, …
-  std::vector<std::string> parts;  // the parts involved
-};
-
-// The reasons for the first deepest partial sequence, from a design's label.reasons (an array per
-// partial sequence) or from plan_to_json's "reasons" ({"blocked": [...]}); empty when there are none.
-std::vector<BlockingReason> blocking_reasons(const nlohmann::json& reasons);
+// The planner's reasons for the first deepest partial sequence, from a design's label.reasons (an
+// array per partial sequence) or from plan_to_json's "reasons" ({"blocked": [...]}); empty when
+// there are none. Throws std::invalid_argument for a constraint the planner does not name.
+std::vector<graph::BlockedPart> blocking_reasons(const nlohmann::json& reasons);
 
 struct Diagnosis {
   // The part whose translation changes log q most (largest |∂log q/∂(x, y)|); by the largest
@@ -31,6 +27,6 @@ struct Diagnosis {
   bool agree = false;               // most_blamed ∈ named
 };
 
-Diagnosis diagnose(const GradientMap& map, const std::vector<BlockingReason>& reasons);
+Diagnosis diagnose(const GradientMap& map, const std::vector<graph::BlockedPart>& reasons);
 
 }  // namespace feasiflow::analysis

@@ -125,7 +125,7 @@ FeasibilityModel train_feasibility_model(graph::GraceModel encoder, const Eigen:
   best.encoder = std::move(encoder);
   best.report = {{"layer_search", search},
                  {"blocks", best.flow.config().blocks},
-                 {"base", best.flow.config().base},
+                 {"base", flow::to_string(best.flow.config().base)},
                  {"val_auroc", best_auroc},
                  {"delta", {{"method", "youden"}, {"value", youden.threshold}, {"val_tpr", youden.true_positive_rate},
                             {"val_fpr", youden.false_positive_rate}}},

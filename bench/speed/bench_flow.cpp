@@ -41,7 +41,7 @@ double median_seconds(int repeats, const std::function<void()>& call) {
 void run(int blocks, const std::string& base) {
   flow::FlowConfig config;
   config.blocks = blocks;
-  config.base = base;
+  config.base = flow::flow_base_from_string(base);
   const Eigen::MatrixXd one = Eigen::MatrixXd::Random(1, 94), batch = Eigen::MatrixXd::Random(1024, 94),
                         train = Eigen::MatrixXd::Random(32 * 11, 94);
   // Two epochs of 11 steps of batch 32; the second's mean step time (the first warms up).

@@ -60,26 +60,30 @@ std::vector<Grasp> grasps_of(const Eigen::AlignedBox3d& box, const RobotConfig& 
   return grasps;
 }
 
-struct Approach {
-  std::string name;
+struct ApproachMotion {
+  Approach approach;
   Eigen::Vector3d from_mm;  // world: the part starts at its final pose + from_mm and moves back
 };
 
-std::vector<Approach> approaches_of(const Eigen::Isometry3d& pose, const Eigen::AlignedBox3d& box,
-                                    const RobotConfig& robot) {
+std::vector<ApproachMotion> approaches_of(const Eigen::Isometry3d& pose, const Eigen::AlignedBox3d& box,
+                                          const RobotConfig& robot) {
   const int long_axis = box.sizes().x() >= box.sizes().y() ? 0 : 1;
   const Eigen::Vector3d axial = pose.linear().col(long_axis), lateral = pose.linear().col(1 - long_axis);
   const double l = robot.approach_length_mm;
-  std::vector<Approach> out;
-  for (const std::string& kind : robot.approach_directions) {
-    if (kind == "top") out.push_back({"top", Eigen::Vector3d(0, 0, l)});
-    if (kind == "axial") {
-      out.push_back({"+axial", l * axial});
-      out.push_back({"-axial", -l * axial});
-    }
-    if (kind == "lateral") {
-      out.push_back({"+lateral", l * lateral});
-      out.push_back({"-lateral", -l * lateral});
+  std::vector<ApproachMotion> out;
+  for (const ApproachDirection direction : robot.approach_directions) {
+    switch (direction) {
+      case ApproachDirection::top:
+        out.push_back({Approach::top, Eigen::Vector3d(0, 0, l)});
+        break;
+      case ApproachDirection::axial:
+        out.push_back({Approach::plus_axial, l * axial});
+        out.push_back({Approach::minus_axial, -l * axial});
+        break;
+      case ApproachDirection::lateral:
+        out.push_back({Approach::plus_lateral, l * lateral});
+        out.push_back({Approach::minus_lateral, -l * lateral});
+        break;
     }
   }
   return out;
@@ -147,6 +151,16 @@ Mask bracket_parts(const geometry::AssemblyGeometry& g, const RobotConfig& robot
   return brackets;
 }
 
+// Phase 1, computed once per assembly: what blocks what. For part p along its approach a, the
+// parts its swept volume hits; for each grasp k the parts its fingers hit on the way; and whether
+// grasp k puts a finger below the table.
+struct BlockingTables {
+  std::vector<std::vector<ApproachMotion>> approaches;             // [p][a]
+  std::vector<std::vector<Mask>> part_blockers;                    // [p][a]
+  std::vector<std::vector<std::vector<Mask>>> finger_blockers;     // [p][a][k]
+  std::vector<std::vector<bool>> grasp_hits_table;                 // [p][k]
+};
+
 struct BudgetExceeded {};
 
 }  // namespace
@@ -158,6 +172,36 @@ std::string to_string(PlanStatus status) {
     case PlanStatus::unknown: break;
   }
   return "unknown";
+}
+
+std::string to_string(Approach approach) {
+  switch (approach) {
+    case Approach::top: return "top";
+    case Approach::plus_axial: return "+axial";
+    case Approach::minus_axial: return "-axial";
+    case Approach::plus_lateral: return "+lateral";
+    case Approach::minus_lateral: break;
+  }
+  return "-lateral";
+}
+
+std::string to_string(Constraint constraint) {
+  switch (constraint) {
+    case Constraint::not_connected: return "not_connected";
+    case Constraint::part_collision: return "part_collision";
+    case Constraint::gripper_collision: return "gripper_collision";
+    case Constraint::finger_hits_table: return "finger_hits_table";
+    case Constraint::holding_limit: break;
+  }
+  return "holding_limit";
+}
+
+std::optional<Constraint> constraint_from_string(const std::string& name) {
+  for (Constraint c : {Constraint::not_connected, Constraint::part_collision, Constraint::gripper_collision,
+                       Constraint::finger_hits_table, Constraint::holding_limit}) {
+    if (to_string(c) == name) return c;
+  }
+  return std::nullopt;
 }
 
 struct AssemblyPlanner::Impl {
@@ -201,7 +245,9 @@ struct AssemblyPlanner::Impl {
     return false;
   }
 
-  bool fingers_hit(const MeshModel& m, std::size_t grasp, const geometry::PartGeometry& part, const Approach& a,
+  BlockingTables blocking_tables(const geometry::AssemblyGeometry& g, const std::vector<const MeshModel*>& model);
+
+  bool fingers_hit(const MeshModel& m, std::size_t grasp, const geometry::PartGeometry& part, const ApproachMotion& a,
                    const MeshModel& other_model, const geometry::PartGeometry& other) {
     for (int side = 0; side < 2; ++side) {
       if (checker.sweep_hits(m.finger_solids[grasp][side], part.pose, a.from_mm, other_model.solid, other.pose)) return true;
@@ -214,125 +260,178 @@ AssemblyPlanner::AssemblyPlanner(RobotConfig robot) : impl_(std::make_unique<Imp
 AssemblyPlanner::~AssemblyPlanner() = default;
 const RobotConfig& AssemblyPlanner::robot() const { return impl_->robot; }
 
-PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
+BlockingTables AssemblyPlanner::Impl::blocking_tables(const geometry::AssemblyGeometry& g, const std::vector<const MeshModel*>& model) {
   const int n = static_cast<int>(g.parts.size());
-  if (n == 0) throw common::InputError(g.name, "parts", "assembly has no parts");
-  if (n > kMaxParts) throw common::InputError(g.name, "parts", "the planner handles at most 58 parts");
-  const RobotConfig& robot = impl_->robot;
-
-  // Pairwise tables.
-  std::vector<const Impl::MeshModel*> model(n);
-  for (int p = 0; p < n; ++p) model[p] = &impl_->model(g.parts[p]);
-  std::vector<std::vector<Approach>> approaches(n);
-  std::vector<std::vector<Mask>> part_blockers(n);                  // [p][a]
-  std::vector<std::vector<std::vector<Mask>>> finger_blockers(n);   // [p][a][grasp]
-  std::vector<std::vector<bool>> grasp_hits_table(n);
-  const Mask brackets = bracket_parts(g, robot);
+  BlockingTables t;
+  t.approaches.resize(n);
+  t.part_blockers.resize(n);
+  t.finger_blockers.resize(n);
+  t.grasp_hits_table.resize(n);
   for (int p = 0; p < n; ++p) {
     const auto& part = g.parts[p];
-    approaches[p] = approaches_of(part.pose, model[p]->box, robot);
-    for (const Grasp& grasp : model[p]->grasps) grasp_hits_table[p].push_back(impl_->finger_hits_table(part, grasp));
-    for (const Approach& a : approaches[p]) {
+    t.approaches[p] = approaches_of(part.pose, model[p]->box, robot);
+    for (const Grasp& grasp : model[p]->grasps) t.grasp_hits_table[p].push_back(finger_hits_table(part, grasp));
+    for (const ApproachMotion& a : t.approaches[p]) {
       Mask blockers = 0;
       std::vector<Mask> fingers(model[p]->grasps.size(), 0);
       for (int q = 0; q < n; ++q) {
         if (q == p) continue;
-        if (impl_->checker.sweep_hits(model[p]->solid, part.pose, a.from_mm, model[q]->solid, g.parts[q].pose)) blockers |= bit(q);
+        if (checker.sweep_hits(model[p]->solid, part.pose, a.from_mm, model[q]->solid, g.parts[q].pose)) blockers |= bit(q);
         for (std::size_t k = 0; k < fingers.size(); ++k) {
-          if (impl_->fingers_hit(*model[p], k, part, a, *model[q], g.parts[q])) fingers[k] |= bit(q);
+          if (fingers_hit(*model[p], k, part, a, *model[q], g.parts[q])) fingers[k] |= bit(q);
         }
       }
-      part_blockers[p].push_back(blockers);
-      finger_blockers[p].push_back(fingers);
+      t.part_blockers[p].push_back(blockers);
+      t.finger_blockers[p].push_back(fingers);
     }
   }
-  const std::vector<Mask> touching = touching_parts(g);
-  const Mask stable = table_supported(g, robot);
-  const Mask all = n == 64 ? ~Mask{0} : bit(n) - 1;
+  return t;
+}
 
-  // First (approach, grasp) that brings p into the placed set, or (-1, -1).
-  auto way_in = [&](int p, Mask placed) -> std::pair<int, int> {
-    for (std::size_t a = 0; a < approaches[p].size(); ++a) {
-      if (part_blockers[p][a] & placed) continue;
-      for (std::size_t k = 0; k < finger_blockers[p][a].size(); ++k) {
-        if (!(finger_blockers[p][a][k] & placed) && !grasp_hits_table[p][k]) return {static_cast<int>(a), static_cast<int>(k)};
+namespace {
+
+// The rules of adding a part to a partial assembly (first part, placed set), on the tables.
+class AdditionRules {
+ public:
+  AdditionRules(const geometry::AssemblyGeometry& g, const BlockingTables& tables, const RobotConfig& robot)
+      : tables_(tables),
+        robot_(robot),
+        touching_(touching_parts(g)),
+        stable_(table_supported(g, robot)),
+        brackets_(bracket_parts(g, robot)) {}
+
+  const std::vector<Mask>& touching() const { return touching_; }
+
+  // The first (approach, grasp) that brings p into the placed set, or (-1, -1).
+  std::pair<int, int> way_in(int p, Mask placed) const {
+    for (std::size_t a = 0; a < tables_.approaches[p].size(); ++a) {
+      if (tables_.part_blockers[p][a] & placed) continue;
+      for (std::size_t k = 0; k < tables_.finger_blockers[p][a].size(); ++k) {
+        if (!(tables_.finger_blockers[p][a][k] & placed) && !tables_.grasp_hits_table[p][k]) {
+          return {static_cast<int>(a), static_cast<int>(k)};
+        }
       }
     }
     return {-1, -1};
-  };
-  auto unfastened = [&](int first, Mask placed) {
-    return placed & ~fastened_parts(first, placed, stable, touching, brackets, robot.contacts_to_fasten);
-  };
-  auto addable = [&](int first, Mask placed, int p) {
-    if (placed != 0 && !(touching[p] & placed)) return false;
+  }
+  Mask unfastened(int first, Mask placed) const {
+    return placed & ~fastened_parts(first, placed, stable_, touching_, brackets_, robot_.contacts_to_fasten);
+  }
+  bool addable(int first, Mask placed, int p) const {
+    if (placed != 0 && !(touching_[p] & placed)) return false;
     if (way_in(p, placed).first < 0) return false;
-    return popcount(unfastened(first, placed | bit(p))) <= robot.holding_limit;
-  };
-
-  PlanResult result;
-  std::unordered_map<Mask, bool> memo;  // key: placed set with the first part's index in the top bits
-  auto key = [&](int first, Mask placed) { return placed | (static_cast<Mask>(first) << n); };
-  std::function<bool(int, Mask)> completes = [&](int first, Mask placed) -> bool {
-    if (placed == all) return true;
-    const Mask k = key(first, placed);
-    if (auto it = memo.find(k); it != memo.end()) return it->second;
-    if (++result.states_visited > robot.state_budget) throw BudgetExceeded{};
-    bool ok = false;
-    for (int p = 0; p < n && !ok; ++p) {
-      if (!(placed & bit(p)) && addable(first, placed, p)) ok = completes(first, placed | bit(p));
-    }
-    memo[k] = ok;
-    return ok;
-  };
-
-  try {
-    bool feasible = false;
-    for (int first = 0; first < n; ++first) {
-      if (addable(first, 0, first) && completes(first, bit(first))) feasible = true;
-    }
-    result.status = feasible ? PlanStatus::feasible : PlanStatus::infeasible;
-  } catch (const BudgetExceeded&) {
-    result.status = PlanStatus::unknown;
+    return popcount(unfastened(first, placed | bit(p))) <= robot_.holding_limit;
   }
 
-  auto step_of = [&](int p, Mask placed) {
-    const auto [a, k] = way_in(p, placed);
-    return PlanStep{g.parts[p].id, approaches[p][a].name, k, model[p]->grasps[k].description};
-  };
+ private:
+  const BlockingTables& tables_;
+  const RobotConfig& robot_;
+  std::vector<Mask> touching_;
+  Mask stable_, brackets_;
+};
 
-  if (result.status == PlanStatus::feasible) {
-    std::vector<std::string> sequence;
-    std::vector<PlanStep> steps;
-    std::function<void(int, Mask)> enumerate = [&](int first, Mask placed) {
-      if (placed == all) {
-        if (static_cast<long>(result.sequences.size()) >= robot.max_sequences) {
-          result.sequences_truncated = true;
-          return;
-        }
-        result.sequences.push_back(sequence);
-        result.steps.push_back(steps);
+// Phase 2: can the partial assembly (first, placed) be completed? Depth first over every order,
+// memoised on the state; throws BudgetExceeded after state_budget states.
+class CompletionSearch {
+ public:
+  CompletionSearch(int n, const AdditionRules& rules, long state_budget, long& states_visited)
+      : n_(n), all_(n == 64 ? ~Mask{0} : bit(n) - 1), rules_(rules), budget_(state_budget), visited_(states_visited) {}
+
+  bool completes(int first, Mask placed) {
+    if (placed == all_) return true;
+    const Mask key = placed | (static_cast<Mask>(first) << n_);  // the first part's index in the top bits
+    if (auto it = memo_.find(key); it != memo_.end()) return it->second;
+    if (++visited_ > budget_) throw BudgetExceeded{};
+    bool ok = false;
+    for (int p = 0; p < n_ && !ok; ++p) {
+      if (!(placed & bit(p)) && rules_.addable(first, placed, p)) ok = completes(first, placed | bit(p));
+    }
+    memo_[key] = ok;
+    return ok;
+  }
+  // Can part `first` start a complete sequence?
+  bool starts_a_sequence(int first) { return rules_.addable(first, 0, first) && completes(first, bit(first)); }
+  Mask all() const { return all_; }
+
+ private:
+  int n_;
+  Mask all_;
+  const AdditionRules& rules_;
+  long budget_;
+  long& visited_;
+  std::unordered_map<Mask, bool> memo_;
+};
+
+// Phase 3 (feasible): every complete sequence, in part order, up to max_sequences, each with how
+// its parts go in.
+void list_sequences(const geometry::AssemblyGeometry& g, const BlockingTables& tables, const std::vector<const std::vector<Grasp>*>& grasps,
+                    const AdditionRules& rules, CompletionSearch& search, long max_sequences, PlanResult& result) {
+  const int n = static_cast<int>(g.parts.size());
+  auto step_of = [&](int p, Mask placed) {
+    const auto [a, k] = rules.way_in(p, placed);
+    return PlanStep{g.parts[p].id, tables.approaches[p][a].approach, k, (*grasps[p])[k].description};
+  };
+  std::vector<std::string> sequence;
+  std::vector<PlanStep> steps;
+  std::function<void(int, Mask)> enumerate = [&](int first, Mask placed) {
+    if (placed == search.all()) {
+      if (static_cast<long>(result.sequences.size()) >= max_sequences) {
+        result.sequences_truncated = true;
         return;
       }
-      for (int p = 0; p < n && !result.sequences_truncated; ++p) {
-        if ((placed & bit(p)) || !addable(first, placed, p) || !completes(first, placed | bit(p))) continue;
-        sequence.push_back(g.parts[p].id);
-        steps.push_back(step_of(p, placed));
-        enumerate(first, placed | bit(p));
-        sequence.pop_back();
-        steps.pop_back();
-      }
-    };
-    for (int first = 0; first < n && !result.sequences_truncated; ++first) {
-      if (!addable(first, 0, first) || !completes(first, bit(first))) continue;
-      sequence = {g.parts[first].id};
-      steps = {step_of(first, 0)};
-      enumerate(first, bit(first));
+      result.sequences.push_back(sequence);
+      result.steps.push_back(steps);
+      return;
     }
-    return result;
+    for (int p = 0; p < n && !result.sequences_truncated; ++p) {
+      if ((placed & bit(p)) || !rules.addable(first, placed, p) || !search.completes(first, placed | bit(p))) continue;
+      sequence.push_back(g.parts[p].id);
+      steps.push_back(step_of(p, placed));
+      enumerate(first, placed | bit(p));
+      sequence.pop_back();
+      steps.pop_back();
+    }
+  };
+  for (int first = 0; first < n && !result.sequences_truncated; ++first) {
+    if (!search.starts_a_sequence(first)) continue;
+    sequence = {g.parts[first].id};
+    steps = {step_of(first, 0)};
+    enumerate(first, bit(first));
   }
+}
 
-  // Infeasible or unknown: the deepest reachable partial assemblies (breadth first, within the
-  // budget), a sequence reaching each, and why each remaining part cannot follow.
+// Why part p cannot follow the placed parts.
+BlockedPart blocked_part(const geometry::AssemblyGeometry& g, const BlockingTables& tables, const AdditionRules& rules, int first,
+                         Mask placed, int p) {
+  BlockedPart b{g.parts[p].id, Constraint::not_connected, {}};
+  if (!(rules.touching()[p] & placed)) return b;
+  if (rules.way_in(p, placed).first >= 0) {
+    b.constraint = Constraint::holding_limit;
+    b.parts = names(g, rules.unfastened(first, placed | bit(p)));
+    return b;
+  }
+  Mask part_hits = 0, finger_hits = 0;
+  bool any_clear_approach = false;
+  for (std::size_t a = 0; a < tables.approaches[p].size(); ++a) {
+    if (tables.part_blockers[p][a] & placed) {
+      part_hits |= tables.part_blockers[p][a] & placed;
+      continue;
+    }
+    any_clear_approach = true;
+    for (std::size_t k = 0; k < tables.finger_blockers[p][a].size(); ++k) finger_hits |= tables.finger_blockers[p][a][k] & placed;
+  }
+  b.constraint = !any_clear_approach ? Constraint::part_collision
+                 : finger_hits != 0  ? Constraint::gripper_collision
+                                     : Constraint::finger_hits_table;
+  b.parts = names(g, any_clear_approach ? finger_hits : part_hits);
+  return b;
+}
+
+// Phase 3 (infeasible or unknown): the deepest reachable partial assemblies (breadth first,
+// within the budget), a sequence reaching each, and why each remaining part cannot follow.
+void find_blocking_reasons(const geometry::AssemblyGeometry& g, const BlockingTables& tables, const AdditionRules& rules,
+                           long state_budget, PlanResult& result) {
+  const int n = static_cast<int>(g.parts.size());
   struct State {
     int first;
     Mask placed;
@@ -342,12 +441,12 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
   std::vector<State> deepest;
   int depth = 0;
   for (int first = 0; first < n; ++first) {
-    if (!addable(first, 0, first)) continue;
+    if (!rules.addable(first, 0, first)) continue;
     parent[{first, bit(first)}] = {first, 0};
     queue.push_back({first, bit(first)});
   }
   long explored = 0;
-  while (!queue.empty() && explored++ < robot.state_budget) {
+  while (!queue.empty() && explored++ < state_budget) {
     const State s = queue.front();
     queue.pop_front();
     if (popcount(s.placed) > depth) {
@@ -356,7 +455,7 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
     }
     if (popcount(s.placed) == depth && deepest.size() < 8) deepest.push_back(s);
     for (int p = 0; p < n; ++p) {
-      if ((s.placed & bit(p)) || !addable(s.first, s.placed, p)) continue;
+      if ((s.placed & bit(p)) || !rules.addable(s.first, s.placed, p)) continue;
       const auto next = std::make_pair(s.first, s.placed | bit(p));
       if (parent.emplace(next, std::make_pair(s.first, s.placed)).second) queue.push_back({s.first, next.second});
     }
@@ -370,32 +469,44 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
     result.deepest_partial.push_back(sequence);
     std::vector<BlockedPart> blocked;
     for (int p = 0; p < n; ++p) {
-      if (s.placed & bit(p)) continue;
-      BlockedPart b{g.parts[p].id, "", {}};
-      if (!(touching[p] & s.placed)) {
-        b.constraint = "not_connected";
-      } else if (way_in(p, s.placed).first < 0) {
-        Mask part_hits = 0, finger_hits = 0;
-        bool any_clear_approach = false;
-        for (std::size_t a = 0; a < approaches[p].size(); ++a) {
-          if (part_blockers[p][a] & s.placed) {
-            part_hits |= part_blockers[p][a] & s.placed;
-            continue;
-          }
-          any_clear_approach = true;
-          for (std::size_t k = 0; k < finger_blockers[p][a].size(); ++k) {
-            finger_hits |= finger_blockers[p][a][k] & s.placed;
-          }
-        }
-        b.constraint = !any_clear_approach ? "part_collision" : finger_hits != 0 ? "gripper_collision" : "finger_hits_table";
-        b.parts = names(g, any_clear_approach ? finger_hits : part_hits);
-      } else {
-        b.constraint = "holding_limit";
-        b.parts = names(g, unfastened(s.first, s.placed | bit(p)));
-      }
-      blocked.push_back(b);
+      if (!(s.placed & bit(p))) blocked.push_back(blocked_part(g, tables, rules, s.first, s.placed, p));
     }
     result.reasons.push_back(blocked);
+  }
+}
+
+}  // namespace
+
+PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
+  const int n = static_cast<int>(g.parts.size());
+  if (n == 0) throw common::InputError(g.name, "parts", "assembly has no parts");
+  if (n > kMaxParts) throw common::InputError(g.name, "parts", "the planner handles at most 58 parts");
+  const RobotConfig& robot = impl_->robot;
+
+  std::vector<const Impl::MeshModel*> model(n);
+  std::vector<const std::vector<Grasp>*> grasps(n);
+  for (int p = 0; p < n; ++p) {
+    model[p] = &impl_->model(g.parts[p]);
+    grasps[p] = &model[p]->grasps;
+  }
+  const BlockingTables tables = impl_->blocking_tables(g, model);
+  const AdditionRules rules(g, tables, robot);
+
+  PlanResult result;
+  CompletionSearch search(n, rules, robot.state_budget, result.states_visited);
+  try {
+    bool feasible = false;
+    for (int first = 0; first < n; ++first) {
+      if (search.starts_a_sequence(first)) feasible = true;
+    }
+    result.status = feasible ? PlanStatus::feasible : PlanStatus::infeasible;
+  } catch (const BudgetExceeded&) {
+    result.status = PlanStatus::unknown;
+  }
+  if (result.status == PlanStatus::feasible) {
+    list_sequences(g, tables, grasps, rules, search, robot.max_sequences, result);
+  } else {
+    find_blocking_reasons(g, tables, rules, robot.state_budget, result);
   }
   return result;
 }
@@ -431,8 +542,9 @@ std::optional<std::string> AssemblyPlanner::check_sequence(const geometry::Assem
     if (placed & bit(p)) return at + "placed twice";
     if (placed != 0 && !(touching[p] & placed)) return at + "touches no placed part";
     const auto approaches = approaches_of(part.pose, box[p], robot);
-    const auto approach = std::find_if(approaches.begin(), approaches.end(), [&](const Approach& a) { return a.name == steps[s].approach; });
-    if (approach == approaches.end()) return at + "approach " + steps[s].approach + " is not allowed";
+    const auto approach =
+        std::find_if(approaches.begin(), approaches.end(), [&](const ApproachMotion& a) { return a.approach == steps[s].approach; });
+    if (approach == approaches.end()) return at + "approach " + to_string(steps[s].approach) + " is not allowed";
     const auto grasps = grasps_of(box[p], robot);
     if (steps[s].grasp < 0 || steps[s].grasp >= static_cast<int>(grasps.size())) return at + "no such grasp";
     const Grasp& grasp = grasps[static_cast<std::size_t>(steps[s].grasp)];
@@ -458,14 +570,14 @@ nlohmann::json plan_to_json(const PlanResult& r) {
   for (const auto& sequence : r.steps) {
     nlohmann::json s = nlohmann::json::array();
     for (const PlanStep& step : sequence) {
-      s.push_back({{"part", step.part}, {"approach", step.approach}, {"grasp", step.grasp}, {"grasp_description", step.grasp_description}});
+      s.push_back({{"part", step.part}, {"approach", to_string(step.approach)}, {"grasp", step.grasp}, {"grasp_description", step.grasp_description}});
     }
     steps.push_back(s);
   }
   nlohmann::json blocked = nlohmann::json::array();
   for (const auto& list : r.reasons) {
     nlohmann::json l = nlohmann::json::array();
-    for (const BlockedPart& b : list) l.push_back({{"part", b.part}, {"constraint", b.constraint}, {"parts", b.parts}});
+    for (const BlockedPart& b : list) l.push_back({{"part", b.part}, {"constraint", to_string(b.constraint)}, {"parts", b.parts}});
     blocked.push_back(l);
   }
   return {{"status", to_string(r.status)},

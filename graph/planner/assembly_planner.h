@@ -19,12 +19,28 @@
 namespace feasiflow::graph {
 
 enum class PlanStatus { feasible, infeasible, unknown };
-std::string to_string(PlanStatus status);
+std::string to_string(PlanStatus status);  // "feasible", "infeasible", "unknown"
+
+// Where a part comes from on its straight approach: from above, or from either end of its longer
+// horizontal axis (axial) or of the other one (lateral).
+enum class Approach { top, plus_axial, minus_axial, plus_lateral, minus_lateral };
+std::string to_string(Approach approach);  // "top", "+axial", "-axial", "+lateral", "-lateral"
+
+// Why a part cannot be added to a partial assembly:
+//  not_connected      it touches no placed part;
+//  part_collision     along every approach the part itself hits a placed part;
+//  gripper_collision  some approach is clear for the part, but the fingers of every grasp hit a placed part;
+//  finger_hits_table  the only clear ways in have fingers below the table;
+//  holding_limit      it could go in, but then more parts would be unfastened than the second arm holds.
+enum class Constraint { not_connected, part_collision, gripper_collision, finger_hits_table, holding_limit };
+std::string to_string(Constraint constraint);
+// The constraint whose to_string is name, or nothing.
+std::optional<Constraint> constraint_from_string(const std::string& name);
 
 // One insertion: the part, the approach it comes along and the grasp that holds it.
 struct PlanStep {
   std::string part;
-  std::string approach;  // "top", "+axial", "-axial", "+lateral", "-lateral": where the part comes from
+  Approach approach = Approach::top;
   int grasp = 0;         // index into the part's grasps (see grasp_description)
   std::string grasp_description;
 };
@@ -32,8 +48,7 @@ struct PlanStep {
 // Why a part could not be added to a partial assembly.
 struct BlockedPart {
   std::string part;
-  // "not_connected", "part_collision", "gripper_collision", "finger_hits_table", "holding_limit"
-  std::string constraint;
+  Constraint constraint = Constraint::not_connected;
   std::vector<std::string> parts;  // the parts involved (blockers, or the parts left unfastened)
 };
 

@@ -1,7 +1,7 @@
 #include "graph/planner/robot_config.h"
 
 #include <fstream>
-#include <set>
+#include <stdexcept>
 
 #include "common/input_error.h"
 #include "common/json_file.h"
@@ -11,10 +11,28 @@ namespace feasiflow::graph {
 using common::InputError;
 using nlohmann::json;
 
+std::string to_string(ApproachDirection direction) {
+  switch (direction) {
+    case ApproachDirection::top: return "top";
+    case ApproachDirection::axial: return "axial";
+    case ApproachDirection::lateral: break;
+  }
+  return "lateral";
+}
+
+ApproachDirection approach_direction_from_string(const std::string& name) {
+  for (ApproachDirection d : {ApproachDirection::top, ApproachDirection::axial, ApproachDirection::lateral}) {
+    if (to_string(d) == name) return d;
+  }
+  throw std::invalid_argument("approach directions are \"top\", \"axial\" or \"lateral\"");
+}
+
 json robot_config_to_json(const RobotConfig& c) {
+  std::vector<std::string> directions;
+  for (ApproachDirection d : c.approach_directions) directions.push_back(to_string(d));
   return {{"finger_thickness_mm", c.finger_thickness_mm}, {"finger_width_mm", c.finger_width_mm},
           {"finger_depth_mm", c.finger_depth_mm},         {"finger_height_mm", c.finger_height_mm},
-          {"grasp_offsets", c.grasp_offsets},             {"approach_directions", c.approach_directions},
+          {"grasp_offsets", c.grasp_offsets},             {"approach_directions", directions},
           {"approach_length_mm", c.approach_length_mm},   {"touch_tolerance_mm", c.touch_tolerance_mm},
           {"holding_limit", c.holding_limit},             {"contacts_to_fasten", c.contacts_to_fasten},
           {"table_holds_parts", c.table_holds_parts},
@@ -67,12 +85,12 @@ RobotConfig parse_robot_config(const json& doc, const std::string& file) {
   }
   if (doc.contains("approach_directions")) {
     c.approach_directions.clear();
-    const std::set<std::string> known{"top", "axial", "lateral"};
     for (const json& v : doc.at("approach_directions")) {
-      if (!v.is_string() || known.count(v.get<std::string>()) == 0) {
+      try {
+        c.approach_directions.push_back(approach_direction_from_string(v.is_string() ? v.get<std::string>() : ""));
+      } catch (const std::invalid_argument&) {
         throw InputError(file, "approach_directions", "entries must be \"top\", \"axial\" or \"lateral\"");
       }
-      c.approach_directions.push_back(v.get<std::string>());
     }
     if (c.approach_directions.empty()) throw InputError(file, "approach_directions", "needs at least one direction");
   }

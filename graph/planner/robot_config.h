@@ -11,6 +11,13 @@
 
 namespace feasiflow::graph {
 
+// The straight approaches a robot config allows: from above, sliding along the part's longer
+// horizontal axis (both ways), or along the other horizontal axis (both ways).
+enum class ApproachDirection { top, axial, lateral };
+std::string to_string(ApproachDirection direction);  // "top", "axial", "lateral"
+// Throws std::invalid_argument for any other name.
+ApproachDirection approach_direction_from_string(const std::string& name);
+
 struct RobotConfig {
   // Parallel-jaw fingers: plates pressed against two opposite sides of the part-frame bounding box,
   // across its shorter horizontal side (both sides when they are equal).
@@ -21,9 +28,8 @@ struct RobotConfig {
   // Grasp positions along the part's longer horizontal side, as fractions of its length from the
   // centre (0 = centre); positions whose finger would overhang the part are dropped.
   std::vector<double> grasp_offsets = {0.0};
-  // Straight approaches to the final pose: "top" (from above), "axial" (sliding along the part's
-  // longer horizontal axis, both ways), "lateral" (along the other horizontal axis, both ways).
-  std::vector<std::string> approach_directions = {"top", "axial", "lateral"};
+  // Straight approaches to the final pose.
+  std::vector<ApproachDirection> approach_directions = {ApproachDirection::top, ApproachDirection::axial, ApproachDirection::lateral};
   double approach_length_mm = 150.0;
   double touch_tolerance_mm = 0.2;    // overlaps up to this depth count as touching
   // The second arm holds parts that are placed but not yet fastened: at most this many at once.

@@ -130,10 +130,10 @@ TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
         EXPECT_GE(c.log_q_after, c.log_q_before);
       }
       // The verdict is the planner's on the changed design.
-      if (c.planner_status != "not run") {
+      if (c.planner_status) {
         graph::AssemblyPlanner planner(options.robot);
-        EXPECT_EQ(graph::to_string(planner.plan(changed).status), c.planner_status);
-        EXPECT_EQ(c.verified, c.planner_status == "feasible");
+        EXPECT_EQ(planner.plan(changed).status, *c.planner_status);
+        EXPECT_EQ(c.verified, *c.planner_status == graph::PlanStatus::feasible);
       } else {
         EXPECT_FALSE(c.verified);
       }
@@ -160,7 +160,7 @@ TEST(Counterfactual, TheDesignAsGivenIsJudgedFirst) {
     options.max_planner_runs = 1;
     const analysis::Counterfactual floating = search(sample("floating_part"));
     EXPECT_FALSE(floating.verified);
-    EXPECT_EQ(floating.planner_status, "infeasible");
+    EXPECT_EQ(floating.planner_status, graph::PlanStatus::infeasible);
     EXPECT_TRUE(floating.moves.empty());
     EXPECT_EQ(floating.planner_runs, 1);
     EXPECT_DOUBLE_EQ(floating.log_q_after, floating.log_q_before);
@@ -191,11 +191,11 @@ TEST(Counterfactual, ASmallerPlannerBudgetJudgesAPrefixOfTheSameDesigns) {
     } else if (!random) {
       // Two runs judge the walk's design of highest log q, and more runs go on to lower ones.
       EXPECT_GT(two.log_q_after, two.log_q_before);
-      EXPECT_EQ(two.planner_status, "infeasible");
+      EXPECT_EQ(two.planner_status, graph::PlanStatus::infeasible);
       EXPECT_LE(seven.log_q_after, two.log_q_after + 1e-9);
     } else {
       // Two runs judge the random walk's last design, which is then the result.
-      EXPECT_EQ(two.planner_status, "infeasible");
+      EXPECT_EQ(two.planner_status, graph::PlanStatus::infeasible);
       EXPECT_GE(two.moves.size(), seven.moves.size());
     }
   }
@@ -265,7 +265,7 @@ TEST(Diagnosis, ReadsBothReasonFormsAndComparesWithTheMostBlamedPart) {
     const auto r = analysis::blocking_reasons(reasons);
     ASSERT_EQ(r.size(), 1u);
     EXPECT_EQ(r[0].part, "p1");
-    EXPECT_EQ(r[0].constraint, "gripper_collision");
+    EXPECT_EQ(r[0].constraint, graph::Constraint::gripper_collision);
     EXPECT_EQ(r[0].parts, std::vector<std::string>{"p0"});
   }
   EXPECT_TRUE(analysis::blocking_reasons(nlohmann::json()).empty());

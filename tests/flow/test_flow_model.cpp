@@ -38,7 +38,7 @@ FlowConfig small_config(const std::string& base, bool act_norm) {
   c.dim = 7;  // odd: the halves differ in size
   c.blocks = 6;
   c.hidden = 12;
-  c.base = base;
+  c.base = flow::flow_base_from_string(base);
   c.act_norm = act_norm;
   return c;
 }
@@ -79,7 +79,7 @@ TEST(FlowModel, SaveAndLoadGiveIdenticalLogQ) {
     const FlowModel loaded = FlowModel::load(folder.path() / base);
     const Eigen::MatrixXd x = correlated_gaussian(40, 7, 5);
     EXPECT_EQ(model.score(x).log_q, loaded.score(x).log_q) << base;
-    EXPECT_EQ(loaded.config().base, base);
+    EXPECT_EQ(flow::to_string(loaded.config().base), base);
     EXPECT_EQ(loaded.parameter_count(), model.parameter_count());
     EXPECT_EQ(loaded.training()["best_epoch"], model.training()["best_epoch"]);
   }
@@ -265,9 +265,7 @@ TEST(FlowModel, BadInputIsRejected) {
   const FlowConfig config = small_config("gaussian", false);
   EXPECT_THROW(FlowModel::train(Eigen::MatrixXd(0, 7), Eigen::MatrixXd(0, 7), config, {}), std::invalid_argument);
   EXPECT_THROW(FlowModel::train(Eigen::MatrixXd::Zero(8, 5), Eigen::MatrixXd(0, 7), config, {}), std::invalid_argument);
-  FlowConfig bad = config;
-  bad.base = "uniform";
-  EXPECT_THROW(FlowModel::create(bad, 1), std::invalid_argument);
+  EXPECT_THROW(flow::flow_base_from_string("uniform"), std::invalid_argument);
   EXPECT_THROW(FlowModel::create(config, 1).score(Eigen::MatrixXd::Zero(2, 6)), std::invalid_argument);
 }
 

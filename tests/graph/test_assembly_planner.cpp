@@ -83,7 +83,7 @@ TEST(AssemblyPlanner, FloatingPartIsNotConnected) {
   EXPECT_EQ(r.deepest_partial.front().size(), 3u);
   const auto* b = reason_for(r, "p2");
   ASSERT_NE(b, nullptr);
-  EXPECT_EQ(b->constraint, "not_connected");
+  EXPECT_EQ(b->constraint, graph::Constraint::not_connected);
 }
 
 // Three profiles lying across a base profile with 5 mm gaps between them: a 10 mm finger fits
@@ -102,7 +102,7 @@ TEST(AssemblyPlanner, ProfileBoxedInBetweenTwoOthersIsAGripperCollision) {
   bool b_blocked_by_both = false;
   for (std::size_t d = 0; d < r.deepest_partial.size(); ++d) {
     for (const auto& blocked : r.reasons[d]) {
-      EXPECT_EQ(blocked.constraint, "gripper_collision") << blocked.part;
+      EXPECT_EQ(blocked.constraint, graph::Constraint::gripper_collision) << blocked.part;
       if (blocked.part == "b") b_blocked_by_both = blocked.parts == std::vector<std::string>{"a", "c"};
     }
   }
@@ -129,7 +129,7 @@ TEST(AssemblyPlanner, TwoUnfastenedProfilesExceedTheHoldingLimit) {
   const auto* a = reason_for(r, "a");
   ASSERT_TRUE(a != nullptr || b != nullptr);
   const auto* any = b != nullptr ? b : a;
-  EXPECT_EQ(any->constraint, "holding_limit");
+  EXPECT_EQ(any->constraint, graph::Constraint::holding_limit);
   EXPECT_EQ(any->parts.size(), 2u);
   graph::RobotConfig two_held;
   two_held.holding_limit = 2;
@@ -151,7 +151,7 @@ TEST(AssemblyPlanner, TheTableHoldsPartsUnlessConfiguredOtherwise) {
   graph::AssemblyPlanner strict(no_table);
   const graph::PlanResult r = strict.plan(g);
   ASSERT_EQ(r.status, graph::PlanStatus::infeasible);
-  EXPECT_EQ(r.reasons.front().front().constraint, "holding_limit");
+  EXPECT_EQ(r.reasons.front().front().constraint, graph::Constraint::holding_limit);
 }
 
 // A profile under a bridge: once the bridge is on, it can only slide in along its own axis,
@@ -175,11 +175,12 @@ TEST(AssemblyPlanner, PartUnderABridgeSlidesInAlongItsAxis) {
     const auto e_at = std::find_if(steps.begin(), steps.end(), [](const auto& s) { return s.part == "e"; });
     if (e_at < p_at) {
       ++after_bridge;
-      EXPECT_TRUE(p_at->approach == "+axial" || p_at->approach == "-axial") << p_at->approach;
+      EXPECT_TRUE(p_at->approach == graph::Approach::plus_axial || p_at->approach == graph::Approach::minus_axial)
+          << graph::to_string(p_at->approach);
     }
   }
   EXPECT_GT(after_bridge, 0);
-  robot.approach_directions = {"top"};
+  robot.approach_directions = {graph::ApproachDirection::top};
   graph::AssemblyPlanner top_only(robot);
   for (const auto& sequence : top_only.plan(g).sequences) {
     EXPECT_LT(std::find(sequence.begin(), sequence.end(), "p"), std::find(sequence.begin(), sequence.end(), "e"));
@@ -237,7 +238,10 @@ TEST(AssemblyPlanner, GeneratedDesignsVerify) {
       ASSERT_FALSE(r.deepest_partial.empty());
       for (std::size_t d = 0; d < r.deepest_partial.size(); ++d) {
         EXPECT_EQ(r.reasons[d].size(), a.parts.size() - r.deepest_partial[d].size());
-        for (const auto& b : r.reasons[d]) EXPECT_FALSE(b.constraint.empty());
+        // One reason for every part the partial sequence leaves out.
+        for (const auto& b : r.reasons[d]) {
+          EXPECT_EQ(std::find(r.deepest_partial[d].begin(), r.deepest_partial[d].end(), b.part), r.deepest_partial[d].end());
+        }
       }
     }
   }
