@@ -1,51 +1,74 @@
 include(GoogleTest)
 
-# One test executable per module folder.
+# One test executable per module; the folders mirror the source tree (tests/graph/planner tests
+# graph/planner, tests/apps the CLI's commands).
 function(feasiflow_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main feasiflow_test_support)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main feasiflow_test_support ${ARG_LIBRARIES})
   add_dependencies(${name} feasiflow)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
 add_library(feasiflow_test_support support/test_support.cpp)
-target_link_libraries(feasiflow_test_support PUBLIC feasiflow::geometry GTest::gtest
-                                             PRIVATE assimp::assimp)
+target_link_libraries(feasiflow_test_support PUBLIC feasiflow::geometry GTest::gtest PRIVATE assimp::assimp)
 target_compile_definitions(feasiflow_test_support PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                           FEASIFLOW_CLI="$<TARGET_FILE:feasiflow>")
 
+feasiflow_test(test_common SOURCES common/test_common.cpp LIBRARIES feasiflow::common)
 feasiflow_test(test_geometry
-  geometry/test_assembly.cpp
-  geometry/test_grace_import.cpp
-  geometry/test_load_mesh.cpp
-  geometry/test_planar_surfaces.cpp
-  geometry/test_surface_contacts.cpp
-  geometry/test_swept_collision.cpp)
-target_link_libraries(test_geometry PRIVATE feasiflow::dataset feasiflow::catalog)
-feasiflow_test(test_graph
-  graph/test_assembly_graph.cpp
-  graph/test_assembly_planner.cpp
-  graph/test_grace.cpp)
-target_link_libraries(test_graph PRIVATE feasiflow::planner feasiflow::encoder feasiflow::dataset feasiflow::catalog)
-target_precompile_headers(test_graph PRIVATE <torch/torch.h>)
+  SOURCES
+    geometry/test_assembly.cpp
+    geometry/test_load_mesh.cpp
+    geometry/test_planar_surfaces.cpp
+    geometry/test_surface_contacts.cpp
+    geometry/test_swept_collision.cpp
+  LIBRARIES feasiflow::geometry feasiflow::catalog)
+feasiflow_test(test_graph SOURCES graph/test_assembly_graph.cpp LIBRARIES feasiflow::graph feasiflow::dataset feasiflow::catalog)
+feasiflow_test(test_planner SOURCES graph/planner/test_assembly_planner.cpp
+               LIBRARIES feasiflow::planner feasiflow::generator feasiflow::catalog)
+feasiflow_test(test_encoder SOURCES graph/encoder/test_grace.cpp
+               LIBRARIES feasiflow::encoder feasiflow::planner feasiflow::generator feasiflow::catalog)
+target_precompile_headers(test_encoder PRIVATE <torch/torch.h>)
 feasiflow_test(test_flow
-  flow/test_flow_model.cpp
-  flow/test_fused_training.cpp
-  flow/test_normalizing_flow.cpp)
-target_link_libraries(test_flow PRIVATE feasiflow::flow)
-feasiflow_test(test_analysis
-  analysis/test_evaluation.cpp
-  analysis/test_flow_cli.cpp
-  analysis/test_gradient_map.cpp
-  analysis/test_roc.cpp
-  analysis/test_threshold_svm.cpp
-  analysis/test_tsne_similarity.cpp)
-target_link_libraries(test_analysis PRIVATE feasiflow::analysis)
+  SOURCES flow/test_flow_model.cpp flow/test_fused_training.cpp flow/test_normalizing_flow.cpp
+  LIBRARIES feasiflow::flow)
 feasiflow_test(test_samples
-  samples/test_part_catalog.cpp
-  samples/test_cli.cpp
-  samples/test_generator.cpp)
-target_link_libraries(test_samples PRIVATE feasiflow::dataset feasiflow::catalog)
-feasiflow_test(test_reports
-  reports/test_reports.cpp)
-target_link_libraries(test_reports PRIVATE feasiflow::reports)
+  SOURCES
+    samples/catalog/test_part_catalog.cpp
+    samples/generator/test_generator.cpp
+    samples/dataset/test_dataset_generation.cpp
+    samples/dataset/test_grace_import.cpp
+  LIBRARIES feasiflow::dataset feasiflow::catalog)
+feasiflow_test(test_analysis
+  SOURCES
+    analysis/baselines/test_one_class_svm.cpp
+    analysis/discussion/test_tsne_similarity.cpp
+    analysis/explanations/test_counterfactual.cpp
+    analysis/explanations/test_diagnosis.cpp
+    analysis/explanations/test_gradient_map.cpp
+    analysis/metrics/test_evaluation.cpp
+    analysis/metrics/test_roc.cpp
+    analysis/metrics/test_threshold.cpp
+    analysis/model/test_feasibility_model.cpp
+  LIBRARIES feasiflow::analysis)
+feasiflow_test(test_reports SOURCES reports/test_render_and_plots.cpp LIBRARIES feasiflow::reports)
+feasiflow_test(test_apps
+  SOURCES
+    apps/test_cli.cpp
+    apps/test_explain_command.cpp
+    apps/test_flow_commands.cpp
+    apps/test_generate_command.cpp
+    apps/test_grace_commands.cpp
+    apps/test_graph_command.cpp
+    apps/test_import_grace_command.cpp
+    apps/test_parts_command.cpp
+    apps/test_plan_command.cpp
+    apps/test_report_command.cpp
+    apps/test_score_command.cpp
+  LIBRARIES feasiflow::reports)
+
+# The installed package: find_package(feasiflow) from an install prefix builds and runs the example.
+add_test(NAME Packaging.InstallAndBuildTheExample
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Packaging.InstallAndBuildTheExample PROPERTIES TIMEOUT 300)

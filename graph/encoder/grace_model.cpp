@@ -17,8 +17,8 @@
 #include "common/atomic_file.h"
 #include "common/early_stopping.h"
 #include "common/input_error.h"
+#include "common/internal/scoped_torch_seed.h"
 #include "common/json_file.h"
-#include "common/scoped_torch_seed.h"
 #include "geometry/assembly.h"
 #include "graph/encoder/grace_network.h"
 

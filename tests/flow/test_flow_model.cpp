@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <torch/torch.h>
 
 #include <cmath>
 #include <random>
@@ -306,6 +307,18 @@ TEST(FlowModel, DivergenceKeepsTheBestEpochBeforeIt) {
     }
     EXPECT_GT(kept_best, 0);
   }
+}
+
+// Seeded work (creating, training, sampling a flow) leaves the process's random sequence where it
+// was, and gives the same numbers for the same seed.
+TEST(FlowModel, SeededWorkLeavesTheCallersRandomSequenceAlone) {
+  torch::manual_seed(5);
+  const torch::Tensor expected = torch::randn({4});
+  torch::manual_seed(5);
+  const FlowModel model = FlowModel::create(small_config("gaussian", false), 9);
+  const Eigen::MatrixXd first = model.sample(3, 2);
+  EXPECT_TRUE(torch::equal(torch::randn({4}), expected));
+  EXPECT_EQ(model.sample(3, 2), first);
 }
 
 }  // namespace

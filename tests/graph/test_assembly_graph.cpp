@@ -144,7 +144,7 @@ TEST(AssemblyGraph, JsonListsPartsSurfacesContactsAndEdges) {
 TEST(AssemblyGraph, ImportedGraceFixtureGivesTheExpectedGraph) {
   test::TemporaryFolder folder;
   samples::write_part_catalog(folder.path() / "parts");
-  geometry::Assembly a = samples::import_grace_assembly(test::source_path("tests/geometry/grace_fixture/a-000001"), "../parts");
+  geometry::Assembly a = samples::import_grace_assembly(test::source_path("tests/samples/dataset/grace_fixture/a-000001"), "../parts");
   const auto file = folder.path() / "a-000001/assembly.json";
   test::write_text(file, geometry::assembly_to_json(a).dump());
   const auto g = graph::build_assembly_graph(geometry::derive_assembly_geometry(geometry::read_assembly(file)));

@@ -117,4 +117,7 @@ std::filesystem::path source_path(const std::string& relative) {
   return std::filesystem::path(FEASIFLOW_SOURCE_DIR) / relative;
 }
 
+std::string sample_design(const std::string& name) { return source_path("samples/data/assemblies/" + name).string(); }
+std::string shipped_model() { return source_path("samples/data/model").string(); }
+
 }  // namespace feasiflow::test

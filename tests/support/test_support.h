@@ -52,4 +52,8 @@ void expect_one_line_error(const CliResult& r, const std::string& must_contain);
 // Absolute path of a file in the source tree.
 std::filesystem::path source_path(const std::string& relative);
 
+// The shipped sample design samples/data/assemblies/<name> and the shipped model samples/data/model.
+std::string sample_design(const std::string& name);
+std::string shipped_model();
+
 }  // namespace feasiflow::test

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <set>
 
 #include "geometry/assembly_geometry.h"
@@ -67,12 +69,43 @@ TEST(AssemblyPlanner, LJointHasTheFourSequencesWorkedOutByHand) {
   expect_sequences_verified(planner, g, r);
 }
 
-TEST(AssemblyPlanner, FrameSequencesAllVerify) {
+// The frame: rails p0 (front) and p1 (back) joined end-to-side to uprights p2 (left) and p3
+// (right), a bracket in each inner corner (b0: p0/p2, b1: p0/p3, b2: p1/p2, b3: p1/p3), all on
+// the table, so nothing needs holding. By the rules worked out for the L joint, a part can follow
+// when it touches a placed part, and a bracket cannot go in once both profiles of its corner are
+// placed (a finger would be inside a profile). Every order obeying them, and no other, is a
+// sequence: 256 of the 8! orders.
+TEST(AssemblyPlanner, FrameHasExactlyTheSequencesItsRulesAllow) {
   const auto g = sample("frame");
   graph::AssemblyPlanner planner(graph::RobotConfig{});
   const graph::PlanResult r = planner.plan(g);
   ASSERT_EQ(r.status, graph::PlanStatus::feasible);
-  EXPECT_FALSE(r.sequences.empty());
+  const std::set<std::pair<std::string, std::string>> joints{{"p0", "p2"}, {"p0", "p3"}, {"p1", "p2"}, {"p1", "p3"}};
+  const std::map<std::string, std::pair<std::string, std::string>> corner{
+      {"b0", {"p0", "p2"}}, {"b1", {"p0", "p3"}}, {"b2", {"p1", "p2"}}, {"b3", {"p1", "p3"}}};
+  auto touch = [&](const std::string& a, const std::string& b) {
+    if (joints.count({a, b}) || joints.count({b, a})) return true;
+    const auto ca = corner.find(a), cb = corner.find(b);
+    return (ca != corner.end() && (ca->second.first == b || ca->second.second == b)) ||
+           (cb != corner.end() && (cb->second.first == a || cb->second.second == a));
+  };
+  std::vector<std::string> order{"b0", "b1", "b2", "b3", "p0", "p1", "p2", "p3"};
+  std::set<std::vector<std::string>> allowed;
+  do {
+    bool ok = true;
+    for (std::size_t i = 0; i < order.size() && ok; ++i) {
+      const auto placed_begin = order.begin(), placed_end = order.begin() + static_cast<std::ptrdiff_t>(i);
+      ok = i == 0 || std::any_of(placed_begin, placed_end, [&](const std::string& q) { return touch(order[i], q); });
+      const auto c = corner.find(order[i]);
+      if (ok && c != corner.end()) {
+        ok = std::find(placed_begin, placed_end, c->second.first) == placed_end || std::find(placed_begin, placed_end, c->second.second) == placed_end;
+      }
+    }
+    if (ok) allowed.insert(order);
+  } while (std::next_permutation(order.begin(), order.end()));
+  EXPECT_EQ(allowed.size(), 256u);
+  EXPECT_EQ(std::set<std::vector<std::string>>(r.sequences.begin(), r.sequences.end()), allowed);
+  EXPECT_EQ(r.sequences.size(), 256u);
   expect_sequences_verified(planner, g, r);
 }
 

@@ -3,7 +3,7 @@
 // a trainer that called torch::manual_seed would change what every later caller draws. This
 // seeds that generator for the guard's lifetime and restores its earlier state afterwards, so the
 // same seed gives the same numbers and the caller's own sequence is untouched.
-// Header-only, for the modules that link LibTorch (the encoder, the flows).
+// Header-only and internal (not installed), for the modules that link LibTorch (the encoder, the flows).
 #pragma once
 
 #include <torch/torch.h>

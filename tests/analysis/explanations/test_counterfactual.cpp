@@ -1,4 +1,4 @@
-// Gradient maps and counterfactuals on the shipped sample designs with the shipped small model.
+// Counterfactuals on the shipped sample designs with the shipped small model.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,86 +22,6 @@ geometry::Assembly sample(const std::string& name) { return geometry::read_assem
 
 double log_q(const geometry::Assembly& a, geometry::SegmentedMeshCache& cache) {
   return model().score({graph::grace_graph_of_assembly(a, &cache)}, {a.name})[0].log_q;
-}
-
-// ∂log q/∂(edge feature) from autograd against a central difference of log q with that feature
-// (both directions of an undirected edge) changed in the graph.
-TEST(GradientMap, FeatureGradientMatchesFiniteDifferences) {
-  geometry::SegmentedMeshCache cache;
-  const graph::GraceGraph g = graph::grace_graph_of_assembly(sample("frame"), &cache);
-  const Eigen::VectorXd weight = model().flow.log_q_gradient(model().encoder.embed({g})).row(0).transpose();
-  const graph::GraceFeatureGradient gradient = model().encoder.embedding_gradient(g, weight);
-  const auto names = graph::grace_edge_feature_names();
-  const auto column = std::find(names.begin(), names.end(), "min_distance_mm") - names.begin();
-  int checked = 0;
-  for (Eigen::Index e = 0; e < g.surface_edges.rows() && checked < 4; e += 7) {
-    if (g.surface_part[g.surface_edges(e, 0)] == g.surface_part[g.surface_edges(e, 1)]) continue;
-    // The reverse edge carries the same distance.
-    Eigen::Index reverse = -1;
-    for (Eigen::Index r = 0; r < g.surface_edges.rows(); ++r) {
-      if (g.surface_edges(r, 0) == g.surface_edges(e, 1) && g.surface_edges(r, 1) == g.surface_edges(e, 0)) reverse = r;
-    }
-    ASSERT_GE(reverse, 0);
-    const double h = 0.05 * model().encoder.normalisation().edge_std(column);
-    graph::GraceGraph plus = g, minus = g;
-    for (Eigen::Index r : {e, reverse}) plus.edge_features(r, column) += h, minus.edge_features(r, column) -= h;
-    const double numeric = (model().score({plus}, {"+"})[0].log_q - model().score({minus}, {"-"})[0].log_q) / (2 * h);
-    const double analytic = gradient.edge(e, column) + gradient.edge(reverse, column);
-    EXPECT_NEAR(analytic, numeric, 0.05 * std::abs(numeric) + 2e-4) << "edge " << e;
-    ++checked;
-  }
-  EXPECT_EQ(checked, 4);
-}
-
-// Moving a part by a small step changes log q as the translation gradient predicts. The chain rule
-// linearises log q in the features over the features' change in a ±0.5 mm move; distances from
-// sampled points and the contact test are piecewise functions of the pose, so a second-order error
-// remains (up to about 20 % per component on this design): the check is on the direction of the
-// whole gradient, the sign of each clear component and each magnitude within 25 %.
-TEST(GradientMap, TranslationGradientPredictsTheChangeOfLogQ) {
-  geometry::SegmentedMeshCache cache;
-  const geometry::Assembly frame = sample("frame");
-  const analysis::GradientMap map = analysis::gradient_map(model(), frame, cache);
-  ASSERT_EQ(map.parts.size(), frame.parts.size());
-  EXPECT_NEAR(map.score.log_q, log_q(frame, cache), 1e-9);
-  std::vector<double> predicted, numeric;
-  for (const auto& part : map.parts) {
-    for (int axis = 0; axis < 2; ++axis) {
-      Eigen::Vector2d step = Eigen::Vector2d::Zero();
-      step(axis) = 0.5;
-      predicted.push_back(part.log_q_per_mm(axis));
-      numeric.push_back((log_q(analysis::moved(frame, part.part, step), cache) - log_q(analysis::moved(frame, part.part, -step), cache)) / 1.0);
-      const double p = predicted.back(), n = numeric.back();
-      if (std::abs(n) > 1e-3) {
-        EXPECT_GT(p * n, 0.0) << part.id << " axis " << axis;
-      }
-      EXPECT_NEAR(p, n, 0.25 * std::abs(n) + 5e-4) << part.id << " axis " << axis;
-    }
-  }
-  const Eigen::Map<const Eigen::VectorXd> p(predicted.data(), static_cast<Eigen::Index>(predicted.size())),
-      n(numeric.data(), static_cast<Eigen::Index>(numeric.size()));
-  EXPECT_GT(p.dot(n) / (p.norm() * n.norm()), 0.98);
-  EXPECT_GT(n.cwiseAbs().maxCoeff(), 5e-3);  // not a flat design, where float32 noise would dominate
-}
-
-TEST(GradientMap, AggregatesCoverEveryPartSurfaceAndPartPair) {
-  geometry::SegmentedMeshCache cache;
-  const geometry::Assembly l_joint = sample("l_joint");
-  const analysis::GradientMap map = analysis::gradient_map(model(), l_joint, cache, {false, 0.5});
-  const graph::GraceGraph g = graph::grace_graph_of_assembly(l_joint, &cache);
-  EXPECT_EQ(map.surfaces.size(), static_cast<std::size_t>(g.surface_features.rows()));
-  // Part sensitivities are the sums of their parts: own features, surfaces, half of shared edges.
-  double parts = 0, pieces = 0;
-  for (const auto& p : map.parts) parts += p.sensitivity;
-  for (const auto& s : map.surfaces) pieces += s.sensitivity;
-  for (const auto& c : map.contacts) pieces += c.sensitivity;
-  EXPECT_GE(parts, pieces - 1e-9);
-  // The three L-joint contacts (worked out in the geometry tests) are the three in-contact pairs.
-  int in_contact = 0;
-  for (const auto& c : map.contacts) in_contact += c.in_contact && c.part_a != c.part_b;
-  EXPECT_EQ(in_contact, 3);
-  const auto order = analysis::parts_by_sensitivity(map);
-  for (std::size_t i = 1; i < order.size(); ++i) EXPECT_GE(map.parts[order[i - 1]].sensitivity, map.parts[order[i]].sensitivity);
 }
 
 TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
@@ -255,66 +175,6 @@ TEST(Counterfactual, InterpenetrationIsDetected) {
   const geometry::Assembly overlapping = analysis::moved(l_joint, 1, l_joint.parts[0].pose.translation().head<2>() -
                                                                          l_joint.parts[1].pose.translation().head<2>());
   EXPECT_TRUE(analysis::parts_interpenetrate(geometry::derive_assembly_geometry(overlapping, {}, &cache), 0.2));
-}
-
-TEST(Diagnosis, ReadsBothReasonFormsAndComparesWithTheMostBlamedPart) {
-  const nlohmann::json label = nlohmann::json::parse(
-      R"([[{"constraint": "gripper_collision", "part": "p1", "parts": ["p0"]}], [{"constraint": "x", "part": "p9"}]])");
-  const nlohmann::json plan = {{"deepest_partial", {{"p0"}}}, {"blocked", label}};
-  for (const auto& reasons : {label, plan}) {
-    const auto r = analysis::blocking_reasons(reasons);
-    ASSERT_EQ(r.size(), 1u);
-    EXPECT_EQ(r[0].part, "p1");
-    EXPECT_EQ(r[0].constraint, graph::Constraint::gripper_collision);
-    EXPECT_EQ(r[0].parts, std::vector<std::string>{"p0"});
-  }
-  EXPECT_TRUE(analysis::blocking_reasons(nlohmann::json()).empty());
-  analysis::GradientMap map;
-  map.parts.resize(3);
-  map.parts[0].id = "p0", map.parts[1].id = "p1", map.parts[2].id = "p2";
-  map.parts[0].sensitivity = 1, map.parts[1].sensitivity = 3, map.parts[2].sensitivity = 2;
-  // Without translation gradients the sensitivity decides; with them, the steepest translation.
-  EXPECT_EQ(analysis::diagnose(map, analysis::blocking_reasons(label)).most_blamed, "p1");
-  map.parts[0].log_q_per_mm = {0.5, 0.0}, map.parts[1].log_q_per_mm = {0.0, -0.3}, map.parts[2].log_q_per_mm = {0.2, 0.2};
-  EXPECT_EQ(analysis::diagnose(map, analysis::blocking_reasons(label)).most_blamed, "p0");
-  map.parts[1].log_q_per_mm = {0.0, -0.6};
-  const analysis::Diagnosis d = analysis::diagnose(map, analysis::blocking_reasons(label));
-  EXPECT_EQ(d.most_blamed, "p1");
-  EXPECT_EQ(d.named, (std::set<std::string>{"p0", "p1"}));
-  EXPECT_TRUE(d.agree);
-}
-
-TEST(ExplainCommand, WritesTheMapAndALoadableCounterfactual) {
-  test::TemporaryFolder folder;
-  const auto r = test::run_cli({"explain", test::source_path("samples/data/assemblies/floating_part").string(), "--model",
-                                test::source_path("samples/data/model").string(), "--out", folder.path().string(), "--plan", "--counterfactual"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("not_connected"), std::string::npos) << r.out;
-  const auto doc = nlohmann::json::parse(test::read_text(folder.path() / "gradient_map.json"));
-  EXPECT_EQ(doc["parts"].size(), 4u);
-  EXPECT_TRUE(doc.contains("diagnosis"));
-  if (doc["counterfactual"].contains("assembly")) {
-    const auto plan = test::run_cli({"plan", (folder.path() / "counterfactual").string()});
-    EXPECT_TRUE(plan.exit_code == 0 || plan.exit_code == 3) << plan.err;
-    EXPECT_EQ(plan.exit_code == 0, doc["counterfactual"]["verified"].get<bool>());
-  }
-}
-
-TEST(ExplainCommand, KeepsTheCounterfactualWithinTheGivenBudget) {
-  test::TemporaryFolder folder;
-  const auto r = test::run_cli({"explain", test::source_path("samples/data/assemblies/floating_part").string(), "--model",
-                                test::source_path("samples/data/model").string(), "--out", folder.path().string(), "--counterfactual",
-                                "--max-displacement", "25", "--planner-runs", "2"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto c = nlohmann::json::parse(test::read_text(folder.path() / "gradient_map.json"))["counterfactual"];
-  EXPECT_LE(c["total_mm"].get<double>(), 25.0 + 1e-9);
-  EXPECT_LE(c["planner_runs"].get<int>(), 2);
-  EXPECT_GE(c["planner_runs"].get<int>(), 1);
-  const auto bad = test::run_cli({"explain", test::source_path("samples/data/assemblies/floating_part").string(), "--model",
-                                  test::source_path("samples/data/model").string(), "--out", (folder.path() / "bad").string(), "--counterfactual",
-                                  "--planner-runs", "0"});
-  EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_FALSE(std::filesystem::exists(folder.path() / "bad"));
 }
 
 }  // namespace

@@ -17,49 +17,6 @@ namespace {
 using test::expect_one_line_error;
 using test::run_cli;
 
-std::string sample(const std::string& name) { return test::source_path("samples/data/assemblies/" + name).string(); }
-std::string shipped_model() { return test::source_path("samples/data/model").string(); }
-
-TEST(ScoreCommand, ReportsLogQWithItsTermsAndGatesOnDelta) {
-  const auto r = run_cli({"score", sample("l_joint"), sample("frame"), sample("floating_part"), "--model", shipped_model(), "--json"});
-  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
-  const auto doc = nlohmann::json::parse(r.out);
-  ASSERT_EQ(doc.size(), 3u);
-  const auto model = nlohmann::json::parse(test::read_text(shipped_model() + "/model.json"));
-  bool all_feasible = true;
-  for (const auto& s : doc) {
-    EXPECT_NEAR(s["log_q"].get<double>(), s["base"].get<double>() + s["log_det"].get<double>(), 1e-3);
-    EXPECT_EQ(s["delta"].get<double>(), model["delta"].get<double>());
-    EXPECT_EQ(s["feasible"].get<bool>(), s["log_q"].get<double>() >= s["delta"].get<double>());
-    all_feasible = all_feasible && s["feasible"].get<bool>();
-  }
-  EXPECT_EQ(r.exit_code, all_feasible ? 0 : 3);
-  // The same designs one at a time give the same numbers (batching changes nothing).
-  const auto one = nlohmann::json::parse(run_cli({"score", sample("frame"), "--model", shipped_model(), "--json"}).out);
-  EXPECT_NEAR(one[0]["log_q"].get<double>(), doc[1]["log_q"].get<double>(), 1e-4);
-}
-
-TEST(ScoreCommand, BadInputIsOneLineAndExitTwo) {
-  expect_one_line_error(run_cli({"score", sample("l_joint"), "--model", "/nonexistent/model"}), "model.json");
-  expect_one_line_error(run_cli({"score", "/nonexistent/design", "--model", shipped_model()}), "/nonexistent/design");
-  // A GRACE encoder folder is not a feasibility model.
-  expect_one_line_error(run_cli({"score", sample("l_joint"), "--model", shipped_model() + "/encoder"}), "format");
-}
-
-TEST(FeasibilityModel, SaveAndLoadGiveIdenticalScores) {
-  test::TemporaryFolder folder;
-  const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(shipped_model());
-  model.save(folder.path() / "copy");
-  const analysis::FeasibilityModel copy = analysis::FeasibilityModel::load(folder.path() / "copy");
-  const auto loaded = samples::load_assembly_paths({sample("l_joint"), sample("frame")});
-  std::vector<graph::GraceGraph> graphs{loaded[0].graph, loaded[1].graph};
-  const auto a = model.score(graphs, {"l_joint", "frame"}), b = copy.score(graphs, {"l_joint", "frame"});
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a[i].log_q, b[i].log_q);
-    EXPECT_EQ(a[i].feasible, b[i].feasible);
-  }
-  EXPECT_EQ(copy.delta, model.delta);
-}
 
 // A small data set generated here, with the shipped encoder: train-flow runs the layer search and
 // keeps the best; evaluate writes files from which its AUROCs can be recomputed.
@@ -77,7 +34,7 @@ test::TemporaryFolder* FlowCommandsOnAGeneratedSet::folder_ = nullptr;
 
 TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowKeepsTheBestLayerCount) {
   const std::string out = (folder_->path() / "model").string();
-  const auto r = run_cli({"train-flow", "--data", data(), "--encoder", shipped_model() + "/encoder", "--base", "resampled",
+  const auto r = run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--base", "resampled",
                           "--layers", "1,2", "--epochs", "3", "--lr", "1e-3", "--out", out, "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(test::read_text(out + "/model.json"));
@@ -88,12 +45,12 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowKeepsTheBestLayerCount) {
   EXPECT_EQ(doc["report"]["base"], "resampled");
   const auto flow = nlohmann::json::parse(test::read_text(out + "/flow/flow.json"));
   EXPECT_EQ(flow["config"]["blocks"].get<int>(), best);
-  EXPECT_EQ(run_cli({"score", sample("l_joint"), "--model", out, "--quiet"}).exit_code == 2, false);
+  EXPECT_EQ(run_cli({"score", test::sample_design("l_joint"), "--model", out, "--quiet"}).exit_code == 2, false);
 }
 
 TEST_F(FlowCommandsOnAGeneratedSet, EvaluateWritesRecomputableTables) {
   const std::string out = (folder_->path() / "eval").string();
-  const auto r = run_cli({"evaluate", "--data", data(), "--model", shipped_model(), "--out", out, "--quiet"});
+  const auto r = run_cli({"evaluate", "--data", data(), "--model", test::shipped_model(), "--out", out, "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("OC-SVM on GRACE embeddings"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("GRACE sequencing"), std::string::npos) << r.out;
@@ -119,7 +76,7 @@ TEST_F(FlowCommandsOnAGeneratedSet, EvaluateWritesRecomputableTables) {
 
 TEST_F(FlowCommandsOnAGeneratedSet, AnalyseWritesAblationTsneAndSimilarity) {
   const std::string out = (folder_->path() / "analyse").string();
-  const auto r = run_cli({"analyse", "--data", data(), "--model", shipped_model(), "--out", out, "--split", "all", "--quiet"});
+  const auto r = run_cli({"analyse", "--data", data(), "--model", test::shipped_model(), "--out", out, "--split", "all", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto ablation = nlohmann::json::parse(test::read_text(out + "/ablation.json"));
   const auto tsne = nlohmann::json::parse(test::read_text(out + "/tsne.json"));

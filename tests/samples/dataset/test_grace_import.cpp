@@ -11,8 +11,8 @@ using common::InputError;
 
 const std::string kMeshRef = "../parts";
 
-// The hand-written 3-part fixture of tests/geometry/grace_fixture: the L joint of the samples.
-const std::filesystem::path kFixture = test::source_path("tests/geometry/grace_fixture/a-000001");
+// The hand-written 3-part fixture of tests/samples/dataset/grace_fixture: the L joint of the samples.
+const std::filesystem::path kFixture = test::source_path("tests/samples/dataset/grace_fixture/a-000001");
 
 TEST(GraceImport, ReadsPartsPosesAndSolutions) {
   const geometry::Assembly a = samples::import_grace_assembly(kFixture, kMeshRef);

@@ -12,10 +12,6 @@
 namespace feasiflow {
 namespace {
 
-geometry::AssemblyGeometry sample_geometry(const std::string& name) {
-  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)), {}, nullptr);
-}
-
 // Fraction of pixels that are not the background white.
 double ink(const reports::Image& image) {
   std::size_t coloured = 0;
@@ -23,58 +19,34 @@ double ink(const reports::Image& image) {
   return static_cast<double>(coloured) / (image.width * image.height);
 }
 
-TEST(Render, DeterministicShadedViews) {
-  const auto geometry = sample_geometry("l_joint");
-  const reports::Image a = reports::render_assembly(geometry), b = reports::render_assembly(geometry);
-  EXPECT_EQ(a.width, 480);
-  EXPECT_EQ(a.rgb, b.rgb);  // the same pixels for the same scene
-  EXPECT_GT(ink(a), 0.2);
-  reports::RenderOptions top;
-  top.view = reports::RenderOptions::View::top;
-  EXPECT_NE(reports::render_assembly(geometry, top).rgb, a.rgb);
-  // Colour by value: the parts take the colours given.
-  reports::RenderOptions red;
-  red.part_colours.assign(geometry.parts.size(), reports::Colour{255, 0, 0});
-  red.highlight_contacts = false;
-  const reports::Image r = reports::render_assembly(geometry, red);
-  std::size_t reddish = 0;
-  for (std::size_t p = 0; p + 2 < r.rgb.size(); p += 3) reddish += r.rgb[p] > 60 && r.rgb[p + 1] < 30 && r.rgb[p + 2] < 30;
-  EXPECT_GT(reddish, r.rgb.size() / 3 / 50);
-}
-
-TEST(Plots, EveryKindDrawsSomething) {
-  const reports::Series a{"feasible", {1, 2, 2, 3, 3, 3}, {}, reports::kFeasibleColour},
-      b{"infeasible", {3, 4, 4, 5}, {}, reports::kInfeasibleColour};
-  EXPECT_GT(ink(reports::histogram_plot({a, b}, {"t", "x", "y"}, 10, 2.5, "δ")), 0.05);
-  EXPECT_GT(ink(reports::roc_plot({{"nf (0.9)", {0, 0.8, 1}, {0, 0.2, 1}, 0}}, {"roc", "fpr", "tpr"})), 0.02);
-  EXPECT_GT(ink(reports::scatter_plot({{"g", {1, 2, 3}, {3, 1, 2}, 0}}, {"s", "x", "y"})), 0.02);
-  EXPECT_GT(ink(reports::heatmap_plot(Eigen::MatrixXd::Identity(5, 5), {"h", "samples", "cos"}, -1, 1, 2)), 0.3);
-  EXPECT_GT(ink(reports::colour_bar({-1, 2}, "value", 300)), 0.05);
-}
-
-TEST(Colours, PaletteAndMaps) {
-  EXPECT_EQ(reports::palette(0).b, 178);
-  EXPECT_EQ(reports::viridis(0).r, 68);
-  EXPECT_EQ(reports::viridis(1).g, 231);
-  EXPECT_EQ(reports::diverging(0).r, 247);
-  EXPECT_GT(reports::diverging(1).r, reports::diverging(-1).r);
-}
-
+// The CI gate on a known verdict: the shipped model with δ below every log q calls every design
+// feasible (exit 0 with --fail-on-infeasible), with δ above every log q none (exit 3); without the
+// flag the exit is 0 either way.
 TEST(ReportCommand, ExitCodesForCi) {
   test::TemporaryFolder folder;
-  const std::string model = test::source_path("samples/data/model").string();
-  const auto all = test::run_cli({"report", test::source_path("samples/data/assemblies/l_joint").string(),
-                                  test::source_path("samples/data/assemblies/frame").string(), "--model", model, "--out",
-                                  (folder.path() / "a").string(), "--no-counterfactuals", "--quiet"});
-  ASSERT_EQ(all.exit_code, 0) << all.err;
-  const auto summary = nlohmann::json::parse(test::read_text(folder.path() / "a" / "summary.json"));
-  const bool any_infeasible = summary["predicted_infeasible"].get<int>() > 0;
-  const auto gated = test::run_cli({"report", test::source_path("samples/data/assemblies/l_joint").string(),
-                                    test::source_path("samples/data/assemblies/frame").string(), "--model", model, "--out",
-                                    (folder.path() / "b").string(), "--no-counterfactuals", "--fail-on-infeasible", "--quiet"});
-  EXPECT_EQ(gated.exit_code, any_infeasible ? 3 : 0) << gated.err;
-  test::expect_one_line_error(test::run_cli({"report", "--model", model, "--out", (folder.path() / "c").string()}), "report");
-  EXPECT_FALSE(std::filesystem::exists(folder.path() / "c" / "index.html"));
+  auto model_with_delta = [&](const std::string& name, double delta) {
+    const auto copy = folder.path() / name;
+    std::filesystem::copy(test::shipped_model(), copy, std::filesystem::copy_options::recursive);
+    auto doc = nlohmann::json::parse(test::read_text(copy / "model.json"));
+    doc["delta"] = delta;
+    test::write_text(copy / "model.json", doc.dump());
+    return copy.string();
+  };
+  const std::string accepting = model_with_delta("accepting", -1e9), rejecting = model_with_delta("rejecting", 1e9);
+  auto report = [&](const std::string& model, const std::string& out, bool gate) {
+    std::vector<std::string> args{"report", test::sample_design("l_joint"), test::sample_design("frame"), "--model", model, "--out",
+                                  (folder.path() / out).string(), "--no-counterfactuals", "--quiet"};
+    if (gate) args.push_back("--fail-on-infeasible");
+    return test::run_cli(args);
+  };
+  EXPECT_EQ(report(accepting, "a", true).exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(folder.path() / "a" / "summary.json"))["predicted_feasible"], 2);
+  const auto gated = report(rejecting, "b", true);
+  EXPECT_EQ(gated.exit_code, 3) << gated.err;
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(folder.path() / "b" / "summary.json"))["predicted_infeasible"], 2);
+  EXPECT_EQ(report(rejecting, "c", false).exit_code, 0);
+  test::expect_one_line_error(test::run_cli({"report", "--model", accepting, "--out", (folder.path() / "d").string()}), "report");
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "d" / "index.html"));
 }
 
 // Labelled designs without a data set: the flow's own ROC and Table 1 row.
@@ -86,7 +58,7 @@ TEST(ReportCommand, LabelledDesignsGetTheFlowsRocAndRow) {
   for (const auto& entry : std::filesystem::directory_iterator(data)) {
     if (std::filesystem::exists(entry.path() / "assembly.json")) args.push_back(entry.path().string());
   }
-  for (const std::string& a : std::vector<std::string>{"--model", test::source_path("samples/data/model").string(), "--out",
+  for (const std::string& a : std::vector<std::string>{"--model", test::shipped_model(), "--out",
                                                        (folder.path() / "r").string(), "--no-counterfactuals", "--quiet"}) {
     args.push_back(a);
   }
@@ -107,7 +79,7 @@ TEST(ReportCommand, EveryImageLoadsInChromium) {
   const auto r = test::run_cli({"report", test::source_path("samples/data/assemblies/l_joint").string(),
                                 test::source_path("samples/data/assemblies/frame").string(),
                                 test::source_path("samples/data/assemblies/floating_part").string(), "--model",
-                                test::source_path("samples/data/model").string(), "--out", out.string(), "--quiet"});
+                                test::shipped_model(), "--out", out.string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string chromium = "chromium --headless=new --no-sandbox --disable-gpu --hide-scrollbars ";
   const std::string url = "file://" + std::filesystem::absolute(out / "index.html").string();

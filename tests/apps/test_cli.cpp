@@ -1,0 +1,40 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/test_support.h"
+
+namespace feasiflow {
+namespace {
+
+using test::expect_one_line_error;
+using test::run_cli;
+
+
+TEST(Cli, HelpListsEveryCommand) {
+  const auto r = run_cli({"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* command : {"graph", "parts", "import-grace", "--verbose", "--quiet"}) {
+    EXPECT_NE(r.out.find(command), std::string::npos) << command;
+  }
+  const auto g = run_cli({"graph", "--help"});
+  EXPECT_EQ(g.exit_code, 0);
+  EXPECT_NE(g.out.find("--format"), std::string::npos);
+  EXPECT_NE(g.out.find("--max-gap-mm"), std::string::npos);
+}
+
+TEST(Cli, BadInputIsOneLineAndExitCodeTwo) {
+  test::TemporaryFolder folder;
+  expect_one_line_error(run_cli({"graph", (folder.path() / "none").string()}), "none: no such assembly folder");
+  test::write_text(folder.path() / "a/assembly.json",
+                   "{\"name\": \"x\", \"parts\": [{\"id\": \"p0\", \"mesh\": \"missing.obj\", \"pose\": "
+                   "[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}]}");
+  expect_one_line_error(run_cli({"graph", (folder.path() / "a").string()}), "missing.obj: mesh of part 'p0'");
+  test::write_text(folder.path() / "b/assembly.json", "{\"name\": \"x\", \"parts\": 3}");
+  expect_one_line_error(run_cli({"graph", (folder.path() / "b").string()}), "parts: expected array");
+  const auto usage = run_cli({"graph", test::sample_design("l_joint"), "--format", "svg"});
+  EXPECT_EQ(usage.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace feasiflow

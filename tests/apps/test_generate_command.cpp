@@ -1,0 +1,30 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/test_support.h"
+
+namespace feasiflow {
+namespace {
+
+using test::expect_one_line_error;
+using test::run_cli;
+
+
+TEST(CliGenerate, WritesADataSet) {
+  test::TemporaryFolder folder;
+  const auto r = test::run_cli({"generate", "--parts", "5,6", "--count", "12,8", "--seed", "3", "--out",
+                                (folder.path() / "data").string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string manifest = test::read_text(folder.path() / "data/manifest.csv");
+  EXPECT_EQ(std::count(manifest.begin(), manifest.end(), '\n'), 21);
+  const auto meta = nlohmann::json::parse(test::read_text(folder.path() / "data/dataset.json"));
+  EXPECT_EQ(meta["seed"], 3);
+  EXPECT_TRUE(meta.contains("robot"));
+  const auto again = test::run_cli({"generate", "--parts", "5,6", "--count", "12,8", "--seed", "4", "--out",
+                                    (folder.path() / "data").string()});
+  EXPECT_EQ(again.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace feasiflow

@@ -1,0 +1,49 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/test_support.h"
+
+namespace feasiflow {
+namespace {
+
+using test::expect_one_line_error;
+using test::run_cli;
+
+
+}  // namespace
+}  // namespace feasiflow
+
+namespace feasiflow {
+namespace {
+
+TEST(CliPlan, ExitCodesAndJson) {
+  const auto feasible = test::run_cli({"plan", test::sample_design("l_joint"), "--json"});
+  ASSERT_EQ(feasible.exit_code, 0) << feasible.err;
+  const auto doc = nlohmann::json::parse(feasible.out);
+  EXPECT_EQ(doc["feasible"], true);
+  EXPECT_EQ(doc["sequences"].size(), 4u);
+  EXPECT_EQ(doc["steps"][0][0]["approach"], "top");
+  EXPECT_TRUE(doc.contains("reasons"));
+  const auto infeasible = test::run_cli({"plan", test::sample_design("floating_part"), "--json"});
+  EXPECT_EQ(infeasible.exit_code, 3);
+  EXPECT_EQ(nlohmann::json::parse(infeasible.out)["reasons"]["blocked"][0][0]["constraint"], "not_connected");
+  const auto unknown = test::run_cli({"plan", test::sample_design("frame"), "--budget", "3"});
+  EXPECT_EQ(unknown.exit_code, 4);
+}
+
+TEST(CliPlan, BadRobotConfigIsOneLine) {
+  test::TemporaryFolder folder;
+  test::write_text(folder.path() / "robot.json", "{\"finger_thickness_mm\": \"thick\"}");
+  expect_one_line_error(test::run_cli({"plan", test::sample_design("l_joint"), "--robot", (folder.path() / "robot.json").string()}),
+                        "robot.json: finger_thickness_mm");
+  test::write_text(folder.path() / "robot.json", "{\"fingers\": 2}");
+  expect_one_line_error(test::run_cli({"plan", test::sample_design("l_joint"), "--robot", (folder.path() / "robot.json").string()}),
+                        "fingers: unknown field");
+  test::write_text(folder.path() / "robot.json", "{\"approach_directions\": [\"sideways\"]}");
+  expect_one_line_error(test::run_cli({"plan", test::sample_design("l_joint"), "--robot", (folder.path() / "robot.json").string()}),
+                        "approach_directions");
+}
+
+}  // namespace
+}  // namespace feasiflow

@@ -1,0 +1,48 @@
+// The flow commands end to end with the small model shipped in samples/data/model (made by
+// scripts/train-small-model: `feasiflow experiment table1 --small`).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "analysis/metrics/roc.h"
+#include "analysis/model/feasibility_model.h"
+#include "graph/encoder/grace_model.h"
+#include "samples/dataset/dataset_reading.h"
+#include "tests/support/test_support.h"
+
+namespace feasiflow {
+namespace {
+
+using test::expect_one_line_error;
+using test::run_cli;
+
+
+TEST(ScoreCommand, ReportsLogQWithItsTermsAndGatesOnDelta) {
+  const auto r = run_cli({"score", test::sample_design("l_joint"), test::sample_design("frame"), test::sample_design("floating_part"), "--model", test::shipped_model(), "--json"});
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc.size(), 3u);
+  const auto model = nlohmann::json::parse(test::read_text(test::shipped_model() + "/model.json"));
+  bool all_feasible = true;
+  for (const auto& s : doc) {
+    EXPECT_NEAR(s["log_q"].get<double>(), s["base"].get<double>() + s["log_det"].get<double>(), 1e-3);
+    EXPECT_EQ(s["delta"].get<double>(), model["delta"].get<double>());
+    EXPECT_EQ(s["feasible"].get<bool>(), s["log_q"].get<double>() >= s["delta"].get<double>());
+    all_feasible = all_feasible && s["feasible"].get<bool>();
+  }
+  EXPECT_EQ(r.exit_code, all_feasible ? 0 : 3);
+  // The same designs one at a time give the same numbers (batching changes nothing).
+  const auto one = nlohmann::json::parse(run_cli({"score", test::sample_design("frame"), "--model", test::shipped_model(), "--json"}).out);
+  EXPECT_NEAR(one[0]["log_q"].get<double>(), doc[1]["log_q"].get<double>(), 1e-4);
+}
+
+TEST(ScoreCommand, BadInputIsOneLineAndExitTwo) {
+  expect_one_line_error(run_cli({"score", test::sample_design("l_joint"), "--model", "/nonexistent/model"}), "model.json");
+  expect_one_line_error(run_cli({"score", "/nonexistent/design", "--model", test::shipped_model()}), "/nonexistent/design");
+  // A GRACE encoder folder is not a feasibility model.
+  expect_one_line_error(run_cli({"score", test::sample_design("l_joint"), "--model", test::shipped_model() + "/encoder"}), "format");
+}
+
+}  // namespace
+}  // namespace feasiflow
