@@ -1,6 +1,8 @@
 # The two commands a user needs: `make demo` and `make test`. Both set up the machine if needed.
 BUILD ?= build
 JOBS ?= $(shell nproc)
+# Extra CMake options, e.g. CMAKE_FLAGS=-DFEASIFLOW_NATIVE=OFF for a portable build.
+CMAKE_FLAGS ?=
 
 .PHONY: setup build demo test bench clean
 
@@ -8,7 +10,7 @@ setup:
 	@bash scripts/setup
 
 build: setup
-	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
 demo: build

@@ -53,7 +53,7 @@ Command add_plan_command(CLI::App& app) {
       "plan", "Search every assembly sequence of a design with the robot model (the feasibility oracle). "
               "Exit code 0: feasible, 3: infeasible, 4: unknown (state budget spent), 2: bad input.");
   sub->add_option("assembly", o->assembly, "assembly folder or its assembly.json")->required();
-  sub->add_option("--robot", o->robot, "robot config JSON (fields and defaults: README, graph/robot_config.h)")
+  sub->add_option("--robot", o->robot, "robot config JSON (fields and defaults: README, graph/planner/robot_config.h)")
       ->check(CLI::ExistingFile);
   sub->add_flag("--json", o->json, "print the result as JSON: status, feasible, sequences, steps, reasons");
   sub->add_option("--budget", o->budget, "states to search at most before answering unknown (default: the robot config's)")

@@ -59,7 +59,7 @@ class FusedFlow {
   // The coupling MLPs' weights in one buffer, in the order block() reads them (the inverse runs
   // the layers last to first). A deep flow streams tens of MB of weights per sample; one
   // ascending stream keeps the hardware prefetcher ahead, where separately allocated matrices
-  // restart it at each one (measured: about a quarter of a single sample's time).
+  // restart it at each one (docs/results/flow-speed.md).
   struct PackedLinear {
     int in = 0, out = 0;
     std::size_t weight_t = 0, bias = 0;  // offsets into packed_

@@ -30,8 +30,7 @@ TORCH_MODULE(FlowLayer);
 // last layer zero-initialised (so a new block is the identity); scale map exp of a soft-clamped
 // log-scale s = c·tanh(raw / c). Without the clamp (c = 0: plain exp) a trained flow's scales
 // compound over the layers in low-density regions until single and even double precision
-// overflow (NaN log q for 12 % of a grid around a 2-D fit) — exactly where out-of-distribution
-// designs land.
+// overflow — exactly where out-of-distribution designs land (docs/decisions/coupling-scale-clamp.md).
 struct AffineCouplingImpl : FlowLayerImpl {
   AffineCouplingImpl(int64_t dim, int64_t hidden, double scale_clamp = 5.0);
   FlowResult forward(const torch::Tensor& z) override;

@@ -1,4 +1,4 @@
-// AssemblyGraph: the heterogeneous graph of an assembly (reference/grace.md, built from geometry):
+// AssemblyGraph: the heterogeneous graph of an assembly (docs/reference/grace-original.md, built from geometry):
 // surface nodes, part nodes, surface–surface edges between parts (distance, contact), edges between
 // the surfaces of one part, and surface→part membership edges.
 #pragma once

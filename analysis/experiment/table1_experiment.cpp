@@ -149,7 +149,7 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
                                                  config, layers, options.flow_training,
                                                  [&](const LayerCandidate& c) { log("  " + to_string(c)); });
     run["nf_" + flow::to_string(base) + "_seconds"] = seconds_since(stage);
-    m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", (out / "data").string()}};
+    m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", "data/ of the experiment folder"}};
     m.save(out / ("nf_" + flow::to_string(base)));
     models.push_back(std::move(m));
   }

@@ -222,7 +222,7 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
       // The best by the flow's actual log q of the few unvisited candidates (each part along each
       // axis by ± step) that the gradient predicts to gain most; none when no candidate is valid.
       // Judging only the gradient's few keeps the walk off moves of high log q that the gradient
-      // does not foresee, which the planner accepts less often (README).
+      // does not foresee, which the planner accepts less often (docs/decisions/counterfactual-walk-variants.md).
       struct Step {
         Evaluated design;
         PartMove move;

@@ -5,8 +5,8 @@
 // design, says it can be assembled. The planner first judges the design as given (a false alarm
 // of the flow needs no change); then the flow alone walks through the budget of moves and
 // displacement, and the planner judges the designs of the walk from the highest log q down until
-// it accepts one or its runs are spent — with a budget of two runs, the procedure: search,
-// then verify the result. The random baseline walks by random moves of random parts through the
+// it accepts one or its runs are spent — with a budget of two runs: search,
+// then verify the result once. The random baseline walks by random moves of random parts through the
 // same budget of moves and displacement, and the planner judges its designs from the farthest
 // moved back, with the same budget of runs. Once the planner accepts a design, both drop, one at
 // a time, the moves it accepts the design without (more planner runs, counted apart).

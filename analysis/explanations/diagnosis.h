@@ -19,9 +19,8 @@ std::vector<graph::BlockedPart> blocking_reasons(const nlohmann::json& reasons);
 struct Diagnosis {
   // The part whose translation changes log q most (largest |∂log q/∂(x, y)|); by the largest
   // sensitivity when the map has no translation gradients. Why translation: on the infeasible test
-  // designs it was named by the planner's reasons more often than the part of largest feature
-  // sensitivity (67 % and 75 % against 59 % and 67 % with two paper-size models, 62 % against 41 %
-  // with samples/data/model; chance 58 % and 49 %; README).
+  // designs the planner's reasons name it more often than the part of largest feature sensitivity
+  // (docs/decisions/diagnosis-by-sensitivity.md).
   std::string most_blamed;
   std::set<std::string> named;      // every part the reasons name
   bool agree = false;               // most_blamed ∈ named

@@ -51,11 +51,12 @@ struct LayerCandidate {
 
 // The flow training settings a feasibility model starts from (train-flow, the Table 1 experiment):
 // FlowTrainingOptions' defaults (the paper's) plus training noise of 0.1 of each coordinate's std.
-// The noise keeps the density from tightening onto the 3674 training embeddings: at the paper's
-// size it raised the test AUROC on 6 parts from 0.755–0.766 to 0.783–0.792 (three seeds; README).
+// The noise keeps the density from tightening onto the training embeddings; at the paper's size it
+// raised the 6-part test AUROC (docs/decisions/flow-training-noise.md).
 flow::FlowTrainingOptions feasibility_flow_training();
 
-// "749 layers: val AUROC 0.6520 (best epoch 12, 300 s)", with the divergence or failure if any.
+// "<blocks> layers: val AUROC <auroc> (best epoch <e>, <seconds> s)", with the divergence or
+// failure if any.
 std::string to_string(const LayerCandidate& candidate);
 
 // Trains one flow per entry of layers (coupling blocks) on the training embeddings with early

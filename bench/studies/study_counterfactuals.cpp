@@ -1,11 +1,11 @@
-// Benchmark: counterfactuals and diagnosis on the infeasible assemblies of a data set's split
+// Study: counterfactuals and diagnosis on the infeasible assemblies of a data set's split
 // (test by default).
 //  - the fraction for which a planner-verified counterfactual is found by the gradient search and
 //    by the random baseline with the same budget (moves, total displacement, planner runs; its
 //    rate is the mean over several seeds, one draw being noisy), the median total displacement of
 //    the verified ones, and the time per assembly — for budgets of total displacement of 40, 60
 //    and 120 mm (the default) or those given, each with two planner runs (the design as given,
-//    then the search's result: the procedure) and with seven. One search with seven serves
+//    then the search's result: search, then verify once) and with seven. One search with seven serves
 //    both: the planner stops at the first design it accepts, in the same order whatever the budget
 //    of runs, so a design verified within two runs has planner_runs ≤ 2;
 //  - one move away: every valid 20 mm move of one part along x or y, scored by the flow and judged

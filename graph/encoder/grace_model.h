@@ -38,8 +38,8 @@ struct GraceTrainingOptions {
   int surface_layers = 3;
   double negative_slope = 0.15;
   // Edge features in the surface layers' messages too (grace_network.h); off is the reference
-  // network. On by default: on the 2000 + 1000-design set it raised the flow's validation AUROC
-  // from 0.65 to 0.72 (README, "The GRACE encoder").
+  // network. On by default: it raised the flow's validation AUROC (docs/results/grace.md,
+  // docs/decisions/reference-grace-network.md).
   bool edge_messages = true;
   // What embed() returns (grace_embedding.h); stored with the model, and train-flow may choose
   // another for the flow's copy of the encoder.

@@ -1,4 +1,4 @@
-// The GRACE network in LibTorch (reference/grace.md): GATv2 convolutions with edge features over
+// The GRACE network in LibTorch (docs/reference/grace-original.md): GATv2 convolutions with edge features over
 // surface–surface edges, per-graph instance norm and tanh, one surface→part layer, a linear head
 // giving each part the logit of "can be assembled next". Many graphs are batched as one disjoint
 // graph with batch vectors; nothing depends on the number of parts.

@@ -1,5 +1,5 @@
 // generate_dataset: a labelled data set like the paper's, written in the data set format of
-// DESIGN.md: <out>/parts/ (catalog meshes), <out>/<id>/assembly.json (design + planner label),
+// docs/design.md: <out>/parts/ (catalog meshes), <out>/<id>/assembly.json (design + planner label),
 // <out>/manifest.csv (id,n_parts,feasible,n_sequences,split) and <out>/dataset.json (generator
 // version, seed, options, robot config).
 //

@@ -1,4 +1,4 @@
-// import_grace_assembly: read one assembly of the paper's raw data format (reference/grace.md):
+// import_grace_assembly: read one assembly of the paper's raw data format (docs/reference/grace-original.md):
 // assembly.spec (parts, types, 4×4 poses), distances.csv (surface distances), solutions.csv
 // (feasible sequences) and, when present, inter_solutions.csv (partial sequences that got stuck).
 #pragma once

@@ -89,7 +89,7 @@ TEST_F(FlowCommandsOnAGeneratedSet, AnalyseWritesAblationTsneAndSimilarity) {
   }
   EXPECT_EQ(tsne["input"]["points"].size(), n);
   EXPECT_EQ(tsne["latent"]["points"].size(), n);
-  EXPECT_GT(tsne["input"]["trustworthiness_k10"].get<double>(), 0.9);  // 0.955 measured
+  EXPECT_GT(tsne["input"]["trustworthiness_k10"].get<double>(), 0.9);
   EXPECT_EQ(similarity["latent"]["matrix"].size(), n);
   EXPECT_NEAR(similarity["input"]["matrix"][0][0].get<double>(), 1.0, 1e-9);
 }
