@@ -2,6 +2,9 @@
 # experiment, the analyses of the paper's discussion, and the explanations of a design's score.
 feasiflow_library(analysis
   SOURCES
+    baselines/boosted_trees.cpp
+    baselines/difficulty.cpp
+    baselines/logistic_regression.cpp
     baselines/one_class_svm.cpp
     discussion/cosine_similarity.cpp
     discussion/likelihood_ablation.cpp

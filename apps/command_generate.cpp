@@ -1,16 +1,43 @@
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <iostream>
 #include <memory>
 #include <mutex>
 
+#include "analysis/baselines/difficulty.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
+#include "common/atomic_file.h"
 #include "common/input_error.h"
+#include "common/json_file.h"
 #include "samples/dataset/dataset_generation.h"
 
 namespace feasiflow::apps {
 
 namespace {
+
+// Computes the data set's difficulty report into <data>/difficulty.json and prints its table.
+void write_difficulty(const std::filesystem::path& data, const graph::RobotConfig& robot) {
+  std::unique_ptr<Progress> progress;
+  auto step = [&](const std::string& label) {
+    return [&, label](std::size_t, std::size_t total) {
+      if (!progress) progress = std::make_unique<Progress>(label, total);
+      progress->step();
+    };
+  };
+  const analysis::LabelledStatistics val = analysis::split_statistics(data, "val", robot, step("statistics of val"));
+  progress.reset();
+  const analysis::LabelledStatistics test = analysis::split_statistics(data, "test", robot, step("statistics of test"));
+  progress.reset();
+  if (val.ids.empty() || test.ids.empty()) throw common::InputError((data / "manifest.csv").string(), "split", "no labelled val or test designs");
+  const analysis::DifficultyReport report = analysis::difficulty_report(val, test);
+  common::write_file_atomically(data / "difficulty.json", analysis::to_json(report).dump(2) + "\n");
+  std::cout << analysis::difficulty_markdown(report);
+  spdlog::info("difficulty: {} (bounds: single statistic {:.2f}, supervised {:.2f}); wrote {}",
+               report.within_bounds() ? "within bounds" : "NOT within bounds", report.statistic_bound, report.supervised_bound,
+               (data / "difficulty.json").string());
+}
 
 struct GenerateOptions {
   samples::DatasetOptions dataset;
@@ -24,19 +51,24 @@ struct GenerateOptions {
 Command add_generate_command(CLI::App& app) {
   auto o = std::make_shared<GenerateOptions>();
   CLI::App* sub = app.add_subcommand(
-      "generate", "Generate a labelled data set of random catalog assemblies (labels from the planner), with "
-                  "manifest.csv and the paper's splits: train feasible only, val and test balanced per part count.");
+      "generate", "Generate a labelled data set of catalog assemblies in matched pairs (a random design and a one-part move of it "
+                  "the planner labels the other way; labels from the planner), with manifest.csv, the paper's splits (train "
+                  "feasible only, val and test balanced per part count) and difficulty.json.");
   sub->add_option("--parts", o->dataset.part_counts, "part counts, e.g. 5,6")->delimiter(',')->capture_default_str();
-  sub->add_option("--count", o->counts, "designs per part count: one number for all, or one per part count (6036,2865)")
+  sub->add_option("--count", o->counts, "designs per part count: one number for all, or one per part count (6036,2865); "
+                                         "matched pairs round it up to even")
       ->delimiter(',')->required();
   sub->add_option("--seed", o->dataset.seed, "random seed (the same seed gives the same data set)")->capture_default_str();
   sub->add_option("--out", o->out, "output folder (a rerun with the same options resumes)")->required();
   sub->add_option("--robot", o->robot, "robot config JSON for the planner (default cell when absent)")->check(CLI::ExistingFile);
   sub->add_option("--threads", o->dataset.threads, "worker threads (0: all cores); the output does not depend on it")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub->add_option("--val-fraction", o->dataset.val_fraction, "val designs per class, as a fraction of the smaller class")
+  sub->add_flag("!--unpaired", o->dataset.matched_pairs,
+                "random designs, not matched pairs (generator version 1, the earlier data sets: a simple statistic such as "
+                "the total contact area predicts their labels)");
+  sub->add_option("--val-fraction", o->dataset.val_fraction, "val designs per class, as a fraction of the smaller class (pairs: of the pairs)")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  sub->add_option("--test-fraction", o->dataset.test_fraction, "test designs per class, as a fraction of the smaller class")
+  sub->add_option("--test-fraction", o->dataset.test_fraction, "test designs per class, as a fraction of the smaller class (pairs: of the pairs)")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   return {sub, [o] {
             if (o->dataset.val_fraction + o->dataset.test_fraction > 1.0) {
@@ -60,11 +92,39 @@ Command add_generate_command(CLI::App& app) {
               progress.step();
             });
             for (const auto& row : summary.per_part_count) {
-              spdlog::info("{} parts: {} designs, {} feasible ({:.0f}%), {} infeasible, {} undecided, {} reused",
+              spdlog::info("{} parts: {} designs, {} feasible ({:.0f}%), {} infeasible, {} undecided, {} reused{}",
                            row.n_parts, row.designs, row.feasible, 100.0 * row.feasible / std::max(1, row.designs),
-                           row.infeasible, row.unknown, row.reused);
+                           row.infeasible, row.unknown, row.reused,
+                           row.unpaired ? fmt::format(", {} pair jobs without a pair", row.unpaired) : std::string());
             }
             spdlog::info("wrote {} in {:.1f} s", o->out, summary.seconds);
+            write_difficulty(o->out, o->dataset.robot);
+            return 0;
+          }};
+}
+
+Command add_dataset_command(CLI::App& app) {
+  struct Options {
+    std::string data, robot;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("dataset", "Inspect a labelled data set.");
+  sub->require_subcommand(1);
+  CLI::App* difficulty = sub->add_subcommand(
+      "difficulty", "How well simple design statistics (counts, contact areas, sizes, layers, the planner's blocking counts) and "
+                    "supervised models on them predict the test labels, per part count: difficulty.json and a table.");
+  difficulty->add_option("data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
+  difficulty->add_option("--robot", o->robot, "robot config JSON for the blocking counts (default: the data set's)")->check(CLI::ExistingFile);
+  return {sub, [o] {
+            graph::RobotConfig robot;
+            if (!o->robot.empty()) {
+              robot = graph::read_robot_config(o->robot);
+            } else if (std::filesystem::exists(std::filesystem::path(o->data) / "dataset.json")) {
+              const auto file = std::filesystem::path(o->data) / "dataset.json";
+              const nlohmann::json doc = common::read_json_file(file, "a data set description");
+              if (doc.contains("robot")) robot = graph::parse_robot_config(doc.at("robot"), file.string() + ": robot");
+            }
+            write_difficulty(o->data, robot);
             return 0;
           }};
 }

@@ -17,6 +17,7 @@ Command add_graph_command(CLI::App& app);
 Command add_import_grace_command(CLI::App& app);
 Command add_plan_command(CLI::App& app);
 Command add_generate_command(CLI::App& app);
+Command add_dataset_command(CLI::App& app);
 Command add_train_grace_command(CLI::App& app);
 Command add_sequence_command(CLI::App& app);
 Command add_embed_command(CLI::App& app);

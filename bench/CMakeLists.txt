@@ -20,3 +20,6 @@ target_compile_definitions(study_counterfactuals PRIVATE FEASIFLOW_SOURCE_DIR="$
 add_executable(study_embedding_probe studies/study_embedding_probe.cpp)
 target_link_libraries(study_embedding_probe PRIVATE feasiflow::analysis opencv_core opencv_ml)
 target_include_directories(study_embedding_probe SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+add_executable(study_difficulty studies/study_difficulty.cpp)
+target_link_libraries(study_difficulty PRIVATE feasiflow::analysis)

@@ -1,6 +1,7 @@
 feasiflow_library(geometry
   SOURCES
     assembly.cpp
+    assembly_checks.cpp
     assembly_geometry.cpp
     load_mesh.cpp
     planar_surface.cpp

@@ -19,6 +19,7 @@ feasiflow_test(test_common SOURCES common/test_common.cpp LIBRARIES feasiflow::c
 feasiflow_test(test_geometry
   SOURCES
     geometry/test_assembly.cpp
+    geometry/test_assembly_checks.cpp
     geometry/test_load_mesh.cpp
     geometry/test_planar_surfaces.cpp
     geometry/test_surface_contacts.cpp
@@ -43,6 +44,7 @@ feasiflow_test(test_samples
 feasiflow_test(test_analysis
   SOURCES
     analysis/baselines/test_one_class_svm.cpp
+    analysis/baselines/test_statistics_baselines.cpp
     analysis/discussion/test_tsne_similarity.cpp
     analysis/explanations/test_counterfactual.cpp
     analysis/explanations/test_diagnosis.cpp

@@ -5,7 +5,11 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "analysis/baselines/boosted_trees.h"
+#include "analysis/baselines/difficulty.h"
+#include "analysis/baselines/logistic_regression.h"
 #include "common/input_error.h"
+#include "samples/dataset/design_statistics.h"
 
 namespace feasiflow::analysis {
 
@@ -59,6 +63,36 @@ std::string classifier_name(const FeasibilityModel& model) {
 
 std::string classifier_column(const FeasibilityModel& model) { return "nf_" + flow::to_string(model.flow.config().base); }
 
+namespace {
+
+std::vector<const geometry::Assembly*> designs_of(const std::vector<samples::LoadedAssembly>& assemblies) {
+  std::vector<const geometry::Assembly*> out;
+  for (const auto& a : assemblies) out.push_back(&a.assembly);
+  return out;
+}
+
+// The rows a learned model must beat: the best single design statistic (chosen on val, no
+// learning beyond that choice) and two supervised models on all statistics, which use the val
+// labels and are marked as such.
+void add_statistic_baselines(const DatasetSplits& splits, Evaluation& e) {
+  const graph::RobotConfig robot;
+  const Eigen::MatrixXd val = samples::design_statistics(designs_of(splits.val), robot), test = samples::design_statistics(designs_of(splits.test), robot);
+  const std::vector<bool> val_labels = feasible_labels(splits.val);
+  const ChosenStatistic chosen = choose_statistic(val, val_labels);
+  const std::string name = samples::design_statistic_names()[static_cast<std::size_t>(chosen.column)];
+  e.classifiers.push_back({"Best single design statistic (" + name + ", chosen on val)", "best_statistic",
+                           as_vector(chosen.sign * test.col(chosen.column)), std::nullopt,
+                           {{"statistic", name}, {"higher_means_feasible", chosen.sign > 0}, {"val_auroc", chosen.val_auroc}}});
+  e.classifiers.push_back({"Logistic regression on design statistics (uses labels)", "statistics_logistic",
+                           as_vector(LogisticRegression::fit(val, val_labels).probability(test)), std::nullopt,
+                           {{"supervised", true}, {"trained_on", "val labels"}, {"features", samples::design_statistic_names()}}});
+  e.classifiers.push_back({"Boosted trees on design statistics (uses labels)", "statistics_boosted",
+                           as_vector(BoostedTrees::fit(val, val_labels).log_odds(test)), std::nullopt,
+                           {{"supervised", true}, {"trained_on", "val labels"}, {"features", samples::design_statistic_names()}}});
+}
+
+}  // namespace
+
 Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
                                 const OneClassSvmGrid& svm_grid) {
   if (models.empty()) throw std::invalid_argument("no models to evaluate");
@@ -86,6 +120,7 @@ Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& mode
                           {"score", "smallest step probability of the most probable complete sequence, 0 if none"}}};
   for (const auto& g : test_graphs) grace.scores.push_back(encoder.sequence(g).feasibility_score);
   e.classifiers.push_back(std::move(grace));
+  add_statistic_baselines(splits, e);
   return e;
 }
 

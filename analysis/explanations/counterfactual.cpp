@@ -9,6 +9,7 @@
 #include <random>
 
 #include "analysis/explanations/gradient_map.h"
+#include "geometry/assembly_checks.h"
 #include "geometry/swept_collision.h"
 #include "graph/grace_features.h"
 #include "graph/planner/assembly_planner.h"
@@ -33,7 +34,7 @@ Evaluated evaluate(const FeasibilityModel& model, geometry::Assembly design, geo
   Evaluated e;
   e.geometry = geometry::derive_assembly_geometry(design, {}, &cache);
   e.design = std::move(design);
-  e.components = contact_components(e.geometry);
+  e.components = geometry::contact_components(e.geometry);
   const std::optional<double> log_q = candidate_log_q(model, e.geometry, max_components, tolerance);
   e.valid = log_q.has_value();
   if (e.valid) {
@@ -89,7 +90,7 @@ Reached without_unneeded_moves(const FeasibilityModel& model, const geometry::As
     double total_mm = 0.0;
     for (const PartMove& move : fewer) {
       const auto part = std::find_if(design.parts.begin(), design.parts.end(), [&](const auto& p) { return p.id == move.part; });
-      design = moved(design, static_cast<int>(part - design.parts.begin()), move.translation_mm);
+      design = geometry::moved(design, static_cast<int>(part - design.parts.begin()), move.translation_mm);
       total_mm += move.translation_mm.norm();
     }
     Evaluated e = evaluate(model, std::move(design), cache, options.robot.touch_tolerance_mm, max_components, c.designs_scored);
@@ -124,7 +125,7 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
                              0.0}};
   // The design as given must have a score: when the flow could not score it (it is no candidate,
   // yet its parts stay apart), FeasibilityModel::score throws, naming it.
-  if (!walk.front().design.valid && !parts_interpenetrate(walk.front().design.geometry, options.robot.touch_tolerance_mm)) {
+  if (!walk.front().design.valid && !geometry::parts_interpenetrate(walk.front().design.geometry, options.robot.touch_tolerance_mm)) {
     model.score({graph::make_grace_graph(graph::build_assembly_graph(walk.front().design.geometry))}, {assembly.name});
   }
   c.log_q_before = walk.front().design.log_q;
@@ -171,38 +172,9 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
 
 }  // namespace
 
-int contact_components(const geometry::AssemblyGeometry& geometry) {
-  std::vector<int> parent(geometry.parts.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  const std::function<int(int)> root = [&](int i) { return parent[i] == i ? i : parent[i] = root(parent[i]); };
-  for (const auto& contact : geometry.contacts) {
-    parent[root(geometry.surface_part[contact.surface_a])] = root(geometry.surface_part[contact.surface_b]);
-  }
-  int components = 0;
-  for (std::size_t i = 0; i < parent.size(); ++i) components += root(static_cast<int>(i)) == static_cast<int>(i);
-  return components;
-}
-
-bool parts_interpenetrate(const geometry::AssemblyGeometry& geometry, double tolerance_mm) {
-  geometry::SweptCollisionChecker checker(tolerance_mm);
-  std::vector<int> solids;
-  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
-  for (const auto& p : geometry.parts) solids.push_back(checker.add_solid(p.world_mesh));
-  for (std::size_t a = 0; a < solids.size(); ++a) {
-    for (std::size_t b = a + 1; b < solids.size(); ++b) {
-      if (!checker.swept_bounds(solids[a], identity, Eigen::Vector3d::Zero())
-               .intersects(checker.swept_bounds(solids[b], identity, Eigen::Vector3d::Zero()))) {
-        continue;
-      }
-      if (checker.sweep_hits(solids[a], identity, Eigen::Vector3d::Zero(), solids[b], identity)) return true;
-    }
-  }
-  return false;
-}
-
 std::optional<double> candidate_log_q(const FeasibilityModel& model, const geometry::AssemblyGeometry& geometry, int max_components,
                                       double tolerance_mm) {
-  if (contact_components(geometry) > max_components || parts_interpenetrate(geometry, tolerance_mm)) return std::nullopt;
+  if (geometry::contact_components(geometry) > max_components || geometry::parts_interpenetrate(geometry, tolerance_mm)) return std::nullopt;
   // A flow of many layers can overflow far from its training data: a design it cannot score (log q
   // not finite) is no candidate.
   const double log_q = model.flow.score(model.embed({graph::make_grace_graph(graph::build_assembly_graph(geometry))})).log_q(0);
@@ -251,7 +223,7 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
         int tried = 0;
         for (const Candidate& cand : candidates) {
           if (tried == options.candidates) break;
-          geometry::Assembly next = moved(current.design.design, cand.part, cand.t);
+          geometry::Assembly next = geometry::moved(current.design.design, cand.part, cand.t);
           if (std::find(visited.begin(), visited.end(), translations(next)) != visited.end()) continue;
           ++tried;
           Evaluated e =
@@ -296,7 +268,7 @@ Counterfactual random_counterfactual(const FeasibilityModel& model, const geomet
       const int d = direction(rng);
       t(d / 2) = (d % 2 ? -1.0 : 1.0) * options.grid_mm;
       const int p = part(rng);
-      Evaluated e = evaluate(model, moved(current.design.design, p, t), cache, options.robot.touch_tolerance_mm, current.design.components,
+      Evaluated e = evaluate(model, geometry::moved(current.design.design, p, t), cache, options.robot.touch_tolerance_mm, current.design.components,
                              designs_scored);
       if (!e.valid) continue;
       Reached next{std::move(e), current.moves, current.total_mm + t.norm()};

@@ -66,12 +66,6 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
 Counterfactual random_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
                                      geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options = {});
 
-// Groups of parts connected by contacts (1: the structure holds together).
-int contact_components(const geometry::AssemblyGeometry& geometry);
-
-// Does any part of assembly overlap another by more than the planner's touching tolerance?
-bool parts_interpenetrate(const geometry::AssemblyGeometry& geometry, double tolerance_mm);
-
 // log q of a changed design, or nothing when the searches may not move to it: its parts
 // interpenetrate, they fall into more than max_components groups of touching parts (a move may not
 // break the structure apart), or the flow cannot score it (log q not finite).

@@ -5,6 +5,7 @@
 #include <map>
 #include <numeric>
 
+#include "geometry/assembly_checks.h"
 #include "graph/grace_features.h"
 
 namespace feasiflow::analysis {
@@ -32,12 +33,6 @@ std::vector<FeatureDerivative> derivatives(const Eigen::RowVectorXd& gradient, c
 }
 
 }  // namespace
-
-geometry::Assembly moved(const geometry::Assembly& assembly, int part, const Eigen::Vector2d& translation_mm) {
-  geometry::Assembly out = assembly;
-  out.parts[static_cast<std::size_t>(part)].pose.translation().head<2>() += translation_mm;
-  return out;
-}
 
 GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly& assembly, geometry::SegmentedMeshCache& cache,
                          const GradientMapOptions& options) {
@@ -99,8 +94,8 @@ GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly
       for (int axis = 0; axis < 2; ++axis) {
         Eigen::Vector2d step = Eigen::Vector2d::Zero();
         step(axis) = h;
-        const graph::GraceGraph plus = graph::grace_graph_of_assembly(moved(assembly, p, step), &cache);
-        const graph::GraceGraph minus = graph::grace_graph_of_assembly(moved(assembly, p, -step), &cache);
+        const graph::GraceGraph plus = graph::grace_graph_of_assembly(geometry::moved(assembly, p, step), &cache);
+        const graph::GraceGraph minus = graph::grace_graph_of_assembly(geometry::moved(assembly, p, -step), &cache);
         std::map<std::pair<int, int>, Eigen::Index> minus_edge;
         for (Eigen::Index e = 0; e < minus.surface_edges.rows(); ++e) minus_edge[{minus.surface_edges(e, 0), minus.surface_edges(e, 1)}] = e;
         double derivative = 0.0;

@@ -72,7 +72,4 @@ std::vector<int> parts_by_sensitivity(const GradientMap& map);
 
 nlohmann::json to_json(const GradientMap& map);
 
-// The design with part `part` translated by translation_mm in the table plane.
-geometry::Assembly moved(const geometry::Assembly& assembly, int part, const Eigen::Vector2d& translation_mm);
-
 }  // namespace feasiflow::analysis

@@ -55,7 +55,8 @@ nlohmann::json metrics_on(const ClassifierScores& c, const Evaluation& e, const 
   return out;
 }
 
-std::string csv_number(double v) { return fmt::format("{:.9g}", v); }
+// Round-trippable: the AUROC recomputed from the file is the one reported, ties included.
+std::string csv_number(double v) { return fmt::format("{:.17g}", v); }
 
 }  // namespace
 

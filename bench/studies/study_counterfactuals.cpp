@@ -30,6 +30,7 @@
 #include "analysis/explanations/counterfactual.h"
 #include "analysis/explanations/diagnosis.h"
 #include "analysis/explanations/gradient_map.h"
+#include "geometry/assembly_checks.h"
 #include "graph/encoder/grace_model.h"
 #include "graph/grace_features.h"
 #include "graph/planner/assembly_planner.h"
@@ -57,14 +58,14 @@ struct ScoredMove {
 std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, const geometry::Assembly& design,
                                      const analysis::GradientMap& map, geometry::SegmentedMeshCache& cache, const graph::RobotConfig& robot,
                                      double step_mm) {
-  const int components = analysis::contact_components(geometry::derive_assembly_geometry(design, {}, &cache));
+  const int components = geometry::contact_components(geometry::derive_assembly_geometry(design, {}, &cache));
   std::vector<ScoredMove> moves;
   for (const auto& p : map.parts) {
     for (int axis = 0; axis < 2; ++axis) {
       for (const double sign : {1.0, -1.0}) {
         Eigen::Vector2d t = Eigen::Vector2d::Zero();
         t(axis) = sign * step_mm;
-        const geometry::Assembly changed = analysis::moved(design, p.part, t);
+        const geometry::Assembly changed = geometry::moved(design, p.part, t);
         const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(changed, {}, &cache);
         const std::optional<double> log_q = analysis::candidate_log_q(model, g, components, robot.touch_tolerance_mm);
         if (!log_q) continue;

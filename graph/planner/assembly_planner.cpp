@@ -475,6 +475,28 @@ void find_blocking_reasons(const geometry::AssemblyGeometry& g, const BlockingTa
   }
 }
 
+BlockingCounts count_blocking(const BlockingTables& t) {
+  BlockingCounts c;
+  for (std::size_t p = 0; p < t.approaches.size(); ++p) {
+    bool way_in = false;
+    for (std::size_t a = 0; a < t.approaches[p].size(); ++a) {
+      ++c.approaches;
+      if (t.part_blockers[p][a] != 0) {
+        ++c.blocked_approaches;
+        continue;
+      }
+      for (std::size_t k = 0; k < t.finger_blockers[p][a].size(); ++k) {
+        ++c.grasps;
+        const bool blocked = t.finger_blockers[p][a][k] != 0 || t.grasp_hits_table[p][k];
+        c.blocked_grasps += blocked ? 1 : 0;
+        way_in = way_in || !blocked;
+      }
+    }
+    c.parts_that_cannot_go_last += way_in ? 0 : 1;
+  }
+  return c;
+}
+
 }  // namespace
 
 PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
@@ -493,6 +515,7 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
   const AdditionRules rules(g, tables, robot);
 
   PlanResult result;
+  result.blocking = count_blocking(tables);
   CompletionSearch search(n, rules, robot.state_budget, result.states_visited);
   try {
     bool feasible = false;
@@ -509,6 +532,14 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
     find_blocking_reasons(g, tables, rules, robot.state_budget, result);
   }
   return result;
+}
+
+BlockingCounts AssemblyPlanner::blocking_counts(const geometry::AssemblyGeometry& g) {
+  const int n = static_cast<int>(g.parts.size());
+  if (n == 0 || n > kMaxParts) throw common::InputError(g.name, "parts", "the planner handles 1 to 58 parts");
+  std::vector<const Impl::MeshModel*> model(n);
+  for (int p = 0; p < n; ++p) model[p] = &impl_->model(g.parts[p]);
+  return count_blocking(impl_->blocking_tables(g, model));
 }
 
 std::optional<std::string> AssemblyPlanner::check_sequence(const geometry::AssemblyGeometry& g,

@@ -52,6 +52,17 @@ struct BlockedPart {
   std::vector<std::string> parts;  // the parts involved (blockers, or the parts left unfastened)
 };
 
+// What the planner's pairwise tables say with every other part placed — counts a heuristic could
+// compute without searching any order (the difficulty report checks that none predicts the
+// labels).
+struct BlockingCounts {
+  int approaches = 0;                 // (part, approach) pairs
+  int blocked_approaches = 0;         // … along which the part hits another part
+  int grasps = 0;                     // (part, approach, grasp) triples on clear approaches
+  int blocked_grasps = 0;             // … whose fingers hit another part or the table
+  int parts_that_cannot_go_last = 0;  // parts with no clear way in once all others are placed
+};
+
 struct PlanResult {
   PlanStatus status = PlanStatus::unknown;
   std::vector<std::vector<std::string>> sequences;  // every feasible sequence (up to max_sequences)
@@ -62,6 +73,7 @@ struct PlanResult {
   std::vector<std::vector<std::string>> deepest_partial;
   std::vector<std::vector<BlockedPart>> reasons;
   long states_visited = 0;
+  BlockingCounts blocking;  // the tables' counts with every other part placed
 };
 
 class AssemblyPlanner {
@@ -80,6 +92,9 @@ class AssemblyPlanner {
   // collisions, the holding limit. Returns what is wrong, or nothing when the sequence is valid.
   std::optional<std::string> check_sequence(const geometry::AssemblyGeometry& geometry,
                                             const std::vector<PlanStep>& steps);
+
+  // The blocking tables of plan(), counted with every other part placed.
+  BlockingCounts blocking_counts(const geometry::AssemblyGeometry& geometry);
 
   const RobotConfig& robot() const;
 

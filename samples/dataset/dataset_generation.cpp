@@ -8,14 +8,19 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <random>
 
 #include "common/atomic_file.h"
 #include "common/input_error.h"
+#include "geometry/assembly_checks.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/planner/assembly_planner.h"
 #include "samples/catalog/part_catalog.h"
+#include "samples/dataset/design_statistics.h"
 
 namespace feasiflow::samples {
 
@@ -30,10 +35,11 @@ std::uint64_t mix(std::uint64_t x) {  // splitmix64 finaliser
   return x ^ (x >> 31);
 }
 
+// One unit of work: a design (unpaired) or a matched pair (ids[0] the random design, ids[1] its
+// changed copy).
 struct Job {
   int n_parts;
-  int index;          // within its part count
-  std::string id;
+  std::vector<std::string> ids;
   std::uint64_t seed;
 };
 
@@ -47,7 +53,7 @@ struct Outcome {
 
 json options_json(const DatasetOptions& o) {
   const GeneratorOptions& g = o.generator;
-  return {{"generator_version", kGeneratorVersion},
+  json doc = {{"generator_version", o.matched_pairs ? kMatchedPairsVersion : kGeneratorVersion},
           {"seed", o.seed},
           {"part_counts", o.part_counts},
           {"counts", o.counts},
@@ -62,6 +68,8 @@ json options_json(const DatasetOptions& o) {
             {"across_weight", g.across_weight},
             {"near_neighbour_odds", g.near_neighbour_odds},
             {"neighbour_gaps_mm", g.neighbour_gaps_mm}}}};
+  if (o.matched_pairs) doc["pairing"] = {{"moves_mm", o.pair_moves_mm}, {"attempts", o.pair_attempts}};
+  return doc;
 }
 
 Outcome outcome_of(const geometry::Assembly& a) {
@@ -74,35 +82,127 @@ Outcome outcome_of(const geometry::Assembly& a) {
 }
 
 struct Worker {
-  explicit Worker(const graph::RobotConfig& robot) : planner(robot) {}
+  explicit Worker(const graph::RobotConfig& robot) : planner(robot), overlaps(robot.touch_tolerance_mm) {}
   graph::AssemblyPlanner planner;
+  geometry::InterpenetrationChecker overlaps;
   geometry::SegmentedMeshCache meshes;
 };
 
-Outcome make_design(const Job& job, const DatasetOptions& options, const std::filesystem::path& out, Worker& worker) {
-  geometry::Assembly assembly = generate_assembly(job.n_parts, job.seed, job.id, "../parts", options.generator);
-  for (auto& part : assembly.parts) part.mesh_file = out / "parts" / (part.type + ".obj");
-  geometry::GeometryOptions geometry_options;
-  geometry_options.with_distances = false;
-  const auto geometry = geometry::derive_assembly_geometry(assembly, geometry_options, &worker.meshes);
-  const graph::PlanResult plan = worker.planner.plan(geometry);
-  if (plan.status != graph::PlanStatus::unknown) {
-    geometry::AssemblyLabel label;
-    label.feasible = plan.status == graph::PlanStatus::feasible;
-    if (label.feasible) {
-      label.sequences = plan.sequences;
-    } else {
-      label.sequences = plan.deepest_partial;
-      label.reasons = graph::plan_to_json(plan)["reasons"]["blocked"];
-    }
-    assembly.label = label;
+// The design with its mesh files in the data set's catalog folder, ready for geometry.
+geometry::Assembly with_catalog_meshes(geometry::Assembly assembly, const std::filesystem::path& out) {
+  for (auto& part : assembly.parts) part.mesh_file = out / "parts" / catalog_mesh_file_name(part.type);
+  return assembly;
+}
+
+// The label the plan gives (none when its search ran out of budget).
+std::optional<geometry::AssemblyLabel> label_of(const graph::PlanResult& plan) {
+  if (plan.status == graph::PlanStatus::unknown) return std::nullopt;
+  geometry::AssemblyLabel label;
+  label.feasible = plan.status == graph::PlanStatus::feasible;
+  if (label.feasible) {
+    label.sequences = plan.sequences;
+  } else {
+    label.sequences = plan.deepest_partial;
+    label.reasons = graph::plan_to_json(plan)["reasons"]["blocked"];
   }
-  const std::filesystem::path partial = out / (".partial-" + job.id);
-  std::filesystem::remove_all(partial);
-  std::filesystem::create_directories(partial);
-  common::write_file_atomically(partial / "assembly.json", geometry::assembly_to_json(assembly).dump() + "\n");
-  std::filesystem::rename(partial, out / job.id);
-  return outcome_of(assembly);
+  return label;
+}
+
+geometry::GeometryOptions contacts_only() {
+  geometry::GeometryOptions o;
+  o.with_distances = false;
+  return o;
+}
+
+// Writes the designs of one job, each folder by an atomic rename.
+void write_designs(const std::vector<geometry::Assembly>& designs, const std::filesystem::path& out) {
+  for (const auto& a : designs) {
+    const std::filesystem::path partial = out / (".partial-" + a.name);
+    std::filesystem::remove_all(partial);
+    std::filesystem::create_directories(partial);
+    common::write_file_atomically(partial / "assembly.json", geometry::assembly_to_json(a).dump() + "\n");
+    std::filesystem::remove_all(out / a.name);  // a pair half-written by an interrupted run
+    std::filesystem::rename(partial, out / a.name);
+  }
+}
+
+std::vector<Outcome> make_single(const Job& job, const DatasetOptions& options, const std::filesystem::path& out, Worker& worker) {
+  geometry::Assembly assembly = generate_assembly(job.n_parts, job.seed, job.ids[0], "../parts", options.generator);
+  const auto geometry = geometry::derive_assembly_geometry(with_catalog_meshes(assembly, out), contacts_only(), &worker.meshes);
+  if (auto label = label_of(worker.planner.plan(geometry))) assembly.label = std::move(*label);
+  write_designs({assembly}, out);
+  return {outcome_of(assembly)};
+}
+
+// How far apart two designs' statistics are: infinite when a count differs, else the sum of the
+// relative differences of the measures (mm, mm²).
+double statistics_distance(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& b) {
+  const std::vector<bool>& is_count = design_statistic_is_count();
+  double distance = 0.0;
+  for (Eigen::Index c = 0; c < a.size(); ++c) {
+    if (is_count[static_cast<std::size_t>(c)]) {
+      if (std::abs(a(c) - b(c)) > 1e-9) return std::numeric_limits<double>::infinity();
+    } else {
+      distance += std::abs(a(c) - b(c)) / (std::abs(a(c)) + std::abs(b(c)) + 1.0);
+    }
+  }
+  return distance;
+}
+
+// A matched pair: two variants of one random design — the design itself and its one-part moves
+// (connected, no interpenetration) — that the planner labels differently, whose count statistics
+// (samples/dataset/design_statistics.h: contacts, layers, the planner's blocking counts, …) are
+// equal and whose measures (contact areas, sizes) are closest. No statistic then tells the two
+// halves apart by more than the few mm of one move, so none predicts the labels. A design without
+// such a pair is redrawn (up to pair_attempts times); none: the job yields nothing.
+std::vector<Outcome> make_pair(const Job& job, const DatasetOptions& options, const std::filesystem::path& out, Worker& worker) {
+  struct Variant {
+    geometry::Assembly design;
+    Eigen::RowVectorXd statistics;
+  };
+  for (int attempt = 0; attempt < options.pair_attempts; ++attempt) {
+    const std::uint64_t seed = mix(job.seed ^ mix(static_cast<std::uint64_t>(attempt)));
+    const geometry::Assembly base = generate_assembly(job.n_parts, seed, job.ids[0], "../parts", options.generator);
+    std::vector<std::pair<int, Eigen::Vector2d>> moves{{-1, Eigen::Vector2d::Zero()}};  // -1: the design as drawn
+    for (int p = 0; p < static_cast<int>(base.parts.size()); ++p) {
+      for (double step : options.pair_moves_mm) {
+        for (const Eigen::Vector2d& direction : {Eigen::Vector2d(1, 0), Eigen::Vector2d(-1, 0), Eigen::Vector2d(0, 1), Eigen::Vector2d(0, -1)}) {
+          moves.emplace_back(p, step * direction);
+        }
+      }
+    }
+    std::mt19937_64 rng(seed);
+    std::shuffle(moves.begin(), moves.end(), rng);
+    std::vector<Variant> variants[2];  // [feasible], in the shuffled order
+    for (const auto& [part, translation] : moves) {
+      geometry::Assembly design = part < 0 ? base : geometry::moved(base, part, translation);
+      const auto geometry = geometry::derive_assembly_geometry(with_catalog_meshes(design, out), contacts_only(), &worker.meshes);
+      if (geometry::contact_components(geometry) != 1 || worker.overlaps.parts_interpenetrate(geometry)) continue;
+      const graph::PlanResult plan = worker.planner.plan(geometry);
+      std::optional<geometry::AssemblyLabel> label = label_of(plan);
+      if (!label) continue;
+      const bool feasible = label->feasible;
+      design.label = std::move(*label);
+      variants[feasible ? 1 : 0].push_back({std::move(design), design_statistics(geometry, plan.blocking, options.robot.touch_tolerance_mm)});
+    }
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t best_f = 0, best_i = 0;
+    for (std::size_t f = 0; f < variants[1].size(); ++f) {
+      for (std::size_t i = 0; i < variants[0].size(); ++i) {
+        const double d = statistics_distance(variants[1][f].statistics, variants[0][i].statistics);
+        if (d < best) best = d, best_f = f, best_i = i;
+      }
+    }
+    if (!std::isfinite(best)) continue;
+    // Which half is -0 is drawn, so that an id says nothing of the label.
+    std::vector<geometry::Assembly> pair{variants[1][best_f].design, variants[0][best_i].design};
+    if (rng() % 2) std::swap(pair[0], pair[1]);
+    pair[0].name = job.ids[0];
+    pair[1].name = job.ids[1];
+    write_designs(pair, out);
+    return {outcome_of(pair[0]), outcome_of(pair[1])};
+  }
+  return {};
 }
 
 }  // namespace
@@ -137,67 +237,103 @@ DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesy
 
   std::vector<Job> jobs;
   for (std::size_t k = 0; k < options.part_counts.size(); ++k) {
-    for (int i = 0; i < options.counts[k]; ++i) {
+    const int units = options.matched_pairs ? (options.counts[k] + 1) / 2 : options.counts[k];
+    for (int i = 0; i < units; ++i) {
       char id[32];
       std::snprintf(id, sizeof id, "a%d-%06d", options.part_counts[k], i);
       const std::uint64_t seed = mix(mix(options.seed) ^ mix(static_cast<std::uint64_t>(options.part_counts[k]) << 32 | static_cast<std::uint64_t>(i)));
-      jobs.push_back({options.part_counts[k], i, id, seed});
+      if (options.matched_pairs) {
+        jobs.push_back({options.part_counts[k], {std::string(id) + "-0", std::string(id) + "-1"}, seed});
+      } else {
+        jobs.push_back({options.part_counts[k], {id}, seed});
+      }
     }
   }
 
-  std::vector<Outcome> outcomes(jobs.size());
+  std::vector<std::vector<Outcome>> outcomes(jobs.size());
   std::atomic<std::size_t> done{0};
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   tbb::enumerable_thread_specific<std::unique_ptr<Worker>> workers;
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t j) {
-      const std::filesystem::path existing = out / jobs[j].id / "assembly.json";
-      if (std::filesystem::exists(existing)) {
-        outcomes[j] = outcome_of(geometry::read_assembly(existing));
-        outcomes[j].reused = true;
+      const bool complete = std::all_of(jobs[j].ids.begin(), jobs[j].ids.end(),
+                                        [&](const std::string& id) { return std::filesystem::exists(out / id / "assembly.json"); });
+      if (complete) {
+        for (const std::string& id : jobs[j].ids) {
+          outcomes[j].push_back(outcome_of(geometry::read_assembly(out / id / "assembly.json")));
+          outcomes[j].back().reused = true;
+        }
       } else {
         auto& worker = workers.local();
         if (!worker) worker = std::make_unique<Worker>(options.robot);
-        outcomes[j] = make_design(jobs[j], options, out, *worker);
+        outcomes[j] = options.matched_pairs ? make_pair(jobs[j], options, out, *worker) : make_single(jobs[j], options, out, *worker);
       }
       const std::size_t now = ++done;
       if (progress) progress(now, jobs.size());
     });
   });
 
-  // Splits, per part count, from a generator seeded by the data set's seed alone.
-  std::vector<std::string> split(jobs.size(), "unused");
+  // Splits, per part count, from a generator seeded by the data set's seed alone. The units are
+  // designs, or pairs (whole pairs go to val and test; train takes the feasible half of its pairs).
+  std::vector<std::vector<std::string>> split(jobs.size());
+  for (std::size_t j = 0; j < jobs.size(); ++j) split[j].assign(outcomes[j].size(), "unused");
   DatasetSummary summary;
   for (int n_parts : options.part_counts) {
-    std::vector<std::size_t> feasible, infeasible;
+    std::vector<std::size_t> feasible, infeasible, pairs;
     DatasetSummary::PerPartCount row;
     row.n_parts = n_parts;
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       if (jobs[j].n_parts != n_parts) continue;
-      ++row.designs;
-      row.reused += outcomes[j].reused ? 1 : 0;
-      if (outcomes[j].verdict == Verdict::feasible) feasible.push_back(j);
-      else if (outcomes[j].verdict == Verdict::infeasible) infeasible.push_back(j);
-      else ++row.unknown;
+      row.unpaired += options.matched_pairs && outcomes[j].empty() ? 1 : 0;
+      for (const Outcome& o : outcomes[j]) {
+        ++row.designs;
+        row.reused += o.reused ? 1 : 0;
+        row.feasible += o.verdict == Verdict::feasible ? 1 : 0;
+        row.infeasible += o.verdict == Verdict::infeasible ? 1 : 0;
+        row.unknown += o.verdict == Verdict::unknown ? 1 : 0;
+      }
+      if (options.matched_pairs) {
+        if (!outcomes[j].empty()) pairs.push_back(j);
+      } else if (outcomes[j][0].verdict == Verdict::feasible) {
+        feasible.push_back(j);
+      } else if (outcomes[j][0].verdict == Verdict::infeasible) {
+        infeasible.push_back(j);
+      }
     }
-    row.feasible = static_cast<int>(feasible.size());
-    row.infeasible = static_cast<int>(infeasible.size());
     summary.per_part_count.push_back(row);
     std::mt19937_64 rng(mix(options.seed ^ static_cast<std::uint64_t>(n_parts)));
+    if (options.matched_pairs) {
+      std::shuffle(pairs.begin(), pairs.end(), rng);
+      const std::size_t m = pairs.size();
+      const auto n_test = static_cast<std::size_t>(std::lround(options.test_fraction * static_cast<double>(m)));
+      const auto n_val = std::min(m - n_test, static_cast<std::size_t>(std::lround(options.val_fraction * static_cast<double>(m))));
+      for (std::size_t i = 0; i < m; ++i) {
+        const std::size_t j = pairs[i];
+        for (std::size_t d = 0; d < outcomes[j].size(); ++d) {
+          if (i < n_test) split[j][d] = "test";
+          else if (i < n_test + n_val) split[j][d] = "val";
+          else if (outcomes[j][d].verdict == Verdict::feasible) split[j][d] = "train";
+        }
+      }
+      continue;
+    }
     std::shuffle(feasible.begin(), feasible.end(), rng);
     std::shuffle(infeasible.begin(), infeasible.end(), rng);
     const std::size_t m = std::min(feasible.size(), infeasible.size());
     const auto n_test = static_cast<std::size_t>(std::lround(options.test_fraction * static_cast<double>(m)));
     const auto n_val = std::min(m - n_test, static_cast<std::size_t>(std::lround(options.val_fraction * static_cast<double>(m))));
-    for (std::size_t i = 0; i < feasible.size(); ++i) split[feasible[i]] = i < n_test ? "test" : i < n_test + n_val ? "val" : "train";
-    for (std::size_t i = 0; i < n_test + n_val; ++i) split[infeasible[i]] = i < n_test ? "test" : "val";
+    for (std::size_t i = 0; i < feasible.size(); ++i) split[feasible[i]][0] = i < n_test ? "test" : i < n_test + n_val ? "val" : "train";
+    for (std::size_t i = 0; i < n_test + n_val; ++i) split[infeasible[i]][0] = i < n_test ? "test" : "val";
   }
 
   std::string manifest = "id,n_parts,feasible,n_sequences,split\n";
   for (std::size_t j = 0; j < jobs.size(); ++j) {
-    const char* verdict = outcomes[j].verdict == Verdict::feasible ? "true" : outcomes[j].verdict == Verdict::infeasible ? "false" : "unknown";
-    manifest += jobs[j].id + "," + std::to_string(jobs[j].n_parts) + "," + verdict + "," +
-                std::to_string(outcomes[j].n_sequences) + "," + split[j] + "\n";
+    for (std::size_t d = 0; d < outcomes[j].size(); ++d) {
+      const Outcome& o = outcomes[j][d];
+      const char* verdict = o.verdict == Verdict::feasible ? "true" : o.verdict == Verdict::infeasible ? "false" : "unknown";
+      manifest += jobs[j].ids[d] + "," + std::to_string(jobs[j].n_parts) + "," + verdict + "," + std::to_string(o.n_sequences) + "," +
+                  split[j][d] + "\n";
+    }
   }
   common::write_file_atomically(out / "manifest.csv", manifest);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -3,13 +3,22 @@
 // <out>/manifest.csv (id,n_parts,feasible,n_sequences,split) and <out>/dataset.json (generator
 // version, seed, options, robot config).
 //
-// Splits per part count, as the paper's: of the smaller class (m designs), test and val each take
-// round(fraction·m) feasible and as many infeasible designs; the remaining feasible ones are train,
-// the remaining infeasible ones "unused". Designs the planner could not decide are "unused" too.
+// Matched pairs (the default, generator version 2): designs come in pairs <id>-0, <id>-1 — a random
+// design and a copy with one part moved a few mm in the table plane that the planner labels the
+// other way — so that the two classes share their parts, counts, contact totals and sizes and no
+// simple statistic of a design predicts its label (the difficulty report measures it). Splits per
+// part count are made of whole pairs: test and val each take round(fraction·pairs) pairs, both
+// halves; the other pairs give train their feasible half, the infeasible half is "unused".
 //
-// Deterministic: design i comes from a seed derived from (seed, part count, i) alone, so the output
-// is byte-identical at any thread count. Interruptible: each assembly folder appears by an atomic
-// rename once complete; a rerun with the same options keeps the complete ones and makes the rest.
+// Unpaired (version 1, the earlier data sets): every design is random. Of the smaller class (m
+// designs), test and val each take round(fraction·m) feasible and as many infeasible designs; the
+// remaining feasible ones are train, the remaining infeasible ones "unused". In both, designs the
+// planner could not decide are "unused".
+//
+// Deterministic: a job (design or pair) i comes from a seed derived from (seed, part count, i)
+// alone, so the output is byte-identical at any thread count. Interruptible: each assembly folder
+// appears by an atomic rename once complete; a rerun with the same options keeps the complete jobs
+// and makes the rest.
 #pragma once
 
 #include <cstdint>
@@ -31,11 +40,15 @@ struct DatasetOptions {
   double test_fraction = 0.25;
   graph::RobotConfig robot;
   GeneratorOptions generator;
+  bool matched_pairs = true;
+  std::vector<double> pair_moves_mm = {5, 10, 20};  // the moves a pair's second design may differ by
+  int pair_attempts = 20;                           // random designs drawn per pair before giving up
 };
 
 struct DatasetSummary {
   struct PerPartCount {
     int n_parts = 0, designs = 0, feasible = 0, infeasible = 0, unknown = 0, reused = 0;
+    int unpaired = 0;  // pair jobs that found no matched pair (they yield no design)
   };
   std::vector<PerPartCount> per_part_count;
   double seconds = 0.0;

@@ -12,8 +12,10 @@
 
 namespace feasiflow::samples {
 
-// Version of the generator's rules, recorded in every data set it writes.
+// Version of the generator's rules, recorded in every data set: "1" random designs; "2" the same
+// designs in matched pairs (samples/dataset/dataset_generation.h).
 constexpr const char* kGeneratorVersion = "1";
+constexpr const char* kMatchedPairsVersion = "2";
 
 struct GeneratorOptions {
   double bracket_weight = 0.3;       // relative odds of each move when it is possible

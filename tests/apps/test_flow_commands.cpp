@@ -58,18 +58,20 @@ TEST_F(FlowCommandsOnAGeneratedSet, EvaluateWritesRecomputableTables) {
   std::istringstream csv(test::read_text(out + "/scores.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "id,n_parts,label,nf_gaussian,oc_svm,grace_sequencing");
-  std::vector<std::vector<double>> columns(3);
+  EXPECT_EQ(line, "id,n_parts,label,nf_gaussian,oc_svm,grace_sequencing,best_statistic,statistics_logistic,statistics_boosted");
+  EXPECT_NE(r.out.find("uses labels"), std::string::npos) << r.out;
+  constexpr int kClassifiers = 6;
+  std::vector<std::vector<double>> columns(kClassifiers);
   std::vector<bool> positive;
   while (std::getline(csv, line)) {
     std::stringstream fields(line);
     std::vector<std::string> f;
     for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
     positive.push_back(f[2] == "feasible");
-    for (int c = 0; c < 3; ++c) columns[c].push_back(std::stod(f[3 + c]));
+    for (int c = 0; c < kClassifiers; ++c) columns[c].push_back(std::stod(f[3 + c]));
   }
   EXPECT_EQ(positive.size(), results["test_assemblies"].get<std::size_t>());
-  for (int c = 0; c < 3; ++c) {
+  for (int c = 0; c < kClassifiers; ++c) {
     EXPECT_NEAR(analysis::auroc(columns[c], positive), results["classifiers"][c]["by_part_count"]["all"]["auroc"].get<double>(), 1e-12);
   }
 }

@@ -6,6 +6,7 @@
 #include "analysis/explanations/counterfactual.h"
 #include "analysis/explanations/diagnosis.h"
 #include "analysis/explanations/gradient_map.h"
+#include "geometry/assembly_checks.h"
 #include "graph/grace_features.h"
 #include "graph/planner/assembly_planner.h"
 #include "tests/support/test_support.h"
@@ -38,9 +39,9 @@ TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
       EXPECT_LE(c.total_mm, options.max_total_mm + 1e-9);
       EXPECT_LE(c.moves.size(), 3u);
       const geometry::AssemblyGeometry changed = geometry::derive_assembly_geometry(c.design, {}, &cache);
-      EXPECT_FALSE(analysis::parts_interpenetrate(changed, options.robot.touch_tolerance_mm));
-      EXPECT_LE(analysis::contact_components(changed),
-                analysis::contact_components(geometry::derive_assembly_geometry(design, {}, &cache)));
+      EXPECT_FALSE(geometry::parts_interpenetrate(changed, options.robot.touch_tolerance_mm));
+      EXPECT_LE(geometry::contact_components(changed),
+                geometry::contact_components(geometry::derive_assembly_geometry(design, {}, &cache)));
       EXPECT_NEAR(c.log_q_after, log_q(c.design, cache), 1e-9);
       // Both ask the planner about the design as given, then within the same budget of runs.
       EXPECT_GE(c.planner_runs, 1);
@@ -125,7 +126,7 @@ TEST(Counterfactual, ASmallerPlannerBudgetJudgesAPrefixOfTheSameDesigns) {
 // keeps only moves the planner needs: without any one of them it rejects the design.
 TEST(Counterfactual, AVerifiedCounterfactualKeepsOnlyTheMovesThePlannerNeeds) {
   geometry::SegmentedMeshCache cache;
-  const geometry::Assembly pulled = analysis::moved(sample("l_joint"), 0, {0, -40});
+  const geometry::Assembly pulled = geometry::moved(sample("l_joint"), 0, {0, -40});
   graph::AssemblyPlanner planner{graph::RobotConfig{}};
   const auto buildable = [&](const geometry::Assembly& design) {
     return planner.plan(geometry::derive_assembly_geometry(design, {}, &cache)).status == graph::PlanStatus::feasible;
@@ -154,27 +155,10 @@ TEST(Counterfactual, AVerifiedCounterfactualKeepsOnlyTheMovesThePlannerNeeds) {
     SCOPED_TRACE("without move " + std::to_string(m));
     geometry::Assembly design = pulled;
     for (std::size_t k = 0; k < kept.moves.size(); ++k) {
-      if (k != m) design = analysis::moved(design, part_index(kept.moves[k].part), kept.moves[k].translation_mm);
+      if (k != m) design = geometry::moved(design, part_index(kept.moves[k].part), kept.moves[k].translation_mm);
     }
     EXPECT_FALSE(buildable(design));
   }
-}
-
-TEST(Counterfactual, ContactComponents) {
-  geometry::SegmentedMeshCache cache;
-  EXPECT_EQ(analysis::contact_components(geometry::derive_assembly_geometry(sample("l_joint"), {}, &cache)), 1);
-  EXPECT_EQ(analysis::contact_components(geometry::derive_assembly_geometry(sample("floating_part"), {}, &cache)), 2);
-  EXPECT_EQ(analysis::contact_components(geometry::derive_assembly_geometry(analysis::moved(sample("l_joint"), 0, {0, -300}), {}, &cache)), 2);
-}
-
-TEST(Counterfactual, InterpenetrationIsDetected) {
-  geometry::SegmentedMeshCache cache;
-  const geometry::Assembly l_joint = sample("l_joint");
-  EXPECT_FALSE(analysis::parts_interpenetrate(geometry::derive_assembly_geometry(l_joint, {}, &cache), 0.2));
-  // Shift the second part 10 mm into the first one's place.
-  const geometry::Assembly overlapping = analysis::moved(l_joint, 1, l_joint.parts[0].pose.translation().head<2>() -
-                                                                         l_joint.parts[1].pose.translation().head<2>());
-  EXPECT_TRUE(analysis::parts_interpenetrate(geometry::derive_assembly_geometry(overlapping, {}, &cache), 0.2));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "analysis/explanations/counterfactual.h"
 #include "analysis/explanations/diagnosis.h"
 #include "analysis/explanations/gradient_map.h"
+#include "geometry/assembly_checks.h"
 #include "graph/grace_features.h"
 #include "graph/planner/assembly_planner.h"
 #include "tests/support/test_support.h"
@@ -71,7 +72,7 @@ TEST(GradientMap, TranslationGradientPredictsTheChangeOfLogQ) {
       Eigen::Vector2d step = Eigen::Vector2d::Zero();
       step(axis) = 0.5;
       predicted.push_back(part.log_q_per_mm(axis));
-      numeric.push_back((log_q(analysis::moved(frame, part.part, step), cache) - log_q(analysis::moved(frame, part.part, -step), cache)) / 1.0);
+      numeric.push_back((log_q(geometry::moved(frame, part.part, step), cache) - log_q(geometry::moved(frame, part.part, -step), cache)) / 1.0);
       const double p = predicted.back(), n = numeric.back();
       if (std::abs(n) > 1e-3) {
         EXPECT_GT(p * n, 0.0) << part.id << " axis " << axis;
