@@ -145,7 +145,7 @@ Command add_evaluate_command(CLI::App& app) {
             std::vector<analysis::FeasibilityModel> models;
             for (const auto& m : o->models) models.push_back(analysis::FeasibilityModel::load(m));
             analysis::DatasetSplits splits{load_split(o->data, "train", true), load_split(o->data, "val", false),
-                                           load_split(o->data, "test", false)};
+                                           load_split(o->data, "test", false), samples::dataset_robot(o->data)};
             for (const auto* split : {&splits.train, &splits.val, &splits.test}) {
               if (split->empty()) throw common::InputError(o->data + "/manifest.csv", "split", "a train, val and test split are needed");
             }
@@ -162,7 +162,7 @@ Command add_evaluate_command(CLI::App& app) {
 Command add_experiment_command(CLI::App& app) {
   struct Options {
     std::string out, embedding = graph::to_string(graph::GraceTrainingOptions().embedding);
-    bool small = false, edge_messages = true, standardise = true;
+    bool small = false, edge_messages = true, standardise = true, matched_pairs = true;
     std::vector<int> counts, gaussian_layers, resampled_layers;
     int grace_epochs = 0, flow_epochs = 0, threads = 0;
     double flow_lr = 0.0, flow_noise = analysis::feasibility_flow_training().input_noise;
@@ -191,6 +191,7 @@ Command add_experiment_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   table1->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  table1->add_flag("!--unpaired", o->matched_pairs, "a data set of random designs, not matched pairs (generator version 1)");
   return {sub, [o] {
             analysis::Table1Options options = o->small ? analysis::Table1Options::small() : analysis::Table1Options();
             if (!o->counts.empty()) {
@@ -209,6 +210,7 @@ Command add_experiment_command(CLI::App& app) {
             if (o->flow_lr > 0) options.flow_training.learning_rate = o->flow_lr;
             options.flow_training.input_noise = o->flow_noise;
             options.dataset.threads = o->threads;
+            options.dataset.matched_pairs = o->matched_pairs;
             graph::set_torch_threads(o->threads);
             options.grace.on_epoch = [](const graph::GraceEpochReport& r) {
               spdlog::info("  GRACE epoch {:3d}: loss {:.4f}, val step accuracy {:.4f}, {:.1f} s", r.epoch, r.train_loss,

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -10,7 +11,6 @@
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
-#include "common/json_file.h"
 #include "samples/dataset/dataset_generation.h"
 
 namespace feasiflow::apps {
@@ -18,24 +18,21 @@ namespace feasiflow::apps {
 namespace {
 
 // Computes the data set's difficulty report into <data>/difficulty.json and prints its table.
-void write_difficulty(const std::filesystem::path& data, const graph::RobotConfig& robot) {
+void write_difficulty(const std::filesystem::path& data) {
   std::unique_ptr<Progress> progress;
-  auto step = [&](const std::string& label) {
-    return [&, label](std::size_t, std::size_t total) {
-      if (!progress) progress = std::make_unique<Progress>(label, total);
-      progress->step();
-    };
-  };
-  const analysis::LabelledStatistics val = analysis::split_statistics(data, "val", robot, step("statistics of val"));
+  std::string stage;
+  const auto report = analysis::write_difficulty_report(data, [&](const std::string& split, std::size_t, std::size_t total) {
+    if (split != stage) progress = std::make_unique<Progress>("statistics of " + split, total), stage = split;
+    progress->step();
+  });
   progress.reset();
-  const analysis::LabelledStatistics test = analysis::split_statistics(data, "test", robot, step("statistics of test"));
-  progress.reset();
-  if (val.ids.empty() || test.ids.empty()) throw common::InputError((data / "manifest.csv").string(), "split", "no labelled val or test designs");
-  const analysis::DifficultyReport report = analysis::difficulty_report(val, test);
-  common::write_file_atomically(data / "difficulty.json", analysis::to_json(report).dump(2) + "\n");
-  std::cout << analysis::difficulty_markdown(report);
+  if (!report) {
+    spdlog::warn("no difficulty report for {}: its val or test split lacks feasible or infeasible designs", data.string());
+    return;
+  }
+  std::cout << analysis::difficulty_markdown(*report);
   spdlog::info("difficulty: {} (bounds: single statistic {:.2f}, supervised {:.2f}); wrote {}",
-               report.within_bounds() ? "within bounds" : "NOT within bounds", report.statistic_bound, report.supervised_bound,
+               report->within_bounds() ? "within bounds" : "NOT within bounds", report->statistic_bound, report->supervised_bound,
                (data / "difficulty.json").string());
 }
 
@@ -98,33 +95,21 @@ Command add_generate_command(CLI::App& app) {
                            row.unpaired ? fmt::format(", {} pair jobs without a pair", row.unpaired) : std::string());
             }
             spdlog::info("wrote {} in {:.1f} s", o->out, summary.seconds);
-            write_difficulty(o->out, o->dataset.robot);
+            write_difficulty(o->out);
             return 0;
           }};
 }
 
 Command add_dataset_command(CLI::App& app) {
-  struct Options {
-    std::string data, robot;
-  };
-  auto o = std::make_shared<Options>();
+  auto data = std::make_shared<std::string>();
   CLI::App* sub = app.add_subcommand("dataset", "Inspect a labelled data set.");
   sub->require_subcommand(1);
   CLI::App* difficulty = sub->add_subcommand(
-      "difficulty", "How well simple design statistics (counts, contact areas, sizes, layers, the planner's blocking counts) and "
-                    "supervised models on them predict the test labels, per part count: difficulty.json and a table.");
-  difficulty->add_option("data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
-  difficulty->add_option("--robot", o->robot, "robot config JSON for the blocking counts (default: the data set's)")->check(CLI::ExistingFile);
-  return {sub, [o] {
-            graph::RobotConfig robot;
-            if (!o->robot.empty()) {
-              robot = graph::read_robot_config(o->robot);
-            } else if (std::filesystem::exists(std::filesystem::path(o->data) / "dataset.json")) {
-              const auto file = std::filesystem::path(o->data) / "dataset.json";
-              const nlohmann::json doc = common::read_json_file(file, "a data set description");
-              if (doc.contains("robot")) robot = graph::parse_robot_config(doc.at("robot"), file.string() + ": robot");
-            }
-            write_difficulty(o->data, robot);
+      "difficulty", "How well simple design statistics (counts, contact areas, sizes, layers, the planner's blocking counts with the "
+                    "data set's robot) and supervised models on them predict the test labels, per part count: difficulty.json and a table.");
+  difficulty->add_option("data", *data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
+  return {sub, [data] {
+            write_difficulty(*data);
             return 0;
           }};
 }

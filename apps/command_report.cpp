@@ -47,7 +47,8 @@ Command add_report_command(CLI::App& app) {
               auto chosen = load_split(o->data, o->split, false);
               if (chosen.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
               if (has_train_val && o->split == "test") {
-                analysis::DatasetSplits splits{load_split(o->data, "train", true), load_split(o->data, "val", false), chosen};
+                analysis::DatasetSplits splits{load_split(o->data, "train", true), load_split(o->data, "val", false), chosen,
+                                               samples::dataset_robot(o->data)};
                 evaluation = analysis::evaluate_classifiers({&model}, splits);
               }
               for (auto& a : chosen) designs.push_back({a.row.id, std::move(a.assembly), {}});

@@ -1,5 +1,5 @@
 // Reading JSON files with errors that name the file: every feasiflow document (assembly.json,
-// robot configs, model files) goes through here.
+// robot configs, model files, dataset.json) goes through here.
 #pragma once
 
 #include <filesystem>

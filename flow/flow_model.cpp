@@ -127,6 +127,11 @@ struct FlowModel::Impl {
   // The input standardisation, the flow's last layer (identity unless config.standardise_input).
   Eigen::RowVectorXd input_mean, input_std;
 
+  void set_identity_standardisation() {
+    input_mean = Eigen::RowVectorXd::Zero(config.dim);
+    input_std = Eigen::RowVectorXd::Ones(config.dim);
+  }
+
   // Ready for evaluation: eval mode, the resampled base's normaliser estimated, the fused weights
   // extracted.
   void finalise() {
@@ -165,8 +170,7 @@ FlowModel FlowModel::create(const FlowConfig& config, std::uint64_t seed) {
   FlowModel model;
   Impl& m = *model.impl_;
   m.config = config;
-  m.input_mean = Eigen::RowVectorXd::Zero(config.dim);
-  m.input_std = Eigen::RowVectorXd::Ones(config.dim);
+  m.set_identity_standardisation();
   m.flow = build(config, m.input_mean, m.input_std);
   m.finalise();
   return model;
@@ -183,10 +187,10 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
   FlowModel model;
   Impl& m = *model.impl_;
   m.config = config;
-  std::tie(m.input_mean, m.input_std) = standardisation_of(train);
-  if (!config.standardise_input) {
-    m.input_mean.setZero();
-    m.input_std.setOnes();
+  if (config.standardise_input) {
+    std::tie(m.input_mean, m.input_std) = standardisation_of(train);
+  } else {
+    m.set_identity_standardisation();
   }
   m.flow = build(config, m.input_mean, m.input_std);
   const torch::Tensor x_train = to_tensor(train), x_val = val.rows() > 0 ? to_tensor(val) : x_train;
@@ -376,8 +380,7 @@ FlowModel FlowModel::load(const std::filesystem::path& folder) {
   }
   m.training = doc.value("training", nlohmann::json::object());
   m.metadata = doc.value("metadata", nlohmann::json::object());
-  m.input_mean = Eigen::RowVectorXd::Zero(m.config.dim);
-  m.input_std = Eigen::RowVectorXd::Ones(m.config.dim);
+  m.set_identity_standardisation();
   if (m.config.standardise_input) {
     try {
       const auto mean = doc.at("input_standardisation").at("mean").get<std::vector<double>>();

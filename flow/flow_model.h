@@ -96,7 +96,8 @@ class FlowModel {
                          const FlowTrainingOptions& options);
 
   // log q and its terms for the rows of x ([n, d]), through the fused inference path (Eigen over
-  // the same weights, float32 as trained). Rows are scored in parallel.
+  // the same weights, float32 as trained, the standardisation included). Rows are scored in
+  // parallel.
   FlowScores score(const Eigen::MatrixXd& x) const;
   // The same through LibTorch's modules, for checking the fused path.
   FlowScores score_with_torch(const Eigen::MatrixXd& x) const;

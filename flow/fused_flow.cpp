@@ -1,5 +1,5 @@
-// Compiled with -O3 -march=native -ffast-math (flow/CMakeLists.txt): the loops below vectorise,
-// exp and tanh included (glibc's vector math). Nothing here checks for non-finite values; the
+// Compiled with -O3, and with -march=native -ffast-math unless FEASIFLOW_NATIVE is off
+// (flow/CMakeLists.txt): the loops below vectorise, exp and tanh included (glibc's vector math). Nothing here checks for non-finite values; the
 // caller does (FlowModel::score).
 #include "flow/fused_flow.h"
 

@@ -1,4 +1,4 @@
-// Compiled with -O3 -march=native -ffast-math, like fused_flow.cpp (flow/CMakeLists.txt).
+// Compiled like fused_flow.cpp: -O3, with -march=native -ffast-math unless FEASIFLOW_NATIVE is off.
 #include <tbb/parallel_for.h>
 
 #include <algorithm>

@@ -65,4 +65,10 @@ AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const Geomet
   return geometry;
 }
 
+GeometryOptions contacts_only() {
+  GeometryOptions o;
+  o.with_distances = false;
+  return o;
+}
+
 }  // namespace feasiflow::geometry

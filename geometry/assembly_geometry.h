@@ -43,6 +43,9 @@ struct GeometryOptions {
   bool with_distances = true;  // the planner needs contacts only
 };
 
+// Options for what the planner needs: contacts, no distances.
+GeometryOptions contacts_only();
+
 // A mesh loaded and segmented in its own frame, shared by every part that uses the file.
 struct SegmentedMesh {
   TriangleMesh mesh;                    // part frame (mm)

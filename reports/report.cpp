@@ -278,6 +278,11 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
                            const std::filesystem::path& folder, const std::function<void(std::size_t, std::size_t)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   if (designs.empty()) throw std::invalid_argument("report: no designs");
+  for (const auto& d : designs) {
+    if (d.explanation.design != d.assembly.name || d.explanation.map.parts.size() != d.assembly.parts.size()) {
+      throw std::invalid_argument("report: the explanation of " + d.id + " is not of its design");
+    }
+  }
   std::filesystem::create_directories(folder / "designs");
   geometry::SegmentedMeshCache cache;
   const ScoredDesigns scored = score_designs(model, designs, cache);

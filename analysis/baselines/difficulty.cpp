@@ -8,6 +8,7 @@
 #include "analysis/baselines/boosted_trees.h"
 #include "analysis/baselines/logistic_regression.h"
 #include "analysis/metrics/roc.h"
+#include "common/atomic_file.h"
 #include "geometry/assembly.h"
 #include "geometry/assembly_geometry.h"
 #include "samples/dataset/dataset_reading.h"
@@ -123,6 +124,21 @@ nlohmann::json to_json(const DifficultyReport& report) {
           {"bounds", {{"statistic", report.statistic_bound}, {"supervised", report.supervised_bound}}},
           {"within_bounds", report.within_bounds()},
           {"by_part_count", groups}};
+}
+
+std::optional<DifficultyReport> write_difficulty_report(
+    const std::filesystem::path& data, const std::function<void(const std::string&, std::size_t, std::size_t)>& progress) {
+  const graph::RobotConfig robot = samples::dataset_robot(data);
+  auto statistics = [&](const std::string& split) {
+    return split_statistics(data, split, robot, [&](std::size_t done, std::size_t total) {
+      if (progress) progress(split, done, total);
+    });
+  };
+  const LabelledStatistics val = statistics("val"), test = statistics("test");
+  if (!both_classes(val.feasible) || !both_classes(test.feasible)) return std::nullopt;
+  DifficultyReport report = difficulty_report(val, test);
+  common::write_file_atomically(data / "difficulty.json", to_json(report).dump(2) + "\n");
+  return report;
 }
 
 std::string difficulty_markdown(const DifficultyReport& report) {

@@ -1,5 +1,5 @@
 // The difficulty report of a labelled data set: how well simple statistics of a design (no
-// learning, analysis/baselines/design_statistics.h) and supervised models on all of them separate
+// learning, samples/dataset/design_statistics.h) and supervised models on all of them separate
 // feasible from infeasible designs on the test split, per part count. A benchmark on which one of
 // them does as well as a learned one-class model cannot show what the learned model adds.
 #pragma once
@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,12 @@ ChosenStatistic choose_statistic(const Eigen::MatrixXd& val, const std::vector<b
 DifficultyReport difficulty_report(const LabelledStatistics& val, const LabelledStatistics& test);
 
 nlohmann::json to_json(const DifficultyReport& report);
+
+// The report of the data set in folder data, written to data/difficulty.json: statistics of its
+// val and test splits with the data set's robot (dataset.json), then difficulty_report. Nothing
+// (and no file) when val or test lacks feasible or infeasible designs. progress(split, done, total).
+std::optional<DifficultyReport> write_difficulty_report(
+    const std::filesystem::path& data, const std::function<void(const std::string&, std::size_t, std::size_t)>& progress = {});
 // A markdown table: one row per statistic and model, one column per group.
 std::string difficulty_markdown(const DifficultyReport& report);
 

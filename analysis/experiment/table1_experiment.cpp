@@ -36,6 +36,7 @@ DatasetSplits load_splits(const std::filesystem::path& data,
   s.train = read("train", true);
   s.val = read("val", false);
   s.test = read("test", false);
+  s.robot = samples::dataset_robot(data);
   return s;
 }
 
@@ -75,9 +76,10 @@ std::vector<const geometry::Assembly*> designs_of(const std::vector<samples::Loa
 // learning beyond that choice) and two supervised models on all statistics, which use the val
 // labels and are marked as such.
 void add_statistic_baselines(const DatasetSplits& splits, Evaluation& e) {
-  const graph::RobotConfig robot;
-  const Eigen::MatrixXd val = samples::design_statistics(designs_of(splits.val), robot), test = samples::design_statistics(designs_of(splits.test), robot);
   const std::vector<bool> val_labels = feasible_labels(splits.val);
+  if (std::count(val_labels.begin(), val_labels.end(), true) == 0 || std::count(val_labels.begin(), val_labels.end(), false) == 0) return;
+  const Eigen::MatrixXd val = samples::design_statistics(designs_of(splits.val), splits.robot),
+                        test = samples::design_statistics(designs_of(splits.test), splits.robot);
   const ChosenStatistic chosen = choose_statistic(val, val_labels);
   const std::string name = samples::design_statistic_names()[static_cast<std::size_t>(chosen.column)];
   e.classifiers.push_back({"Best single design statistic (" + name + ", chosen on val)", "best_statistic",
@@ -155,6 +157,8 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     run["dataset"][std::to_string(p.n_parts)] = {{"designs", p.designs}, {"feasible", p.feasible}, {"infeasible", p.infeasible},
                                                   {"unknown", p.unknown}};
   }
+  log("the data set's difficulty report (difficulty.json)");
+  write_difficulty_report(out / "data");
   log("reading the splits (geometry and graphs)");
   stage = std::chrono::steady_clock::now();
   const DatasetSplits splits = load_splits(out / "data");

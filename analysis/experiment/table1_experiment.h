@@ -21,9 +21,11 @@ namespace feasiflow::analysis {
 // A data set's splits as the experiment needs them: graphs, labels, ids.
 struct DatasetSplits {
   std::vector<samples::LoadedAssembly> train, val, test;  // train: feasible only
+  graph::RobotConfig robot;                               // the data set's (its blocking counts)
 };
 
-// Reads the train (feasible), val and test splits; progress(stage, done, total).
+// Reads the train (feasible), val and test splits and the data set's robot; progress(stage, done,
+// total).
 DatasetSplits load_splits(const std::filesystem::path& data,
                           const std::function<void(const std::string&, std::size_t, std::size_t)>& progress = {});
 
@@ -31,9 +33,11 @@ std::vector<graph::GraceGraph> graphs_of(const std::vector<samples::LoadedAssemb
 std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& assemblies);
 
 // Scores the test split with each model (each through its own encoder), OC-SVM on the first
-// model's embeddings (ν, γ chosen on val), and GRACE sequencing with the first model's encoder
+// model's embeddings (ν, γ chosen on val), GRACE sequencing with the first model's encoder
 // (score: the smallest step probability of its most probable complete sequence, threshold the
-// encoder's confidence threshold).
+// encoder's confidence threshold), and the simple-statistic baselines: the best single design
+// statistic (chosen on val) and logistic regression and boosted trees on all of them (trained on
+// the val labels; rows left out when val lacks a class).
 Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
                                 const OneClassSvmGrid& svm_grid = {});
 
@@ -56,9 +60,9 @@ struct Table1Options {
   static Table1Options small();
 };
 
-// Into out: data/ (the generated data set; complete designs are reused on a rerun), grace/ (the
-// encoder), nf_gaussian/ and nf_resampled/ (feasibility models), and table1.md, results.json,
-// scores.csv. log(message) reports each stage.
+// Into out: data/ (the generated data set with its difficulty.json; complete designs are reused
+// on a rerun), grace/ (the encoder), nf_gaussian/ and nf_resampled/ (feasibility models), and
+// table1.md, results.json, scores.csv. log(message) reports each stage.
 Evaluation run_table1_experiment(const Table1Options& options, const std::filesystem::path& out,
                                  const std::function<void(const std::string&)>& log);
 

@@ -10,7 +10,6 @@
 
 #include "analysis/explanations/gradient_map.h"
 #include "geometry/assembly_checks.h"
-#include "geometry/swept_collision.h"
 #include "graph/grace_features.h"
 #include "graph/planner/assembly_planner.h"
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <optional>
-#include <stdexcept>
 
 namespace feasiflow::analysis {
 
@@ -13,9 +12,9 @@ std::vector<graph::BlockedPart> blocking_reasons(const nlohmann::json& reasons) 
   std::vector<graph::BlockedPart> out;
   if (!per_partial || per_partial->empty() || !(*per_partial)[0].is_array()) return out;
   for (const auto& b : (*per_partial)[0]) {
-    const std::string constraint = b.value("constraint", "");
-    const std::optional<graph::Constraint> c = graph::constraint_from_string(constraint);
-    if (!c) throw std::invalid_argument("unknown planner constraint '" + constraint + "'");
+    // Label reasons are free form: an entry without a constraint the planner names is not a reason.
+    const std::optional<graph::Constraint> c = graph::constraint_from_string(b.is_object() ? b.value("constraint", "") : "");
+    if (!c) continue;
     graph::BlockedPart r{b.value("part", ""), *c, {}};
     for (const auto& p : b.value("parts", nlohmann::json::array())) r.parts.push_back(p.get<std::string>());
     out.push_back(r);

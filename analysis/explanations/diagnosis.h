@@ -13,7 +13,7 @@ namespace feasiflow::analysis {
 
 // The planner's reasons for the first deepest partial sequence, from a design's label.reasons (an
 // array per partial sequence) or from plan_to_json's "reasons" ({"blocked": [...]}); empty when
-// there are none. Throws std::invalid_argument for a constraint the planner does not name.
+// there are none. Entries whose constraint the planner does not name are left out.
 std::vector<graph::BlockedPart> blocking_reasons(const nlohmann::json& reasons);
 
 struct Diagnosis {

@@ -1,8 +1,5 @@
 #include "analysis/explanations/explain_design.h"
 
-#include <stdexcept>
-
-#include "common/input_error.h"
 
 namespace feasiflow::analysis {
 
@@ -23,11 +20,7 @@ DesignExplanation explain_design(const FeasibilityModel& model, const geometry::
     e.planner_status = design.label->feasible ? graph::PlanStatus::feasible : graph::PlanStatus::infeasible;
     reasons = design.label->reasons;
   }
-  try {
-    e.reasons = blocking_reasons(reasons);
-  } catch (const std::invalid_argument& error) {
-    throw common::InputError(design.name, "label.reasons", error.what());
-  }
+  e.reasons = blocking_reasons(reasons);
   if (!e.reasons.empty()) e.diagnosis = diagnose(e.map, e.reasons);
   const bool search = options.counterfactual == CounterfactualSearch::always ||
                       (options.counterfactual == CounterfactualSearch::if_predicted_infeasible && !e.map.score.feasible);

@@ -46,7 +46,6 @@ struct DesignExplanation {
   std::optional<Counterfactual> counterfactual;    // when one was searched
 };
 
-// Throws common::InputError for a label whose reasons name a constraint the planner does not know.
 DesignExplanation explain_design(const FeasibilityModel& model, const geometry::Assembly& design, geometry::SegmentedMeshCache& cache,
                                  const ExplainOptions& options);
 

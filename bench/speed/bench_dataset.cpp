@@ -44,15 +44,14 @@ int main(int argc, char** argv) {
   std::filesystem::remove_all(folder);
   samples::write_part_catalog(folder / "parts");
 
-  geometry::GeometryOptions contacts_only;
-  contacts_only.with_distances = false;
+  const geometry::GeometryOptions contacts_only = geometry::contacts_only();
   for (int n_parts : {5, 6, 7}) {
     geometry::SegmentedMeshCache cache;
     graph::AssemblyPlanner planner(graph::RobotConfig{});
     std::vector<double> plan_ms, total_ms;
     for (int i = 0; i < 200; ++i) {
       geometry::Assembly a = samples::generate_assembly(n_parts, 1000 + static_cast<std::uint64_t>(i), "b", "../parts");
-      for (auto& p : a.parts) p.mesh_file = folder / "parts" / (p.type + ".obj");
+      for (auto& p : a.parts) p.mesh_file = folder / "parts" / samples::catalog_mesh_file_name(p.type);
       const auto start = Clock::now();
       const auto g = geometry::derive_assembly_geometry(a, contacts_only, &cache);
       const auto planning = Clock::now();

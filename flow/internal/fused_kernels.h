@@ -1,5 +1,5 @@
 // Kernels of the fused flow paths (inference and training), for files compiled with
-// -O3 -march=native -ffast-math only (flow/CMakeLists.txt). Matrices are feature-major: a batch of
+// -O3 (and -march=native -ffast-math with FEASIFLOW_NATIVE) only (flow/CMakeLists.txt). Matrices are feature-major: a batch of
 // B samples of n features is [n][B]; B is 1 or a multiple of kLanes.
 #pragma once
 

@@ -245,6 +245,16 @@ struct AssemblyPlanner::Impl {
     return false;
   }
 
+  // The collision models of the design's parts; InputError for no parts or more than kMaxParts.
+  std::vector<const MeshModel*> models_of(const geometry::AssemblyGeometry& g) {
+    const int n = static_cast<int>(g.parts.size());
+    if (n == 0) throw common::InputError(g.name, "parts", "assembly has no parts");
+    if (n > kMaxParts) throw common::InputError(g.name, "parts", "the planner handles at most 58 parts");
+    std::vector<const MeshModel*> out;
+    for (const auto& part : g.parts) out.push_back(&model(part));
+    return out;
+  }
+
   BlockingTables blocking_tables(const geometry::AssemblyGeometry& g, const std::vector<const MeshModel*>& model);
 
   bool fingers_hit(const MeshModel& m, std::size_t grasp, const geometry::PartGeometry& part, const ApproachMotion& a,
@@ -501,16 +511,10 @@ BlockingCounts count_blocking(const BlockingTables& t) {
 
 PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
   const int n = static_cast<int>(g.parts.size());
-  if (n == 0) throw common::InputError(g.name, "parts", "assembly has no parts");
-  if (n > kMaxParts) throw common::InputError(g.name, "parts", "the planner handles at most 58 parts");
   const RobotConfig& robot = impl_->robot;
-
-  std::vector<const Impl::MeshModel*> model(n);
+  const std::vector<const Impl::MeshModel*> model = impl_->models_of(g);
   std::vector<const std::vector<Grasp>*> grasps(n);
-  for (int p = 0; p < n; ++p) {
-    model[p] = &impl_->model(g.parts[p]);
-    grasps[p] = &model[p]->grasps;
-  }
+  for (int p = 0; p < n; ++p) grasps[p] = &model[p]->grasps;
   const BlockingTables tables = impl_->blocking_tables(g, model);
   const AdditionRules rules(g, tables, robot);
 
@@ -535,11 +539,7 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
 }
 
 BlockingCounts AssemblyPlanner::blocking_counts(const geometry::AssemblyGeometry& g) {
-  const int n = static_cast<int>(g.parts.size());
-  if (n == 0 || n > kMaxParts) throw common::InputError(g.name, "parts", "the planner handles 1 to 58 parts");
-  std::vector<const Impl::MeshModel*> model(n);
-  for (int p = 0; p < n; ++p) model[p] = &impl_->model(g.parts[p]);
-  return count_blocking(impl_->blocking_tables(g, model));
+  return count_blocking(impl_->blocking_tables(g, impl_->models_of(g)));
 }
 
 std::optional<std::string> AssemblyPlanner::check_sequence(const geometry::AssemblyGeometry& g,

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <list>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/atomic_file.h"
 #include "common/part_types.h"
@@ -164,9 +165,16 @@ std::vector<CatalogPart> part_catalog() {
   using namespace common::part_type;
   std::vector<CatalogPart> parts;
   for (const common::PartType& t : common::part_types()) {
-    const geometry::TriangleMesh mesh = t.name == profile_200   ? make_profile_mesh(200.0)
-                                        : t.name == profile_300 ? make_profile_mesh(300.0)
-                                                                : make_angle_bracket_mesh();
+    geometry::TriangleMesh mesh;
+    if (t.name == profile_200) {
+      mesh = make_profile_mesh(200.0);
+    } else if (t.name == profile_300) {
+      mesh = make_profile_mesh(300.0);
+    } else if (t.name == angle_bracket) {
+      mesh = make_angle_bracket_mesh();
+    } else {
+      throw std::logic_error("part catalog: no mesh for part type " + t.name);  // a type added to common/part_types without one
+    }
     parts.push_back({t.name, catalog_mesh_file_name(t.name), mesh});
   }
   return parts;

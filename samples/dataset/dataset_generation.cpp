@@ -16,6 +16,7 @@
 
 #include "common/atomic_file.h"
 #include "common/input_error.h"
+#include "common/json_file.h"
 #include "geometry/assembly_checks.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/planner/assembly_planner.h"
@@ -43,10 +44,8 @@ struct Job {
   std::uint64_t seed;
 };
 
-enum class Verdict { feasible, infeasible, unknown };
-
 struct Outcome {
-  Verdict verdict = Verdict::unknown;
+  graph::PlanStatus verdict = graph::PlanStatus::unknown;
   std::size_t n_sequences = 0;
   bool reused = false;
 };
@@ -75,7 +74,7 @@ json options_json(const DatasetOptions& o) {
 Outcome outcome_of(const geometry::Assembly& a) {
   Outcome o;
   if (a.label) {
-    o.verdict = a.label->feasible ? Verdict::feasible : Verdict::infeasible;
+    o.verdict = a.label->feasible ? graph::PlanStatus::feasible : graph::PlanStatus::infeasible;
     o.n_sequences = a.label->feasible ? a.label->sequences.size() : 0;
   }
   return o;
@@ -108,12 +107,6 @@ std::optional<geometry::AssemblyLabel> label_of(const graph::PlanResult& plan) {
   return label;
 }
 
-geometry::GeometryOptions contacts_only() {
-  geometry::GeometryOptions o;
-  o.with_distances = false;
-  return o;
-}
-
 // Writes the designs of one job, each folder by an atomic rename.
 void write_designs(const std::vector<geometry::Assembly>& designs, const std::filesystem::path& out) {
   for (const auto& a : designs) {
@@ -128,7 +121,7 @@ void write_designs(const std::vector<geometry::Assembly>& designs, const std::fi
 
 std::vector<Outcome> make_single(const Job& job, const DatasetOptions& options, const std::filesystem::path& out, Worker& worker) {
   geometry::Assembly assembly = generate_assembly(job.n_parts, job.seed, job.ids[0], "../parts", options.generator);
-  const auto geometry = geometry::derive_assembly_geometry(with_catalog_meshes(assembly, out), contacts_only(), &worker.meshes);
+  const auto geometry = geometry::derive_assembly_geometry(with_catalog_meshes(assembly, out), geometry::contacts_only(), &worker.meshes);
   if (auto label = label_of(worker.planner.plan(geometry))) assembly.label = std::move(*label);
   write_designs({assembly}, out);
   return {outcome_of(assembly)};
@@ -153,7 +146,8 @@ double statistics_distance(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd
 // (connected, no interpenetration) — that the planner labels differently, whose count statistics
 // (samples/dataset/design_statistics.h: contacts, layers, the planner's blocking counts, …) are
 // equal and whose measures (contact areas, sizes) are closest. No statistic then tells the two
-// halves apart by more than the few mm of one move, so none predicts the labels. A design without
+// halves apart by more than the few mm of their moves (one each, at most), so none predicts the
+// labels. A design without
 // such a pair is redrawn (up to pair_attempts times); none: the job yields nothing.
 std::vector<Outcome> make_pair(const Job& job, const DatasetOptions& options, const std::filesystem::path& out, Worker& worker) {
   struct Variant {
@@ -176,7 +170,7 @@ std::vector<Outcome> make_pair(const Job& job, const DatasetOptions& options, co
     std::vector<Variant> variants[2];  // [feasible], in the shuffled order
     for (const auto& [part, translation] : moves) {
       geometry::Assembly design = part < 0 ? base : geometry::moved(base, part, translation);
-      const auto geometry = geometry::derive_assembly_geometry(with_catalog_meshes(design, out), contacts_only(), &worker.meshes);
+      const auto geometry = geometry::derive_assembly_geometry(with_catalog_meshes(design, out), geometry::contacts_only(), &worker.meshes);
       if (geometry::contact_components(geometry) != 1 || worker.overlaps.parts_interpenetrate(geometry)) continue;
       const graph::PlanResult plan = worker.planner.plan(geometry);
       std::optional<geometry::AssemblyLabel> label = label_of(plan);
@@ -217,13 +211,7 @@ DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesy
   const std::filesystem::path description = out / "dataset.json";
   const json wanted = options_json(options);
   if (std::filesystem::exists(description)) {
-    std::ifstream in(description);
-    json existing;
-    try {
-      existing = json::parse(in);
-    } catch (const json::exception&) {
-    }
-    if (existing != wanted) {
+    if (common::read_json_file(description, "a data set description") != wanted) {
       throw common::InputError(description.string(), "", "the folder holds a data set made with other options "
                                                            "(use another folder, or remove this one)");
     }
@@ -251,6 +239,8 @@ DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesy
   }
 
   std::vector<std::vector<Outcome>> outcomes(jobs.size());
+  std::size_t designs = 0;
+  for (const Job& job : jobs) designs += job.ids.size();
   std::atomic<std::size_t> done{0};
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   tbb::enumerable_thread_specific<std::unique_ptr<Worker>> workers;
@@ -268,8 +258,8 @@ DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesy
         if (!worker) worker = std::make_unique<Worker>(options.robot);
         outcomes[j] = options.matched_pairs ? make_pair(jobs[j], options, out, *worker) : make_single(jobs[j], options, out, *worker);
       }
-      const std::size_t now = ++done;
-      if (progress) progress(now, jobs.size());
+      const std::size_t now = done += jobs[j].ids.size();
+      if (progress) progress(now, designs);
     });
   });
 
@@ -288,40 +278,42 @@ DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesy
       for (const Outcome& o : outcomes[j]) {
         ++row.designs;
         row.reused += o.reused ? 1 : 0;
-        row.feasible += o.verdict == Verdict::feasible ? 1 : 0;
-        row.infeasible += o.verdict == Verdict::infeasible ? 1 : 0;
-        row.unknown += o.verdict == Verdict::unknown ? 1 : 0;
+        row.feasible += o.verdict == graph::PlanStatus::feasible ? 1 : 0;
+        row.infeasible += o.verdict == graph::PlanStatus::infeasible ? 1 : 0;
+        row.unknown += o.verdict == graph::PlanStatus::unknown ? 1 : 0;
       }
       if (options.matched_pairs) {
         if (!outcomes[j].empty()) pairs.push_back(j);
-      } else if (outcomes[j][0].verdict == Verdict::feasible) {
+      } else if (outcomes[j][0].verdict == graph::PlanStatus::feasible) {
         feasible.push_back(j);
-      } else if (outcomes[j][0].verdict == Verdict::infeasible) {
+      } else if (outcomes[j][0].verdict == graph::PlanStatus::infeasible) {
         infeasible.push_back(j);
       }
     }
     summary.per_part_count.push_back(row);
     std::mt19937_64 rng(mix(options.seed ^ static_cast<std::uint64_t>(n_parts)));
+    // test and val sizes for m units (per class: designs, or pairs).
+    auto sizes = [&](std::size_t m) {
+      const auto n_test = static_cast<std::size_t>(std::lround(options.test_fraction * static_cast<double>(m)));
+      return std::make_pair(n_test, std::min(m - n_test, static_cast<std::size_t>(std::lround(options.val_fraction * static_cast<double>(m)))));
+    };
     if (options.matched_pairs) {
       std::shuffle(pairs.begin(), pairs.end(), rng);
       const std::size_t m = pairs.size();
-      const auto n_test = static_cast<std::size_t>(std::lround(options.test_fraction * static_cast<double>(m)));
-      const auto n_val = std::min(m - n_test, static_cast<std::size_t>(std::lround(options.val_fraction * static_cast<double>(m))));
+      const auto [n_test, n_val] = sizes(m);
       for (std::size_t i = 0; i < m; ++i) {
         const std::size_t j = pairs[i];
         for (std::size_t d = 0; d < outcomes[j].size(); ++d) {
           if (i < n_test) split[j][d] = "test";
           else if (i < n_test + n_val) split[j][d] = "val";
-          else if (outcomes[j][d].verdict == Verdict::feasible) split[j][d] = "train";
+          else if (outcomes[j][d].verdict == graph::PlanStatus::feasible) split[j][d] = "train";
         }
       }
       continue;
     }
     std::shuffle(feasible.begin(), feasible.end(), rng);
     std::shuffle(infeasible.begin(), infeasible.end(), rng);
-    const std::size_t m = std::min(feasible.size(), infeasible.size());
-    const auto n_test = static_cast<std::size_t>(std::lround(options.test_fraction * static_cast<double>(m)));
-    const auto n_val = std::min(m - n_test, static_cast<std::size_t>(std::lround(options.val_fraction * static_cast<double>(m))));
+    const auto [n_test, n_val] = sizes(std::min(feasible.size(), infeasible.size()));
     for (std::size_t i = 0; i < feasible.size(); ++i) split[feasible[i]][0] = i < n_test ? "test" : i < n_test + n_val ? "val" : "train";
     for (std::size_t i = 0; i < n_test + n_val; ++i) split[infeasible[i]][0] = i < n_test ? "test" : "val";
   }
@@ -330,7 +322,7 @@ DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesy
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     for (std::size_t d = 0; d < outcomes[j].size(); ++d) {
       const Outcome& o = outcomes[j][d];
-      const char* verdict = o.verdict == Verdict::feasible ? "true" : o.verdict == Verdict::infeasible ? "false" : "unknown";
+      const char* verdict = o.verdict == graph::PlanStatus::feasible ? "true" : o.verdict == graph::PlanStatus::infeasible ? "false" : "unknown";
       manifest += jobs[j].ids[d] + "," + std::to_string(jobs[j].n_parts) + "," + verdict + "," + std::to_string(o.n_sequences) + "," +
                   split[j][d] + "\n";
     }

@@ -3,10 +3,11 @@
 // <out>/manifest.csv (id,n_parts,feasible,n_sequences,split) and <out>/dataset.json (generator
 // version, seed, options, robot config).
 //
-// Matched pairs (the default, generator version 2): designs come in pairs <id>-0, <id>-1 — a random
-// design and a copy with one part moved a few mm in the table plane that the planner labels the
-// other way — so that the two classes share their parts, counts, contact totals and sizes and no
-// simple statistic of a design predicts its label (the difficulty report measures it). Splits per
+// Matched pairs (the default, generator version 2): designs come in pairs <id>-0, <id>-1 — two
+// variants of one random design (the design itself, or one part moved a few mm in the table plane)
+// that the planner labels differently and whose count statistics are equal — so that the two
+// classes share their parts, counts, contact totals and sizes and no simple statistic of a design
+// predicts its label (the difficulty report measures it). Splits per
 // part count are made of whole pairs: test and val each take round(fraction·pairs) pairs, both
 // halves; the other pairs give train their feasible half, the infeasible half is "unused".
 //
@@ -54,8 +55,8 @@ struct DatasetSummary {
   double seconds = 0.0;
 };
 
-// Writes the data set into out (created if needed). progress(done, total) is called after each
-// design, from any thread. Throws InputError when out holds a data set made with other options.
+// Writes the data set into out (created if needed). progress(done, total) counts designs and is
+// called after each design or pair, from any thread. Throws InputError when out holds a data set made with other options.
 DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesystem::path& out,
                                 const std::function<void(std::size_t, std::size_t)>& progress = {});
 

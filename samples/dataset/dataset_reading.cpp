@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "common/input_error.h"
+#include "common/json_file.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/assembly_graph.h"
 
@@ -41,6 +42,14 @@ std::vector<ManifestRow> read_manifest(const std::filesystem::path& data) {
   }
   if (rows.empty()) throw common::InputError(file.string(), "", "the data set is empty");
   return rows;
+}
+
+graph::RobotConfig dataset_robot(const std::filesystem::path& data) {
+  const std::filesystem::path file = data / "dataset.json";
+  if (!std::filesystem::exists(file)) return {};
+  const nlohmann::json doc = common::read_json_file(file, "a data set description");
+  if (!doc.is_object() || !doc.contains("robot")) throw common::InputError(file.string(), "robot", "missing");
+  return graph::parse_robot_config(doc.at("robot"), file.string() + ": robot");
 }
 
 namespace {

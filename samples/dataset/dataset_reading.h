@@ -8,6 +8,7 @@
 
 #include "geometry/assembly.h"
 #include "graph/grace_features.h"
+#include "graph/planner/robot_config.h"
 
 namespace feasiflow::samples {
 
@@ -21,6 +22,10 @@ struct ManifestRow {
 
 // Throws InputError naming manifest.csv and the line for a missing file, a wrong header or a bad row.
 std::vector<ManifestRow> read_manifest(const std::filesystem::path& data);
+
+// The robot config a data set was labelled with (dataset.json's "robot"); the default cell when
+// the folder has no dataset.json. Throws InputError naming the file and field when it is invalid.
+graph::RobotConfig dataset_robot(const std::filesystem::path& data);
 
 struct LoadedAssembly {
   ManifestRow row;

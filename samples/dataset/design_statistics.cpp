@@ -46,7 +46,7 @@ Eigen::RowVectorXd design_statistics(const geometry::AssemblyGeometry& g, const 
     const Eigen::Vector3d lo = p.world_mesh.vertices_mm.colwise().minCoeff().transpose();
     box.extend(lo);
     box.extend(Eigen::Vector3d(p.world_mesh.vertices_mm.colwise().maxCoeff().transpose()));
-    layers += lo.z() > touch_tolerance_mm ? 1 : 0;
+    layers += std::abs(lo.z()) > touch_tolerance_mm ? 1 : 0;  // as the planner's table support
   }
   const Eigen::Vector3d size = box.sizes();
   auto fraction = [](int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : 0.0; };
@@ -62,12 +62,10 @@ Eigen::RowVectorXd design_statistics(const geometry::AssemblyGeometry& g, const 
 Eigen::MatrixXd design_statistics(const std::vector<const geometry::Assembly*>& designs, const graph::RobotConfig& robot,
                                   const std::function<void(std::size_t, std::size_t)>& progress) {
   Eigen::MatrixXd x(static_cast<Eigen::Index>(designs.size()), static_cast<Eigen::Index>(design_statistic_names().size()));
-  geometry::GeometryOptions contacts_only;
-  contacts_only.with_distances = false;
   geometry::SegmentedMeshCache cache;
   graph::AssemblyPlanner planner(robot);
   for (std::size_t i = 0; i < designs.size(); ++i) {
-    const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(*designs[i], contacts_only, &cache);
+    const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(*designs[i], geometry::contacts_only(), &cache);
     x.row(static_cast<Eigen::Index>(i)) = design_statistics(g, planner.blocking_counts(g), robot.touch_tolerance_mm);
     if (progress) progress(i + 1, designs.size());
   }

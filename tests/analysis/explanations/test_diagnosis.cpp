@@ -20,6 +20,10 @@ TEST(Diagnosis, ReadsBothReasonFormsAndComparesWithTheMostBlamedPart) {
     EXPECT_EQ(r[0].parts, std::vector<std::string>{"p0"});
   }
   EXPECT_TRUE(analysis::blocking_reasons(nlohmann::json()).empty());
+  // Free-form entries that name no planner constraint are not reasons.
+  const auto mixed = analysis::blocking_reasons(nlohmann::json::parse(R"([[{"constraint": "glue"}, "note", {"constraint": "not_connected", "part": "p2"}]])"));
+  ASSERT_EQ(mixed.size(), 1u);
+  EXPECT_EQ(mixed[0].part, "p2");
   analysis::GradientMap map;
   map.parts.resize(3);
   map.parts[0].id = "p0", map.parts[1].id = "p1", map.parts[2].id = "p2";

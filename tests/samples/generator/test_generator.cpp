@@ -35,7 +35,7 @@ TEST(Generator, PartsNeverInterpenetrateAndAllTouch) {
   for (const auto& part : samples::part_catalog()) solid[part.type] = checker.add_solid(part.mesh);
   for (std::uint64_t seed = 0; seed < 60; ++seed) {
     geometry::Assembly a = samples::generate_assembly(5 + static_cast<int>(seed % 3), seed, "g", "../parts");
-    for (auto& p : a.parts) p.mesh_file = folder.path() / "parts" / (p.type + ".obj");
+    for (auto& p : a.parts) p.mesh_file = folder.path() / "parts" / samples::catalog_mesh_file_name(p.type);
     for (std::size_t i = 0; i < a.parts.size(); ++i) {
       for (std::size_t j = i + 1; j < a.parts.size(); ++j) {
         EXPECT_FALSE(checker.sweep_hits(solid[a.parts[i].type], a.parts[i].pose, Eigen::Vector3d::Zero(),
