@@ -2,6 +2,9 @@
 // scripts/train-small-model: `feasiflow experiment table1 --small`).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -32,9 +35,11 @@ TEST(ScoreCommand, ReportsLogQWithItsTermsAndGatesOnDelta) {
     all_feasible = all_feasible && s["feasible"].get<bool>();
   }
   EXPECT_EQ(r.exit_code, all_feasible ? 0 : 3);
-  // The same designs one at a time give the same numbers (batching changes nothing).
+  // The same designs one at a time give the same numbers (batching changes nothing but the order
+  // of float32 sums: a relative 1e-6, a few units in the last place).
   const auto one = nlohmann::json::parse(run_cli({"score", test::sample_design("frame"), "--model", test::shipped_model(), "--json"}).out);
-  EXPECT_NEAR(one[0]["log_q"].get<double>(), doc[1]["log_q"].get<double>(), 1e-4);
+  const double log_q = doc[1]["log_q"].get<double>();
+  EXPECT_NEAR(one[0]["log_q"].get<double>(), log_q, 1e-6 * std::max(1.0, std::abs(log_q)));
 }
 
 TEST(ScoreCommand, BadInputIsOneLineAndExitTwo) {
