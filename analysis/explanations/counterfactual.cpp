@@ -28,13 +28,13 @@ struct Evaluated {
   bool valid = false;
 };
 
-Evaluated evaluate(const FeasibilityModel& model, geometry::Assembly design, geometry::SegmentedMeshCache& cache, double tolerance,
-                   int max_components, int& scored) {
+Evaluated evaluate(const FeasibilityModel& model, geometry::Assembly design, geometry::SegmentedMeshCache& cache,
+                   geometry::InterpenetrationChecker& overlaps, int max_components, int& scored) {
   Evaluated e;
   e.geometry = geometry::derive_assembly_geometry(design, {}, &cache);
   e.design = std::move(design);
   e.components = geometry::contact_components(e.geometry);
-  const std::optional<double> log_q = candidate_log_q(model, e.geometry, max_components, tolerance);
+  const std::optional<double> log_q = candidate_log_q(model, e.geometry, max_components, overlaps);
   e.valid = log_q.has_value();
   if (e.valid) {
     e.log_q = *log_q;
@@ -81,7 +81,8 @@ enum class JudgingOrder {
 // move without which the planner still accepts the design — a smaller change to make. Counts the
 // designs scored and the planner runs it takes.
 Reached without_unneeded_moves(const FeasibilityModel& model, const geometry::Assembly& assembly, Reached accepted, int max_components,
-                               geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options, Counterfactual& c) {
+                               geometry::SegmentedMeshCache& cache, geometry::InterpenetrationChecker& overlaps,
+                               const CounterfactualOptions& options, Counterfactual& c) {
   for (std::size_t m = 0; m < accepted.moves.size();) {
     std::vector<PartMove> fewer = accepted.moves;
     fewer.erase(fewer.begin() + static_cast<std::ptrdiff_t>(m));
@@ -92,7 +93,7 @@ Reached without_unneeded_moves(const FeasibilityModel& model, const geometry::As
       design = geometry::moved(design, static_cast<int>(part - design.parts.begin()), move.translation_mm);
       total_mm += move.translation_mm.norm();
     }
-    Evaluated e = evaluate(model, std::move(design), cache, options.robot.touch_tolerance_mm, max_components, c.designs_scored);
+    Evaluated e = evaluate(model, std::move(design), cache, overlaps, max_components, c.designs_scored);
     bool still_accepted = false;
     if (e.valid) {
       ++c.planner_runs_dropping;
@@ -112,19 +113,19 @@ Reached without_unneeded_moves(const FeasibilityModel& model, const geometry::As
 // order given, stopping at the first it accepts; then the moves the accepted design does not need
 // are dropped.
 Counterfactual judge_walk(const std::string& method, const FeasibilityModel& model, const geometry::Assembly& assembly,
-                          geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options, const WalkFrom& walk_from,
-                          JudgingOrder judging) {
+                          geometry::SegmentedMeshCache& cache, geometry::InterpenetrationChecker& overlaps,
+                          const CounterfactualOptions& options, const WalkFrom& walk_from, JudgingOrder judging) {
   const auto began = Clock::now();
   Counterfactual c;
   c.method = method;
   c.delta = model.delta;
-  std::vector<Reached> walk{{evaluate(model, assembly, cache, options.robot.touch_tolerance_mm, static_cast<int>(assembly.parts.size()),
+  std::vector<Reached> walk{{evaluate(model, assembly, cache, overlaps, static_cast<int>(assembly.parts.size()),
                                       c.designs_scored),
                              {},
                              0.0}};
   // The design as given must have a score: when the flow could not score it (it is no candidate,
   // yet its parts stay apart), FeasibilityModel::score throws, naming it.
-  if (!walk.front().design.valid && !geometry::parts_interpenetrate(walk.front().design.geometry, options.robot.touch_tolerance_mm)) {
+  if (!walk.front().design.valid && !overlaps.parts_interpenetrate(walk.front().design.geometry)) {
     model.score({graph::make_grace_graph(graph::build_assembly_graph(walk.front().design.geometry))}, {assembly.name});
   }
   c.log_q_before = walk.front().design.log_q;
@@ -156,7 +157,7 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
   }
   Reached changed = walk[result];
   if (c.verified && options.drop_unneeded_moves) {
-    changed = without_unneeded_moves(model, assembly, std::move(changed), walk.front().design.components, cache, options, c);
+    changed = without_unneeded_moves(model, assembly, std::move(changed), walk.front().design.components, cache, overlaps, options, c);
   }
   c.moves = changed.moves;
   c.total_mm = changed.total_mm;
@@ -172,8 +173,8 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
 }  // namespace
 
 std::optional<double> candidate_log_q(const FeasibilityModel& model, const geometry::AssemblyGeometry& geometry, int max_components,
-                                      double tolerance_mm) {
-  if (geometry::contact_components(geometry) > max_components || geometry::parts_interpenetrate(geometry, tolerance_mm)) return std::nullopt;
+                                      geometry::InterpenetrationChecker& overlaps) {
+  if (geometry::contact_components(geometry) > max_components || overlaps.parts_interpenetrate(geometry)) return std::nullopt;
   // A flow of many layers can overflow far from its training data: a design it cannot score (log q
   // not finite) is no candidate.
   const double log_q = model.flow.score(model.embed({graph::make_grace_graph(graph::build_assembly_graph(geometry))})).log_q(0);
@@ -183,6 +184,8 @@ std::optional<double> candidate_log_q(const FeasibilityModel& model, const geome
 
 Counterfactual search_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
                                      geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options) {
+  // One checker for the search: each mesh's collision model is built once, not per candidate.
+  geometry::InterpenetrationChecker overlaps(options.robot.touch_tolerance_mm);
   const WalkFrom walk_from = [&](const Evaluated& given, int& designs_scored) {
     std::vector<Reached> walk{{given, {}, 0.0}};
     // Designs already visited (translations of every part), so that a step back is never taken.
@@ -226,7 +229,7 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
           if (std::find(visited.begin(), visited.end(), translations(next)) != visited.end()) continue;
           ++tried;
           Evaluated e =
-              evaluate(model, std::move(next), cache, options.robot.touch_tolerance_mm, current.design.components, designs_scored);
+              evaluate(model, std::move(next), cache, overlaps, current.design.components, designs_scored);
           if (e.valid && (!best.found || e.log_q > best.design.log_q)) {
             best.design = std::move(e);
             best.move = {current.design.design.parts[static_cast<std::size_t>(cand.part)].id, cand.t};
@@ -250,11 +253,13 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
     }
     return walk;
   };
-  return judge_walk("gradient", model, assembly, cache, options, walk_from, JudgingOrder::highest_log_q);
+  return judge_walk("gradient", model, assembly, cache, overlaps, options, walk_from, JudgingOrder::highest_log_q);
 }
 
 Counterfactual random_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
                                      geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options) {
+  // One checker for the search: each mesh's collision model is built once, not per candidate.
+  geometry::InterpenetrationChecker overlaps(options.robot.touch_tolerance_mm);
   const WalkFrom walk_from = [&](const Evaluated& given, int& designs_scored) {
     std::mt19937_64 rng(options.seed);
     std::uniform_int_distribution<int> part(0, static_cast<int>(assembly.parts.size()) - 1), direction(0, 3);
@@ -267,8 +272,7 @@ Counterfactual random_counterfactual(const FeasibilityModel& model, const geomet
       const int d = direction(rng);
       t(d / 2) = (d % 2 ? -1.0 : 1.0) * options.grid_mm;
       const int p = part(rng);
-      Evaluated e = evaluate(model, geometry::moved(current.design.design, p, t), cache, options.robot.touch_tolerance_mm, current.design.components,
-                             designs_scored);
+      Evaluated e = evaluate(model, geometry::moved(current.design.design, p, t), cache, overlaps, current.design.components, designs_scored);
       if (!e.valid) continue;
       Reached next{std::move(e), current.moves, current.total_mm + t.norm()};
       next.moves.push_back({current.design.design.parts[static_cast<std::size_t>(p)].id, t});
@@ -276,7 +280,7 @@ Counterfactual random_counterfactual(const FeasibilityModel& model, const geomet
     }
     return walk;
   };
-  return judge_walk("random", model, assembly, cache, options, walk_from, JudgingOrder::farthest_first);
+  return judge_walk("random", model, assembly, cache, overlaps, options, walk_from, JudgingOrder::farthest_first);
 }
 
 std::string planner_status_name(const Counterfactual& c) {

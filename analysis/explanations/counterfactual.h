@@ -21,6 +21,7 @@
 
 #include "analysis/model/feasibility_model.h"
 #include "geometry/assembly.h"
+#include "geometry/assembly_checks.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/planner/assembly_planner.h"
 #include "graph/planner/robot_config.h"
@@ -68,9 +69,10 @@ Counterfactual random_counterfactual(const FeasibilityModel& model, const geomet
 
 // log q of a changed design, or nothing when the searches may not move to it: its parts
 // interpenetrate, they fall into more than max_components groups of touching parts (a move may not
-// break the structure apart), or the flow cannot score it (log q not finite).
+// break the structure apart), or the flow cannot score it (log q not finite). overlaps holds the
+// touching tolerance and keeps its collision models across the candidates of one search.
 std::optional<double> candidate_log_q(const FeasibilityModel& model, const geometry::AssemblyGeometry& geometry, int max_components,
-                                      double tolerance_mm);
+                                      geometry::InterpenetrationChecker& overlaps);
 
 // The planner's verdict as written in the JSON form: "feasible", "infeasible", "unknown", "not run".
 std::string planner_status_name(const Counterfactual& c);

@@ -59,6 +59,7 @@ std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, co
                                      const analysis::GradientMap& map, geometry::SegmentedMeshCache& cache, const graph::RobotConfig& robot,
                                      double step_mm) {
   const int components = geometry::contact_components(geometry::derive_assembly_geometry(design, {}, &cache));
+  geometry::InterpenetrationChecker overlaps(robot.touch_tolerance_mm);
   std::vector<ScoredMove> moves;
   for (const auto& p : map.parts) {
     for (int axis = 0; axis < 2; ++axis) {
@@ -67,7 +68,7 @@ std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, co
         t(axis) = sign * step_mm;
         const geometry::Assembly changed = geometry::moved(design, p.part, t);
         const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(changed, {}, &cache);
-        const std::optional<double> log_q = analysis::candidate_log_q(model, g, components, robot.touch_tolerance_mm);
+        const std::optional<double> log_q = analysis::candidate_log_q(model, g, components, overlaps);
         if (!log_q) continue;
         ScoredMove m;
         m.log_q = *log_q;
