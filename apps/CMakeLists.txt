@@ -6,9 +6,11 @@ add_executable(feasiflow
   command_grace.cpp
   command_graph.cpp
   command_import_grace.cpp
+  command_import_scene.cpp
   command_parts.cpp
   command_plan.cpp
-  command_report.cpp)
+  command_report.cpp
+  geometry_options.cpp)
 add_executable(feasiflow::feasiflow ALIAS feasiflow)
 target_link_libraries(feasiflow PRIVATE feasiflow::reports feasiflow::catalog CLI11::CLI11 spdlog::spdlog)
 install(TARGETS feasiflow EXPORT feasiflowTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

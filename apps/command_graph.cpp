@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "apps/geometry_options.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/assembly_graph.h"
 #include "graph/graph_output.h"
@@ -50,21 +51,12 @@ Command add_graph_command(CLI::App& app) {
   sub->add_option("--format", o->format, "json (parts, surfaces, contacts, edges), dot (Graphviz) or text")
       ->check(CLI::IsMember({"json", "dot", "text"}))
       ->capture_default_str();
-  sub->add_option("--max-gap-mm", o->geometry.contact.max_gap_mm, "largest plane gap of a contact (mm)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub->add_option("--max-angle-deg", o->geometry.contact.max_angle_deg,
-                  "largest deviation from anti-parallel normals of a contact (degrees)")
-      ->check(CLI::Range(0.0, 90.0))->capture_default_str();
-  sub->add_option("--radius-mm", o->geometry.distance.radius_mm,
-                  "surface pairs farther apart than this get no distance edge (mm)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub->add_option("--spacing-mm", o->geometry.distance.sample_spacing_mm,
-                  "spacing of the point samples used for surface distances (mm)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  add_geometry_options(sub, o->geometry, true);
   return {sub, [o] {
             const geometry::Assembly assembly = geometry::read_assembly(o->assembly);
-            const graph::AssemblyGraph g =
-                graph::build_assembly_graph(geometry::derive_assembly_geometry(assembly, o->geometry));
+            const geometry::AssemblyGeometry geometry = geometry::derive_assembly_geometry(assembly, o->geometry);
+            log_geometry_warnings(geometry);
+            const graph::AssemblyGraph g = graph::build_assembly_graph(geometry);
             spdlog::debug("{}: {} parts, {} surfaces, {} surface edges", g.name, g.parts.size(),
                           g.surfaces.size(), g.surface_edges.size());
             if (o->format == "json") std::cout << graph::graph_to_json(g).dump(2) << "\n";

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "apps/geometry_options.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/planner/assembly_planner.h"
 
@@ -16,6 +17,7 @@ struct PlanOptions {
   std::string robot;
   bool json = false;
   long budget = 0;
+  geometry::GeometryOptions geometry = geometry::contacts_only();
 };
 
 std::string joined(const std::vector<std::string>& items, const char* separator) {
@@ -38,7 +40,8 @@ void print_text(const std::string& name, const graph::PlanResult& r) {
   }
   std::cout << " (" << r.states_visited << " states searched)\n";
   for (std::size_t d = 0; d < r.deepest_partial.size(); ++d) {
-    std::cout << "  stuck after " << joined(r.deepest_partial[d], " → ") << ":\n";
+    if (r.deepest_partial[d].empty()) std::cout << "  no part can go first:\n";
+    else std::cout << "  stuck after " << joined(r.deepest_partial[d], " → ") << ":\n";
     for (const auto& b : r.reasons[d]) {
       std::cout << "    " << b.part << ": " << graph::to_string(b.constraint) << (b.parts.empty() ? "" : " (" + joined(b.parts, ", ") + ")") << "\n";
     }
@@ -58,11 +61,13 @@ Command add_plan_command(CLI::App& app) {
   sub->add_flag("--json", o->json, "print the result as JSON: status, feasible, sequences, steps, reasons");
   sub->add_option("--budget", o->budget, "states to search at most before answering unknown (default: the robot config's)")
       ->check(CLI::PositiveNumber);
+  add_geometry_options(sub, o->geometry, false);
   return {sub, [o] {
             graph::RobotConfig robot = o->robot.empty() ? graph::RobotConfig{} : graph::read_robot_config(o->robot);
             if (o->budget > 0) robot.state_budget = o->budget;
             const geometry::Assembly assembly = geometry::read_assembly(o->assembly);
-            const geometry::AssemblyGeometry geometry = geometry::derive_assembly_geometry(assembly);
+            const geometry::AssemblyGeometry geometry = geometry::derive_assembly_geometry(assembly, o->geometry);
+            log_geometry_warnings(geometry);
             graph::AssemblyPlanner planner(robot);
             const graph::PlanResult result = planner.plan(geometry);
             if (o->json) std::cout << graph::plan_to_json(result).dump(2) << "\n";

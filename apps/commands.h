@@ -15,6 +15,7 @@ struct Command {
 Command add_parts_command(CLI::App& app);
 Command add_graph_command(CLI::App& app);
 Command add_import_grace_command(CLI::App& app);
+Command add_import_scene_command(CLI::App& app);
 Command add_plan_command(CLI::App& app);
 Command add_generate_command(CLI::App& app);
 Command add_dataset_command(CLI::App& app);

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
 
   using namespace feasiflow::apps;
   const std::vector<Command> commands{add_parts_command(app), add_graph_command(app),
-                                      add_import_grace_command(app), add_plan_command(app),
+                                      add_import_grace_command(app), add_import_scene_command(app), add_plan_command(app),
                                       add_generate_command(app),      add_dataset_command(app),      add_train_grace_command(app),
                                       add_sequence_command(app),      add_embed_command(app),
                                       add_train_flow_command(app),    add_score_command(app),

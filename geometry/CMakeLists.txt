@@ -3,6 +3,7 @@ feasiflow_library(geometry
     assembly.cpp
     assembly_checks.cpp
     assembly_geometry.cpp
+    import_scene.cpp
     load_mesh.cpp
     planar_surface.cpp
     segment_planar_surfaces.cpp
@@ -10,6 +11,7 @@ feasiflow_library(geometry
     surface_distances.cpp
     swept_collision.cpp
     triangle_mesh.cpp
+    write_obj.cpp
   HEADERS .
   PUBLIC feasiflow::common Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE CGAL::CGAL assimp::assimp fcl ${PCL_COMMON_LIBRARIES} ${PCL_KDTREE_LIBRARIES})

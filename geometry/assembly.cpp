@@ -93,7 +93,7 @@ std::vector<std::string> parse_sequence(const json& value, const std::set<std::s
 Assembly parse_assembly(const json& doc, const std::filesystem::path& path) {
   const std::string file = path.string();
   if (!doc.is_object()) throw InputError(file, "", "expected a JSON object");
-  check_keys(doc, {"name", "units", "parts", "label"}, file, "");
+  check_keys(doc, {"name", "units", "table_z", "parts", "label"}, file, "");
   Assembly assembly;
   assembly.name = require(doc, "name", json::value_t::string, file, "").get<std::string>();
   if (doc.contains("units")) {
@@ -102,6 +102,11 @@ Assembly parse_assembly(const json& doc, const std::filesystem::path& path) {
     else if (assembly.units == "cm") assembly.mesh_scale_to_mm = 10.0;
     else if (assembly.units == "m") assembly.mesh_scale_to_mm = 1000.0;
     else throw InputError(file, "units", "expected \"mm\", \"cm\" or \"m\"");
+  }
+  if (doc.contains("table_z")) {
+    const double z = require(doc, "table_z", json::value_t::number_float, file, "").get<double>();
+    if (!std::isfinite(z)) throw InputError(file, "table_z", "must be a finite number");
+    assembly.table_z_mm = z * assembly.mesh_scale_to_mm;
   }
   const json& parts = require(doc, "parts", json::value_t::array, file, "");
   if (parts.empty()) throw InputError(file, "parts", "assembly has no parts");
@@ -156,6 +161,7 @@ json assembly_to_json(const Assembly& assembly) {
   json doc;
   doc["name"] = assembly.name;
   doc["units"] = assembly.units;
+  if (assembly.table_z_mm) doc["table_z"] = *assembly.table_z_mm / assembly.mesh_scale_to_mm;
   doc["parts"] = json::array();
   for (const AssemblyPart& part : assembly.parts) {
     json p;

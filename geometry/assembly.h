@@ -29,6 +29,9 @@ struct Assembly {
   double mesh_scale_to_mm = 1.0;  // from the file's "units" to mm
   std::string units = "mm";
   std::vector<AssemblyPart> parts;
+  // Height of the support plane (world z, mm) from the file's "table_z"; when absent, the design's
+  // lowest point is the table (derive_assembly_geometry).
+  std::optional<double> table_z_mm;
   std::optional<AssemblyLabel> label;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <limits>
 
 #include "common/input_error.h"
 #include "geometry/load_mesh.h"
@@ -24,6 +25,7 @@ const SegmentedMesh& SegmentedMeshCache::get(const std::filesystem::path& file, 
                             loaded.mesh.vertices_mm.colwise().minCoeff();
   std::sort(extents.data(), extents.data() + 3, std::greater<double>());
   loaded.extents_mm = extents;
+  loaded.boundary_edges = boundary_edge_count(loaded.mesh);
   return meshes_.emplace(key, std::move(loaded)).first->second;
 }
 
@@ -33,27 +35,46 @@ AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const Geomet
   geometry.name = assembly.name;
   SegmentedMeshCache local_cache;
   SegmentedMeshCache& meshes = cache != nullptr ? *cache : local_cache;
+  std::vector<const SegmentedMesh*> segmented;
   for (const AssemblyPart& part : assembly.parts) {
-    const SegmentedMesh* segmented = nullptr;
     try {
-      segmented = &meshes.get(part.mesh_file, assembly.mesh_scale_to_mm, options.segmentation);
+      segmented.push_back(&meshes.get(part.mesh_file, assembly.mesh_scale_to_mm, options.segmentation));
     } catch (const InputError& e) {
       throw InputError(e.file(), "mesh of part '" + part.id + "'" + (e.field().empty() ? "" : ", " + e.field()),
                        e.message());
     }
-    const SegmentedMesh& loaded = *segmented;
+  }
+  if (assembly.table_z_mm) {
+    geometry.table_z_mm = *assembly.table_z_mm;
+  } else {
+    geometry.table_z_mm = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < segmented.size(); ++i) {
+      const Eigen::Isometry3d& pose = assembly.parts[i].pose;
+      const double lowest = (segmented[i]->mesh.vertices_mm * pose.linear().row(2).transpose()).minCoeff() + pose.translation().z();
+      geometry.table_z_mm = std::min(geometry.table_z_mm, lowest);
+    }
+  }
+  const Eigen::Translation3d onto_table(0.0, 0.0, -geometry.table_z_mm);
+  for (std::size_t i = 0; i < segmented.size(); ++i) {
+    const AssemblyPart& part = assembly.parts[i];
+    const SegmentedMesh& loaded = *segmented[i];
     PartGeometry p;
     p.id = part.id;
     p.type = part.type;
-    p.pose = part.pose;
-    p.world_mesh = transformed(loaded.mesh, part.pose);
+    p.pose = onto_table * part.pose;
+    p.world_mesh = transformed(loaded.mesh, p.pose);
     p.mesh_key = part.mesh_file.string() + "@" + std::to_string(assembly.mesh_scale_to_mm);
     p.volume_mm3 = loaded.volume_mm3;
     p.area_mm2 = loaded.area_mm2;
     p.extents_mm = loaded.extents_mm;
+    if (loaded.boundary_edges > 0) {
+      geometry.warnings.push_back("part '" + part.id + "': mesh " + part.mesh_file.string() + " is open or non-manifold (" +
+                                  std::to_string(loaded.boundary_edges) +
+                                  " boundary edges): its volume, inside and outside are guesses, so contacts and collisions may be wrong");
+    }
     for (const PlanarSurface& s : loaded.surfaces) {
       p.surfaces.push_back(static_cast<int>(geometry.surfaces.size()));
-      geometry.surfaces.push_back(transformed(s, part.pose));
+      geometry.surfaces.push_back(transformed(s, p.pose));
       geometry.surface_part.push_back(static_cast<int>(geometry.parts.size()));
     }
     geometry.parts.push_back(std::move(p));

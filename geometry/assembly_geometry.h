@@ -27,13 +27,18 @@ struct PartGeometry {
   std::vector<int> surfaces;        // indices into AssemblyGeometry::surfaces
 };
 
+// World coordinates here are the design's, moved along z so that the table is z = 0: the planner,
+// the renders and the statistics all stand on that plane.
 struct AssemblyGeometry {
   std::string name;
+  double table_z_mm = 0.0;               // the table's height in the design's own frame
   std::vector<PartGeometry> parts;
   std::vector<PlanarSurface> surfaces;   // world frame, grouped by part in part order
   std::vector<int> surface_part;         // surface i belongs to parts[surface_part[i]]
   std::vector<SurfaceContact> contacts;
   std::vector<SurfaceDistance> distances;
+  // What the geometry may get wrong, one line each naming the part (an open or non-manifold mesh).
+  std::vector<std::string> warnings;
 };
 
 struct GeometryOptions {
@@ -53,6 +58,7 @@ struct SegmentedMesh {
   double volume_mm3 = 0.0;
   double area_mm2 = 0.0;
   Eigen::Vector3d extents_mm;           // bounding-box side lengths, largest first
+  int boundary_edges = 0;               // 0 when closed
 };
 
 // Segmented meshes by (file, unit scale). Batch work over many assemblies that share catalog
@@ -68,7 +74,8 @@ class SegmentedMeshCache {
 };
 
 // Loads every mesh (once per distinct file, through cache when given), segments it in its part
-// frame, places the surfaces with the part's pose, and derives contacts and distances. Throws
+// frame, places the surfaces with the part's pose moved so that the table (the assembly's table_z,
+// else the design's lowest point) is z = 0, and derives contacts and distances. Throws
 // InputError for a missing or corrupt mesh, naming the mesh file and the part.
 AssemblyGeometry derive_assembly_geometry(const Assembly& assembly,
                                           const GeometryOptions& options = {},

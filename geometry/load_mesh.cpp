@@ -11,10 +11,17 @@
 #include <array>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <iterator>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "common/input_error.h"
+#include "geometry/internal/assimp_scene.h"
 #include "geometry/internal/cgal_surface_mesh.h"
 
 namespace feasiflow::geometry {
@@ -71,9 +78,63 @@ void check_ply_header(const std::filesystem::path& file) {
   }
 }
 
+std::string file_bytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::uint32_t little_endian_u32(const std::string& bytes, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int i = 3; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(i)]);
+  return v;
+}
+
+void put_little_endian_u32(std::string& bytes, std::size_t at, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) bytes[at + static_cast<std::size_t>(i)] = static_cast<char>((v >> (8 * i)) & 0xff);
+}
+
+// Exporters in the wild write files that assimp 5.2 refuses although their content is plain; the
+// bytes repaired, or nothing when the file needs no repair:
+//  - a GLB whose JSON chunk is not padded to 4 bytes (trimesh writes such files): padded with
+//    spaces, as the glTF specification asks;
+//  - an OBJ with lines that are no OBJ statement ("face count = 30" reads as a face): dropped.
+std::optional<std::string> repaired_bytes(const std::filesystem::path& file, const std::string& extension) {
+  if (extension == ".glb") {
+    std::string bytes = file_bytes(file);
+    if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0) return std::nullopt;
+    const std::uint32_t json_length = little_endian_u32(bytes, 12);
+    if (json_length % 4 == 0 || 20 + static_cast<std::size_t>(json_length) > bytes.size()) return std::nullopt;
+    const std::uint32_t padding = 4 - json_length % 4;
+    bytes.insert(20 + json_length, padding, ' ');
+    put_little_endian_u32(bytes, 12, json_length + padding);
+    put_little_endian_u32(bytes, 8, static_cast<std::uint32_t>(bytes.size()));
+    return bytes;
+  }
+  if (extension == ".obj") {
+    static const std::set<std::string> statements{"v", "vt", "vn", "vp", "f", "l", "p", "o", "g", "s", "usemtl", "mtllib", "cstype",
+                                                  "deg", "curv", "curv2", "surf", "parm", "trim", "hole", "end", "mg", "bevel",
+                                                  "c_interp", "d_interp", "lod", "shadow_obj", "trace_obj"};
+    std::istringstream in(file_bytes(file));
+    std::string out, line;
+    bool dropped = false;
+    while (std::getline(in, line)) {
+      std::istringstream words(line);
+      std::string first;
+      words >> first;
+      if (!first.empty() && first[0] != '#' && statements.count(first) == 0) {
+        dropped = true;
+        continue;
+      }
+      out += line + "\n";
+    }
+    if (dropped) return out;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
-TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
+const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesystem::path& file, bool pretransform) {
   const std::string name = file.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
@@ -82,18 +143,39 @@ TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
   std::string extension = file.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
   if (extension == ".ply") check_ply_header(file);
-  Assimp::Importer importer;
-  // Points and lines are dropped; polygons become triangles; node transforms are baked in.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      name, aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_SortByPType |
-                aiProcess_JoinIdenticalVertices);
+  const unsigned steps = aiProcess_Triangulate | (pretransform ? static_cast<unsigned>(aiProcess_PreTransformVertices) : 0u) |
+                         aiProcess_SortByPType | aiProcess_JoinIdenticalVertices;
+  const std::optional<std::string> repaired = repaired_bytes(file, extension);
+  const aiScene* scene = repaired ? importer.ReadFileFromMemory(repaired->data(), repaired->size(), steps, extension.substr(1).c_str())
+                                  : importer.ReadFile(name, steps);
   if (scene == nullptr || scene->mNumMeshes == 0) {
     throw InputError(name, "", std::string("cannot read mesh: ") +
                                    (scene == nullptr ? importer.GetErrorString() : "no meshes"));
   }
+  return scene;
+}
 
+TriangleMesh mesh_from_soup(std::vector<std::array<double, 3>> xyz, std::vector<std::array<std::size_t, 3>> triangles,
+                            const std::filesystem::path& file, const std::string& field) {
+  if (triangles.empty()) throw InputError(file.string(), field, "mesh has no triangles");
   std::vector<CgalPoint> points;
+  points.reserve(xyz.size());
+  for (const auto& p : xyz) points.emplace_back(p[0], p[1], p[2]);
+  PMP::repair_polygon_soup(points, triangles);
+  if (triangles.empty()) throw InputError(file.string(), field, "mesh has only degenerate triangles");
+  PMP::orient_polygon_soup(points, triangles);
+  SurfaceMesh mesh;
+  PMP::polygon_soup_to_polygon_mesh(points, triangles, mesh);
+  if (CGAL::is_closed(mesh)) PMP::orient_to_bound_a_volume(mesh);
+  return to_triangle_mesh(mesh);
+}
+
+TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
+  const std::string name = file.string();
+  Assimp::Importer importer;
+  const aiScene* scene = read_assimp_scene(importer, file, true);
+  std::vector<std::array<double, 3>> points;
   std::vector<std::array<std::size_t, 3>> triangles;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
@@ -103,7 +185,7 @@ TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
         throw InputError(name, "vertex " + std::to_string(v), "coordinate is NaN or Inf");
       }
-      points.emplace_back(scale * p.x, scale * p.y, scale * p.z);
+      points.push_back({scale * p.x, scale * p.y, scale * p.z});
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
@@ -111,15 +193,7 @@ TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
       triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
   }
-  if (triangles.empty()) throw InputError(name, "", "mesh has no triangles");
-
-  PMP::repair_polygon_soup(points, triangles);
-  if (triangles.empty()) throw InputError(name, "", "mesh has only degenerate triangles");
-  PMP::orient_polygon_soup(points, triangles);
-  SurfaceMesh mesh;
-  PMP::polygon_soup_to_polygon_mesh(points, triangles, mesh);
-  if (CGAL::is_closed(mesh)) PMP::orient_to_bound_a_volume(mesh);
-  return to_triangle_mesh(mesh);
+  return mesh_from_soup(std::move(points), std::move(triangles), file, "");
 }
 
 }  // namespace feasiflow::geometry

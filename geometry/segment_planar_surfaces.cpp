@@ -107,7 +107,9 @@ std::vector<PlanarSurface> segment_planar_surfaces(const TriangleMesh& mesh,
   }
   const AabbTree tree(triangles.begin(), triangles.end());
 
-  // Keep exterior regions, then merge those on one plane with one normal.
+  // Keep exterior regions that are not tessellation crumbs (tested before the costly visibility
+  // rays), then merge those on one plane with one normal.
+  const double min_area_mm2 = options.min_area_fraction * surface_area(mesh);
   std::vector<Region> merged;
   const double cos_tolerance = std::cos(options.max_normal_angle_deg * M_PI / 180.0);
   for (const std::vector<std::size_t>& faces_of_region : grown) {
@@ -115,7 +117,7 @@ std::vector<PlanarSurface> segment_planar_surfaces(const TriangleMesh& mesh,
     if (!normal.allFinite()) continue;
     const PlanarSurface candidate =
         planar_surface_from_triangles(region_triangles(mesh, faces_of_region), normal);
-    if (candidate.area_mm2 <= 0.0 || !is_exterior(candidate, tree, options)) continue;
+    if (candidate.area_mm2 <= 0.0 || candidate.area_mm2 < min_area_mm2 || !is_exterior(candidate, tree, options)) continue;
     auto same_plane = [&](const Region& r) {
       return r.normal.dot(normal) >= cos_tolerance &&
              std::abs(r.offset_mm - candidate.offset_mm) <= options.coplanar_offset_mm;
@@ -141,6 +143,7 @@ std::vector<PlanarSurface> segment_planar_surfaces(const TriangleMesh& mesh,
     return std::lexicographical_compare(a.centroid_mm.data(), a.centroid_mm.data() + 3,
                                         b.centroid_mm.data(), b.centroid_mm.data() + 3);
   });
+  if (static_cast<int>(surfaces.size()) > options.max_surfaces) surfaces.resize(static_cast<std::size_t>(std::max(0, options.max_surfaces)));
   return surfaces;
 }
 

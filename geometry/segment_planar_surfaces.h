@@ -18,12 +18,19 @@ struct SurfaceSegmentationOptions {
   double min_visible_fraction = 0.75;
   double visibility_spacing_mm = 1.0;   // sample spacing for that test (finer on narrow regions)…
   double max_visibility_samples = 400;  // …but coarser on large ones, to bound the ray count
+  // CAD tessellations turn every facet of a fillet, chamfer or small hole into a region of its own.
+  // Regions smaller than this fraction of the part's area are no surfaces (nothing rests on them),
+  // and a part keeps at most max_surfaces, the largest: surfaces and graph edges stay bounded
+  // however fine the mesh.
+  double min_area_fraction = 1e-3;
+  int max_surfaces = 64;
 };
 
 // Input: mesh, a closed, outward-oriented part mesh (mm) in any frame.
 // Output: its exterior planar surfaces in the same frame: faces grown into planar regions (CGAL
 // region growing, least-squares plane fit), interior regions dropped, and regions on the same
-// plane with the same normal merged into one surface (so a slotted face is one surface). Ordered by
+// plane with the same normal merged into one surface (so a slotted face is one surface), regions
+// below min_area_fraction of the mesh's area dropped and at most max_surfaces kept. Ordered by
 // decreasing area, then by centroid, so the result does not depend on face order.
 std::vector<PlanarSurface> segment_planar_surfaces(const TriangleMesh& mesh,
                                                    const SurfaceSegmentationOptions& options = {});

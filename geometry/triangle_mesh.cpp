@@ -1,5 +1,8 @@
 #include "geometry/triangle_mesh.h"
 
+#include <map>
+#include <utility>
+
 namespace feasiflow::geometry {
 
 namespace {
@@ -54,6 +57,19 @@ double surface_area(const TriangleMesh& mesh) {
     twice_area += (b - a).cross(c - a).norm();
   });
   return twice_area / 2.0;
+}
+
+int boundary_edge_count(const TriangleMesh& mesh) {
+  std::map<std::pair<int, int>, int> faces_of_edge;
+  for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
+    for (int c = 0; c < 3; ++c) {
+      const int a = mesh.faces(f, c), b = mesh.faces(f, (c + 1) % 3);
+      ++faces_of_edge[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  int boundary = 0;
+  for (const auto& [edge, faces] : faces_of_edge) boundary += faces == 1 ? 1 : 0;
+  return boundary;
 }
 
 }  // namespace feasiflow::geometry

@@ -23,4 +23,8 @@ double enclosed_volume(const TriangleMesh& mesh);
 // Total surface area (mm²).
 double surface_area(const TriangleMesh& mesh);
 
+// Edges with one face only: 0 for a closed mesh (load_mesh splits non-manifold vertices, so a
+// non-manifold mesh shows up here too).
+int boundary_edge_count(const TriangleMesh& mesh);
+
 }  // namespace feasiflow::geometry

@@ -20,13 +20,14 @@ feasiflow_test(test_geometry
   SOURCES
     geometry/test_assembly.cpp
     geometry/test_assembly_checks.cpp
+    geometry/test_import_scene.cpp
     geometry/test_load_mesh.cpp
     geometry/test_planar_surfaces.cpp
     geometry/test_surface_contacts.cpp
     geometry/test_swept_collision.cpp
   LIBRARIES feasiflow::geometry feasiflow::catalog)
 feasiflow_test(test_graph SOURCES graph/test_assembly_graph.cpp LIBRARIES feasiflow::graph feasiflow::dataset feasiflow::catalog)
-feasiflow_test(test_planner SOURCES graph/planner/test_assembly_planner.cpp
+feasiflow_test(test_planner SOURCES graph/planner/test_assembly_planner.cpp graph/planner/test_real_parts.cpp
                LIBRARIES feasiflow::planner feasiflow::generator feasiflow::catalog)
 feasiflow_test(test_encoder SOURCES graph/encoder/test_grace.cpp
                LIBRARIES feasiflow::encoder feasiflow::planner feasiflow::generator feasiflow::catalog)
@@ -64,6 +65,7 @@ feasiflow_test(test_apps
     apps/test_grace_commands.cpp
     apps/test_graph_command.cpp
     apps/test_import_grace_command.cpp
+    apps/test_import_scene_command.cpp
     apps/test_parts_command.cpp
     apps/test_plan_command.cpp
     apps/test_report_command.cpp

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "geometry/assembly_geometry.h"
+#include "geometry/write_obj.h"
 #include "graph/assembly_graph.h"
 #include "samples/catalog/part_catalog.h"
 
@@ -101,7 +102,7 @@ int main() {
   const std::filesystem::path folder = std::filesystem::temp_directory_path() / "feasiflow-bench-geometry";
   std::filesystem::create_directories(folder);
   const geometry::TriangleMesh box = subdivided_box(100.0, 90);
-  samples::write_obj(box, folder / "box.obj", "bench box");
+  geometry::write_obj(box, folder / "box.obj", "bench box");
   geometry::Assembly big;
   big.name = "big";
   for (int i = 0; i < 2; ++i) {

@@ -27,7 +27,8 @@ struct Grasp {
 };
 
 // The grasps of a part with part-frame bounding box `box`: fingers across the shorter horizontal
-// side (both sides when equal), at each configured offset along the other side.
+// side (both sides when equal), at each configured offset along the other side and, with a grasp
+// spacing, every spacing from the centre; positions where a finger would overhang are dropped.
 std::vector<Grasp> grasps_of(const Eigen::AlignedBox3d& box, const RobotConfig& robot) {
   const Eigen::Vector3d size = box.sizes();
   std::vector<int> pinch_axes;
@@ -38,9 +39,24 @@ std::vector<Grasp> grasps_of(const Eigen::AlignedBox3d& box, const RobotConfig& 
   for (int axis : pinch_axes) {
     const int along = 1 - axis;
     const double length = size[along];
+    const double half_room = length / 2.0 - robot.finger_width_mm / 2.0 + 1e-9;  // farthest a finger's centre may go
+    // (offset from the centre in mm, description)
+    std::vector<std::pair<double, std::string>> positions;
     for (double offset : robot.grasp_offsets) {
-      const double centre = box.center()[along] + offset * length;
-      if (std::abs(offset * length) + robot.finger_width_mm / 2.0 > length / 2.0 + 1e-9) continue;
+      positions.emplace_back(offset * length, "at " + std::to_string(static_cast<int>(std::lround(offset * 100))) + "% of its length");
+    }
+    if (robot.grasp_spacing_mm > 0.0) {
+      for (int k = 1; k * robot.grasp_spacing_mm <= half_room; ++k) {
+        for (const double sign : {1.0, -1.0}) {
+          const double mm = sign * k * robot.grasp_spacing_mm;
+          const bool listed = std::any_of(positions.begin(), positions.end(), [&](const auto& q) { return std::abs(q.first - mm) < 1e-6; });
+          if (!listed) positions.emplace_back(mm, "at " + std::to_string(static_cast<long>(std::lround(mm))) + " mm from its centre");
+        }
+      }
+    }
+    for (const auto& [offset_mm, where] : positions) {
+      if (std::abs(offset_mm) > half_room) continue;
+      const double centre = box.center()[along] + offset_mm;
       Grasp g;
       for (int side = 0; side < 2; ++side) {
         Eigen::Vector3d lo, hi;
@@ -52,8 +68,7 @@ std::vector<Grasp> grasps_of(const Eigen::AlignedBox3d& box, const RobotConfig& 
         hi.z() = top + robot.finger_height_mm;
         g.fingers[side] = Eigen::AlignedBox3d(lo, hi);
       }
-      g.description = std::string("fingers on the part's ") + (axis == 0 ? "x" : "y") + " sides at " +
-                      std::to_string(static_cast<int>(std::lround(offset * 100))) + "% of its length";
+      g.description = std::string("fingers on the part's ") + (axis == 0 ? "x" : "y") + " sides " + where;
       grasps.push_back(g);
     }
   }
@@ -141,6 +156,15 @@ Mask table_supported(const geometry::AssemblyGeometry& g, const RobotConfig& rob
   return stable;
 }
 
+// Parts that reach below the table (z = 0) by more than the tolerance: none can be placed.
+Mask parts_below_table(const geometry::AssemblyGeometry& g, const RobotConfig& robot) {
+  Mask below = 0;
+  for (std::size_t p = 0; p < g.parts.size(); ++p) {
+    if (g.parts[p].world_mesh.vertices_mm.col(2).minCoeff() < -robot.touch_tolerance_mm) below |= bit(static_cast<int>(p));
+  }
+  return below;
+}
+
 // Parts whose catalog type the robot config calls a bracket.
 Mask bracket_parts(const geometry::AssemblyGeometry& g, const RobotConfig& robot) {
   Mask brackets = 0;
@@ -187,6 +211,8 @@ std::string to_string(Approach approach) {
 
 std::string to_string(Constraint constraint) {
   switch (constraint) {
+    case Constraint::below_table: return "below_table";
+    case Constraint::no_grasp: return "no_grasp";
     case Constraint::not_connected: return "not_connected";
     case Constraint::part_collision: return "part_collision";
     case Constraint::gripper_collision: return "gripper_collision";
@@ -197,7 +223,7 @@ std::string to_string(Constraint constraint) {
 }
 
 std::optional<Constraint> constraint_from_string(const std::string& name) {
-  for (Constraint c : {Constraint::not_connected, Constraint::part_collision, Constraint::gripper_collision,
+  for (Constraint c : {Constraint::below_table, Constraint::no_grasp, Constraint::not_connected, Constraint::part_collision, Constraint::gripper_collision,
                        Constraint::finger_hits_table, Constraint::holding_limit}) {
     if (to_string(c) == name) return c;
   }
@@ -308,9 +334,11 @@ class AdditionRules {
         robot_(robot),
         touching_(touching_parts(g)),
         stable_(table_supported(g, robot)),
+        below_table_(parts_below_table(g, robot)),
         brackets_(bracket_parts(g, robot)) {}
 
   const std::vector<Mask>& touching() const { return touching_; }
+  bool below_table(int p) const { return (below_table_ & bit(p)) != 0; }
 
   // The first (approach, grasp) that brings p into the placed set, or (-1, -1).
   std::pair<int, int> way_in(int p, Mask placed) const {
@@ -328,6 +356,7 @@ class AdditionRules {
     return placed & ~fastened_parts(first, placed, stable_, touching_, brackets_, robot_.contacts_to_fasten);
   }
   bool addable(int first, Mask placed, int p) const {
+    if (below_table(p)) return false;
     if (placed != 0 && !(touching_[p] & placed)) return false;
     if (way_in(p, placed).first < 0) return false;
     return popcount(unfastened(first, placed | bit(p))) <= robot_.holding_limit;
@@ -337,7 +366,7 @@ class AdditionRules {
   const BlockingTables& tables_;
   const RobotConfig& robot_;
   std::vector<Mask> touching_;
-  Mask stable_, brackets_;
+  Mask stable_, below_table_, brackets_;
 };
 
 // Phase 2: can the partial assembly (first, placed) be completed? Depth first over every order,
@@ -413,8 +442,12 @@ void list_sequences(const geometry::AssemblyGeometry& g, const BlockingTables& t
 // Why part p cannot follow the placed parts.
 BlockedPart blocked_part(const geometry::AssemblyGeometry& g, const BlockingTables& tables, const AdditionRules& rules, int first,
                          Mask placed, int p) {
-  BlockedPart b{g.parts[p].id, Constraint::not_connected, {}};
-  if (!(rules.touching()[p] & placed)) return b;
+  BlockedPart b{g.parts[p].id, Constraint::below_table, {}};
+  if (rules.below_table(p)) return b;
+  b.constraint = Constraint::no_grasp;
+  if (tables.grasp_hits_table[p].empty()) return b;
+  b.constraint = Constraint::not_connected;
+  if (placed != 0 && !(rules.touching()[p] & placed)) return b;
   if (rules.way_in(p, placed).first >= 0) {
     b.constraint = Constraint::holding_limit;
     b.parts = names(g, rules.unfastened(first, placed | bit(p)));
@@ -469,6 +502,13 @@ void find_blocking_reasons(const geometry::AssemblyGeometry& g, const BlockingTa
       const auto next = std::make_pair(s.first, s.placed | bit(p));
       if (parent.emplace(next, std::make_pair(s.first, s.placed)).second) queue.push_back({s.first, next.second});
     }
+  }
+  // No part can go first: the reason of each, as the first part on the empty table.
+  if (deepest.empty()) {
+    result.deepest_partial.emplace_back();
+    std::vector<BlockedPart> blocked;
+    for (int p = 0; p < n; ++p) blocked.push_back(blocked_part(g, tables, rules, p, 0, p));
+    result.reasons.push_back(blocked);
   }
   for (const State& s : deepest) {
     std::vector<std::string> sequence;

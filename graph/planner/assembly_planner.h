@@ -27,12 +27,14 @@ enum class Approach { top, plus_axial, minus_axial, plus_lateral, minus_lateral 
 std::string to_string(Approach approach);  // "top", "+axial", "-axial", "+lateral", "-lateral"
 
 // Why a part cannot be added to a partial assembly:
+//  below_table        it reaches below the table by more than the touching tolerance;
+//  no_grasp           the fingers do not fit it (it is shorter along its length than a finger is wide);
 //  not_connected      it touches no placed part;
 //  part_collision     along every approach the part itself hits a placed part;
 //  gripper_collision  some approach is clear for the part, but the fingers of every grasp hit a placed part;
 //  finger_hits_table  the only clear ways in have fingers below the table;
 //  holding_limit      it could go in, but then more parts would be unfastened than the second arm holds.
-enum class Constraint { not_connected, part_collision, gripper_collision, finger_hits_table, holding_limit };
+enum class Constraint { below_table, no_grasp, not_connected, part_collision, gripper_collision, finger_hits_table, holding_limit };
 std::string to_string(Constraint constraint);
 // The constraint whose to_string is name, or nothing.
 std::optional<Constraint> constraint_from_string(const std::string& name);
@@ -69,7 +71,8 @@ struct PlanResult {
   std::vector<std::vector<PlanStep>> steps;         // per sequence, how each part goes in
   bool sequences_truncated = false;
   // Infeasible (or unknown): the deepest partial sequences reached, and for each the reason every
-  // remaining part could not be added.
+  // remaining part could not be added. When no part can even go first, one empty partial sequence
+  // with every part's reason.
   std::vector<std::vector<std::string>> deepest_partial;
   std::vector<std::vector<BlockedPart>> reasons;
   long states_visited = 0;

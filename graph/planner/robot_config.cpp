@@ -32,7 +32,8 @@ json robot_config_to_json(const RobotConfig& c) {
   for (ApproachDirection d : c.approach_directions) directions.push_back(to_string(d));
   return {{"finger_thickness_mm", c.finger_thickness_mm}, {"finger_width_mm", c.finger_width_mm},
           {"finger_depth_mm", c.finger_depth_mm},         {"finger_height_mm", c.finger_height_mm},
-          {"grasp_offsets", c.grasp_offsets},             {"approach_directions", directions},
+          {"grasp_offsets", c.grasp_offsets},             {"grasp_spacing_mm", c.grasp_spacing_mm},
+          {"approach_directions", directions},
           {"approach_length_mm", c.approach_length_mm},   {"touch_tolerance_mm", c.touch_tolerance_mm},
           {"holding_limit", c.holding_limit},             {"contacts_to_fasten", c.contacts_to_fasten},
           {"table_holds_parts", c.table_holds_parts},
@@ -66,6 +67,8 @@ RobotConfig parse_robot_config(const json& doc, const std::string& file) {
   number("finger_width_mm", c.finger_width_mm, 0.0);
   number("finger_depth_mm", c.finger_depth_mm, 0.0);
   number("finger_height_mm", c.finger_height_mm, 0.0);
+  number("grasp_spacing_mm", c.grasp_spacing_mm, 0.0);
+  if (c.grasp_spacing_mm > 0.0 && c.grasp_spacing_mm < 1.0) throw InputError(file, "grasp_spacing_mm", "must be 0 (off) or at least 1 mm");
   number("approach_length_mm", c.approach_length_mm, 0.0);
   number("touch_tolerance_mm", c.touch_tolerance_mm, 0.0);
   integer("holding_limit", c.holding_limit, 0);

@@ -28,6 +28,10 @@ struct RobotConfig {
   // Grasp positions along the part's longer horizontal side, as fractions of its length from the
   // centre (0 = centre); positions whose finger would overhang the part are dropped.
   std::vector<double> grasp_offsets = {0.0};
+  // More grasp positions for long real parts (where the centre may be a joint): every this many mm
+  // along the longer side, both ways from the centre, where the finger does not overhang (0: only
+  // grasp_offsets).
+  double grasp_spacing_mm = 0.0;
   // Straight approaches to the final pose.
   std::vector<ApproachDirection> approach_directions = {ApproachDirection::top, ApproachDirection::axial, ApproachDirection::lateral};
   double approach_length_mm = 150.0;

@@ -6,12 +6,11 @@
 
 #include <cmath>
 #include <list>
-#include <sstream>
 #include <stdexcept>
 
-#include "common/atomic_file.h"
 #include "common/part_types.h"
 #include "geometry/assembly.h"
+#include "geometry/write_obj.h"
 
 namespace feasiflow::samples {
 
@@ -180,26 +179,12 @@ std::vector<CatalogPart> part_catalog() {
   return parts;
 }
 
-void write_obj(const geometry::TriangleMesh& mesh, const std::filesystem::path& file,
-               const std::string& comment) {
-  std::ostringstream out;
-  out.precision(10);
-  out << "# " << comment << "\n";
-  for (Eigen::Index v = 0; v < mesh.vertices_mm.rows(); ++v) {
-    out << "v " << mesh.vertices_mm(v, 0) << ' ' << mesh.vertices_mm(v, 1) << ' ' << mesh.vertices_mm(v, 2) << '\n';
-  }
-  for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
-    out << "f " << mesh.faces(f, 0) + 1 << ' ' << mesh.faces(f, 1) + 1 << ' ' << mesh.faces(f, 2) + 1 << '\n';
-  }
-  common::write_file_atomically(file, out.str());
-}
-
 std::vector<std::filesystem::path> write_part_catalog(const std::filesystem::path& folder) {
   std::filesystem::create_directories(folder);
   std::vector<std::filesystem::path> written;
   for (const CatalogPart& part : part_catalog()) {
     const std::filesystem::path file = folder / part.file_name;
-    write_obj(part.mesh, file, "feasiflow catalog part " + part.type + " (mm), see samples/catalog/part_catalog.h");
+    geometry::write_obj(part.mesh, file, "feasiflow catalog part " + part.type + " (mm), see samples/catalog/part_catalog.h");
     written.push_back(file);
   }
   return written;

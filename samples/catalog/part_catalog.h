@@ -40,8 +40,4 @@ std::vector<CatalogPart> part_catalog();
 // Returns the written paths.
 std::vector<std::filesystem::path> write_part_catalog(const std::filesystem::path& folder);
 
-// Writes mesh as a Wavefront OBJ (vertices and triangles only), atomically.
-void write_obj(const geometry::TriangleMesh& mesh, const std::filesystem::path& file,
-               const std::string& comment);
-
 }  // namespace feasiflow::samples
