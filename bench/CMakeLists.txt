@@ -24,3 +24,6 @@ target_include_directories(study_embedding_probe SYSTEM PRIVATE ${OpenCV_INCLUDE
 
 add_executable(study_difficulty studies/study_difficulty.cpp)
 target_link_libraries(study_difficulty PRIVATE feasiflow::analysis)
+
+add_executable(bench_cad_geometry speed/bench_cad_geometry.cpp)
+target_link_libraries(bench_cad_geometry PRIVATE feasiflow::graph feasiflow::planner)

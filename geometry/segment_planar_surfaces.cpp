@@ -117,7 +117,8 @@ std::vector<PlanarSurface> segment_planar_surfaces(const TriangleMesh& mesh,
     if (!normal.allFinite()) continue;
     const PlanarSurface candidate =
         planar_surface_from_triangles(region_triangles(mesh, faces_of_region), normal);
-    if (candidate.area_mm2 <= 0.0 || candidate.area_mm2 < min_area_mm2 || !is_exterior(candidate, tree, options)) continue;
+    const bool crumb = candidate.area_mm2 < min_area_mm2 || candidate.extents_mm.y() < options.min_width_mm;
+    if (candidate.area_mm2 <= 0.0 || crumb || !is_exterior(candidate, tree, options)) continue;
     auto same_plane = [&](const Region& r) {
       return r.normal.dot(normal) >= cos_tolerance &&
              std::abs(r.offset_mm - candidate.offset_mm) <= options.coplanar_offset_mm;

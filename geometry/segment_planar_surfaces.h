@@ -18,11 +18,12 @@ struct SurfaceSegmentationOptions {
   double min_visible_fraction = 0.75;
   double visibility_spacing_mm = 1.0;   // sample spacing for that test (finer on narrow regions)…
   double max_visibility_samples = 400;  // …but coarser on large ones, to bound the ray count
-  // CAD tessellations turn every facet of a fillet, chamfer or small hole into a region of its own.
-  // Regions smaller than this fraction of the part's area are no surfaces (nothing rests on them),
-  // and a part keeps at most max_surfaces, the largest: surfaces and graph edges stay bounded
-  // however fine the mesh.
+  // CAD tessellations turn the facets of a fillet, chamfer or small hole into regions of their own.
+  // Regions smaller than this fraction of the part's area, or narrower than min_width_mm (the
+  // strips a fillet's facets make), are no surfaces: nothing rests on them. A part keeps at most
+  // max_surfaces, the largest, so surfaces and graph edges stay bounded however fine the mesh.
   double min_area_fraction = 1e-3;
+  double min_width_mm = 1.5;
   int max_surfaces = 64;
 };
 
@@ -30,7 +31,8 @@ struct SurfaceSegmentationOptions {
 // Output: its exterior planar surfaces in the same frame: faces grown into planar regions (CGAL
 // region growing, least-squares plane fit), interior regions dropped, and regions on the same
 // plane with the same normal merged into one surface (so a slotted face is one surface), regions
-// below min_area_fraction of the mesh's area dropped and at most max_surfaces kept. Ordered by
+// below min_area_fraction of the mesh's area or narrower than min_width_mm dropped and at most
+// max_surfaces kept. Ordered by
 // decreasing area, then by centroid, so the result does not depend on face order.
 std::vector<PlanarSurface> segment_planar_surfaces(const TriangleMesh& mesh,
                                                    const SurfaceSegmentationOptions& options = {});

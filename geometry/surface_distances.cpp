@@ -38,7 +38,8 @@ std::vector<SurfaceDistance> surface_distances(const std::vector<PlanarSurface>&
                                                const DistanceOptions& options) {
   std::vector<SampledSurface> sampled(surfaces.size());
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
-    const Eigen::MatrixX3d points = sample_surface(surfaces[i], options.sample_spacing_mm);
+    const double spacing = std::max(options.sample_spacing_mm, std::sqrt(surfaces[i].area_mm2 / options.max_samples_per_surface));
+    const Eigen::MatrixX3d points = sample_surface(surfaces[i], spacing);
     sampled[i].cloud.reset(new pcl::PointCloud<pcl::PointXYZ>);
     sampled[i].cloud->reserve(points.rows());
     for (Eigen::Index r = 0; r < points.rows(); ++r) {

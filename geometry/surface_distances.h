@@ -17,12 +17,16 @@ struct SurfaceDistance {
 
 struct DistanceOptions {
   double radius_mm = 100.0;        // pairs farther apart than this are not reported
-  double sample_spacing_mm = 10.0;  // grid spacing of the point samples (corners always included)
+  double sample_spacing_mm = 10.0;  // grid spacing of the point samples (corners always included)…
+  // …but coarser on surfaces so large that they would get more samples than this (beams metres
+  // long, a tiny spacing), so that the cost stays bounded whatever the size.
+  double max_samples_per_surface = 400;
 };
 
 // Inputs: surfaces (world frame, mm); part_of_surface[i], the part of surface i.
 // Output: every pair of surfaces of different parts whose sampled min distance is ≤ radius_mm,
-// computed with PCL k-d trees over the samples of sample_surface(). Sorted by (a, b).
+// computed with PCL k-d trees over the samples of sample_surface() (spacing enlarged to keep within
+// max_samples_per_surface). Sorted by (a, b).
 std::vector<SurfaceDistance> surface_distances(const std::vector<PlanarSurface>& surfaces,
                                                const std::vector<int>& part_of_surface,
                                                const DistanceOptions& options = {});

@@ -55,8 +55,14 @@ std::vector<double> ticks(double lo, double hi) {
   const double span = hi - lo > 0 ? hi - lo : 1.0;
   const double raw = span / 5.0, magnitude = std::pow(10.0, std::floor(std::log10(raw)));
   const double step = raw / magnitude < 1.5 ? magnitude : raw / magnitude < 3.5 ? 2 * magnitude : raw / magnitude < 7.5 ? 5 * magnitude : 10 * magnitude;
+  // Counted, not stepped: far from zero (a log q of -1e17) a step can be below the spacing of
+  // doubles, and t += step would never end.
+  const double first = std::ceil(lo / step), count = std::floor((hi + 1e-9 * span) / step) - first + 1;
   std::vector<double> out;
-  for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9 * span; t += step) out.push_back(std::abs(t) < 1e-12 * span ? 0.0 : t);
+  for (int i = 0; i < std::min(count, 20.0); ++i) {
+    const double t = (first + i) * step;
+    out.push_back(std::abs(t) < 1e-12 * span ? 0.0 : t);
+  }
   return out;
 }
 
