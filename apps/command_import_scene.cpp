@@ -19,12 +19,10 @@ struct ImportSceneOptions {
   std::string up = "z";
 };
 
-// The file's length unit in mm; "auto" is metres for glTF (its specification's unit), else mm.
+// The file's length unit in mm; "auto" is metres for glTF (its specification's unit) and folders
+// of glTF files only, else mm.
 double scale_to_mm(const std::string& units, const std::filesystem::path& input) {
-  if (units == "auto") {
-    const std::string extension = input.extension().string();
-    return extension == ".gltf" || extension == ".glb" ? 1000.0 : 1.0;
-  }
+  if (units == "auto") return geometry::holds_only_gltf(input) ? 1000.0 : 1.0;
   static const std::map<std::string, double> mm_per_unit{{"mm", 1.0}, {"cm", 10.0}, {"m", 1000.0}, {"in", 25.4}};
   return mm_per_unit.at(units);
 }

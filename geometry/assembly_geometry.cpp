@@ -18,7 +18,9 @@ const SegmentedMesh& SegmentedMeshCache::get(const std::filesystem::path& file, 
   if (it != meshes_.end()) return it->second;
   SegmentedMesh loaded;
   loaded.mesh = load_mesh(file, scale_to_mm);
-  loaded.surfaces = segment_planar_surfaces(loaded.mesh, options);
+  PlanarRegions regions = segment_planar_regions(loaded.mesh, options);
+  loaded.surfaces = std::move(regions.exterior);
+  loaded.interior_surfaces = std::move(regions.interior);
   loaded.volume_mm3 = std::abs(enclosed_volume(loaded.mesh));
   loaded.area_mm2 = surface_area(loaded.mesh);
   Eigen::Vector3d extents = loaded.mesh.vertices_mm.colwise().maxCoeff() -
@@ -79,7 +81,46 @@ AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const Geomet
     }
     geometry.parts.push_back(std::move(p));
   }
-  geometry.contacts = find_surface_contacts(geometry.surfaces, geometry.surface_part, options.contact);
+  // Contacts among the exterior surfaces and the interior ones, which are placed after them: when
+  // no interior surface touches anything the contacts stand as they are; else the touched interior
+  // surfaces join their parts' surfaces and the contacts are found again on that list.
+  std::vector<PlanarSurface> candidates = geometry.surfaces;
+  std::vector<int> candidate_part = geometry.surface_part;
+  for (std::size_t i = 0; i < segmented.size(); ++i) {
+    for (const PlanarSurface& s : segmented[i]->interior_surfaces) {
+      candidates.push_back(transformed(s, geometry.parts[i].pose));
+      candidate_part.push_back(static_cast<int>(i));
+    }
+  }
+  geometry.contacts = find_surface_contacts(candidates, candidate_part, options.contact);
+  const int exterior_count = static_cast<int>(geometry.surfaces.size());
+  std::vector<bool> touched(candidates.size(), false);
+  bool any_interior = false;
+  for (const SurfaceContact& c : geometry.contacts) {
+    for (const int s : {c.surface_a, c.surface_b}) {
+      touched[static_cast<std::size_t>(s)] = true;
+      any_interior = any_interior || s >= exterior_count;
+    }
+  }
+  if (any_interior) {
+    geometry.surfaces.clear();
+    geometry.surface_part.clear();
+    for (std::size_t i = 0; i < geometry.parts.size(); ++i) {
+      PartGeometry& p = geometry.parts[i];
+      std::vector<int> own;
+      for (const int s : p.surfaces) own.push_back(s);
+      for (std::size_t s = static_cast<std::size_t>(exterior_count); s < candidates.size(); ++s) {
+        if (touched[s] && candidate_part[s] == static_cast<int>(i)) own.push_back(static_cast<int>(s));
+      }
+      p.surfaces.clear();
+      for (const int s : own) {
+        p.surfaces.push_back(static_cast<int>(geometry.surfaces.size()));
+        geometry.surfaces.push_back(candidates[static_cast<std::size_t>(s)]);
+        geometry.surface_part.push_back(static_cast<int>(i));
+      }
+    }
+    geometry.contacts = find_surface_contacts(geometry.surfaces, geometry.surface_part, options.contact);
+  }
   if (options.with_distances) {
     geometry.distances = surface_distances(geometry.surfaces, geometry.surface_part, options.distance);
   }

@@ -55,6 +55,7 @@ GeometryOptions contacts_only();
 struct SegmentedMesh {
   TriangleMesh mesh;                    // part frame (mm)
   std::vector<PlanarSurface> surfaces;  // part frame
+  std::vector<PlanarSurface> interior_surfaces;  // part frame: walls of cavities (segment_planar_regions)
   double volume_mm3 = 0.0;
   double area_mm2 = 0.0;
   Eigen::Vector3d extents_mm;           // bounding-box side lengths, largest first
@@ -75,7 +76,9 @@ class SegmentedMeshCache {
 
 // Loads every mesh (once per distinct file, through cache when given), segments it in its part
 // frame, places the surfaces with the part's pose moved so that the table (the assembly's table_z,
-// else the design's lowest point) is z = 0, and derives contacts and distances. Throws
+// else the design's lowest point) is z = 0, and derives contacts and distances. An interior surface
+// of a part (the wall of a groove, notch, mortise or slot) is one of its surfaces when another part
+// touches it (a tenon in its mortise). Throws
 // InputError for a missing or corrupt mesh, naming the mesh file and the part.
 AssemblyGeometry derive_assembly_geometry(const Assembly& assembly,
                                           const GeometryOptions& options = {},

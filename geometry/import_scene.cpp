@@ -38,13 +38,19 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& linear) {
 }
 
 // A part id from a node or file name: letters, digits, '-' and '_' kept, anything else '_'.
+// Unique regardless of case (taken holds lower-case ids), since each id names a mesh file and some
+// file systems ignore case.
 std::string part_id_from(const std::string& raw, std::set<std::string>& taken) {
   std::string id;
   for (const char c : raw) id += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
   if (id.empty() || std::all_of(id.begin(), id.end(), [](char c) { return c == '_'; })) id = "part";
+  const auto lower = [](std::string t) {
+    for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return t;
+  };
   std::string unique = id;
-  for (int k = 2; taken.count(unique) > 0; ++k) unique = id + "_" + std::to_string(k);
-  taken.insert(unique);
+  for (int k = 2; taken.count(lower(unique)) > 0; ++k) unique = id + "_" + std::to_string(k);
+  taken.insert(lower(unique));
   return unique;
 }
 
@@ -74,6 +80,7 @@ ImportedScene import_file(const std::filesystem::path& file, const SceneImportOp
   const aiScene* scene = read_assimp_scene(importer, file, false);
   std::vector<NodePart> nodes;
   collect_nodes(scene->mRootNode, Eigen::Matrix4d::Identity(), nodes);
+  if (nodes.empty()) throw InputError(file.string(), "", "no scene node holds a mesh");
   ImportedScene out;
   std::set<std::string> ids;
   // Nodes whose transform is rigid share one mesh file per set of meshes.
@@ -127,9 +134,7 @@ ImportedScene import_file(const std::filesystem::path& file, const SceneImportOp
 ImportedScene import_folder(const std::filesystem::path& folder, const SceneImportOptions& options) {
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    std::string extension = entry.path().extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
-    if (entry.is_regular_file() && mesh_extensions().count(extension) > 0) files.push_back(entry.path());
+    if (entry.is_regular_file() && mesh_extensions().count(lower_case_extension(entry.path())) > 0) files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
   if (files.empty()) throw InputError(folder.string(), "", "no mesh files (.obj, .stl, .ply, .off, .gltf, .glb, .3mf, .dae, .fbx)");
@@ -147,6 +152,28 @@ ImportedScene import_folder(const std::filesystem::path& folder, const SceneImpo
 }
 
 }  // namespace
+
+std::string lower_case_extension(const std::filesystem::path& file) {
+  std::string extension = file.extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extension;
+}
+
+bool holds_only_gltf(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(path, ec)) {
+    const std::string e = lower_case_extension(path);
+    return e == ".gltf" || e == ".glb";
+  }
+  bool any = false;
+  for (const auto& entry : std::filesystem::directory_iterator(path, ec)) {
+    const std::string e = lower_case_extension(entry.path());
+    if (!entry.is_regular_file() || mesh_extensions().count(e) == 0) continue;
+    if (e != ".gltf" && e != ".glb") return false;
+    any = true;
+  }
+  return any;
+}
 
 ImportedScene import_scene(const std::filesystem::path& path, const std::string& name, const SceneImportOptions& options) {
   if (!(options.scale_to_mm > 0.0) || !std::isfinite(options.scale_to_mm)) {

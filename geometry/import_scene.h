@@ -35,6 +35,12 @@ struct ImportedScene {
 // coordinate or transform.
 ImportedScene import_scene(const std::filesystem::path& path, const std::string& name, const SceneImportOptions& options = {});
 
+// A file's extension in lower case (".glb").
+std::string lower_case_extension(const std::filesystem::path& file);
+
+// Is path a glTF/GLB file, or a folder whose mesh files are all glTF/GLB? (glTF's unit is the metre.)
+bool holds_only_gltf(const std::filesystem::path& path);
+
 // Writes scene to folder: meshes/<part id>.obj (shared meshes once) and assembly.json, which
 // read_assembly reads back into scene.assembly.
 void write_imported_scene(const ImportedScene& scene, const std::filesystem::path& folder);

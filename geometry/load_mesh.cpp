@@ -114,20 +114,29 @@ std::optional<std::string> repaired_bytes(const std::filesystem::path& file, con
     static const std::set<std::string> statements{"v", "vt", "vn", "vp", "f", "l", "p", "o", "g", "s", "usemtl", "mtllib", "cstype",
                                                   "deg", "curv", "curv2", "surf", "parm", "trim", "hole", "end", "mg", "bevel",
                                                   "c_interp", "d_interp", "lod", "shadow_obj", "trace_obj"};
-    std::istringstream in(file_bytes(file));
-    std::string out, line;
-    bool dropped = false;
-    while (std::getline(in, line)) {
+    const std::string bytes = file_bytes(file);
+    const auto statement = [&](const std::string& line) {
       std::istringstream words(line);
       std::string first;
       words >> first;
-      if (!first.empty() && first[0] != '#' && statements.count(first) == 0) {
+      return first.empty() || first[0] == '#' || statements.count(first) > 0;
+    };
+    std::istringstream in(bytes);
+    std::string line, out;
+    bool dropped = false;
+    while (std::getline(in, line)) {
+      if (!statement(line)) {
         dropped = true;
-        continue;
+        break;
       }
-      out += line + "\n";
     }
-    if (dropped) return out;
+    if (!dropped) return std::nullopt;  // most files: no copy
+    in.clear();
+    in.str(bytes);
+    while (std::getline(in, line)) {
+      if (statement(line)) out += line + "\n";
+    }
+    return out;
   }
   return std::nullopt;
 }

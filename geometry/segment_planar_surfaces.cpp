@@ -80,10 +80,44 @@ bool is_exterior(const PlanarSurface& region, const AabbTree& tree,
   return visible >= needed;
 }
 
+// Regions on one plane with one normal merged into one surface each, ordered by decreasing area
+// (then centroid) and at most max_surfaces kept.
+std::vector<PlanarSurface> merged_surfaces(const TriangleMesh& mesh, const std::vector<Region>& regions, const SurfaceSegmentationOptions& options) {
+  const double cos_tolerance = std::cos(options.max_normal_angle_deg * M_PI / 180.0);
+  std::vector<Region> merged;
+  for (const auto& [normal, offset_mm, faces_of_region] : regions) {
+    auto same_plane = [&](const Region& r) {
+      return r.normal.dot(normal) >= cos_tolerance && std::abs(r.offset_mm - offset_mm) <= options.coplanar_offset_mm;
+    };
+    auto it = std::find_if(merged.begin(), merged.end(), same_plane);
+    if (it == merged.end()) {
+      merged.push_back({normal, offset_mm, faces_of_region});
+    } else {
+      it->faces.insert(it->faces.end(), faces_of_region.begin(), faces_of_region.end());
+    }
+  }
+  std::vector<PlanarSurface> surfaces;
+  for (Region& region : merged) {
+    std::sort(region.faces.begin(), region.faces.end());
+    surfaces.push_back(planar_surface_from_triangles(region_triangles(mesh, region.faces), region_normal(mesh, region.faces)));
+  }
+  // Areas equal to 1e-6 of the largest count as equal (faces of one size differ by rounding), then
+  // the centroid decides. Quantised, so that the order is a strict weak one whatever the areas.
+  double largest = 1.0;
+  for (const PlanarSurface& s : surfaces) largest = std::max(largest, s.area_mm2);
+  const auto area_key = [&](const PlanarSurface& s) { return std::llround(s.area_mm2 / (1e-6 * largest)); };
+  std::sort(surfaces.begin(), surfaces.end(), [&](const PlanarSurface& a, const PlanarSurface& b) {
+    if (area_key(a) != area_key(b)) return area_key(a) > area_key(b);
+    return std::lexicographical_compare(a.centroid_mm.data(), a.centroid_mm.data() + 3,
+                                        b.centroid_mm.data(), b.centroid_mm.data() + 3);
+  });
+  if (static_cast<int>(surfaces.size()) > options.max_surfaces) surfaces.resize(static_cast<std::size_t>(std::max(0, options.max_surfaces)));
+  return surfaces;
+}
+
 }  // namespace
 
-std::vector<PlanarSurface> segment_planar_surfaces(const TriangleMesh& mesh,
-                                                   const SurfaceSegmentationOptions& options) {
+PlanarRegions segment_planar_regions(const TriangleMesh& mesh, const SurfaceSegmentationOptions& options) {
   if (mesh.faces.rows() == 0) return {};
   const SurfaceMesh cgal_mesh = to_surface_mesh(mesh);
   NeighborQuery neighbors(cgal_mesh);
@@ -107,45 +141,23 @@ std::vector<PlanarSurface> segment_planar_surfaces(const TriangleMesh& mesh,
   }
   const AabbTree tree(triangles.begin(), triangles.end());
 
-  // Keep exterior regions that are not tessellation crumbs (tested before the costly visibility
-  // rays), then merge those on one plane with one normal.
+  // Regions that are not tessellation crumbs (tested before the costly visibility rays), exterior
+  // or interior by what their sample points see.
   const double min_area_mm2 = options.min_area_fraction * surface_area(mesh);
-  std::vector<Region> merged;
-  const double cos_tolerance = std::cos(options.max_normal_angle_deg * M_PI / 180.0);
+  std::vector<Region> exterior, interior;
   for (const std::vector<std::size_t>& faces_of_region : grown) {
     const Eigen::Vector3d normal = region_normal(mesh, faces_of_region);
     if (!normal.allFinite()) continue;
-    const PlanarSurface candidate =
-        planar_surface_from_triangles(region_triangles(mesh, faces_of_region), normal);
+    const PlanarSurface candidate = planar_surface_from_triangles(region_triangles(mesh, faces_of_region), normal);
     const bool crumb = candidate.area_mm2 < min_area_mm2 || candidate.extents_mm.y() < options.min_width_mm;
-    if (candidate.area_mm2 <= 0.0 || crumb || !is_exterior(candidate, tree, options)) continue;
-    auto same_plane = [&](const Region& r) {
-      return r.normal.dot(normal) >= cos_tolerance &&
-             std::abs(r.offset_mm - candidate.offset_mm) <= options.coplanar_offset_mm;
-    };
-    auto it = std::find_if(merged.begin(), merged.end(), same_plane);
-    if (it == merged.end()) {
-      merged.push_back({normal, candidate.offset_mm, faces_of_region});
-    } else {
-      it->faces.insert(it->faces.end(), faces_of_region.begin(), faces_of_region.end());
-    }
+    if (candidate.area_mm2 <= 0.0 || crumb) continue;
+    (is_exterior(candidate, tree, options) ? exterior : interior).push_back({normal, candidate.offset_mm, faces_of_region});
   }
+  return {merged_surfaces(mesh, exterior, options), merged_surfaces(mesh, interior, options)};
+}
 
-  std::vector<PlanarSurface> surfaces;
-  for (Region& region : merged) {
-    std::sort(region.faces.begin(), region.faces.end());
-    surfaces.push_back(planar_surface_from_triangles(region_triangles(mesh, region.faces),
-                                                     region_normal(mesh, region.faces)));
-  }
-  std::sort(surfaces.begin(), surfaces.end(), [](const PlanarSurface& a, const PlanarSurface& b) {
-    if (std::abs(a.area_mm2 - b.area_mm2) > 1e-6 * std::max(1.0, a.area_mm2)) {
-      return a.area_mm2 > b.area_mm2;
-    }
-    return std::lexicographical_compare(a.centroid_mm.data(), a.centroid_mm.data() + 3,
-                                        b.centroid_mm.data(), b.centroid_mm.data() + 3);
-  });
-  if (static_cast<int>(surfaces.size()) > options.max_surfaces) surfaces.resize(static_cast<std::size_t>(std::max(0, options.max_surfaces)));
-  return surfaces;
+std::vector<PlanarSurface> segment_planar_surfaces(const TriangleMesh& mesh, const SurfaceSegmentationOptions& options) {
+  return segment_planar_regions(mesh, options).exterior;
 }
 
 }  // namespace feasiflow::geometry

@@ -37,4 +37,14 @@ struct SurfaceSegmentationOptions {
 std::vector<PlanarSurface> segment_planar_surfaces(const TriangleMesh& mesh,
                                                    const SurfaceSegmentationOptions& options = {});
 
+// Both kinds of region: the exterior surfaces above, and the interior ones (walls of slots,
+// grooves, notches, mortises and bores), merged, ordered and bounded alike. Nothing rests on an
+// interior region unless a part is inside the cavity: derive_assembly_geometry keeps those another
+// part touches.
+struct PlanarRegions {
+  std::vector<PlanarSurface> exterior;
+  std::vector<PlanarSurface> interior;
+};
+PlanarRegions segment_planar_regions(const TriangleMesh& mesh, const SurfaceSegmentationOptions& options = {});
+
 }  // namespace feasiflow::geometry

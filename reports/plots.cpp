@@ -61,6 +61,9 @@ std::vector<double> ticks(double lo, double hi) {
   std::vector<double> out;
   for (int i = 0; i < std::min(count, 20.0); ++i) {
     const double t = (first + i) * step;
+    // Far from zero neighbouring ticks can round to one value, or outside the range: kept once,
+    // inside it.
+    if (t < lo - 1e-9 * span || t > hi + 1e-9 * span || (!out.empty() && t <= out.back())) continue;
     out.push_back(std::abs(t) < 1e-12 * span ? 0.0 : t);
   }
   return out;

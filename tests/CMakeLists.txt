@@ -20,6 +20,7 @@ feasiflow_test(test_geometry
   SOURCES
     geometry/test_assembly.cpp
     geometry/test_assembly_checks.cpp
+    geometry/test_cad_joints.cpp
     geometry/test_import_scene.cpp
     geometry/test_load_mesh.cpp
     geometry/test_planar_surfaces.cpp

@@ -46,7 +46,8 @@ std::vector<Grasp> grasps_of(const Eigen::AlignedBox3d& box, const RobotConfig& 
       positions.emplace_back(offset * length, "at " + std::to_string(static_cast<int>(std::lround(offset * 100))) + "% of its length");
     }
     if (robot.grasp_spacing_mm > 0.0) {
-      for (int k = 1; k * robot.grasp_spacing_mm <= half_room; ++k) {
+      // At most 16 positions each way: the blocking tables grow with every grasp.
+      for (int k = 1; k <= 16 && k * robot.grasp_spacing_mm <= half_room; ++k) {
         for (const double sign : {1.0, -1.0}) {
           const double mm = sign * k * robot.grasp_spacing_mm;
           const bool listed = std::any_of(positions.begin(), positions.end(), [&](const auto& q) { return std::abs(q.first - mm) < 1e-6; });

@@ -30,21 +30,25 @@ ApproachDirection approach_direction_from_string(const std::string& name) {
 json robot_config_to_json(const RobotConfig& c) {
   std::vector<std::string> directions;
   for (ApproachDirection d : c.approach_directions) directions.push_back(to_string(d));
-  return {{"finger_thickness_mm", c.finger_thickness_mm}, {"finger_width_mm", c.finger_width_mm},
+  json doc = {{"finger_thickness_mm", c.finger_thickness_mm}, {"finger_width_mm", c.finger_width_mm},
           {"finger_depth_mm", c.finger_depth_mm},         {"finger_height_mm", c.finger_height_mm},
-          {"grasp_offsets", c.grasp_offsets},             {"grasp_spacing_mm", c.grasp_spacing_mm},
-          {"approach_directions", directions},
+          {"grasp_offsets", c.grasp_offsets},             {"approach_directions", directions},
           {"approach_length_mm", c.approach_length_mm},   {"touch_tolerance_mm", c.touch_tolerance_mm},
           {"holding_limit", c.holding_limit},             {"contacts_to_fasten", c.contacts_to_fasten},
           {"table_holds_parts", c.table_holds_parts},
           {"bracket_types", c.bracket_types},             {"state_budget", c.state_budget},
           {"max_sequences", c.max_sequences}};
+  // Written only when set, so that configs (and the data sets that store them) made before the
+  // field existed compare equal to today's defaults.
+  if (c.grasp_spacing_mm > 0.0) doc["grasp_spacing_mm"] = c.grasp_spacing_mm;
+  return doc;
 }
 
 RobotConfig parse_robot_config(const json& doc, const std::string& file) {
   if (!doc.is_object()) throw InputError(file, "", "expected a JSON object");
   RobotConfig c;
-  const json defaults = robot_config_to_json(c);
+  json defaults = robot_config_to_json(c);
+  defaults["grasp_spacing_mm"] = c.grasp_spacing_mm;
   for (const auto& [key, value] : doc.items()) {
     if (!defaults.contains(key)) throw InputError(file, key, "unknown field");
     const json& d = defaults.at(key);

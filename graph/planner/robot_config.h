@@ -29,8 +29,8 @@ struct RobotConfig {
   // centre (0 = centre); positions whose finger would overhang the part are dropped.
   std::vector<double> grasp_offsets = {0.0};
   // More grasp positions for long real parts (where the centre may be a joint): every this many mm
-  // along the longer side, both ways from the centre, where the finger does not overhang (0: only
-  // grasp_offsets).
+  // along the longer side, both ways from the centre (16 at most each way), where the finger does
+  // not overhang (0: only grasp_offsets).
   double grasp_spacing_mm = 0.0;
   // Straight approaches to the final pose.
   std::vector<ApproachDirection> approach_directions = {ApproachDirection::top, ApproachDirection::axial, ApproachDirection::lateral};

@@ -56,12 +56,16 @@ void expect_verdict_with_reasons(const std::string& folder, std::size_t parts) {
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.exit_code << r.err;
   const auto plan = nlohmann::json::parse(r.out);
   if (r.exit_code == 0) return;
+  const std::set<std::string> known{"below_table", "no_grasp", "not_connected", "part_collision", "gripper_collision", "finger_hits_table",
+                                    "holding_limit"};
   const auto& partial = plan.at("reasons").at("deepest_partial");
   const auto& blocked = plan.at("reasons").at("blocked");
   ASSERT_FALSE(partial.empty());
   for (std::size_t d = 0; d < partial.size(); ++d) {
     EXPECT_EQ(partial[d].size() + blocked[d].size(), parts);
-    for (const auto& b : blocked[d]) EXPECT_FALSE(b.at("constraint").get<std::string>().empty());
+    for (const auto& b : blocked[d]) {
+      EXPECT_EQ(known.count(b.at("constraint").get<std::string>()), 1u) << b.dump();
+    }
   }
 }
 

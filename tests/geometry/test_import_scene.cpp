@@ -67,7 +67,7 @@ TEST(ImportScene, GltfNodesBecomePartsPosedByTheirWorldTransforms) {
   EXPECT_NEAR(contact_area(g, "base", "top"), 1600.0, 1e-2);
   EXPECT_NEAR(g.parts[2].extents_mm.x(), 80.0, 1e-4);
   EXPECT_NEAR(g.parts[2].extents_mm.y(), 40.0, 1e-4);
-  EXPECT_DOUBLE_EQ(contact_area(g, "base", "long"), 0.0);  // 40 mm apart
+  EXPECT_DOUBLE_EQ(contact_area(g, "base", "long"), 0.0);  // 140 mm apart
   EXPECT_TRUE(g.warnings.empty());
 }
 

@@ -50,7 +50,7 @@ TEST(PlannerOnRealParts, TheLowestPointIsTheTableByDefault) {
 }
 
 // A table given above the design's lowest point: the part reaching 5 mm through it can never be
-// placed, and the verdict says so for it; the part above the table is named too.
+// placed, and the verdict says so for it.
 TEST(PlannerOnRealParts, APartThroughTheTableIsBelowTable) {
   test::TemporaryFolder folder;
   const auto g = box_assembly(folder, {{"sunk", {0, 0, -5}, {200, 40, 40}}, {"top", {0, 0, 40}, {200, 40, 80}}}, "0");
@@ -70,8 +70,8 @@ TEST(PlannerOnRealParts, APartThroughTheTableIsBelowTable) {
   EXPECT_EQ(named.count("sunk"), 1u);
 }
 
-// A 10 mm cube under 20 mm wide fingers has no grasp: the reason is no_grasp (not a finger below
-// the table, 300 mm above it), and with no part able to go first every part is named.
+// A 10 mm cube under 20 mm wide fingers has no grasp: the reason is no_grasp, not a finger below
+// the table 300 mm above it.
 TEST(PlannerOnRealParts, APartTheFingersDoNotFitHasNoGrasp) {
   test::TemporaryFolder folder;
   const auto g = box_assembly(folder, {{"pin", {0, 0, 300}, {10, 10, 310}}, {"stand", {-100, -5, 0}, {110, 15, 300}}});

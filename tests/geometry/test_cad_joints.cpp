@@ -1,0 +1,106 @@
+// Joints of CAD designs, built here with known contacts: a key in a groove (its floor and both walls),
+// the same with 1 mm clearance (wall contacts only within a larger gap), and a tenon held by the
+// cheeks of an open mortise without touching its floor — connected through interior walls only.
+#include <gtest/gtest.h>
+
+#include <array>
+
+#include "geometry/assembly_checks.h"
+#include "geometry/assembly_geometry.h"
+#include "geometry/write_obj.h"
+#include "tests/support/test_support.h"
+
+namespace feasiflow {
+namespace {
+
+// A closed prism: outline (x, z) polygon with its cap triangulation, extruded along y ∈ [y0, y1].
+geometry::TriangleMesh extruded(const std::vector<Eigen::Vector2d>& outline, const std::vector<std::array<int, 3>>& cap, double y0, double y1) {
+  const int n = static_cast<int>(outline.size());
+  geometry::TriangleMesh mesh;
+  mesh.vertices_mm.resize(2 * n, 3);
+  for (int i = 0; i < n; ++i) {
+    mesh.vertices_mm.row(i) << outline[i].x(), y0, outline[i].y();
+    mesh.vertices_mm.row(n + i) << outline[i].x(), y1, outline[i].y();
+  }
+  std::vector<Eigen::Vector3i> faces;
+  for (const auto& t : cap) {
+    faces.emplace_back(t[0], t[1], t[2]);
+    faces.emplace_back(n + t[0], n + t[2], n + t[1]);
+  }
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    faces.emplace_back(i, n + j, j);
+    faces.emplace_back(i, n + i, n + j);
+  }
+  mesh.faces.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f) mesh.faces.row(static_cast<Eigen::Index>(f)) = faces[f].transpose();
+  return mesh;
+}
+
+// A 60 × 100 × 40 mm block with a 20 mm wide, 20 mm deep groove along y in its top (x ∈ [20, 40]).
+geometry::TriangleMesh grooved_block() {
+  return extruded({{0, 0}, {20, 0}, {40, 0}, {60, 0}, {60, 40}, {40, 40}, {40, 20}, {20, 20}, {20, 40}, {0, 40}},
+                  {{0, 1, 7}, {0, 7, 8}, {0, 8, 9}, {1, 2, 6}, {1, 6, 7}, {2, 3, 4}, {2, 4, 6}, {6, 4, 5}}, 0, 100);
+}
+
+struct Joint {
+  geometry::AssemblyGeometry geometry;
+  std::vector<double> contact_areas;  // of the contacts between the two parts, sorted
+};
+
+Joint joint(const test::TemporaryFolder& folder, const Eigen::Vector3d& key_lo, const Eigen::Vector3d& key_hi, double max_gap_mm = 0.5) {
+  geometry::write_obj(grooved_block(), folder.path() / "block.obj", "grooved block");
+  geometry::write_obj(test::box_mesh(key_lo, key_hi), folder.path() / "key.obj", "key");
+  test::write_text(folder.path() / "assembly.json",
+                   "{\"name\": \"joint\", \"parts\": [{\"id\": \"block\", \"mesh\": \"block.obj\", \"pose\": " + test::pose_json(0, 0, 0, 0) +
+                       "}, {\"id\": \"key\", \"mesh\": \"key.obj\", \"pose\": " + test::pose_json(0, 0, 0, 0) + "}]}");
+  geometry::GeometryOptions options;
+  options.contact.max_gap_mm = max_gap_mm;
+  Joint j{geometry::derive_assembly_geometry(geometry::read_assembly(folder.path()), options), {}};
+  for (const auto& c : j.geometry.contacts) j.contact_areas.push_back(c.area_mm2);
+  std::sort(j.contact_areas.begin(), j.contact_areas.end());
+  return j;
+}
+
+void expect_areas(const std::vector<double>& areas, const std::vector<double>& expected) {
+  ASSERT_EQ(areas.size(), expected.size());
+  for (std::size_t i = 0; i < areas.size(); ++i) EXPECT_NEAR(areas[i], expected[i], 1e-3) << i;
+}
+
+// The key fills the groove's width: it rests on the floor and touches both walls (20 × 60 mm each).
+TEST(CadJoints, AKeyInAGrooveTouchesItsFloorAndBothWalls) {
+  test::TemporaryFolder folder;
+  const Joint j = joint(folder, {20, 20, 20}, {40, 80, 60});
+  expect_areas(j.contact_areas, {1200, 1200, 1200});
+  // The walls are surfaces of the block only because the key touches them: 6 outer faces, the
+  // groove's floor and its two walls.
+  EXPECT_EQ(j.geometry.parts[0].surfaces.size(), 9u);
+}
+
+// With 1 mm of clearance on each side the walls are no contact at the default 0.5 mm gap, and are
+// at 1.5 mm (a clearance fit counted as a contact).
+TEST(CadJoints, AClearanceFitIsAContactWithinALargerGap) {
+  test::TemporaryFolder a, b;
+  expect_areas(joint(a, {21, 20, 20}, {39, 80, 60}).contact_areas, {18 * 60});
+  expect_areas(joint(b, {21, 20, 20}, {39, 80, 60}, 1.5).contact_areas, {18 * 60, 20 * 60, 20 * 60});
+}
+
+// A tenon held between the cheeks, 5 mm above the floor: the cheeks are its only contacts, and
+// they hold the joint together.
+TEST(CadJoints, ATenonBetweenTheCheeksIsConnectedThroughThem) {
+  test::TemporaryFolder folder;
+  const Joint j = joint(folder, {20, 20, 25}, {40, 80, 60});
+  expect_areas(j.contact_areas, {15 * 60, 15 * 60});
+  EXPECT_EQ(geometry::contact_components(j.geometry), 1);
+}
+
+// Without a part inside it the groove's walls are no surfaces (as a profile's slot walls are not).
+TEST(CadJoints, AnEmptyGrooveKeepsItsWallsOutOfTheGraph) {
+  test::TemporaryFolder folder;
+  const Joint j = joint(folder, {0, 0, 40}, {60, 100, 60});  // a plate on top, none in the groove
+  EXPECT_EQ(j.geometry.parts[0].surfaces.size(), 7u);          // 6 outer faces (top split by the groove, merged) and the floor
+  expect_areas(j.contact_areas, {2 * 20 * 100});
+}
+
+}  // namespace
+}  // namespace feasiflow
