@@ -7,10 +7,14 @@ function(feasiflow_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main feasiflow_test_support ${ARG_LIBRARIES})
   add_dependencies(${name} feasiflow)
+  # The tests drive the libraries, built at full optimisation; their own code needs little, and -O1
+  # halves its compile time.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
 add_library(feasiflow_test_support support/test_support.cpp)
+target_compile_options(feasiflow_test_support PRIVATE $<$<CONFIG:Release>:-O1>)
 target_link_libraries(feasiflow_test_support PUBLIC feasiflow::geometry GTest::gtest PRIVATE assimp::assimp)
 target_compile_definitions(feasiflow_test_support PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                           FEASIFLOW_CLI="$<TARGET_FILE:feasiflow>")
