@@ -107,8 +107,7 @@ AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const Geomet
     geometry.surface_part.clear();
     for (std::size_t i = 0; i < geometry.parts.size(); ++i) {
       PartGeometry& p = geometry.parts[i];
-      std::vector<int> own;
-      for (const int s : p.surfaces) own.push_back(s);
+      std::vector<int> own = p.surfaces;
       for (std::size_t s = static_cast<std::size_t>(exterior_count); s < candidates.size(); ++s) {
         if (touched[s] && candidate_part[s] == static_cast<int>(i)) own.push_back(static_cast<int>(s));
       }

@@ -153,12 +153,6 @@ ImportedScene import_folder(const std::filesystem::path& folder, const SceneImpo
 
 }  // namespace
 
-std::string lower_case_extension(const std::filesystem::path& file) {
-  std::string extension = file.extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return extension;
-}
-
 bool holds_only_gltf(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_directory(path, ec)) {

@@ -35,9 +35,6 @@ struct ImportedScene {
 // coordinate or transform.
 ImportedScene import_scene(const std::filesystem::path& path, const std::string& name, const SceneImportOptions& options = {});
 
-// A file's extension in lower case (".glb").
-std::string lower_case_extension(const std::filesystem::path& file);
-
 // Is path a glTF/GLB file, or a folder whose mesh files are all glTF/GLB? (glTF's unit is the metre.)
 bool holds_only_gltf(const std::filesystem::path& path);
 

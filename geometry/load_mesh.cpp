@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <assimp/Importer.hpp>
 #include <cmath>
 #include <cstdint>
@@ -143,14 +144,19 @@ std::optional<std::string> repaired_bytes(const std::filesystem::path& file, con
 
 }  // namespace
 
+std::string lower_case_extension(const std::filesystem::path& file) {
+  std::string extension = file.extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extension;
+}
+
 const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesystem::path& file, bool pretransform) {
   const std::string name = file.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
     throw InputError(name, "", "mesh file not found");
   }
-  std::string extension = file.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
+  const std::string extension = lower_case_extension(file);
   if (extension == ".ply") check_ply_header(file);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const unsigned steps = aiProcess_Triangulate | (pretransform ? static_cast<unsigned>(aiProcess_PreTransformVertices) : 0u) |

@@ -7,11 +7,15 @@
 #include <array>
 #include <assimp/Importer.hpp>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "geometry/triangle_mesh.h"
 
 namespace feasiflow::geometry {
+
+// A file's extension in lower case (".glb").
+std::string lower_case_extension(const std::filesystem::path& file);
 
 // The file's scene: triangles only (points and lines dropped, polygons triangulated), identical
 // vertices joined, node transforms baked into the vertices when pretransform. The scene lives as
