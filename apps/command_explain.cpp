@@ -14,6 +14,7 @@
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/explanations/explain_design.h"
 #include "apps/commands.h"
+#include "apps/geometry_options.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
@@ -66,6 +67,7 @@ Command add_explain_command(CLI::App& app) {
     std::string assembly, model, out, robot;
     bool plan = false, counterfactual = false;
     analysis::CounterfactualOptions search;
+    geometry::GeometryOptions geometry;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("explain", "Explain a design's score: ∂log q per part, surface and contact and per part translation "
@@ -82,6 +84,7 @@ Command add_explain_command(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--robot", o->robot, "robot config JSON for the planner (default: the built-in robot)");
+  add_geometry_options(sub, o->geometry, true);
   return {sub, [o] {
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
             const geometry::Assembly design = geometry::read_assembly(o->assembly);
@@ -90,7 +93,7 @@ Command add_explain_command(CLI::App& app) {
             options.counterfactual = o->counterfactual ? analysis::CounterfactualSearch::always : analysis::CounterfactualSearch::none;
             options.search = o->search;
             if (!o->robot.empty()) options.search.robot = graph::read_robot_config(o->robot);
-            geometry::SegmentedMeshCache cache;
+            geometry::SegmentedMeshCache cache(o->geometry);
             const analysis::DesignExplanation e = analysis::explain_design(model, design, cache, options);
             print_explanation(e);
             const std::filesystem::path out(o->out);

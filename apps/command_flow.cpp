@@ -9,6 +9,7 @@
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/model/feasibility_model.h"
 #include "apps/commands.h"
+#include "apps/geometry_options.h"
 #include "apps/progress.h"
 #include "common/input_error.h"
 
@@ -101,6 +102,7 @@ Command add_score_command(CLI::App& app) {
     std::vector<std::string> assemblies;
     std::string model;
     bool json = false;
+    geometry::GeometryOptions geometry;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("score", "Score assembly designs: log q of their embedding (with its base and log-det terms) "
@@ -108,9 +110,10 @@ Command add_score_command(CLI::App& app) {
   sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files")->required();
   sub->add_option("--model", o->model, "feasibility model folder (from train-flow or experiment)")->required();
   sub->add_flag("--json", o->json, "print JSON: per assembly log q, its terms, δ and the verdict");
+  add_geometry_options(sub, o->geometry, true);
   return {sub, [o] {
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
-            const auto loaded = samples::load_assembly_paths(o->assemblies);
+            const auto loaded = samples::load_assembly_paths(o->assemblies, o->geometry);
             const auto scores = model.score(analysis::graphs_of(loaded), ids_of(loaded));
             nlohmann::json out = nlohmann::json::array();
             bool all_feasible = true;

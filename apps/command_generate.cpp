@@ -8,6 +8,7 @@
 
 #include "analysis/baselines/difficulty.h"
 #include "apps/commands.h"
+#include "apps/geometry_options.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
@@ -55,6 +56,7 @@ Command add_generate_command(CLI::App& app) {
   sub->add_option("--count", o->counts, "designs per part count: one number for all, or one per part count (6036,2865); "
                                          "matched pairs round it up to even")
       ->delimiter(',')->required();
+  add_contact_options(sub, o->dataset.contact);
   sub->add_option("--seed", o->dataset.seed, "random seed (the same seed gives the same data set)")->capture_default_str();
   sub->add_option("--out", o->out, "output folder (a rerun with the same options resumes)")->required();
   sub->add_option("--robot", o->robot, "robot config JSON for the planner (default cell when absent)")->check(CLI::ExistingFile);

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "apps/geometry_options.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
@@ -126,6 +127,7 @@ Command add_sequence_command(CLI::App& app) {
 Command add_embed_command(CLI::App& app) {
   struct Options {
     std::string data, model, out, split;
+    geometry::GeometryOptions geometry;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("embed", "Embed a data set's assemblies with a trained GRACE model: the mean of the final part "
@@ -134,13 +136,14 @@ Command add_embed_command(CLI::App& app) {
   sub->add_option("--model", o->model, "GRACE model folder")->required();
   sub->add_option("--out", o->out, "output: FILE.csv (id, n_parts, feasible, split, e0…) or FILE.npy (with FILE.ids.csv)")->required();
   sub->add_option("--split", o->split, "only this split (default: all)");
+  add_geometry_options(sub, o->geometry, true);
   return {sub, [o] {
             const std::filesystem::path out(o->out);
             if (out.extension() != ".csv" && out.extension() != ".npy") {
               throw common::InputError(o->out, "--out", "the output must end in .csv or .npy");
             }
             const graph::GraceModel model = graph::GraceModel::load(o->model);
-            const auto loaded = load_split(o->data, o->split, false);
+            const auto loaded = load_split(o->data, o->split, false, o->geometry);
             std::vector<graph::GraceGraph> graphs;
             for (const auto& a : loaded) graphs.push_back(a.graph);
             const Eigen::MatrixXd e = model.embed(graphs);

@@ -45,7 +45,7 @@ std::string graph_as_text(const graph::AssemblyGraph& g) {
 Command add_graph_command(CLI::App& app) {
   auto o = std::make_shared<GraphOptions>();
   CLI::App* sub = app.add_subcommand(
-      "graph", "Derive an assembly's planar surfaces, contacts and surface distances from its meshes "
+      "graph", "Derive an assembly's surfaces (planar faces, curved patches), contacts and surface distances from its meshes "
                "and poses, and print its assembly graph.");
   sub->add_option("assembly", o->assembly, "assembly folder or its assembly.json")->required();
   sub->add_option("--format", o->format, "json (parts, surfaces, contacts, edges), dot (Graphviz) or text")

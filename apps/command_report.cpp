@@ -8,6 +8,7 @@
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/explanations/explain_design.h"
 #include "apps/commands.h"
+#include "apps/geometry_options.h"
 #include "apps/progress.h"
 #include "common/input_error.h"
 #include "graph/planner/robot_config.h"
@@ -20,6 +21,7 @@ Command add_report_command(CLI::App& app) {
     std::string model, data, split = "test", out, robot;
     std::vector<std::string> assemblies;
     bool fail_on_infeasible = false, no_counterfactuals = false;
+    reports::ReportOptions report;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("report", "Write an HTML report (index.html, summary.json, PNGs) of designs scored by a feasibility "
@@ -33,7 +35,9 @@ Command add_report_command(CLI::App& app) {
   sub->add_flag("--fail-on-infeasible", o->fail_on_infeasible, "exit with code 3 when any design is predicted infeasible (for CI)");
   sub->add_flag("--no-counterfactuals", o->no_counterfactuals, "skip the counterfactual search for infeasible designs");
   sub->add_option("--robot", o->robot, "robot config JSON for the planner (counterfactuals)");
+  add_geometry_options(sub, o->report.geometry, true);
   return {sub, [o] {
+            const geometry::GeometryOptions& geometry = o->report.geometry;
             if (o->assemblies.empty() == o->data.empty()) {
               throw common::InputError("report", "", "give either assembly folders or --data DIR");
             }
@@ -44,10 +48,10 @@ Command add_report_command(CLI::App& app) {
               const auto manifest = samples::read_manifest(o->data);
               const bool has_train_val = std::any_of(manifest.begin(), manifest.end(), [](const auto& r) { return r.split == "train"; }) &&
                                          std::any_of(manifest.begin(), manifest.end(), [](const auto& r) { return r.split == "val"; });
-              auto chosen = load_split(o->data, o->split, false);
+              auto chosen = load_split(o->data, o->split, false, geometry);
               if (chosen.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
               if (has_train_val && o->split == "test") {
-                analysis::DatasetSplits splits{load_split(o->data, "train", true), load_split(o->data, "val", false), chosen,
+                analysis::DatasetSplits splits{load_split(o->data, "train", true, geometry), load_split(o->data, "val", false, geometry), chosen,
                                                samples::dataset_robot(o->data)};
                 evaluation = analysis::evaluate_classifiers({&model}, splits);
               }
@@ -65,7 +69,7 @@ Command add_report_command(CLI::App& app) {
                                                            : analysis::CounterfactualSearch::if_predicted_infeasible;
             if (!o->robot.empty()) explain.search.robot = graph::read_robot_config(o->robot);
             {
-              geometry::SegmentedMeshCache cache;
+              geometry::SegmentedMeshCache cache(geometry);
               Progress progress("explaining", designs.size());
               for (auto& d : designs) {
                 d.explanation = analysis::explain_design(model, d.assembly, cache, explain);
@@ -73,7 +77,7 @@ Command add_report_command(CLI::App& app) {
               }
             }
             std::unique_ptr<Progress> progress;
-            const reports::ReportSummary s = reports::write_report(model, designs, evaluation, {}, o->out, [&](std::size_t, std::size_t total) {
+            const reports::ReportSummary s = reports::write_report(model, designs, evaluation, o->report, o->out, [&](std::size_t, std::size_t total) {
               if (!progress) progress = std::make_unique<Progress>("reporting", total);
               progress->step();
             });

@@ -7,8 +7,12 @@
 
 namespace feasiflow::apps {
 
-// Registers --max-gap-mm and --max-angle-deg (contacts) on sub and, when with_distances, the
-// surface-distance options --radius-mm and --spacing-mm; each writes into options.
+// Registers what counts as a contact on sub: --max-gap-mm, --max-angle-deg (planar faces) and
+// --max-curved-angle-deg (curved patches), each writing into contact.
+void add_contact_options(CLI::App* sub, geometry::ContactOptions& contact);
+
+// The contact options and, when with_distances (the commands that build the graph), the
+// surface-distance options --radius-mm and --spacing-mm.
 void add_geometry_options(CLI::App* sub, geometry::GeometryOptions& options, bool with_distances);
 
 // Prints the geometry's warnings (open meshes…) on the log, one line each.

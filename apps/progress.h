@@ -36,12 +36,16 @@ class Progress {
 };
 
 // A data set split (all splits when split is empty), with a progress counter on a terminal.
-inline std::vector<samples::LoadedAssembly> load_split(const std::string& data, const std::string& split, bool feasible_only) {
+inline std::vector<samples::LoadedAssembly> load_split(const std::string& data, const std::string& split, bool feasible_only,
+                                                        const geometry::GeometryOptions& options = {}) {
   std::unique_ptr<Progress> progress;
-  return samples::load_assemblies(data, split, feasible_only, [&](std::size_t, std::size_t total) {
-    if (!progress) progress = std::make_unique<Progress>("loading " + (split.empty() ? std::string("assemblies") : split), total);
-    progress->step();
-  });
+  return samples::load_assemblies(
+      data, split, feasible_only,
+      [&](std::size_t, std::size_t total) {
+        if (!progress) progress = std::make_unique<Progress>("loading " + (split.empty() ? std::string("assemblies") : split), total);
+        progress->step();
+      },
+      options);
 }
 
 }  // namespace feasiflow::apps

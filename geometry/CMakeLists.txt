@@ -5,8 +5,8 @@ feasiflow_library(geometry
     assembly_geometry.cpp
     import_scene.cpp
     load_mesh.cpp
-    planar_surface.cpp
-    segment_planar_surfaces.cpp
+    surface.cpp
+    segment_surfaces.cpp
     surface_contacts.cpp
     surface_distances.cpp
     swept_collision.cpp

@@ -5,20 +5,21 @@
 #include <limits>
 
 #include "common/input_error.h"
+#include "common/stage_log.h"
 #include "geometry/load_mesh.h"
 
 namespace feasiflow::geometry {
 
 using common::InputError;
 
-const SegmentedMesh& SegmentedMeshCache::get(const std::filesystem::path& file, double scale_to_mm,
-                                             const SurfaceSegmentationOptions& options) {
+const SegmentedMesh& SegmentedMeshCache::get(const std::filesystem::path& file, double scale_to_mm) {
   const auto key = std::make_pair(file, scale_to_mm);
   auto it = meshes_.find(key);
   if (it != meshes_.end()) return it->second;
+  common::StageLog stage("mesh " + file.filename().string() + ": read and segmented");
   SegmentedMesh loaded;
   loaded.mesh = load_mesh(file, scale_to_mm);
-  PlanarRegions regions = segment_planar_regions(loaded.mesh, options);
+  SegmentedSurfaces regions = segment_surfaces(loaded.mesh, options_.segmentation);
   loaded.surfaces = std::move(regions.exterior);
   loaded.interior_surfaces = std::move(regions.interior);
   loaded.volume_mm3 = std::abs(enclosed_volume(loaded.mesh));
@@ -28,19 +29,28 @@ const SegmentedMesh& SegmentedMeshCache::get(const std::filesystem::path& file, 
   std::sort(extents.data(), extents.data() + 3, std::greater<double>());
   loaded.extents_mm = extents;
   loaded.boundary_edges = boundary_edge_count(loaded.mesh);
+  const auto curved = [](const std::vector<Surface>& list) {
+    return std::count_if(list.begin(), list.end(), [](const Surface& s) { return s.curved; });
+  };
+  stage.set_result(std::to_string(loaded.mesh.faces.rows()) + " triangles, " + std::to_string(loaded.surfaces.size()) + " exterior (" +
+                   std::to_string(curved(loaded.surfaces)) + " curved) and " + std::to_string(loaded.interior_surfaces.size()) +
+                   " interior surfaces");
   return meshes_.emplace(key, std::move(loaded)).first->second;
 }
 
-AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const GeometryOptions& options,
-                                          SegmentedMeshCache* cache) {
+AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const GeometryOptions& options) {
+  SegmentedMeshCache cache(options);
+  return derive_assembly_geometry(assembly, cache);
+}
+
+AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, SegmentedMeshCache& meshes) {
+  const GeometryOptions& options = meshes.options();
   AssemblyGeometry geometry;
   geometry.name = assembly.name;
-  SegmentedMeshCache local_cache;
-  SegmentedMeshCache& meshes = cache != nullptr ? *cache : local_cache;
   std::vector<const SegmentedMesh*> segmented;
   for (const AssemblyPart& part : assembly.parts) {
     try {
-      segmented.push_back(&meshes.get(part.mesh_file, assembly.mesh_scale_to_mm, options.segmentation));
+      segmented.push_back(&meshes.get(part.mesh_file, assembly.mesh_scale_to_mm));
     } catch (const InputError& e) {
       throw InputError(e.file(), "mesh of part '" + part.id + "'" + (e.field().empty() ? "" : ", " + e.field()),
                        e.message());
@@ -74,7 +84,7 @@ AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const Geomet
                                   std::to_string(loaded.boundary_edges) +
                                   " boundary edges): its volume, inside and outside are guesses, so contacts and collisions may be wrong");
     }
-    for (const PlanarSurface& s : loaded.surfaces) {
+    for (const Surface& s : loaded.surfaces) {
       p.surfaces.push_back(static_cast<int>(geometry.surfaces.size()));
       geometry.surfaces.push_back(transformed(s, p.pose));
       geometry.surface_part.push_back(static_cast<int>(geometry.parts.size()));
@@ -84,44 +94,50 @@ AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const Geomet
   // Contacts among the exterior surfaces and the interior ones, which are placed after them: when
   // no interior surface touches anything the contacts stand as they are; else the touched interior
   // surfaces join their parts' surfaces and the contacts are found again on that list.
-  std::vector<PlanarSurface> candidates = geometry.surfaces;
+  std::vector<Surface> candidates = geometry.surfaces;
   std::vector<int> candidate_part = geometry.surface_part;
   for (std::size_t i = 0; i < segmented.size(); ++i) {
-    for (const PlanarSurface& s : segmented[i]->interior_surfaces) {
+    for (const Surface& s : segmented[i]->interior_surfaces) {
       candidates.push_back(transformed(s, geometry.parts[i].pose));
       candidate_part.push_back(static_cast<int>(i));
     }
   }
-  geometry.contacts = find_surface_contacts(candidates, candidate_part, options.contact);
-  const int exterior_count = static_cast<int>(geometry.surfaces.size());
-  std::vector<bool> touched(candidates.size(), false);
-  bool any_interior = false;
-  for (const SurfaceContact& c : geometry.contacts) {
-    for (const int s : {c.surface_a, c.surface_b}) {
-      touched[static_cast<std::size_t>(s)] = true;
-      any_interior = any_interior || s >= exterior_count;
-    }
-  }
-  if (any_interior) {
-    geometry.surfaces.clear();
-    geometry.surface_part.clear();
-    for (std::size_t i = 0; i < geometry.parts.size(); ++i) {
-      PartGeometry& p = geometry.parts[i];
-      std::vector<int> own = p.surfaces;
-      for (std::size_t s = static_cast<std::size_t>(exterior_count); s < candidates.size(); ++s) {
-        if (touched[s] && candidate_part[s] == static_cast<int>(i)) own.push_back(static_cast<int>(s));
-      }
-      p.surfaces.clear();
-      for (const int s : own) {
-        p.surfaces.push_back(static_cast<int>(geometry.surfaces.size()));
-        geometry.surfaces.push_back(candidates[static_cast<std::size_t>(s)]);
-        geometry.surface_part.push_back(static_cast<int>(i));
+  {
+    common::StageLog contact_stage(assembly.name + ": contacts", common::StageLog::kPerDesignMinimumMs);
+    geometry.contacts = find_surface_contacts(candidates, candidate_part, options.contact);
+    const int exterior_count = static_cast<int>(geometry.surfaces.size());
+    std::vector<bool> touched(candidates.size(), false);
+    bool any_interior = false;
+    for (const SurfaceContact& c : geometry.contacts) {
+      for (const int s : {c.surface_a, c.surface_b}) {
+        touched[static_cast<std::size_t>(s)] = true;
+        any_interior = any_interior || s >= exterior_count;
       }
     }
-    geometry.contacts = find_surface_contacts(geometry.surfaces, geometry.surface_part, options.contact);
+    if (any_interior) {
+      geometry.surfaces.clear();
+      geometry.surface_part.clear();
+      for (std::size_t i = 0; i < geometry.parts.size(); ++i) {
+        PartGeometry& p = geometry.parts[i];
+        std::vector<int> own = p.surfaces;
+        for (std::size_t s = static_cast<std::size_t>(exterior_count); s < candidates.size(); ++s) {
+          if (touched[s] && candidate_part[s] == static_cast<int>(i)) own.push_back(static_cast<int>(s));
+        }
+        p.surfaces.clear();
+        for (const int s : own) {
+          p.surfaces.push_back(static_cast<int>(geometry.surfaces.size()));
+          geometry.surfaces.push_back(candidates[static_cast<std::size_t>(s)]);
+          geometry.surface_part.push_back(static_cast<int>(i));
+        }
+      }
+      geometry.contacts = find_surface_contacts(geometry.surfaces, geometry.surface_part, options.contact);
+    }
+    contact_stage.set_result(std::to_string(geometry.contacts.size()) + " among " + std::to_string(geometry.surfaces.size()) + " surfaces");
   }
   if (options.with_distances) {
+    common::StageLog stage(assembly.name + ": surface distances", common::StageLog::kPerDesignMinimumMs);
     geometry.distances = surface_distances(geometry.surfaces, geometry.surface_part, options.distance);
+    stage.set_result(std::to_string(geometry.distances.size()) + " surface pairs");
   }
   return geometry;
 }

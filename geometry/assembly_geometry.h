@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "geometry/assembly.h"
-#include "geometry/planar_surface.h"
-#include "geometry/segment_planar_surfaces.h"
+#include "geometry/surface.h"
+#include "geometry/segment_surfaces.h"
 #include "geometry/surface_contacts.h"
 #include "geometry/surface_distances.h"
 #include "geometry/triangle_mesh.h"
@@ -33,7 +33,7 @@ struct AssemblyGeometry {
   std::string name;
   double table_z_mm = 0.0;               // the table's height in the design's own frame
   std::vector<PartGeometry> parts;
-  std::vector<PlanarSurface> surfaces;   // world frame, grouped by part in part order
+  std::vector<Surface> surfaces;   // world frame, grouped by part in part order
   std::vector<int> surface_part;         // surface i belongs to parts[surface_part[i]]
   std::vector<SurfaceContact> contacts;
   std::vector<SurfaceDistance> distances;
@@ -54,34 +54,36 @@ GeometryOptions contacts_only();
 // A mesh loaded and segmented in its own frame, shared by every part that uses the file.
 struct SegmentedMesh {
   TriangleMesh mesh;                    // part frame (mm)
-  std::vector<PlanarSurface> surfaces;  // part frame
-  std::vector<PlanarSurface> interior_surfaces;  // part frame: walls of cavities (segment_planar_regions)
+  std::vector<Surface> surfaces;  // part frame
+  std::vector<Surface> interior_surfaces;  // part frame: walls of cavities (segment_surfaces)
   double volume_mm3 = 0.0;
   double area_mm2 = 0.0;
   Eigen::Vector3d extents_mm;           // bounding-box side lengths, largest first
   int boundary_edges = 0;               // 0 when closed
 };
 
-// Segmented meshes by (file, unit scale). Batch work over many assemblies that share catalog
-// meshes keeps one cache so that each file is read and segmented once; the segmentation options
-// of the first use apply. Not thread-safe.
+// Segmented meshes by (file, unit scale), and the geometry options every derivation through the
+// cache uses: batch work over many assemblies that share catalog meshes keeps one cache, so that
+// each file is read and segmented once and every design gets the same geometry. Not thread-safe.
 class SegmentedMeshCache {
  public:
-  const SegmentedMesh& get(const std::filesystem::path& file, double scale_to_mm,
-                           const SurfaceSegmentationOptions& options);
+  explicit SegmentedMeshCache(GeometryOptions options = {}) : options_(std::move(options)) {}
+  const GeometryOptions& options() const { return options_; }
+  const SegmentedMesh& get(const std::filesystem::path& file, double scale_to_mm);
 
  private:
+  GeometryOptions options_;
   std::map<std::pair<std::filesystem::path, double>, SegmentedMesh> meshes_;
 };
 
-// Loads every mesh (once per distinct file, through cache when given), segments it in its part
+// Loads every mesh (once per distinct file, through the cache, with its options), segments it in its part
 // frame, places the surfaces with the part's pose moved so that the table (the assembly's table_z,
 // else the design's lowest point) is z = 0, and derives contacts and distances. An interior surface
 // of a part (the wall of a groove, notch, mortise or slot) is one of its surfaces when another part
 // touches it (a tenon in its mortise). Throws
 // InputError for a missing or corrupt mesh, naming the mesh file and the part.
-AssemblyGeometry derive_assembly_geometry(const Assembly& assembly,
-                                          const GeometryOptions& options = {},
-                                          SegmentedMeshCache* cache = nullptr);
+AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, SegmentedMeshCache& cache);
+// The same with a cache of its own.
+AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const GeometryOptions& options = {});
 
 }  // namespace feasiflow::geometry

@@ -1,7 +1,14 @@
 #include "geometry/surface_contacts.h"
 
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
+
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
 
 namespace feasiflow::geometry {
 
@@ -42,7 +49,7 @@ struct Triangle2 {
   Eigen::Vector2d lo, hi;
 };
 
-std::vector<Triangle2> project(const PlanarSurface& s, const Eigen::Vector3d& origin,
+std::vector<Triangle2> project(const Surface& s, const Eigen::Vector3d& origin,
                                const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
   std::vector<Triangle2> out;
   for (Eigen::Index t = 0; t < s.triangles_mm.rows() / 3; ++t) {
@@ -115,9 +122,89 @@ class TriangleGrid {
   unsigned query_ = 0;
 };
 
+
+// The facets of a surface with a closest-point tree over them, for contacts with a curved patch.
+// Plain double arithmetic: distances to within a tolerance, no exact predicates needed.
+using FacetKernel = CGAL::Simple_cartesian<double>;
+using FacetTriangles = std::vector<FacetKernel::Triangle_3>;
+using FacetPrimitive = CGAL::AABB_triangle_primitive<FacetKernel, FacetTriangles::const_iterator>;
+using FacetTree = CGAL::AABB_tree<CGAL::AABB_traits<FacetKernel, FacetPrimitive>>;
+
+struct Facets {
+  FacetTriangles triangles;
+  std::vector<Eigen::Vector3d> centroid, unit_normal;
+  std::vector<double> area_mm2;
+  FacetTree tree;
+
+  explicit Facets(const Surface& s) {
+    for (Eigen::Index t = 0; t < s.triangles_mm.rows() / 3; ++t) {
+      const Eigen::Vector3d a = s.triangles_mm.row(3 * t), b = s.triangles_mm.row(3 * t + 1), c = s.triangles_mm.row(3 * t + 2);
+      const Eigen::Vector3d n = (b - a).cross(c - a);
+      if (!(n.norm() > 0.0)) continue;
+      auto point = [](const Eigen::Vector3d& p) { return FacetKernel::Point_3(p.x(), p.y(), p.z()); };
+      triangles.emplace_back(point(a), point(b), point(c));
+      centroid.push_back((a + b + c) / 3.0);
+      unit_normal.push_back(n.normalized());
+      area_mm2.push_back(0.5 * n.norm());
+    }
+    tree.insert(triangles.begin(), triangles.end());
+    tree.accelerate_distance_queries();
+  }
+};
+
+struct TouchingFacets {
+  double area_mm2 = 0.0;
+  double gap_mm = 0.0;  // area-weighted mean signed distance
+};
+
+struct Box {
+  Eigen::Vector3d lo, hi;
+};
+
+Box bounding_box(const Surface& s) {
+  return {s.triangles_mm.colwise().minCoeff().transpose(), s.triangles_mm.colwise().maxCoeff().transpose()};
+}
+
+double box_gap(const Box& a, const Box& b) { return (b.lo - a.hi).cwiseMax(a.lo - b.hi).maxCoeff(); }
+
+// For the curved surface `from`: the facets that touch each of the candidate surfaces — the
+// closest point of the candidate within max_gap_mm of the facet's centroid, on a facet that faces
+// it within max_curved_angle_deg — each facet counted once, for the nearest candidate it touches
+// (so a dowel's facet between two sectors of a bore is not counted twice).
+std::map<std::size_t, TouchingFacets> touching_facets(const Facets& from, const std::vector<std::pair<std::size_t, const Facets*>>& candidates,
+                                                      const ContactOptions& options) {
+  const double cos_tolerance = std::cos(options.max_curved_angle_deg * M_PI / 180.0);
+  std::map<std::size_t, TouchingFacets> out;
+  for (std::size_t f = 0; f < from.centroid.size(); ++f) {
+    const Eigen::Vector3d& c = from.centroid[f];
+    const FacetKernel::Point_3 query(c.x(), c.y(), c.z());
+    double best_distance = options.max_gap_mm, best_gap = 0.0;
+    std::size_t best = candidates.size();
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      const Facets& to = *candidates[k].second;
+      if (to.triangles.empty()) continue;
+      const auto [closest, primitive] = to.tree.closest_point_and_primitive(query);
+      const Eigen::Vector3d q(closest.x(), closest.y(), closest.z());
+      const double distance = (q - c).norm();
+      if (distance > best_distance) continue;
+      const auto j = static_cast<std::size_t>(primitive - to.triangles.begin());
+      if (from.unit_normal[f].dot(to.unit_normal[j]) > -cos_tolerance) continue;
+      best_distance = distance;
+      best_gap = (q - c).dot(from.unit_normal[f]);
+      best = k;
+    }
+    if (best == candidates.size()) continue;
+    TouchingFacets& t = out[candidates[best].first];
+    t.area_mm2 += from.area_mm2[f];
+    t.gap_mm += from.area_mm2[f] * best_gap;
+  }
+  for (auto& [surface, t] : out) t.gap_mm /= t.area_mm2;
+  return out;
+}
+
 }  // namespace
 
-double projected_overlap_area(const PlanarSurface& a, const PlanarSurface& b) {
+double projected_overlap_area(const Surface& a, const Surface& b) {
   const std::vector<Triangle2> ta = project(a, a.centroid_mm, a.axis_u, a.axis_v);
   const std::vector<Triangle2> tb = project(b, a.centroid_mm, a.axis_u, a.axis_v);
   TriangleGrid grid(tb);
@@ -133,16 +220,45 @@ double projected_overlap_area(const PlanarSurface& a, const PlanarSurface& b) {
   return area;
 }
 
-std::vector<SurfaceContact> find_surface_contacts(const std::vector<PlanarSurface>& surfaces,
+std::vector<SurfaceContact> find_surface_contacts(const std::vector<Surface>& surfaces,
                                                   const std::vector<int>& part_of_surface,
                                                   const ContactOptions& options) {
   const double cos_tolerance = std::cos(options.max_angle_deg * M_PI / 180.0);
+  std::vector<Box> boxes;
+  for (const Surface& s : surfaces) boxes.push_back(bounding_box(s));
+  std::vector<std::unique_ptr<Facets>> facets(surfaces.size());
+  auto facets_of = [&](std::size_t i) -> const Facets* {
+    if (!facets[i]) facets[i] = std::make_unique<Facets>(surfaces[i]);
+    return facets[i].get();
+  };
+  std::vector<std::map<std::size_t, TouchingFacets>> touching(surfaces.size());
+  for (std::size_t a = 0; a < surfaces.size(); ++a) {
+    if (!surfaces[a].curved) continue;
+    std::vector<std::pair<std::size_t, const Facets*>> candidates;
+    for (std::size_t b = 0; b < surfaces.size(); ++b) {
+      if (part_of_surface[a] != part_of_surface[b] && box_gap(boxes[a], boxes[b]) <= options.max_gap_mm) candidates.emplace_back(b, facets_of(b));
+    }
+    if (!candidates.empty()) touching[a] = touching_facets(*facets_of(a), candidates, options);
+  }
+  auto touching_area = [&](std::size_t from, std::size_t to) {
+    const auto it = touching[from].find(to);
+    return it == touching[from].end() ? TouchingFacets{} : it->second;
+  };
   std::vector<SurfaceContact> contacts;
   for (std::size_t a = 0; a < surfaces.size(); ++a) {
     for (std::size_t b = a + 1; b < surfaces.size(); ++b) {
       if (part_of_surface[a] == part_of_surface[b]) continue;
-      const PlanarSurface& sa = surfaces[a];
-      const PlanarSurface& sb = surfaces[b];
+      const Surface& sa = surfaces[a];
+      const Surface& sb = surfaces[b];
+      if (sa.curved || sb.curved) {
+        const TouchingFacets from_a = touching_area(a, b), from_b = touching_area(b, a);
+        // Both curved: the smaller side (the coarser tessellation's facets may miss).
+        const bool use_a = sa.curved && (!sb.curved || from_a.area_mm2 <= from_b.area_mm2);
+        const TouchingFacets& t = use_a ? from_a : from_b;
+        if (t.area_mm2 < options.min_area_mm2) continue;
+        contacts.push_back({static_cast<int>(a), static_cast<int>(b), t.gap_mm, t.area_mm2});
+        continue;
+      }
       if (sa.normal.dot(sb.normal) > -cos_tolerance) continue;
       const double gap = sa.normal.dot(sb.centroid_mm) - sa.offset_mm;
       if (std::abs(gap) > options.max_gap_mm) continue;

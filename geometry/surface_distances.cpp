@@ -33,7 +33,7 @@ std::pair<double, double> directed_distance(const SampledSurface& from, const Sa
 
 }  // namespace
 
-std::vector<SurfaceDistance> surface_distances(const std::vector<PlanarSurface>& surfaces,
+std::vector<SurfaceDistance> surface_distances(const std::vector<Surface>& surfaces,
                                                const std::vector<int>& part_of_surface,
                                                const DistanceOptions& options) {
   std::vector<SampledSurface> sampled(surfaces.size());

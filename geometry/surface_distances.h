@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "geometry/planar_surface.h"
+#include "geometry/surface.h"
 
 namespace feasiflow::geometry {
 
@@ -27,7 +27,7 @@ struct DistanceOptions {
 // Output: every pair of surfaces of different parts whose sampled min distance is ≤ radius_mm,
 // computed with PCL k-d trees over the samples of sample_surface() (spacing enlarged to keep within
 // max_samples_per_surface). Sorted by (a, b).
-std::vector<SurfaceDistance> surface_distances(const std::vector<PlanarSurface>& surfaces,
+std::vector<SurfaceDistance> surface_distances(const std::vector<Surface>& surfaces,
                                                const std::vector<int>& part_of_surface,
                                                const DistanceOptions& options = {});
 

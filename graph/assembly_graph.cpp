@@ -28,9 +28,10 @@ AssemblyGraph build_assembly_graph(const geometry::AssemblyGeometry& geometry) {
     graph.parts.push_back(std::move(node));
   }
   for (std::size_t i = 0; i < geometry.surfaces.size(); ++i) {
-    const geometry::PlanarSurface& s = geometry.surfaces[i];
+    const geometry::Surface& s = geometry.surfaces[i];
     SurfaceNode node;
     node.part = geometry.surface_part[i];
+    node.curved = s.curved;
     node.area_mm2 = s.area_mm2;
     node.extents_mm = s.extents_mm;
     node.normal = s.normal;

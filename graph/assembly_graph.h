@@ -24,6 +24,7 @@ struct PartNode {
 
 struct SurfaceNode {
   int part = -1;                    // membership edge: this surface → parts[part]
+  bool curved = false;              // a curved patch (normal and extents those of its mean plane)
   double area_mm2 = 0.0;
   Eigen::Vector2d extents_mm;       // in-plane bounding rectangle, longer side first
   Eigen::Vector3d normal_in_part;   // unit outward normal in the part frame

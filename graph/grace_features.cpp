@@ -141,8 +141,8 @@ FeatureNormalisation normalisation_from_json(const nlohmann::json& doc) {
   return n;
 }
 
-GraceGraph grace_graph_of_assembly(const geometry::Assembly& assembly, geometry::SegmentedMeshCache* cache) {
-  return make_grace_graph(build_assembly_graph(geometry::derive_assembly_geometry(assembly, {}, cache)));
+GraceGraph grace_graph_of_assembly(const geometry::Assembly& assembly, geometry::SegmentedMeshCache& cache) {
+  return make_grace_graph(build_assembly_graph(geometry::derive_assembly_geometry(assembly, cache)));
 }
 
 }  // namespace feasiflow::graph

@@ -28,8 +28,8 @@ std::vector<std::string> grace_part_feature_names();
 std::vector<std::string> grace_edge_feature_names();
 
 GraceGraph make_grace_graph(const AssemblyGraph& graph);
-// The whole way from a design: geometry (meshes through cache when given), graph, GRACE input.
-GraceGraph grace_graph_of_assembly(const geometry::Assembly& assembly, geometry::SegmentedMeshCache* cache);
+// The whole way from a design: geometry (meshes and options through the cache), graph, GRACE input.
+GraceGraph grace_graph_of_assembly(const geometry::Assembly& assembly, geometry::SegmentedMeshCache& cache);
 
 // Columns that are normalised (continuous ones); one-hot and flag columns keep mean 0, std 1.
 struct FeatureNormalisation {

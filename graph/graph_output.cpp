@@ -41,6 +41,7 @@ nlohmann::json graph_to_json(const AssemblyGraph& graph) {
     const SurfaceNode& s = graph.surfaces[i];
     doc["surfaces"].push_back({{"id", surface_name(graph, static_cast<int>(i))},
                                {"part", graph.parts[s.part].id},
+                               {"kind", s.curved ? "curved" : "planar"},
                                {"area_mm2", s.area_mm2},
                                {"extents_mm", vec(s.extents_mm)},
                                {"normal", vec(s.normal)},

@@ -96,7 +96,7 @@ ScoredDesigns score_designs(const analysis::FeasibilityModel& model, const std::
   std::vector<graph::GraceGraph> graphs;
   std::vector<std::string> ids;
   for (const auto& d : designs) {
-    s.geometries.push_back(geometry::derive_assembly_geometry(d.assembly, {}, &cache));
+    s.geometries.push_back(geometry::derive_assembly_geometry(d.assembly, cache));
     graphs.push_back(graph::make_grace_graph(graph::build_assembly_graph(s.geometries.back())));
     ids.push_back(d.id);
   }
@@ -170,7 +170,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
   if (e.counterfactual) {
     const analysis::Counterfactual& c = *e.counterfactual;
     if (!c.moves.empty()) {
-      const geometry::AssemblyGeometry after = geometry::derive_assembly_geometry(c.design, {}, &cache);
+      const geometry::AssemblyGeometry after = geometry::derive_assembly_geometry(c.design, cache);
       RenderOptions before_view;
       before_view.view = RenderOptions::View::top;
       std::map<std::string, Eigen::Vector2d> total;
@@ -284,7 +284,7 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
     }
   }
   std::filesystem::create_directories(folder / "designs");
-  geometry::SegmentedMeshCache cache;
+  geometry::SegmentedMeshCache cache(options.geometry);
   const ScoredDesigns scored = score_designs(model, designs, cache);
   if (!evaluation && scored.both_classes) evaluation = own_evaluation(model, designs, scored);
 

@@ -15,6 +15,7 @@
 #include "analysis/metrics/evaluation.h"
 #include "analysis/model/feasibility_model.h"
 #include "geometry/assembly.h"
+#include "geometry/assembly_geometry.h"
 
 namespace feasiflow::reports {
 
@@ -26,6 +27,7 @@ struct ReportDesign {
 
 struct ReportOptions {
   int tsne_iterations = 1000;
+  geometry::GeometryOptions geometry;  // for the designs' graphs and renders, as the explanations had them
 };
 
 struct ReportSummary {

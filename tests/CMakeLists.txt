@@ -19,7 +19,7 @@ target_link_libraries(feasiflow_test_support PUBLIC feasiflow::geometry GTest::g
 target_compile_definitions(feasiflow_test_support PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                           FEASIFLOW_CLI="$<TARGET_FILE:feasiflow>")
 
-feasiflow_test(test_common SOURCES common/test_common.cpp LIBRARIES feasiflow::common)
+feasiflow_test(test_common SOURCES common/test_common.cpp common/test_stage_log.cpp LIBRARIES feasiflow::common spdlog::spdlog)
 feasiflow_test(test_geometry
   SOURCES
     geometry/test_assembly.cpp
@@ -27,7 +27,7 @@ feasiflow_test(test_geometry
     geometry/test_cad_joints.cpp
     geometry/test_import_scene.cpp
     geometry/test_load_mesh.cpp
-    geometry/test_planar_surfaces.cpp
+    geometry/test_segment_surfaces.cpp
     geometry/test_surface_contacts.cpp
     geometry/test_swept_collision.cpp
   LIBRARIES feasiflow::geometry feasiflow::catalog)

@@ -31,7 +31,7 @@ struct Evaluated {
 Evaluated evaluate(const FeasibilityModel& model, geometry::Assembly design, geometry::SegmentedMeshCache& cache,
                    geometry::InterpenetrationChecker& overlaps, int max_components, int& scored) {
   Evaluated e;
-  e.geometry = geometry::derive_assembly_geometry(design, {}, &cache);
+  e.geometry = geometry::derive_assembly_geometry(design, cache);
   e.design = std::move(design);
   e.components = geometry::contact_components(e.geometry);
   const std::optional<double> log_q = candidate_log_q(model, e.geometry, max_components, overlaps);

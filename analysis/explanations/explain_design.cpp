@@ -1,5 +1,6 @@
 #include "analysis/explanations/explain_design.h"
 
+#include "common/stage_log.h"
 
 namespace feasiflow::analysis {
 
@@ -7,11 +8,14 @@ DesignExplanation explain_design(const FeasibilityModel& model, const geometry::
                                  const ExplainOptions& options) {
   DesignExplanation e;
   e.design = design.name;
-  e.map = gradient_map(model, design, cache);
+  {
+    common::StageLog stage(design.name + ": gradient map");
+    e.map = gradient_map(model, design, cache);
+  }
   nlohmann::json reasons;
   if (options.plan) {
     graph::AssemblyPlanner planner(options.search.robot);
-    const graph::PlanResult plan = planner.plan(geometry::derive_assembly_geometry(design, {}, &cache));
+    const graph::PlanResult plan = planner.plan(geometry::derive_assembly_geometry(design, cache));
     e.verdict_source = VerdictSource::planner;
     e.planner_status = plan.status;
     reasons = graph::plan_to_json(plan)["reasons"];
@@ -24,7 +28,10 @@ DesignExplanation explain_design(const FeasibilityModel& model, const geometry::
   if (!e.reasons.empty()) e.diagnosis = diagnose(e.map, e.reasons);
   const bool search = options.counterfactual == CounterfactualSearch::always ||
                       (options.counterfactual == CounterfactualSearch::if_predicted_infeasible && !e.map.score.feasible);
-  if (search) e.counterfactual = search_counterfactual(model, design, cache, options.search);
+  if (search) {
+    common::StageLog stage(design.name + ": counterfactual search");
+    e.counterfactual = search_counterfactual(model, design, cache, options.search);
+  }
   return e;
 }
 

@@ -36,7 +36,7 @@ std::vector<FeatureDerivative> derivatives(const Eigen::RowVectorXd& gradient, c
 
 GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly& assembly, geometry::SegmentedMeshCache& cache,
                          const GradientMapOptions& options) {
-  const graph::GraceGraph graph = graph::grace_graph_of_assembly(assembly, &cache);
+  const graph::GraceGraph graph = graph::grace_graph_of_assembly(assembly, cache);
   GradientMap map;
   map.delta = model.delta;
   const Eigen::MatrixXd embedding = model.encoder.embed({graph});
@@ -94,8 +94,8 @@ GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly
       for (int axis = 0; axis < 2; ++axis) {
         Eigen::Vector2d step = Eigen::Vector2d::Zero();
         step(axis) = h;
-        const graph::GraceGraph plus = graph::grace_graph_of_assembly(geometry::moved(assembly, p, step), &cache);
-        const graph::GraceGraph minus = graph::grace_graph_of_assembly(geometry::moved(assembly, p, -step), &cache);
+        const graph::GraceGraph plus = graph::grace_graph_of_assembly(geometry::moved(assembly, p, step), cache);
+        const graph::GraceGraph minus = graph::grace_graph_of_assembly(geometry::moved(assembly, p, -step), cache);
         std::map<std::pair<int, int>, Eigen::Index> minus_edge;
         for (Eigen::Index e = 0; e < minus.surface_edges.rows(); ++e) minus_edge[{minus.surface_edges(e, 0), minus.surface_edges(e, 1)}] = e;
         double derivative = 0.0;

@@ -12,6 +12,7 @@
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "common/json_file.h"
+#include "common/stage_log.h"
 #include "geometry/assembly.h"
 
 namespace feasiflow::analysis {
@@ -28,6 +29,8 @@ std::vector<double> as_vector(const Eigen::VectorXd& v) { return {v.data(), v.da
 std::vector<FeasibilityScore> FeasibilityModel::score(const std::vector<graph::GraceGraph>& graphs,
                                                       const std::vector<std::string>& ids) const {
   if (graphs.empty()) return {};
+  common::StageLog stage("scored " + std::to_string(graphs.size()) + " designs: GRACE embedding and flow log q",
+                         common::StageLog::kPerDesignMinimumMs);
   return verdicts(flow.score(encoder.embed(graphs)), ids);
 }
 
@@ -53,6 +56,7 @@ void FeasibilityModel::save(const std::filesystem::path& folder) const {
 }
 
 FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
+  common::StageLog stage("model " + folder.string() + " loaded");
   const std::string file = (folder / "model.json").string();
   const nlohmann::json doc = common::read_versioned_json_file(file, "a feasibility model (from train-flow)", kFormat, kFormatVersion);
   if (!doc.contains("delta") || !doc["delta"].is_number()) throw common::InputError(file, "delta", "missing or not a number");

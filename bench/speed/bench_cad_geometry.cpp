@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
   geometry::write_obj(fine, out / "fine_bar.obj", "filleted bar, 300 x 40 x 40 mm, 3 mm fillets, fine");
   start = Clock::now();
   geometry::SegmentedMeshCache cache;
-  const geometry::SegmentedMesh& segmented = cache.get(out / "fine_bar.obj", 1.0, {});
+  const geometry::SegmentedMesh& segmented = cache.get(out / "fine_bar.obj", 1.0);
   std::printf("1 filleted bar, %ld triangles: %zu surfaces; read and segmented in %.0f ms; peak memory %ld MB\n",
               static_cast<long>(fine.faces.rows()), segmented.surfaces.size(), ms_since(start), peak_rss_mb());
   return 0;

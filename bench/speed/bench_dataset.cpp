@@ -44,16 +44,15 @@ int main(int argc, char** argv) {
   std::filesystem::remove_all(folder);
   samples::write_part_catalog(folder / "parts");
 
-  const geometry::GeometryOptions contacts_only = geometry::contacts_only();
   for (int n_parts : {5, 6, 7}) {
-    geometry::SegmentedMeshCache cache;
+    geometry::SegmentedMeshCache cache(geometry::contacts_only());
     graph::AssemblyPlanner planner(graph::RobotConfig{});
     std::vector<double> plan_ms, total_ms;
     for (int i = 0; i < 200; ++i) {
       geometry::Assembly a = samples::generate_assembly(n_parts, 1000 + static_cast<std::uint64_t>(i), "b", "../parts");
       for (auto& p : a.parts) p.mesh_file = folder / "parts" / samples::catalog_mesh_file_name(p.type);
       const auto start = Clock::now();
-      const auto g = geometry::derive_assembly_geometry(a, contacts_only, &cache);
+      const auto g = geometry::derive_assembly_geometry(a, cache);
       const auto planning = Clock::now();
       planner.plan(g);
       plan_ms.push_back(ms_since(planning));
@@ -77,12 +76,12 @@ int main(int argc, char** argv) {
   std::ifstream manifest(folder / "data/manifest.csv");
   std::string line;
   std::getline(manifest, line);
-  geometry::SegmentedMeshCache cache;
+  geometry::SegmentedMeshCache cache(geometry::contacts_only());
   while (std::getline(manifest, line)) {
     const std::string id = line.substr(0, line.find(','));
     const geometry::Assembly a = geometry::read_assembly(folder / "data" / id);
     if (!a.label) continue;
-    const auto g = geometry::derive_assembly_geometry(a, contacts_only, &cache);
+    const auto g = geometry::derive_assembly_geometry(a, cache);
     const int n = static_cast<int>(a.parts.size());
     auto& s = statistic[n];
     for (const common::PartType& type : common::part_types()) {

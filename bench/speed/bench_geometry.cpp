@@ -85,9 +85,9 @@ int main() {
   });
   geometry::SegmentedMeshCache cache;
   const double warm_ms = median_ms(50, [&] {
-    graph::build_assembly_graph(geometry::derive_assembly_geometry(six, {}, &cache));
+    graph::build_assembly_graph(geometry::derive_assembly_geometry(six, cache));
   });
-  const geometry::AssemblyGeometry derived = geometry::derive_assembly_geometry(six, {}, &cache);
+  const geometry::AssemblyGeometry derived = geometry::derive_assembly_geometry(six, cache);
   const double contacts_ms = median_ms(50, [&] {
     geometry::find_surface_contacts(derived.surfaces, derived.surface_part);
   });

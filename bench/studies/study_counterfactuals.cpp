@@ -58,7 +58,7 @@ struct ScoredMove {
 std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, const geometry::Assembly& design,
                                      const analysis::GradientMap& map, geometry::SegmentedMeshCache& cache, const graph::RobotConfig& robot,
                                      double step_mm) {
-  const int components = geometry::contact_components(geometry::derive_assembly_geometry(design, {}, &cache));
+  const int components = geometry::contact_components(geometry::derive_assembly_geometry(design, cache));
   geometry::InterpenetrationChecker overlaps(robot.touch_tolerance_mm);
   std::vector<ScoredMove> moves;
   for (const auto& p : map.parts) {
@@ -67,7 +67,7 @@ std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, co
         Eigen::Vector2d t = Eigen::Vector2d::Zero();
         t(axis) = sign * step_mm;
         const geometry::Assembly changed = geometry::moved(design, p.part, t);
-        const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(changed, {}, &cache);
+        const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(changed, cache);
         const std::optional<double> log_q = analysis::candidate_log_q(model, g, components, overlaps);
         if (!log_q) continue;
         ScoredMove m;

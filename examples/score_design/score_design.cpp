@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> names;
     for (int i = 2; i < argc; ++i) {
       const geometry::Assembly design = geometry::read_assembly(argv[i]);
-      graphs.push_back(graph::grace_graph_of_assembly(design, &cache));
+      graphs.push_back(graph::grace_graph_of_assembly(design, cache));
       names.push_back(design.name);
     }
     const std::vector<analysis::FeasibilityScore> scores = model.score(graphs, names);

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "common/input_error.h"
+#include "common/stage_log.h"
 #include "geometry/swept_collision.h"
 
 namespace feasiflow::graph {
@@ -551,6 +552,7 @@ BlockingCounts count_blocking(const BlockingTables& t) {
 }  // namespace
 
 PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
+  common::StageLog stage(g.name + ": plan", common::StageLog::kPerDesignMinimumMs);
   const int n = static_cast<int>(g.parts.size());
   const RobotConfig& robot = impl_->robot;
   const std::vector<const Impl::MeshModel*> model = impl_->models_of(g);
@@ -576,6 +578,7 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
   } else {
     find_blocking_reasons(g, tables, rules, robot.state_budget, result);
   }
+  stage.set_result(std::string(to_string(result.status)) + ", " + std::to_string(result.states_visited) + " states searched");
   return result;
 }
 

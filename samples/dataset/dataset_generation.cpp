@@ -67,6 +67,12 @@ json options_json(const DatasetOptions& o) {
             {"across_weight", g.across_weight},
             {"near_neighbour_odds", g.near_neighbour_odds},
             {"neighbour_gaps_mm", g.neighbour_gaps_mm}}}};
+  const geometry::ContactOptions default_contact;
+  if (o.contact.max_gap_mm != default_contact.max_gap_mm || o.contact.max_angle_deg != default_contact.max_angle_deg ||
+      o.contact.max_curved_angle_deg != default_contact.max_curved_angle_deg || o.contact.min_area_mm2 != default_contact.min_area_mm2) {
+    doc["contact"] = {{"max_gap_mm", o.contact.max_gap_mm}, {"max_angle_deg", o.contact.max_angle_deg},
+                      {"max_curved_angle_deg", o.contact.max_curved_angle_deg}, {"min_area_mm2", o.contact.min_area_mm2}};
+  }
   if (o.matched_pairs) doc["pairing"] = {{"moves_mm", o.pair_moves_mm}, {"attempts", o.pair_attempts}};
   return doc;
 }
@@ -81,7 +87,12 @@ Outcome outcome_of(const geometry::Assembly& a) {
 }
 
 struct Worker {
-  explicit Worker(const graph::RobotConfig& robot) : planner(robot), overlaps(robot.touch_tolerance_mm) {}
+  Worker(const graph::RobotConfig& robot, const geometry::ContactOptions& contact)
+      : planner(robot), overlaps(robot.touch_tolerance_mm), meshes([&] {
+          geometry::GeometryOptions o = geometry::contacts_only();
+          o.contact = contact;
+          return o;
+        }()) {}
   graph::AssemblyPlanner planner;
   geometry::InterpenetrationChecker overlaps;
   geometry::SegmentedMeshCache meshes;
@@ -121,7 +132,7 @@ void write_designs(const std::vector<geometry::Assembly>& designs, const std::fi
 
 std::vector<Outcome> make_single(const Job& job, const DatasetOptions& options, const std::filesystem::path& out, Worker& worker) {
   geometry::Assembly assembly = generate_assembly(job.n_parts, job.seed, job.ids[0], "../parts", options.generator);
-  const auto geometry = geometry::derive_assembly_geometry(with_catalog_meshes(assembly, out), geometry::contacts_only(), &worker.meshes);
+  const auto geometry = geometry::derive_assembly_geometry(with_catalog_meshes(assembly, out), worker.meshes);
   if (auto label = label_of(worker.planner.plan(geometry))) assembly.label = std::move(*label);
   write_designs({assembly}, out);
   return {outcome_of(assembly)};
@@ -170,7 +181,7 @@ std::vector<Outcome> make_pair(const Job& job, const DatasetOptions& options, co
     std::vector<Variant> variants[2];  // [feasible], in the shuffled order
     for (const auto& [part, translation] : moves) {
       geometry::Assembly design = part < 0 ? base : geometry::moved(base, part, translation);
-      const auto geometry = geometry::derive_assembly_geometry(with_catalog_meshes(design, out), geometry::contacts_only(), &worker.meshes);
+      const auto geometry = geometry::derive_assembly_geometry(with_catalog_meshes(design, out), worker.meshes);
       if (geometry::contact_components(geometry) != 1 || worker.overlaps.parts_interpenetrate(geometry)) continue;
       const graph::PlanResult plan = worker.planner.plan(geometry);
       std::optional<geometry::AssemblyLabel> label = label_of(plan);
@@ -255,7 +266,7 @@ DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesy
         }
       } else {
         auto& worker = workers.local();
-        if (!worker) worker = std::make_unique<Worker>(options.robot);
+        if (!worker) worker = std::make_unique<Worker>(options.robot, options.contact);
         outcomes[j] = options.matched_pairs ? make_pair(jobs[j], options, out, *worker) : make_single(jobs[j], options, out, *worker);
       }
       const std::size_t now = done += jobs[j].ids.size();

@@ -27,6 +27,7 @@
 #include <functional>
 #include <vector>
 
+#include "geometry/surface_contacts.h"
 #include "graph/planner/robot_config.h"
 #include "samples/generator/assembly_generator.h"
 
@@ -40,6 +41,7 @@ struct DatasetOptions {
   double val_fraction = 0.25;
   double test_fraction = 0.25;
   graph::RobotConfig robot;
+  geometry::ContactOptions contact;      // what the planner counts as touching (dataset.json "contact" when not the default)
   GeneratorOptions generator;
   bool matched_pairs = true;
   std::vector<double> pair_moves_mm = {5, 10, 20};  // the moves a pair's second design may differ by

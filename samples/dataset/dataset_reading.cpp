@@ -58,19 +58,20 @@ LoadedAssembly load_one(const ManifestRow& row, const std::filesystem::path& pat
   LoadedAssembly a;
   a.row = row;
   a.assembly = geometry::read_assembly(path);
-  a.graph = graph::grace_graph_of_assembly(a.assembly, &cache);
+  a.graph = graph::grace_graph_of_assembly(a.assembly, cache);
   return a;
 }
 
 }  // namespace
 
 std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, const std::string& split, bool feasible_only,
-                                            const std::function<void(std::size_t, std::size_t)>& progress) {
+                                            const std::function<void(std::size_t, std::size_t)>& progress,
+                                            const geometry::GeometryOptions& options) {
   std::vector<ManifestRow> rows;
   for (const ManifestRow& r : read_manifest(data)) {
     if ((split.empty() || r.split == split) && (!feasible_only || r.feasible == "true")) rows.push_back(r);
   }
-  geometry::SegmentedMeshCache cache;
+  geometry::SegmentedMeshCache cache(options);
   std::vector<LoadedAssembly> out;
   for (const ManifestRow& r : rows) {
     out.push_back(load_one(r, data / r.id, cache));
@@ -79,8 +80,8 @@ std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, c
   return out;
 }
 
-std::vector<LoadedAssembly> load_assembly_paths(const std::vector<std::string>& paths) {
-  geometry::SegmentedMeshCache cache;
+std::vector<LoadedAssembly> load_assembly_paths(const std::vector<std::string>& paths, const geometry::GeometryOptions& options) {
+  geometry::SegmentedMeshCache cache(options);
   std::vector<LoadedAssembly> out;
   for (const std::string& p : paths) {
     ManifestRow row;

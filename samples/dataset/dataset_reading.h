@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "geometry/assembly.h"
+#include "geometry/assembly_geometry.h"
 #include "graph/grace_features.h"
 #include "graph/planner/robot_config.h"
 
@@ -33,12 +34,13 @@ struct LoadedAssembly {
   graph::GraceGraph graph;
 };
 
-// The assemblies of one split (all splits when split is empty), geometry derived with one shared
-// mesh cache; feasible_only keeps those labelled feasible. progress(done, total) after each.
+// The assemblies of one split (all splits when split is empty), geometry derived with options and
+// one shared mesh cache; feasible_only keeps those labelled feasible. progress(done, total) after each.
 std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, const std::string& split, bool feasible_only,
-                                            const std::function<void(std::size_t, std::size_t)>& progress = {});
+                                            const std::function<void(std::size_t, std::size_t)>& progress = {},
+                                            const geometry::GeometryOptions& options = {});
 
 // GRACE inputs of assembly folders or assembly.json files given on the command line.
-std::vector<LoadedAssembly> load_assembly_paths(const std::vector<std::string>& paths);
+std::vector<LoadedAssembly> load_assembly_paths(const std::vector<std::string>& paths, const geometry::GeometryOptions& options = {});
 
 }  // namespace feasiflow::samples

@@ -62,10 +62,10 @@ Eigen::RowVectorXd design_statistics(const geometry::AssemblyGeometry& g, const 
 Eigen::MatrixXd design_statistics(const std::vector<const geometry::Assembly*>& designs, const graph::RobotConfig& robot,
                                   const std::function<void(std::size_t, std::size_t)>& progress) {
   Eigen::MatrixXd x(static_cast<Eigen::Index>(designs.size()), static_cast<Eigen::Index>(design_statistic_names().size()));
-  geometry::SegmentedMeshCache cache;
+  geometry::SegmentedMeshCache cache(geometry::contacts_only());
   graph::AssemblyPlanner planner(robot);
   for (std::size_t i = 0; i < designs.size(); ++i) {
-    const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(*designs[i], geometry::contacts_only(), &cache);
+    const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(*designs[i], cache);
     x.row(static_cast<Eigen::Index>(i)) = design_statistics(g, planner.blocking_counts(g), robot.touch_tolerance_mm);
     if (progress) progress(i + 1, designs.size());
   }

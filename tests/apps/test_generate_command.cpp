@@ -26,5 +26,19 @@ TEST(CliGenerate, WritesADataSet) {
   EXPECT_EQ(again.exit_code, 2);
 }
 
+// A data set's contact options are part of its description when they are not the defaults.
+TEST(CliGenerate, RecordsContactOptionsThatAreNotTheDefaults) {
+  test::TemporaryFolder folder;
+  const auto r = test::run_cli({"generate", "--parts", "5", "--count", "6", "--seed", "3", "--max-gap-mm", "1.5", "--out",
+                                (folder.path() / "data").string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto meta = nlohmann::json::parse(test::read_text(folder.path() / "data/dataset.json"));
+  EXPECT_EQ(meta.at("contact").at("max_gap_mm").get<double>(), 1.5);
+  const auto plain = test::run_cli({"generate", "--parts", "5", "--count", "6", "--seed", "3", "--out",
+                                    (folder.path() / "plain").string(), "--quiet"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_FALSE(nlohmann::json::parse(test::read_text(folder.path() / "plain/dataset.json")).contains("contact"));
+}
+
 }  // namespace
 }  // namespace feasiflow

@@ -3,6 +3,8 @@
 // touching part pairs found, planned with a reason for every part, scored.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -127,8 +129,9 @@ TEST(ImportSceneCommand, HalfLapTriangleHasItsThreeLaps) {
 }
 
 // A multi-body GLB (trimesh's pins.glb, written with an unpadded JSON chunk): one part per node,
-// the six dowels sharing one mesh.
-TEST(ImportSceneCommand, GlbNodesBecomePartsWithSharedMeshes) {
+// the six dowels sharing one mesh, each dowel touching the plate through the curved wall of its
+// 24-gon hole (about π · 6.35 · 12.7 = 253 mm² each).
+TEST(ImportSceneCommand, GlbNodesBecomePartsWithSharedMeshesAndDowelsInTheirHoles) {
   test::TemporaryFolder tmp;
   const Imported a = import_real(tmp, "dowel_plate/pins.glb", {"--units", "mm"});
   ASSERT_EQ(a.graph.at("parts").size(), 7u);
@@ -136,6 +139,15 @@ TEST(ImportSceneCommand, GlbNodesBecomePartsWithSharedMeshes) {
   std::set<std::string> meshes;
   for (const auto& p : assembly.at("parts")) meshes.insert(p.at("mesh").get<std::string>());
   EXPECT_EQ(meshes.size(), 2u);
+  Pairs expected;
+  for (int n = 9; n <= 14; ++n) expected.insert({"dowel_1_" + std::to_string(n) + "_6_8_7", "sides_1_5_2_4_3"});
+  EXPECT_EQ(touching_pairs(a.graph), expected);
+  std::map<std::string, double> area;
+  std::map<std::string, std::string> part_of;
+  for (const auto& s : a.graph.at("surfaces")) part_of[s.at("id")] = s.at("part");
+  for (const auto& c : a.graph.at("contacts")) area[std::min(part_of[c.at("a")], part_of[c.at("b")])] += c.at("area_mm2").get<double>();
+  for (const auto& [dowel, mm2] : area) EXPECT_NEAR(mm2, M_PI * 6.35 * 12.7, 0.1 * M_PI * 6.35 * 12.7) << dowel;
+  expect_verdict_with_reasons(a.folder, 7);
 }
 
 TEST(ImportSceneCommand, RefusesAnOutputFolderThatIsNotEmpty) {

@@ -42,6 +42,23 @@ TEST(ScoreCommand, ReportsLogQWithItsTermsAndGatesOnDelta) {
   EXPECT_NEAR(one[0]["log_q"].get<double>(), log_q, 1e-6 * std::max(1.0, std::abs(log_q)));
 }
 
+// The geometry options reach the graph that is scored: counting the floating part's 5 mm gap as a
+// contact changes the design's graph, hence its log q; --verbose logs the stages.
+TEST(ScoreCommand, TakesTheGeometryOptionsAndLogsItsStagesOnVerbose) {
+  const auto score = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> args{"score", test::sample_design("floating_part"), "--model", test::shipped_model(), "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_cli(args);
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
+    return nlohmann::json::parse(r.out)[0]["log_q"].get<double>();
+  };
+  EXPECT_NE(score({}), score({"--max-gap-mm", "20"}));
+  EXPECT_EQ(run_cli({"score", test::sample_design("l_joint"), "--model", test::shipped_model(), "--max-gap-mm", "-1"}).exit_code, 2);
+  const auto verbose = run_cli({"--verbose", "score", test::sample_design("frame"), "--model", test::shipped_model()});
+  EXPECT_NE(verbose.err.find("read and segmented"), std::string::npos) << verbose.err;
+  EXPECT_NE(verbose.err.find("model "), std::string::npos) << verbose.err;
+}
+
 TEST(ScoreCommand, BadInputIsOneLineAndExitTwo) {
   expect_one_line_error(run_cli({"score", test::sample_design("l_joint"), "--model", "/nonexistent/model"}), "model.json");
   expect_one_line_error(run_cli({"score", "/nonexistent/design", "--model", test::shipped_model()}), "/nonexistent/design");

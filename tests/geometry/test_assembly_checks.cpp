@@ -7,7 +7,7 @@ namespace feasiflow {
 namespace {
 
 geometry::AssemblyGeometry geometry_of(const geometry::Assembly& a, geometry::SegmentedMeshCache& cache) {
-  return geometry::derive_assembly_geometry(a, {}, &cache);
+  return geometry::derive_assembly_geometry(a, cache);
 }
 
 TEST(AssemblyChecks, ContactComponents) {

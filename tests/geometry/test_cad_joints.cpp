@@ -1,9 +1,11 @@
 // Joints of CAD designs, built here with known contacts: a key in a groove (its floor and both walls),
-// the same with 1 mm clearance (wall contacts only within a larger gap), and a tenon held by the
-// cheeks of an open mortise without touching its floor — connected through interior walls only.
+// the same with 1 mm clearance (wall contacts only within a larger gap), a tenon held by the cheeks
+// of an open mortise without touching its floor — connected through interior walls only —, a tube
+// lying on a plate and a dowel in the bore of a ring (curved contacts), with and without clearance.
 #include <gtest/gtest.h>
 
 #include <array>
+#include <numeric>
 
 #include "geometry/assembly_checks.h"
 #include "geometry/assembly_geometry.h"
@@ -48,12 +50,14 @@ struct Joint {
   std::vector<double> contact_areas;  // of the contacts between the two parts, sorted
 };
 
-Joint joint(const test::TemporaryFolder& folder, const Eigen::Vector3d& key_lo, const Eigen::Vector3d& key_hi, double max_gap_mm = 0.5) {
-  geometry::write_obj(grooved_block(), folder.path() / "block.obj", "grooved block");
-  geometry::write_obj(test::box_mesh(key_lo, key_hi), folder.path() / "key.obj", "key");
+// Two parts, each mesh already placed (identity poses), and the contacts between them.
+Joint two_parts(const test::TemporaryFolder& folder, const geometry::TriangleMesh& a, const geometry::TriangleMesh& b,
+                double max_gap_mm) {
+  geometry::write_obj(a, folder.path() / "a.obj", "a");
+  geometry::write_obj(b, folder.path() / "b.obj", "b");
   test::write_text(folder.path() / "assembly.json",
-                   "{\"name\": \"joint\", \"parts\": [{\"id\": \"block\", \"mesh\": \"block.obj\", \"pose\": " + test::pose_json(0, 0, 0, 0) +
-                       "}, {\"id\": \"key\", \"mesh\": \"key.obj\", \"pose\": " + test::pose_json(0, 0, 0, 0) + "}]}");
+                   "{\"name\": \"joint\", \"parts\": [{\"id\": \"a\", \"mesh\": \"a.obj\", \"pose\": " + test::pose_json(0, 0, 0, 0) +
+                       "}, {\"id\": \"b\", \"mesh\": \"b.obj\", \"pose\": " + test::pose_json(0, 0, 0, 0) + "}]}");
   geometry::GeometryOptions options;
   options.contact.max_gap_mm = max_gap_mm;
   Joint j{geometry::derive_assembly_geometry(geometry::read_assembly(folder.path()), options), {}};
@@ -61,6 +65,12 @@ Joint joint(const test::TemporaryFolder& folder, const Eigen::Vector3d& key_lo, 
   std::sort(j.contact_areas.begin(), j.contact_areas.end());
   return j;
 }
+
+Joint joint(const test::TemporaryFolder& folder, const Eigen::Vector3d& key_lo, const Eigen::Vector3d& key_hi, double max_gap_mm = 0.5) {
+  return two_parts(folder, grooved_block(), test::box_mesh(key_lo, key_hi), max_gap_mm);
+}
+
+double total(const std::vector<double>& areas) { return std::accumulate(areas.begin(), areas.end(), 0.0); }
 
 void expect_areas(const std::vector<double>& areas, const std::vector<double>& expected) {
   ASSERT_EQ(areas.size(), expected.size());
@@ -100,6 +110,54 @@ TEST(CadJoints, AnEmptyGrooveKeepsItsWallsOutOfTheGraph) {
   const Joint j = joint(folder, {0, 0, 40}, {60, 100, 60});  // a plate on top, none in the groove
   EXPECT_EQ(j.geometry.parts[0].surfaces.size(), 7u);          // 6 outer faces (top split by the groove, merged) and the floor
   expect_areas(j.contact_areas, {2 * 20 * 100});
+}
+
+// A tube (radius 10 mm, a 48-gon: facets 1.31 mm wide, so curved) lying along x on a plate, one
+// facet down. The contact is the band of facets within the 0.5 mm gap: the lowest and two on each
+// side (turned by 7.5° and 15°, 0.085 and 0.34 mm above the plate; the next stand 0.76 mm above).
+TEST(CadJoints, ATubeLyingOnAPlateTouchesItAlongItsLowestFacets) {
+  test::TemporaryFolder folder;
+  const double radius = 10.0, half_step = M_PI / 48.0;
+  Eigen::Isometry3d lying = Eigen::Isometry3d::Identity();
+  lying.translate(Eigen::Vector3d(0, 0, 10 + radius * std::cos(half_step)));
+  lying.rotate(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));  // axis z → x, the facet on +x faces down
+  const geometry::TriangleMesh tube = geometry::transformed(test::cylinder_mesh(radius, 100, 48, 8, 180.0 / 48), lying);
+  const Joint j = two_parts(folder, test::box_mesh({-150, -60, 0}, {150, 60, 10}), tube, 0.5);
+  const double facet_area = 2 * radius * std::sin(half_step) * 100;
+  EXPECT_NEAR(total(j.contact_areas), 5 * facet_area, 1e-3);
+  for (const auto& c : j.geometry.contacts) {
+    EXPECT_NE(j.geometry.surfaces[static_cast<std::size_t>(c.surface_a)].curved,
+              j.geometry.surfaces[static_cast<std::size_t>(c.surface_b)].curved);  // the tube's patches on the plate's face
+    EXPECT_GE(c.gap_mm, 0.0);
+    EXPECT_LE(c.gap_mm, 0.34);
+  }
+  EXPECT_EQ(geometry::contact_components(j.geometry), 1);
+}
+
+// A dowel (radius 4.95 mm, a 64-gon, 40 mm long) standing in the bore of a ring (radius 5 mm, a
+// 24-gon, 20 mm high): the bore's walls are interior patches that the dowel touches all round, the
+// 20 mm of its length inside — about 2π · 5 · 20 mm².
+TEST(CadJoints, ADowelInABoreTouchesItAllRound) {
+  test::TemporaryFolder folder;
+  const Joint j = two_parts(folder, test::cylinder_mesh(15, 20, 24, 5), test::cylinder_mesh(4.95, 40, 64), 0.5);
+  ASSERT_FALSE(j.contact_areas.empty());
+  const double bore_area = 24 * 2 * 5 * std::sin(M_PI / 24) * 20;
+  EXPECT_NEAR(total(j.contact_areas), bore_area, 0.05 * bore_area);
+  for (const auto& c : j.geometry.contacts) {
+    EXPECT_TRUE(j.geometry.surfaces[static_cast<std::size_t>(c.surface_a)].curved);
+    EXPECT_TRUE(j.geometry.surfaces[static_cast<std::size_t>(c.surface_b)].curved);
+  }
+  EXPECT_EQ(geometry::contact_components(j.geometry), 1);
+}
+
+// With 1 mm of clearance (a dowel of radius 4) the bore is no contact at the default gap, and is
+// one within 1.5 mm (a clearance fit).
+TEST(CadJoints, ADowelWithClearanceTouchesOnlyWithinALargerGap) {
+  test::TemporaryFolder a, b;
+  EXPECT_TRUE(two_parts(a, test::cylinder_mesh(15, 20, 24, 5), test::cylinder_mesh(4, 40, 64), 0.5).contact_areas.empty());
+  const Joint loose = two_parts(b, test::cylinder_mesh(15, 20, 24, 5), test::cylinder_mesh(4, 40, 64), 1.5);
+  EXPECT_GT(total(loose.contact_areas), 0.5 * 24 * 2 * 5 * std::sin(M_PI / 24) * 20);
+  EXPECT_EQ(geometry::contact_components(loose.geometry), 1);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "geometry/segment_planar_surfaces.h"
+#include "geometry/segment_surfaces.h"
 #include "geometry/surface_contacts.h"
 #include "geometry/surface_distances.h"
 #include "tests/support/test_support.h"
@@ -8,10 +8,13 @@
 namespace feasiflow {
 namespace {
 
-using geometry::PlanarSurface;
+using geometry::Surface;
+
+// The exterior surfaces of a mesh.
+std::vector<Surface> exterior_surfaces(const geometry::TriangleMesh& mesh) { return geometry::segment_surfaces(mesh).exterior; }
 
 struct TwoParts {
-  std::vector<PlanarSurface> surfaces;
+  std::vector<Surface> surfaces;
   std::vector<int> part;
 };
 
@@ -19,11 +22,11 @@ struct TwoParts {
 TwoParts two_cubes(const Eigen::Isometry3d& second) {
   const geometry::TriangleMesh cube = test::box_mesh({0, 0, 0}, {40, 40, 40});
   TwoParts out;
-  for (const PlanarSurface& s : geometry::segment_planar_surfaces(cube)) {
+  for (const Surface& s : exterior_surfaces(cube)) {
     out.surfaces.push_back(s);
     out.part.push_back(0);
   }
-  for (const PlanarSurface& s : geometry::segment_planar_surfaces(cube)) {
+  for (const Surface& s : exterior_surfaces(cube)) {
     out.surfaces.push_back(geometry::transformed(s, second));
     out.part.push_back(1);
   }
@@ -52,8 +55,8 @@ TEST(SurfaceContacts, CubesTwoMillimetresApartDoNotTouchAndAreTwoApart) {
   EXPECT_NEAR(closest, 2.0, 1e-4);
   // The facing pair: every sample of one face is 2 mm from the other face.
   for (const auto& d : distances) {
-    const PlanarSurface& a = parts.surfaces[d.surface_a];
-    const PlanarSurface& b = parts.surfaces[d.surface_b];
+    const Surface& a = parts.surfaces[d.surface_a];
+    const Surface& b = parts.surfaces[d.surface_b];
     if (a.normal.x() > 0.99 && b.normal.x() < -0.99) {
       EXPECT_NEAR(d.mean_mm, 2.0, 1e-4);
     }

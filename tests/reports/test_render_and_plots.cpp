@@ -13,7 +13,7 @@ namespace feasiflow {
 namespace {
 
 geometry::AssemblyGeometry sample_geometry(const std::string& name) {
-  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)), {}, nullptr);
+  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)));
 }
 
 // Fraction of pixels that are not the background white.

@@ -62,6 +62,54 @@ void export_mesh(const geometry::TriangleMesh& mesh, const std::filesystem::path
   }
 }
 
+geometry::TriangleMesh cylinder_mesh(double outer_radius_mm, double height_mm, int n, double inner_radius_mm,
+                                     double first_vertex_deg) {
+  const bool tube = inner_radius_mm > 0.0;
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> faces;
+  auto ring = [&](double radius, double z) {
+    const int first = static_cast<int>(vertices.size());
+    for (int i = 0; i < n; ++i) {
+      const double angle = (first_vertex_deg + 360.0 * i / n) * M_PI / 180.0;
+      vertices.emplace_back(radius * std::cos(angle), radius * std::sin(angle), z);
+    }
+    return first;
+  };
+  const int outer_bottom = ring(outer_radius_mm, 0.0), outer_top = ring(outer_radius_mm, height_mm);
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    faces.emplace_back(outer_bottom + i, outer_bottom + j, outer_top + j);
+    faces.emplace_back(outer_bottom + i, outer_top + j, outer_top + i);
+  }
+  if (tube) {
+    const int inner_bottom = ring(inner_radius_mm, 0.0), inner_top = ring(inner_radius_mm, height_mm);
+    for (int i = 0; i < n; ++i) {
+      const int j = (i + 1) % n;
+      faces.emplace_back(inner_bottom + i, inner_top + j, inner_bottom + j);  // facing the axis
+      faces.emplace_back(inner_bottom + i, inner_top + i, inner_top + j);
+      faces.emplace_back(outer_top + i, outer_top + j, inner_top + j);        // top annulus, up
+      faces.emplace_back(outer_top + i, inner_top + j, inner_top + i);
+      faces.emplace_back(outer_bottom + i, inner_bottom + j, outer_bottom + j);  // bottom, down
+      faces.emplace_back(outer_bottom + i, inner_bottom + i, inner_bottom + j);
+    }
+  } else {
+    const int bottom_centre = static_cast<int>(vertices.size());
+    vertices.emplace_back(0.0, 0.0, 0.0);
+    vertices.emplace_back(0.0, 0.0, height_mm);
+    for (int i = 0; i < n; ++i) {
+      const int j = (i + 1) % n;
+      faces.emplace_back(bottom_centre, outer_bottom + j, outer_bottom + i);
+      faces.emplace_back(bottom_centre + 1, outer_top + i, outer_top + j);
+    }
+  }
+  geometry::TriangleMesh mesh;
+  mesh.vertices_mm.resize(static_cast<Eigen::Index>(vertices.size()), 3);
+  for (std::size_t v = 0; v < vertices.size(); ++v) mesh.vertices_mm.row(static_cast<Eigen::Index>(v)) = vertices[v].transpose();
+  mesh.faces.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f) mesh.faces.row(static_cast<Eigen::Index>(f)) = faces[f].transpose();
+  return mesh;
+}
+
 void write_text(const std::filesystem::path& file, const std::string& text) {
   std::filesystem::create_directories(file.parent_path());
   std::ofstream(file, std::ios::binary) << text;

@@ -25,6 +25,12 @@ class TemporaryFolder {
 
 using geometry::box_mesh;
 
+// A closed, outward-oriented cylinder of outer_radius_mm along z from z = 0 to height_mm, its
+// circle an n-gon whose first vertex lies on +x (first_vertex_deg turns it); with inner_radius_mm
+// > 0 a tube, its bore an n-gon too.
+geometry::TriangleMesh cylinder_mesh(double outer_radius_mm, double height_mm, int n, double inner_radius_mm = 0.0,
+                                     double first_vertex_deg = 0.0);
+
 // Writes mesh with assimp's exporter; format_id is an assimp export id: "obj", "stl" (ASCII),
 // "stlb" (binary), "ply", "plyb", "gltf2", "glb2".
 void export_mesh(const geometry::TriangleMesh& mesh, const std::filesystem::path& file,

@@ -22,7 +22,7 @@ const analysis::FeasibilityModel& model() {
 geometry::Assembly sample(const std::string& name) { return geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)); }
 
 double log_q(const geometry::Assembly& a, geometry::SegmentedMeshCache& cache) {
-  return model().score({graph::grace_graph_of_assembly(a, &cache)}, {a.name})[0].log_q;
+  return model().score({graph::grace_graph_of_assembly(a, cache)}, {a.name})[0].log_q;
 }
 
 TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
@@ -38,10 +38,10 @@ TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
                                                 : analysis::search_counterfactual(model(), design, cache, options);
       EXPECT_LE(c.total_mm, options.max_total_mm + 1e-9);
       EXPECT_LE(c.moves.size(), 3u);
-      const geometry::AssemblyGeometry changed = geometry::derive_assembly_geometry(c.design, {}, &cache);
+      const geometry::AssemblyGeometry changed = geometry::derive_assembly_geometry(c.design, cache);
       EXPECT_FALSE(geometry::parts_interpenetrate(changed, options.robot.touch_tolerance_mm));
       EXPECT_LE(geometry::contact_components(changed),
-                geometry::contact_components(geometry::derive_assembly_geometry(design, {}, &cache)));
+                geometry::contact_components(geometry::derive_assembly_geometry(design, cache)));
       EXPECT_NEAR(c.log_q_after, log_q(c.design, cache), 1e-9);
       // Both ask the planner about the design as given, then within the same budget of runs.
       EXPECT_GE(c.planner_runs, 1);
@@ -129,7 +129,7 @@ TEST(Counterfactual, AVerifiedCounterfactualKeepsOnlyTheMovesThePlannerNeeds) {
   const geometry::Assembly pulled = geometry::moved(sample("l_joint"), 0, {0, -40});
   graph::AssemblyPlanner planner{graph::RobotConfig{}};
   const auto buildable = [&](const geometry::Assembly& design) {
-    return planner.plan(geometry::derive_assembly_geometry(design, {}, &cache)).status == graph::PlanStatus::feasible;
+    return planner.plan(geometry::derive_assembly_geometry(design, cache)).status == graph::PlanStatus::feasible;
   };
   ASSERT_FALSE(buildable(pulled));
   analysis::CounterfactualOptions options;

@@ -22,7 +22,7 @@ const analysis::FeasibilityModel& model() {
 geometry::Assembly sample(const std::string& name) { return geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)); }
 
 double log_q(const geometry::Assembly& a, geometry::SegmentedMeshCache& cache) {
-  return model().score({graph::grace_graph_of_assembly(a, &cache)}, {a.name})[0].log_q;
+  return model().score({graph::grace_graph_of_assembly(a, cache)}, {a.name})[0].log_q;
 }
 
 // ∂log q/∂(edge feature) from autograd against a central difference of log q with that feature
@@ -30,7 +30,7 @@ double log_q(const geometry::Assembly& a, geometry::SegmentedMeshCache& cache) {
 
 TEST(GradientMap, FeatureGradientMatchesFiniteDifferences) {
   geometry::SegmentedMeshCache cache;
-  const graph::GraceGraph g = graph::grace_graph_of_assembly(sample("frame"), &cache);
+  const graph::GraceGraph g = graph::grace_graph_of_assembly(sample("frame"), cache);
   const Eigen::VectorXd weight = model().flow.log_q_gradient(model().encoder.embed({g})).row(0).transpose();
   const graph::GraceFeatureGradient gradient = model().encoder.embedding_gradient(g, weight);
   const auto names = graph::grace_edge_feature_names();
@@ -90,7 +90,7 @@ TEST(GradientMap, AggregatesCoverEveryPartSurfaceAndPartPair) {
   geometry::SegmentedMeshCache cache;
   const geometry::Assembly l_joint = sample("l_joint");
   const analysis::GradientMap map = analysis::gradient_map(model(), l_joint, cache, {false, 0.5});
-  const graph::GraceGraph g = graph::grace_graph_of_assembly(l_joint, &cache);
+  const graph::GraceGraph g = graph::grace_graph_of_assembly(l_joint, cache);
   EXPECT_EQ(map.surfaces.size(), static_cast<std::size_t>(g.surface_features.rows()));
   // Part sensitivities are the sums of their parts: own features, surfaces, half of shared edges.
   double parts = 0, pieces = 0;

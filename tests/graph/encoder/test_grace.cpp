@@ -220,7 +220,7 @@ std::vector<graph::GraceTrainingAssembly> generated(const test::TemporaryFolder&
   for (std::uint64_t seed = first_seed; static_cast<int>(out.size()) < count; ++seed) {
     geometry::Assembly a = samples::generate_assembly(4, seed, "g" + std::to_string(seed), "../parts");
     for (auto& p : a.parts) p.mesh_file = folder.path() / "parts" / samples::catalog_mesh_file_name(p.type);
-    const auto geometry = geometry::derive_assembly_geometry(a, {}, &cache);
+    const auto geometry = geometry::derive_assembly_geometry(a, cache);
     const auto plan = planner.plan(geometry);
     if (plan.status != graph::PlanStatus::feasible) continue;
     out.push_back({a.name, graph::make_grace_graph(graph::build_assembly_graph(geometry)), plan.sequences});

@@ -249,14 +249,13 @@ namespace {
 TEST(AssemblyPlanner, GeneratedDesignsVerify) {
   test::TemporaryFolder folder;
   samples::write_part_catalog(folder.path() / "parts");
-  geometry::SegmentedMeshCache cache;
-  const geometry::GeometryOptions contacts_only = geometry::contacts_only();
+  geometry::SegmentedMeshCache cache(geometry::contacts_only());
   graph::AssemblyPlanner planner(graph::RobotConfig{});
   int feasible = 0, infeasible = 0;
   for (std::uint64_t seed = 0; seed < 30; ++seed) {
     geometry::Assembly a = samples::generate_assembly(5 + static_cast<int>(seed % 2), 7000 + seed, "g", "../parts");
     for (auto& p : a.parts) p.mesh_file = folder.path() / "parts" / samples::catalog_mesh_file_name(p.type);
-    const auto g = geometry::derive_assembly_geometry(a, contacts_only, &cache);
+    const auto g = geometry::derive_assembly_geometry(a, cache);
     const graph::PlanResult r = planner.plan(g);
     if (r.status == graph::PlanStatus::feasible) {
       ++feasible;

@@ -29,7 +29,7 @@ TEST(Generator, SameSeedSameDesign) {
 TEST(Generator, PartsNeverInterpenetrateAndAllTouch) {
   test::TemporaryFolder folder;
   samples::write_part_catalog(folder.path() / "parts");
-  geometry::SegmentedMeshCache cache;
+  geometry::SegmentedMeshCache cache(geometry::contacts_only());
   geometry::SweptCollisionChecker checker(0.2);
   std::map<std::string, int> solid;
   for (const auto& part : samples::part_catalog()) solid[part.type] = checker.add_solid(part.mesh);
@@ -43,9 +43,7 @@ TEST(Generator, PartsNeverInterpenetrateAndAllTouch) {
             << "seed " << seed << ": " << a.parts[i].id << " overlaps " << a.parts[j].id;
       }
     }
-    geometry::GeometryOptions options;
-    options.with_distances = false;
-    const auto g = geometry::derive_assembly_geometry(a, options, &cache);
+    const auto g = geometry::derive_assembly_geometry(a, cache);
     std::vector<std::set<int>> touching(a.parts.size());
     for (const auto& c : g.contacts) {
       touching[g.surface_part[c.surface_a]].insert(g.surface_part[c.surface_b]);

@@ -2,15 +2,17 @@
 
 #include <algorithm>
 
-#include "geometry/segment_planar_surfaces.h"
+#include "geometry/segment_surfaces.h"
 #include "samples/catalog/part_catalog.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
 namespace {
 
-using geometry::PlanarSurface;
-using geometry::segment_planar_surfaces;
+using geometry::Surface;
+
+// The exterior surfaces of a mesh.
+std::vector<Surface> exterior_surfaces(const geometry::TriangleMesh& mesh) { return geometry::segment_surfaces(mesh).exterior; }
 
 // Cross-section of the catalog profile (mm²): 40×40 minus four T-slots (8×4.5 neck + 16×5 undercut)
 // minus the 16-gon bore of radius 3.4.
@@ -19,9 +21,9 @@ const double kBoreArea = 8.0 * 3.4 * 3.4 * std::sin(2.0 * M_PI / 16.0);
 const double kProfileSectionArea = 1600.0 - 4.0 * kSlotArea - kBoreArea;
 
 TEST(PlanarSurfaces, CubeHasSixSquareFaces) {
-  const auto surfaces = segment_planar_surfaces(test::box_mesh({0, 0, 0}, {40, 40, 40}));
+  const auto surfaces = exterior_surfaces(test::box_mesh({0, 0, 0}, {40, 40, 40}));
   ASSERT_EQ(surfaces.size(), 6u);
-  for (const PlanarSurface& s : surfaces) {
+  for (const Surface& s : surfaces) {
     EXPECT_NEAR(s.area_mm2, 1600.0, 1e-9);
     EXPECT_NEAR(s.extents_mm.x(), 40.0, 1e-9);
     EXPECT_NEAR(s.extents_mm.y(), 40.0, 1e-9);
@@ -32,12 +34,12 @@ TEST(PlanarSurfaces, CubeHasSixSquareFaces) {
 }
 
 TEST(PlanarSurfaces, BoxExtentsAreOrderedAndAxesOrthonormal) {
-  const auto surfaces = segment_planar_surfaces(test::box_mesh({0, 0, 0}, {100, 30, 10}));
+  const auto surfaces = exterior_surfaces(test::box_mesh({0, 0, 0}, {100, 30, 10}));
   ASSERT_EQ(surfaces.size(), 6u);
   EXPECT_NEAR(surfaces[0].area_mm2, 3000.0, 1e-9);  // largest first
   EXPECT_NEAR(surfaces[0].extents_mm.x(), 100.0, 1e-9);
   EXPECT_NEAR(surfaces[0].extents_mm.y(), 30.0, 1e-9);
-  for (const PlanarSurface& s : surfaces) {
+  for (const Surface& s : surfaces) {
     EXPECT_NEAR(s.axis_u.dot(s.axis_v), 0.0, 1e-12);
     EXPECT_NEAR(s.axis_u.dot(s.normal), 0.0, 1e-12);
     EXPECT_NEAR(s.axis_v.norm(), 1.0, 1e-12);
@@ -47,7 +49,7 @@ TEST(PlanarSurfaces, BoxExtentsAreOrderedAndAxesOrthonormal) {
 // The catalog profile has 6 surfaces: the 4 slotted long faces (each two strips on one plane,
 // merged) and the 2 end caps. Slot walls, undercuts and bore facets are interior.
 TEST(PlanarSurfaces, ProfileHasFourSlottedLongFacesAndTwoEndCaps) {
-  const auto surfaces = segment_planar_surfaces(samples::make_profile_mesh(200.0));
+  const auto surfaces = exterior_surfaces(samples::make_profile_mesh(200.0));
   ASSERT_EQ(surfaces.size(), 6u);
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(surfaces[i].area_mm2, 200.0 * 32.0, 1e-6) << i;
@@ -66,19 +68,19 @@ TEST(PlanarSurfaces, ProfileHasFourSlottedLongFacesAndTwoEndCaps) {
 // The angle bracket has 8 surfaces: the L-shaped top and bottom, two outer faces, two inner faces,
 // two leg ends.
 TEST(PlanarSurfaces, AngleBracketHasEightFaces) {
-  const auto surfaces = segment_planar_surfaces(samples::make_angle_bracket_mesh());
+  const auto surfaces = exterior_surfaces(samples::make_angle_bracket_mesh());
   ASSERT_EQ(surfaces.size(), 8u);
   std::vector<double> areas;
-  for (const PlanarSurface& s : surfaces) areas.push_back(s.area_mm2);
+  for (const Surface& s : surfaces) areas.push_back(s.area_mm2);
   const std::vector<double> expected{1600, 1600, 1440, 1440, 304, 304, 160, 160};
   for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(areas[i], expected[i], 1e-6) << i;
 }
 
 TEST(PlanarSurfaces, SegmentationIsInvariantToFaceOrder) {
   geometry::TriangleMesh mesh = samples::make_profile_mesh(300.0);
-  const auto before = segment_planar_surfaces(mesh);
+  const auto before = exterior_surfaces(mesh);
   mesh.faces = mesh.faces.colwise().reverse().eval();
-  const auto after = segment_planar_surfaces(mesh);
+  const auto after = exterior_surfaces(mesh);
   ASSERT_EQ(before.size(), after.size());
   for (std::size_t i = 0; i < before.size(); ++i) {
     EXPECT_NEAR(before[i].area_mm2, after[i].area_mm2, 1e-9);
@@ -86,9 +88,43 @@ TEST(PlanarSurfaces, SegmentationIsInvariantToFaceOrder) {
   }
 }
 
+// A 64-gon cylinder: its caps are planar, its wall (facets 0.49 mm wide, narrower than a planar
+// surface may be) a few curved sectors of at most 50°, each with a horizontal mean normal, together
+// the whole wall.
+TEST(CurvedPatches, ACylinderIsTwoCapsAndAFewCurvedSectors) {
+  const double radius = 5.0, height = 40.0;
+  const auto surfaces = exterior_surfaces(test::cylinder_mesh(radius, height, 64));
+  int planar = 0, curved = 0;
+  double wall_area = 0.0;
+  for (const Surface& s : surfaces) {
+    if (!s.curved) {
+      ++planar;
+      EXPECT_NEAR(std::abs(s.normal.z()), 1.0, 1e-9);
+      continue;
+    }
+    ++curved;
+    wall_area += s.area_mm2;
+    EXPECT_NEAR(s.normal.z(), 0.0, 1e-9);
+    EXPECT_LE(s.extents_mm.y(), 2 * radius * std::sin(50.0 * M_PI / 180.0) + 1e-6);
+  }
+  EXPECT_EQ(planar, 2);
+  EXPECT_GE(curved, 4);
+  EXPECT_LE(curved, 8);
+  EXPECT_NEAR(wall_area, 64 * 2 * radius * std::sin(M_PI / 64) * height, 1e-6);
+}
+
+// A bore's facets face the axis, where rays meet the other side: its patches are interior.
+TEST(CurvedPatches, ABoreIsInteriorAndATubesWallExterior) {
+  const geometry::SegmentedSurfaces tube = geometry::segment_surfaces(test::cylinder_mesh(15, 20, 64, 5));
+  double bore_area = 0.0;
+  for (const Surface& s : tube.interior) bore_area += s.curved ? s.area_mm2 : 0.0;
+  EXPECT_NEAR(bore_area, 64 * 2 * 5 * std::sin(M_PI / 64) * 20, 1e-6);
+  for (const Surface& s : tube.exterior) EXPECT_TRUE(!s.curved || std::abs(s.normal.z()) < 1e-9);
+}
+
 TEST(PlanarSurfaces, SamplesLieOnTheSurface) {
-  const auto surfaces = segment_planar_surfaces(test::box_mesh({0, 0, 0}, {40, 20, 10}));
-  for (const PlanarSurface& s : surfaces) {
+  const auto surfaces = exterior_surfaces(test::box_mesh({0, 0, 0}, {40, 20, 10}));
+  for (const Surface& s : surfaces) {
     const Eigen::MatrixX3d samples = geometry::sample_surface(s, 5.0);
     ASSERT_GT(samples.rows(), 4);
     for (Eigen::Index i = 0; i < samples.rows(); ++i) {

@@ -1,4 +1,4 @@
-#include "geometry/planar_surface.h"
+#include "geometry/surface.h"
 
 #include <algorithm>
 #include <cmath>
@@ -45,11 +45,46 @@ Eigen::Vector3d canonical_sign(const Eigen::Vector3d& axis) {
   return axis[largest] < 0 ? Eigen::Vector3d(-axis) : axis;
 }
 
+// Appends the grid nodes of spacing_mm in the surface's rectangle frame that lie on its triangles.
+void add_grid_points(const Surface& surface, double spacing_mm, std::vector<Eigen::Vector3d>& points) {
+  // Grid nodes at integer multiples of spacing from the rectangle's corner, tested per triangle
+  // within its own bounding box; a node on an edge shared by two triangles is kept once.
+  const Eigen::Vector3d corner = surface.rectangle_center_mm - 0.5 * surface.extents_mm.x() * surface.axis_u -
+                                 0.5 * surface.extents_mm.y() * surface.axis_v;
+  auto to_2d = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d d = p - corner;
+    return Eigen::Vector2d(d.dot(surface.axis_u) / spacing_mm, d.dot(surface.axis_v) / spacing_mm);
+  };
+  std::vector<std::pair<long, long>> taken;
+  for (Eigen::Index t = 0; t < surface.triangles_mm.rows() / 3; ++t) {
+    const Eigen::Vector2d a = to_2d(surface.triangles_mm.row(3 * t).transpose());
+    const Eigen::Vector2d b = to_2d(surface.triangles_mm.row(3 * t + 1).transpose());
+    const Eigen::Vector2d c = to_2d(surface.triangles_mm.row(3 * t + 2).transpose());
+    const double twice_area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+    if (std::abs(twice_area) < 1e-12) continue;
+    const Eigen::Vector2d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+    for (long i = static_cast<long>(std::ceil(lo.x())); i <= static_cast<long>(std::floor(hi.x())); ++i) {
+      for (long j = static_cast<long>(std::ceil(lo.y())); j <= static_cast<long>(std::floor(hi.y())); ++j) {
+        const Eigen::Vector2d p(static_cast<double>(i), static_cast<double>(j));
+        auto edge = [&](const Eigen::Vector2d& o, const Eigen::Vector2d& q) {
+          return ((q - o).x() * (p - o).y() - (q - o).y() * (p - o).x()) / twice_area;
+        };
+        if (edge(a, b) >= 0 && edge(b, c) >= 0 && edge(c, a) >= 0) taken.emplace_back(i, j);
+      }
+    }
+  }
+  std::sort(taken.begin(), taken.end());
+  taken.erase(std::unique(taken.begin(), taken.end()), taken.end());
+  for (const auto& [i, j] : taken) {
+    points.push_back(corner + spacing_mm * (static_cast<double>(i) * surface.axis_u +
+                                            static_cast<double>(j) * surface.axis_v));
+  }
+}
+
 }  // namespace
 
-PlanarSurface planar_surface_from_triangles(const Eigen::MatrixX3d& triangles_mm,
-                                            const Eigen::Vector3d& normal) {
-  PlanarSurface s;
+Surface surface_from_triangles(const Eigen::MatrixX3d& triangles_mm, const Eigen::Vector3d& normal) {
+  Surface s;
   s.normal = normal.normalized();
   s.triangles_mm = triangles_mm;
   const Eigen::Index n_triangles = triangles_mm.rows() / 3;
@@ -112,8 +147,8 @@ PlanarSurface planar_surface_from_triangles(const Eigen::MatrixX3d& triangles_mm
   return s;
 }
 
-PlanarSurface transformed(const PlanarSurface& surface, const Eigen::Isometry3d& pose) {
-  PlanarSurface s = surface;
+Surface transformed(const Surface& surface, const Eigen::Isometry3d& pose) {
+  Surface s = surface;
   const Eigen::Matrix3d r = pose.linear();
   s.normal = r * surface.normal;
   s.centroid_mm = pose * surface.centroid_mm;
@@ -125,7 +160,7 @@ PlanarSurface transformed(const PlanarSurface& surface, const Eigen::Isometry3d&
   return s;
 }
 
-Eigen::MatrixX3d sample_surface(const PlanarSurface& surface, double spacing_mm) {
+Eigen::MatrixX3d sample_surface(const Surface& surface, double spacing_mm) {
   std::vector<Eigen::Vector3d> points;
   for (Eigen::Index r = 0; r < surface.triangles_mm.rows(); ++r) {
     points.push_back(surface.triangles_mm.row(r).transpose());
@@ -134,38 +169,20 @@ Eigen::MatrixX3d sample_surface(const PlanarSurface& surface, double spacing_mm)
     return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
   });
   points.erase(std::unique(points.begin(), points.end()), points.end());
-
-  // Grid nodes at integer multiples of spacing from the rectangle's corner, tested per triangle
-  // within its own bounding box; a node on an edge shared by two triangles is kept once.
-  const Eigen::Vector3d corner = surface.rectangle_center_mm - 0.5 * surface.extents_mm.x() * surface.axis_u -
-                                 0.5 * surface.extents_mm.y() * surface.axis_v;
-  auto to_2d = [&](const Eigen::Vector3d& p) {
-    const Eigen::Vector3d d = p - corner;
-    return Eigen::Vector2d(d.dot(surface.axis_u) / spacing_mm, d.dot(surface.axis_v) / spacing_mm);
-  };
-  std::vector<std::pair<long, long>> taken;
-  for (Eigen::Index t = 0; t < surface.triangles_mm.rows() / 3; ++t) {
-    const Eigen::Vector2d a = to_2d(surface.triangles_mm.row(3 * t).transpose());
-    const Eigen::Vector2d b = to_2d(surface.triangles_mm.row(3 * t + 1).transpose());
-    const Eigen::Vector2d c = to_2d(surface.triangles_mm.row(3 * t + 2).transpose());
-    const double twice_area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
-    if (std::abs(twice_area) < 1e-12) continue;
-    const Eigen::Vector2d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
-    for (long i = static_cast<long>(std::ceil(lo.x())); i <= static_cast<long>(std::floor(hi.x())); ++i) {
-      for (long j = static_cast<long>(std::ceil(lo.y())); j <= static_cast<long>(std::floor(hi.y())); ++j) {
-        const Eigen::Vector2d p(static_cast<double>(i), static_cast<double>(j));
-        auto edge = [&](const Eigen::Vector2d& o, const Eigen::Vector2d& q) {
-          return ((q - o).x() * (p - o).y() - (q - o).y() * (p - o).x()) / twice_area;
-        };
-        if (edge(a, b) >= 0 && edge(b, c) >= 0 && edge(c, a) >= 0) taken.emplace_back(i, j);
-      }
+  if (surface.curved) {
+    for (Eigen::Index t = 0; t < surface.triangles_mm.rows() / 3; ++t) {
+      points.push_back(surface.triangles_mm.middleRows(3 * t, 3).colwise().mean().transpose());
     }
-  }
-  std::sort(taken.begin(), taken.end());
-  taken.erase(std::unique(taken.begin(), taken.end()), taken.end());
-  for (const auto& [i, j] : taken) {
-    points.push_back(corner + spacing_mm * (static_cast<double>(i) * surface.axis_u +
-                                            static_cast<double>(j) * surface.axis_v));
+    // A finely tessellated patch keeps about four points per spacing² of its area (at least 8).
+    const double wanted = std::max(8.0, 4.0 * surface.area_mm2 / (spacing_mm * spacing_mm));
+    const auto stride = static_cast<std::size_t>(std::ceil(static_cast<double>(points.size()) / wanted));
+    if (stride > 1) {
+      std::size_t kept = 0;
+      for (std::size_t k = 0; k < points.size(); k += stride) points[kept++] = points[k];
+      points.resize(kept);
+    }
+  } else {
+    add_grid_points(surface, spacing_mm, points);
   }
   Eigen::MatrixX3d out(points.size(), 3);
   for (std::size_t k = 0; k < points.size(); ++k) out.row(k) = points[k].transpose();
