@@ -1,20 +1,33 @@
-add_executable(feasiflow
-  feasiflow.cpp
+# The CLI holds the commands that need no LibTorch; the others are a module it loads when one of
+# them runs (apps/commands.h), so that graph, plan and import start in a tenth of a second.
+add_library(feasiflow_model_commands MODULE
+  model_commands.cpp
   command_explain.cpp
   command_flow.cpp
   command_generate.cpp
   command_grace.cpp
+  command_report.cpp
+  geometry_options.cpp)
+target_link_libraries(feasiflow_model_commands PRIVATE feasiflow::reports feasiflow::catalog CLI11::CLI11 spdlog::spdlog)
+install(TARGETS feasiflow_model_commands LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+add_executable(feasiflow
+  feasiflow.cpp
   command_graph.cpp
   command_import_grace.cpp
   command_import_scene.cpp
   command_parts.cpp
   command_plan.cpp
-  command_report.cpp
   geometry_options.cpp)
 add_executable(feasiflow::feasiflow ALIAS feasiflow)
-target_link_libraries(feasiflow PRIVATE feasiflow::reports feasiflow::catalog CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(feasiflow PRIVATE feasiflow::planner feasiflow::dataset feasiflow::catalog CLI11::CLI11 spdlog::spdlog
+                                        ${CMAKE_DL_LIBS})
+# Where the module lies beside bin/ once installed (the build tree keeps it in lib/).
+target_compile_definitions(feasiflow PRIVATE FEASIFLOW_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
+add_dependencies(feasiflow feasiflow_model_commands)
 install(TARGETS feasiflow EXPORT feasiflowTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The commands are glue (options, messages, file names) over the libraries, which do the work at
 # full optimisation: -O1 halves their compile time (CLI11 is header-only and heavy), with no
 # difference a user can time.
 target_compile_options(feasiflow PRIVATE $<$<CONFIG:Release>:-O1>)
+target_compile_options(feasiflow_model_commands PRIVATE $<$<CONFIG:Release>:-O1>)

@@ -1,17 +1,51 @@
 // feasiflow: the command-line tool. Exit codes: 0 success, 2 bad input (one line naming the file
 // and field), 1 internal failure; commands that judge feasibility add their own (3: infeasible).
+#include <dlfcn.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
+#include <stdexcept>
 #include <vector>
 
 #include "apps/commands.h"
 #include "common/input_error.h"
-#include "graph/encoder/grace_model.h"
+
+namespace {
+
+using feasiflow::apps::Command;
+
+// Whether the command line needs the model-commands module: it names one of its commands, or no
+// command of the CLI's own (the full help, a typo that CLI11 should answer with every command).
+bool needs_model_commands(int argc, char** argv) {
+  static const std::vector<std::string> own{"parts", "graph", "import-grace", "import-scene", "plan"};
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (!arg.empty() && arg[0] == '-') continue;
+    return std::find(own.begin(), own.end(), arg) == own.end();
+  }
+  return true;
+}
+
+// Loads the module from the library folder beside the CLI's (bin/../<libdir> installed, bin/../lib
+// in the build tree) and registers its commands. RTLD_GLOBAL: LibTorch's OpenBLAS is then found
+// by name when the module sets its threads.
+void add_model_commands(CLI::App& app, std::vector<Command>& commands) {
+  const std::filesystem::path prefix = std::filesystem::canonical("/proc/self/exe").parent_path().parent_path();
+  std::filesystem::path module = prefix / FEASIFLOW_INSTALL_LIBDIR / feasiflow::apps::kModelCommandsModule;
+  if (!std::filesystem::exists(module)) module = prefix / "lib" / feasiflow::apps::kModelCommandsModule;
+  void* handle = dlopen(module.c_str(), RTLD_NOW | RTLD_GLOBAL);
+  if (handle == nullptr) throw std::runtime_error(std::string("cannot load the model commands: ") + dlerror());
+  auto* add = reinterpret_cast<feasiflow::apps::AddModelCommands*>(dlsym(handle, feasiflow::apps::kAddModelCommandsSymbol));
+  if (add == nullptr) throw std::runtime_error(module.string() + " has no " + feasiflow::apps::kAddModelCommandsSymbol);
+  add(app, commands);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  feasiflow::graph::configure_process_for_torch();
   CLI::App app{
       "feasiflow: from an assembly design (meshes + poses) derive its surfaces, contacts and graph, plan it, "
       "and score its feasibility with a normalizing flow trained on feasible designs only.\nRun 'feasiflow <command> --help' for a command's "
@@ -19,18 +53,18 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();
   bool verbose = false, quiet = false;
-  app.add_flag("-v,--verbose", verbose, "log details (debug level) to stderr");
+  app.add_flag("-v,--verbose", verbose, "log each stage of work with what it found and its time (debug level) to stderr");
   app.add_flag("-q,--quiet", quiet, "log only errors; no progress display");
 
   using namespace feasiflow::apps;
-  const std::vector<Command> commands{add_parts_command(app), add_graph_command(app),
-                                      add_import_grace_command(app), add_import_scene_command(app), add_plan_command(app),
-                                      add_generate_command(app),      add_dataset_command(app),      add_train_grace_command(app),
-                                      add_sequence_command(app),      add_embed_command(app),
-                                      add_train_flow_command(app),    add_score_command(app),
-                                      add_evaluate_command(app),      add_experiment_command(app),
-                                      add_explain_command(app),       add_analyse_command(app),
-                                      add_report_command(app)};
+  std::vector<Command> commands{add_parts_command(app), add_graph_command(app), add_import_grace_command(app), add_import_scene_command(app),
+                                add_plan_command(app)};
+  try {
+    if (needs_model_commands(argc, argv)) add_model_commands(app, commands);
+  } catch (const std::exception& e) {
+    std::cerr << "feasiflow: internal error: " << e.what() << "\n";
+    return 1;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
