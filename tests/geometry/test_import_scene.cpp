@@ -71,6 +71,49 @@ TEST(ImportScene, GltfNodesBecomePartsPosedByTheirWorldTransforms) {
   EXPECT_TRUE(g.warnings.empty());
 }
 
+// The same scene through the other formats CAD tools export (COLLADA, ASCII FBX and GLB converted
+// with assimp's exporters; its binary FBX and 3MF exporters write files that lose the scene, so
+// 3MF has a hand-written file below): three parts, the two stacked cubes touching over 1600 mm², the
+// scaled one 80 mm long.
+class SceneFormat : public testing::TestWithParam<std::pair<std::string, std::string>> {};
+
+// The stacked cubes touch over 1600 mm² and one part is the 80 mm one.
+void expect_the_cube_scene(const geometry::ImportedScene& scene, const std::filesystem::path& out) {
+  ASSERT_EQ(scene.assembly.parts.size(), 3u);
+  geometry::write_imported_scene(scene, out);
+  const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(geometry::read_assembly(out));
+  double stacked = 0.0;
+  int long_parts = 0;
+  for (const auto& c : g.contacts) stacked += c.area_mm2;
+  for (const auto& p : g.parts) long_parts += std::abs(p.extents_mm.x() - 80.0) < 1e-3 ? 1 : 0;
+  EXPECT_NEAR(stacked, 1600.0, 1e-2);
+  EXPECT_EQ(long_parts, 1);
+}
+
+TEST_P(SceneFormat, NodesBecomePartsWithTheirContacts) {
+  const auto& [format_id, extension] = GetParam();
+  test::TemporaryFolder folder;
+  write_gltf_scene(folder.path());
+  const std::filesystem::path file = folder.path() / ("scene." + extension);
+  test::convert_scene(folder.path() / "scene.gltf", file, format_id);
+  geometry::SceneImportOptions options;
+  options.scale_to_mm = 1000.0;
+  expect_the_cube_scene(geometry::import_scene(file, "cubes", options), folder.path() / "out");
+}
+
+// 3MF (millimetres by its unit attribute), written by hand: build items placed by their transforms.
+TEST(ImportScene, ThreeMfBuildItemsBecomePartsPosedByTheirTransforms) {
+  test::TemporaryFolder folder;
+  const geometry::ImportedScene scene = geometry::import_scene(test::source_path("tests/geometry/scene_fixture/cubes.3mf"), "cubes", {});
+  EXPECT_TRUE(scene.assembly.parts[1].pose.translation().isApprox(Eigen::Vector3d(0, 0, 160), 1e-9));
+  expect_the_cube_scene(scene, folder.path() / "out");
+}
+
+INSTANTIATE_TEST_SUITE_P(CadExports, SceneFormat,
+                         testing::Values(std::make_pair("collada", "dae"), std::make_pair("fbxa", "fbx"),
+                                         std::make_pair("glb2", "glb")),
+                         [](const auto& info) { return info.param.first; });
+
 TEST(ImportScene, ObjObjectsBecomePartsAndAYUpFileIsTurned) {
   test::TemporaryFolder folder;
   // Two 30 × 60 × 20 mm blocks side by side along x, 60 mm tall along the file's y (up).

@@ -122,6 +122,58 @@ TEST(CurvedPatches, ABoreIsInteriorAndATubesWallExterior) {
   for (const Surface& s : tube.exterior) EXPECT_TRUE(!s.curved || std::abs(s.normal.z()) < 1e-9);
 }
 
+// A 100 × 40 × 20 mm block whose top is a 21 × 9 grid of vertices lifted by up to ±0.02 mm (the
+// noise of a CAD tessellation written in single precision or re-meshed), every other face a grid
+// too: still six planar faces, the noisy top one surface of 4000 mm².
+geometry::TriangleMesh noisy_block() {
+  const int nx = 21, ny = 9;
+  const double length = 100, width = 40, height = 20;
+  std::vector<Eigen::Vector3d> vertices;
+  auto index = [&](int layer, int i, int j) { return layer * nx * ny + j * nx + i; };
+  for (int layer = 0; layer < 2; ++layer) {
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        const bool inner = layer == 1 && i > 0 && j > 0 && i < nx - 1 && j < ny - 1;
+        const double noise = inner ? 0.02 * std::sin(12.9898 * i + 78.233 * j) : 0.0;
+        vertices.emplace_back(length * i / (nx - 1), width * j / (ny - 1), layer * height + noise);
+      }
+    }
+  }
+  std::vector<Eigen::Vector3i> faces;
+  for (int j = 0; j + 1 < ny; ++j) {
+    for (int i = 0; i + 1 < nx; ++i) {
+      faces.emplace_back(index(1, i, j), index(1, i + 1, j), index(1, i + 1, j + 1));  // top, up
+      faces.emplace_back(index(1, i, j), index(1, i + 1, j + 1), index(1, i, j + 1));
+      faces.emplace_back(index(0, i, j), index(0, i + 1, j + 1), index(0, i + 1, j));  // bottom, down
+      faces.emplace_back(index(0, i, j), index(0, i, j + 1), index(0, i + 1, j + 1));
+    }
+  }
+  // The walls: around the border counter-clockwise seen from above, each edge a quad down to the bottom.
+  std::vector<std::pair<int, int>> border;
+  for (int i = 0; i + 1 < nx; ++i) border.emplace_back(i, 0);
+  for (int j = 0; j + 1 < ny; ++j) border.emplace_back(nx - 1, j);
+  for (int i = nx - 1; i > 0; --i) border.emplace_back(i, ny - 1);
+  for (int j = ny - 1; j > 0; --j) border.emplace_back(0, j);
+  for (std::size_t k = 0; k < border.size(); ++k) {
+    const auto [i0, j0] = border[k];
+    const auto [i1, j1] = border[(k + 1) % border.size()];
+    faces.emplace_back(index(0, i0, j0), index(0, i1, j1), index(1, i1, j1));
+    faces.emplace_back(index(0, i0, j0), index(1, i1, j1), index(1, i0, j0));
+  }
+  return test::mesh_of(vertices, faces);
+}
+
+TEST(PlanarSurfaces, ANoisyTessellationMergesIntoItsFaces) {
+  const geometry::TriangleMesh mesh = noisy_block();
+  ASSERT_EQ(geometry::boundary_edge_count(mesh), 0);
+  const auto surfaces = exterior_surfaces(mesh);
+  ASSERT_EQ(surfaces.size(), 6u);
+  for (const Surface& s : surfaces) EXPECT_FALSE(s.curved);
+  EXPECT_NEAR(surfaces[0].area_mm2, 4000.0, 0.5);  // top and bottom, the largest
+  EXPECT_NEAR(surfaces[1].area_mm2, 4000.0, 0.5);
+  EXPECT_NEAR(std::abs(surfaces[0].normal.z()), 1.0, 1e-5);
+}
+
 TEST(PlanarSurfaces, SamplesLieOnTheSurface) {
   const auto surfaces = exterior_surfaces(test::box_mesh({0, 0, 0}, {40, 20, 10}));
   for (const Surface& s : surfaces) {

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -62,6 +63,25 @@ void export_mesh(const geometry::TriangleMesh& mesh, const std::filesystem::path
   }
 }
 
+void convert_scene(const std::filesystem::path& from, const std::filesystem::path& to, const std::string& format_id) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(from.string(), 0);
+  if (scene == nullptr) throw std::runtime_error("assimp cannot read " + from.string() + ": " + importer.GetErrorString());
+  Assimp::Exporter exporter;
+  if (exporter.Export(scene, format_id, to.string()) != AI_SUCCESS) {
+    throw std::runtime_error("assimp export " + format_id + " failed: " + exporter.GetErrorString());
+  }
+}
+
+geometry::TriangleMesh mesh_of(const std::vector<Eigen::Vector3d>& vertices, const std::vector<Eigen::Vector3i>& faces) {
+  geometry::TriangleMesh mesh;
+  mesh.vertices_mm.resize(static_cast<Eigen::Index>(vertices.size()), 3);
+  for (std::size_t v = 0; v < vertices.size(); ++v) mesh.vertices_mm.row(static_cast<Eigen::Index>(v)) = vertices[v].transpose();
+  mesh.faces.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f) mesh.faces.row(static_cast<Eigen::Index>(f)) = faces[f].transpose();
+  return mesh;
+}
+
 geometry::TriangleMesh cylinder_mesh(double outer_radius_mm, double height_mm, int n, double inner_radius_mm,
                                      double first_vertex_deg) {
   const bool tube = inner_radius_mm > 0.0;
@@ -102,12 +122,7 @@ geometry::TriangleMesh cylinder_mesh(double outer_radius_mm, double height_mm, i
       faces.emplace_back(bottom_centre + 1, outer_top + i, outer_top + j);
     }
   }
-  geometry::TriangleMesh mesh;
-  mesh.vertices_mm.resize(static_cast<Eigen::Index>(vertices.size()), 3);
-  for (std::size_t v = 0; v < vertices.size(); ++v) mesh.vertices_mm.row(static_cast<Eigen::Index>(v)) = vertices[v].transpose();
-  mesh.faces.resize(static_cast<Eigen::Index>(faces.size()), 3);
-  for (std::size_t f = 0; f < faces.size(); ++f) mesh.faces.row(static_cast<Eigen::Index>(f)) = faces[f].transpose();
-  return mesh;
+  return mesh_of(vertices, faces);
 }
 
 void write_text(const std::filesystem::path& file, const std::string& text) {

@@ -25,6 +25,9 @@ class TemporaryFolder {
 
 using geometry::box_mesh;
 
+// The mesh of vertex positions (mm) and triangles (vertex indices).
+geometry::TriangleMesh mesh_of(const std::vector<Eigen::Vector3d>& vertices, const std::vector<Eigen::Vector3i>& faces);
+
 // A closed, outward-oriented cylinder of outer_radius_mm along z from z = 0 to height_mm, its
 // circle an n-gon whose first vertex lies on +x (first_vertex_deg turns it); with inner_radius_mm
 // > 0 a tube, its bore an n-gon too.
@@ -35,6 +38,10 @@ geometry::TriangleMesh cylinder_mesh(double outer_radius_mm, double height_mm, i
 // "stlb" (binary), "ply", "plyb", "gltf2", "glb2".
 void export_mesh(const geometry::TriangleMesh& mesh, const std::filesystem::path& file,
                  const std::string& format_id);
+
+// Reads a scene file with assimp and writes it in another format (an assimp export id: "collada",
+// "3mf", "fbx", "glb2"…), nodes, transforms and meshes as they are.
+void convert_scene(const std::filesystem::path& from, const std::filesystem::path& to, const std::string& format_id);
 
 void write_text(const std::filesystem::path& file, const std::string& text);
 std::string read_text(const std::filesystem::path& file);
