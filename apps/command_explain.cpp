@@ -37,7 +37,7 @@ geometry::Assembly relocated(geometry::Assembly design, const std::filesystem::p
 void print_explanation(const analysis::DesignExplanation& e) {
   const analysis::GradientMap& map = e.map;
   std::cout << fmt::format("{}: log q {:.2f} (base {:.2f}, log-det {:.2f}) {} δ {:.2f}: {}\n", e.design, map.score.log_q, map.score.base,
-                           map.score.log_det, map.score.feasible ? "≥" : "<", map.delta, map.score.feasible ? "feasible" : "INFEASIBLE");
+                           map.score.log_det, map.score.feasible ? "≥" : "<", map.delta, analysis::verdict_text(map.score));
   std::cout << "parts by blame (sensitivity: |Δlog q| per σ of each feature; ∂log q/∂x, ∂y per mm):\n";
   for (int p : analysis::parts_by_sensitivity(map)) {
     const auto& a = map.parts[static_cast<std::size_t>(p)];

@@ -89,6 +89,8 @@ Command add_train_flow_command(CLI::App& app) {
                 std::move(encoder), train_embeddings, val_embeddings, val_labels, o->config, o->layers, o->training,
                 [](const analysis::LayerCandidate& c) { spdlog::info("{}", analysis::to_string(c)); });
             model.report["provenance"] = {{"data", o->data}, {"encoder", o->encoder}};
+            model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
+                                                      model.flow.score(val_embeddings).log_q);
             model.save(o->out);
             spdlog::info("kept {} layers (val AUROC {:.4f}); δ = {:.3f} (Youden: val TPR {:.3f}, FPR {:.3f}); wrote {}",
                          model.flow.config().blocks, model.report["val_auroc"].get<double>(), model.delta,
@@ -106,7 +108,8 @@ Command add_score_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("score", "Score assembly designs: log q of their embedding (with its base and log-det terms) "
-                                              "against δ. Exit code 0 if all are predicted feasible, 3 if any is not.");
+                                              "against δ, or outside the model's domain. Exit code 0 if all are predicted feasible, 3 if any inside the "
+                                              "domain is not, else 5 if any is outside it.");
   sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files")->required();
   sub->add_option("--model", o->model, "feasibility model folder (from train-flow or experiment)")->required();
   sub->add_flag("--json", o->json, "print JSON: per assembly log q, its terms, δ and the verdict");
@@ -116,20 +119,49 @@ Command add_score_command(CLI::App& app) {
             const auto loaded = samples::load_assembly_paths(o->assemblies, o->geometry);
             const auto scores = model.score(analysis::graphs_of(loaded), ids_of(loaded));
             nlohmann::json out = nlohmann::json::array();
-            bool all_feasible = true;
+            bool any_infeasible = false, any_outside = false;
             for (std::size_t i = 0; i < loaded.size(); ++i) {
               const auto& s = scores[i];
-              all_feasible = all_feasible && s.feasible;
+              any_outside = any_outside || !s.out_of_domain.empty();
+              any_infeasible = any_infeasible || (s.out_of_domain.empty() && !s.feasible);
               out.push_back({{"assembly", loaded[i].row.id}, {"log_q", s.log_q}, {"base", s.base}, {"log_det", s.log_det},
-                             {"delta", model.delta}, {"feasible", s.feasible}});
+                             {"delta", model.delta}, {"feasible", s.feasible}, {"status", analysis::status(s)},
+                             {"out_of_domain", s.out_of_domain}});
               if (!o->json) {
                 std::cout << fmt::format("{}: log q {:.2f} (base {:.2f}, log-det {:.2f}) {} δ {:.2f}: {}\n", loaded[i].row.id, s.log_q,
-                                         s.base, s.log_det, s.feasible ? "≥" : "<", model.delta,
-                                         s.feasible ? "feasible" : "INFEASIBLE");
+                                         s.base, s.log_det, s.feasible ? "≥" : "<", model.delta, analysis::verdict_text(s));
               }
             }
             if (o->json) std::cout << out.dump(2) << "\n";
-            return all_feasible ? 0 : 3;
+            if (!model.domain) spdlog::warn("{}: the model records no domain (made before domains): designs unlike its training ones are not flagged", o->model);
+            return any_infeasible ? 3 : any_outside ? 5 : 0;
+          }};
+}
+
+Command add_fit_domain_command(CLI::App& app) {
+  struct Options {
+    std::string model, data;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("fit-domain", "Record in a feasibility model what it was trained on (part types, part counts and sizes, "
+                                                   "the validation designs' log q and embedding distances) from its data set, for a model "
+                                                   "made before models recorded it; rewrites model.json only.");
+  sub->add_option("--model", o->model, "feasibility model folder")->required();
+  sub->add_option("--data", o->data, "the data set it was trained on (its train and val splits)")->required()->check(CLI::ExistingDirectory);
+  return {sub, [o] {
+            analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+            const auto train = load_split(o->data, "train", true), val = load_split(o->data, "val", false);
+            if (train.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
+            if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
+            const Eigen::MatrixXd train_embeddings = model.embed(analysis::graphs_of(train)), val_embeddings = model.embed(analysis::graphs_of(val));
+            model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
+                                                      model.flow.score(val_embeddings).log_q);
+            model.save_description(o->model);
+            const analysis::ModelDomain& d = *model.domain;
+            spdlog::info("{}: trained on {} parts of {}, {:.0f}–{:.0f} mm long; validation log q from {:.1f} (median {:.1f})", o->model,
+                         d.min_parts == d.max_parts ? std::to_string(d.min_parts) : fmt::format("{}–{}", d.min_parts, d.max_parts),
+                         fmt::join(d.part_types, ", "), d.min_part_length_mm, d.max_part_length_mm, d.val_log_q_min, d.val_log_q_median);
+            return 0;
           }};
 }
 

@@ -32,7 +32,7 @@ Command add_report_command(CLI::App& app) {
   sub->add_option("--split", o->split, "the data set split to report")->capture_default_str();
   sub->add_option("--model", o->model, "feasibility model folder")->required();
   sub->add_option("--out", o->out, "report folder")->required();
-  sub->add_flag("--fail-on-infeasible", o->fail_on_infeasible, "exit with code 3 when any design is predicted infeasible (for CI)");
+  sub->add_flag("--fail-on-infeasible", o->fail_on_infeasible, "exit with code 3 when any design is predicted infeasible, else 5 when any is outside the model's domain (for CI)");
   sub->add_flag("--no-counterfactuals", o->no_counterfactuals, "skip the counterfactual search for infeasible designs");
   sub->add_option("--robot", o->robot, "robot config JSON for the planner (counterfactuals)");
   add_geometry_options(sub, o->report.geometry, true);
@@ -84,8 +84,10 @@ Command add_report_command(CLI::App& app) {
             progress.reset();
             std::cout << fmt::format("{} designs: {} predicted feasible, {} predicted infeasible; {:.2f} s per design\n", s.designs,
                                      s.predicted_feasible, s.predicted_infeasible, s.seconds_per_design);
+            if (s.outside_domain > 0) std::cout << fmt::format("{} designs outside the model's domain: no verdict\n", s.outside_domain);
             std::cout << "report: " << (std::filesystem::path(o->out) / "index.html").string() << "\n";
-            return o->fail_on_infeasible && s.predicted_infeasible > 0 ? 3 : 0;
+            if (!o->fail_on_infeasible) return 0;
+            return s.predicted_infeasible > 0 ? 3 : s.outside_domain > 0 ? 5 : 0;
           }};
 }
 

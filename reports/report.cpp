@@ -65,7 +65,7 @@ constexpr const char* kStyle = R"(body{font-family:"DejaVu Sans",sans-serif;marg
 h1{font-size:24px}h2{font-size:20px;border-bottom:1px solid #ccc;padding-bottom:4px;margin-top:32px}
 table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #bbb;padding:4px 10px;text-align:left}
 img{max-width:100%;margin:4px;border:1px solid #eee}.feasible{color:#0072b2;font-weight:bold}
-.infeasible{color:#d55e00;font-weight:bold}.grid{display:flex;flex-wrap:wrap;align-items:flex-start}.grid img{max-width:620px}
+.infeasible{color:#d55e00;font-weight:bold}.out_of_domain{color:#777;font-weight:bold}.grid{display:flex;flex-wrap:wrap;align-items:flex-start}.grid img{max-width:620px}
 code{background:#f4f4f4;padding:1px 4px})";
 
 // Marks the page once every image has loaded (or failed): the browser test reads it.
@@ -154,6 +154,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
 
   nlohmann::json entry = {{"id", d.id}, {"n_parts", d.assembly.parts.size()}, {"log_q", s.log_q}, {"base", s.base},
                           {"log_det", s.log_det}, {"delta", model.delta}, {"predicted_feasible", s.feasible},
+                          {"status", analysis::status(s)}, {"out_of_domain", s.out_of_domain},
                           {"explanation", analysis::to_json(e)}, {"images", {stem + ".png", stem + "-gradient.png"}}};
   if (scored.labelled[i]) entry["label_feasible"] = scored.feasible[i];
   std::string reasons_html;
@@ -200,8 +201,10 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
   const std::string html = fmt::format(
       "<h2 id=\"{0}\">{0}</h2><p>log q = {1:.2f} (base {2:.2f}, log-det {3:.2f}) {4} δ = {5:.2f}: <span class=\"{6}\">{7}</span>{8}</p>"
       "<div class=\"grid\">{9}{10}</div>{11}{12}",
-      escape(d.id), s.log_q, s.base, s.log_det, s.feasible ? "≥" : "<", model.delta, s.feasible ? "feasible" : "infeasible",
-      s.feasible ? "predicted feasible" : "predicted infeasible",
+      escape(d.id), s.log_q, s.base, s.log_det, s.feasible ? "≥" : "<", model.delta, analysis::status(s),
+      !s.out_of_domain.empty() ? escape("outside the model's domain: " + fmt::format("{}", fmt::join(s.out_of_domain, "; ")))
+      : s.feasible            ? "predicted feasible"
+                              : "predicted infeasible",
       scored.labelled[i] ? fmt::format(" — planner label: {}", scored.feasible[i] ? "feasible" : "infeasible") : "",
       img(stem + ".png", d.id + " three-quarter and top view"), img(stem + "-gradient.png", d.id + " gradient map"), reasons_html,
       counterfactual_html);
@@ -293,7 +296,8 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
   ReportSummary summary;
   summary.designs = designs.size();
   for (std::size_t i = 0; i < designs.size(); ++i) {
-    (scored.scores[i].feasible ? summary.predicted_feasible : summary.predicted_infeasible)++;
+    const analysis::FeasibilityScore& s = scored.scores[i];
+    (!s.out_of_domain.empty() ? summary.outside_domain : s.feasible ? summary.predicted_feasible : summary.predicted_infeasible)++;
     auto [html, entry] = design_section(model, designs[i], scored, i, cache, folder);
     sections += html;
     summary_designs.push_back(std::move(entry));
@@ -306,14 +310,16 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
   summary.seconds_per_design = summary.seconds / static_cast<double>(designs.size());
   const std::string html = fmt::format(
       "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>feasiflow report</title><style>{}</style></head><body>"
-      "<h1>feasiflow feasibility report</h1><p>{} designs: {} predicted feasible, {} predicted infeasible (δ = {:.2f} on log q).</p>"
+      "<h1>feasiflow feasibility report</h1><p>{} designs: {} predicted feasible, {} predicted infeasible, {} outside the model's domain "
+      "(δ = {:.2f} on log q).</p>"
       "<p id=\"image-status\">images not checked</p>{}<div class=\"grid\">{}</div>{}{}</body></html>\n",
-      kStyle, designs.size(), summary.predicted_feasible, summary.predicted_infeasible, model.delta, table, figures, sections, kImageCheck);
+      kStyle, designs.size(), summary.predicted_feasible, summary.predicted_infeasible, summary.outside_domain, model.delta, table, figures, sections, kImageCheck);
   common::write_file_atomically(folder / "index.html", html);
   common::write_file_atomically(folder / "summary.json",
                                 nlohmann::json{{"designs", summary_designs}, {"delta", model.delta},
                                                {"predicted_feasible", summary.predicted_feasible},
                                                {"predicted_infeasible", summary.predicted_infeasible},
+                                               {"outside_domain", summary.outside_domain},
                                                {"evaluation", evaluation ? analysis::evaluation_metrics(*evaluation) : nlohmann::json()},
                                                {"seconds", summary.seconds}, {"seconds_per_design", summary.seconds_per_design}}
                                     .dump(2) + "\n");

@@ -32,6 +32,7 @@ struct ReportOptions {
 
 struct ReportSummary {
   std::size_t designs = 0, predicted_feasible = 0, predicted_infeasible = 0;
+  std::size_t outside_domain = 0;  // no verdict: outside the model's domain (not counted above)
   double seconds = 0.0, seconds_per_design = 0.0;
 };
 

@@ -189,6 +189,7 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
                                                  [&](const LayerCandidate& c) { log("  " + to_string(c)); });
     run["nf_" + flow::to_string(base) + "_seconds"] = seconds_since(stage);
     m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", "data/ of the experiment folder"}};
+    m.domain = fit_model_domain(graphs_of(splits.train), train_embeddings, val_embeddings, m.flow.score(val_embeddings).log_q);
     m.save(out / ("nf_" + flow::to_string(base)));
     models.push_back(std::move(m));
   }

@@ -27,7 +27,8 @@ DesignExplanation explain_design(const FeasibilityModel& model, const geometry::
   e.reasons = blocking_reasons(reasons);
   if (!e.reasons.empty()) e.diagnosis = diagnose(e.map, e.reasons);
   const bool search = options.counterfactual == CounterfactualSearch::always ||
-                      (options.counterfactual == CounterfactualSearch::if_predicted_infeasible && !e.map.score.feasible);
+                      (options.counterfactual == CounterfactualSearch::if_predicted_infeasible && !e.map.score.feasible &&
+                       e.map.score.out_of_domain.empty());
   if (search) {
     common::StageLog stage(design.name + ": counterfactual search");
     e.counterfactual = search_counterfactual(model, design, cache, options.search);

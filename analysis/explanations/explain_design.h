@@ -21,7 +21,7 @@ namespace feasiflow::analysis {
 
 enum class CounterfactualSearch {
   none,
-  if_predicted_infeasible,  // only for a design the flow scores below δ (the report)
+  if_predicted_infeasible,  // only for a design inside the model's domain the flow scores below δ (the report)
   always,
 };
 

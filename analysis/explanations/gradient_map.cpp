@@ -41,6 +41,7 @@ GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly
   map.delta = model.delta;
   const Eigen::MatrixXd embedding = model.encoder.embed({graph});
   map.score = model.verdicts(model.flow.score(embedding), {assembly.name})[0];
+  model.check_domain(map.score, graph, embedding.row(0));
   const Eigen::VectorXd d_log_q_d_embedding = model.flow.log_q_gradient(embedding).row(0).transpose();
   const graph::GraceFeatureGradient g = model.encoder.embedding_gradient(graph, d_log_q_d_embedding);
   const graph::FeatureNormalisation& n = model.encoder.normalisation();
@@ -140,7 +141,7 @@ nlohmann::json to_json(const GradientMap& map) {
                         {"in_contact", c.in_contact}, {"sensitivity", c.sensitivity}, {"features", features(c.features)}});
   }
   return {{"log_q", map.score.log_q}, {"base", map.score.base}, {"log_det", map.score.log_det}, {"delta", map.delta},
-          {"feasible", map.score.feasible}, {"parts", parts}, {"surfaces", surfaces}, {"contacts", contacts}};
+          {"feasible", map.score.feasible}, {"status", status(map.score)}, {"out_of_domain", map.score.out_of_domain}, {"parts", parts}, {"surfaces", surfaces}, {"contacts", contacts}};
 }
 
 }  // namespace feasiflow::analysis

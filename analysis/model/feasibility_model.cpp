@@ -31,7 +31,14 @@ std::vector<FeasibilityScore> FeasibilityModel::score(const std::vector<graph::G
   if (graphs.empty()) return {};
   common::StageLog stage("scored " + std::to_string(graphs.size()) + " designs: GRACE embedding and flow log q",
                          common::StageLog::kPerDesignMinimumMs);
-  return verdicts(flow.score(encoder.embed(graphs)), ids);
+  const Eigen::MatrixXd embeddings = encoder.embed(graphs);
+  std::vector<FeasibilityScore> out = verdicts(flow.score(embeddings), ids);
+  for (std::size_t i = 0; i < out.size(); ++i) check_domain(out[i], graphs[i], embeddings.row(static_cast<Eigen::Index>(i)));
+  return out;
+}
+
+void FeasibilityModel::check_domain(FeasibilityScore& score, const graph::GraceGraph& graph, const Eigen::RowVectorXd& embedding) const {
+  if (domain) score.out_of_domain = out_of_domain_reasons(*domain, graph, embedding, score.log_q);
 }
 
 std::vector<FeasibilityScore> FeasibilityModel::verdicts(const flow::FlowScores& s, const std::vector<std::string>& ids) const {
@@ -41,17 +48,32 @@ std::vector<FeasibilityScore> FeasibilityModel::verdicts(const flow::FlowScores&
     if (!std::isfinite(s.log_q(r))) {
       throw std::runtime_error((i < ids.size() ? ids[i] : "assembly " + std::to_string(i)) + ": log q is not finite");
     }
-    out[i] = {s.log_q(r), s.base(r), s.log_det(r), s.log_q(r) >= delta};
+    out[i] = {s.log_q(r), s.base(r), s.log_det(r), s.log_q(r) >= delta, {}};
   }
   return out;
+}
+
+std::string status(const FeasibilityScore& score) {
+  if (!score.out_of_domain.empty()) return "out_of_domain";
+  return score.feasible ? "feasible" : "infeasible";
+}
+
+std::string verdict_text(const FeasibilityScore& score) {
+  if (!score.out_of_domain.empty()) return fmt::format("OUTSIDE THE MODEL'S DOMAIN ({})", fmt::join(score.out_of_domain, "; "));
+  return score.feasible ? "feasible" : "INFEASIBLE";
 }
 
 void FeasibilityModel::save(const std::filesystem::path& folder) const {
   std::filesystem::create_directories(folder);
   encoder.save(folder / "encoder");
   flow.save(folder / "flow");
-  const nlohmann::json doc = {{"format", kFormat}, {"format_version", kFormatVersion}, {"delta", delta},
-                              {"encoder", "encoder"}, {"flow", "flow"}, {"report", report}};
+  save_description(folder);
+}
+
+void FeasibilityModel::save_description(const std::filesystem::path& folder) const {
+  nlohmann::json doc = {{"format", kFormat}, {"format_version", kFormatVersion}, {"delta", delta},
+                        {"encoder", "encoder"}, {"flow", "flow"}, {"report", report}};
+  if (domain) doc["domain"] = to_json(*domain);
   common::write_file_atomically(folder / "model.json", doc.dump(2) + "\n");
 }
 
@@ -63,10 +85,14 @@ FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
   FeasibilityModel model;
   model.delta = doc["delta"].get<double>();
   model.report = doc.value("report", nlohmann::json::object());
+  if (doc.contains("domain")) model.domain = model_domain_from_json(doc["domain"], file);
   model.encoder = graph::GraceModel::load(folder / doc.value("encoder", "encoder"));
   model.flow = flow::FlowModel::load(folder / doc.value("flow", "flow"));
   if (model.flow.config().dim != model.encoder.hidden()) {
     throw common::InputError((folder / "flow" / "flow.json").string(), "config.dim", "differs from the encoder's embedding size");
+  }
+  if (model.domain && model.domain->embedding_mean.size() != model.flow.config().dim) {
+    throw common::InputError(file, "domain.embedding.mean", "differs from the flow's dimension");
   }
   return model;
 }

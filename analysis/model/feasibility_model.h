@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "analysis/model/model_domain.h"
 #include "flow/flow_model.h"
 #include "graph/encoder/grace_model.h"
 
@@ -20,23 +22,37 @@ struct FeasibilityScore {
   double base = 0.0;     // its base-distribution term
   double log_det = 0.0;  // its log|det J| term
   bool feasible = false; // log_q ≥ δ
+  // Why the design is outside the model's domain (empty: inside, or a model without a domain):
+  // then log q says nothing and the design has no verdict.
+  std::vector<std::string> out_of_domain;
 };
+
+// "feasible", "infeasible" or "out_of_domain": the status the CLI and the report give a design.
+std::string status(const FeasibilityScore& score);
+// The same for a reader: "feasible", "INFEASIBLE", "OUTSIDE THE MODEL'S DOMAIN (<reasons>)".
+std::string verdict_text(const FeasibilityScore& score);
 
 struct FeasibilityModel {
   graph::GraceModel encoder;
   flow::FlowModel flow;
   double delta = 0.0;     // threshold on log q
   nlohmann::json report;  // how it was chosen: the layer search, δ's method and rates, provenance
+  std::optional<ModelDomain> domain;  // what it was trained on (absent in models made before domains)
 
-  // Scores graphs through embedding and flow. Throws std::runtime_error naming the id of the
-  // first graph whose log q is not finite (never a silent score).
+  // Scores graphs through embedding and flow, each checked against the domain. Throws
+  // std::runtime_error naming the id of the first graph whose log q is not finite (never a silent score).
   std::vector<FeasibilityScore> score(const std::vector<graph::GraceGraph>& graphs, const std::vector<std::string>& ids) const;
-  // The same from the flow's scores of already embedded designs (ids name them in the error).
+  // The same from the flow's scores of already embedded designs (ids name them in the error),
+  // without the domain check.
   std::vector<FeasibilityScore> verdicts(const flow::FlowScores& scores, const std::vector<std::string>& ids) const;
   Eigen::MatrixXd embed(const std::vector<graph::GraceGraph>& graphs) const { return encoder.embed(graphs); }
+  // Sets score.out_of_domain for the design of graph and embedding (nothing without a domain).
+  void check_domain(FeasibilityScore& score, const graph::GraceGraph& graph, const Eigen::RowVectorXd& embedding) const;
 
-  // Folder: model.json (δ, report, versions), encoder/ (GraceModel), flow/ (FlowModel).
+  // Folder: model.json (δ, report, domain, versions), encoder/ (GraceModel), flow/ (FlowModel).
   void save(const std::filesystem::path& folder) const;
+  // Rewrites model.json only (δ, report, domain), the weights as they are.
+  void save_description(const std::filesystem::path& folder) const;
   static FeasibilityModel load(const std::filesystem::path& folder);
 };
 

@@ -45,7 +45,19 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowKeepsTheBestLayerCount) {
   EXPECT_EQ(doc["report"]["base"], "resampled");
   const auto flow = nlohmann::json::parse(test::read_text(out + "/flow/flow.json"));
   EXPECT_EQ(flow["config"]["blocks"].get<int>(), best);
-  EXPECT_EQ(run_cli({"score", test::sample_design("l_joint"), "--model", out, "--quiet"}).exit_code == 2, false);
+  // The model records its domain: 5-part catalog designs; the 3-part l_joint is outside it (exit 5),
+  // the set's own test designs are inside and get a verdict.
+  EXPECT_EQ(doc["domain"]["parts"], nlohmann::json::array({5, 5}));
+  EXPECT_EQ(run_cli({"score", test::sample_design("l_joint"), "--model", out, "--quiet"}).exit_code, 5);
+  std::vector<std::string> args{"score", "--model", out, "--json", "--quiet"};
+  for (const auto& row : samples::read_manifest(data())) {
+    if (row.split == "test") args.push_back(data() + "/" + row.id);
+  }
+  const auto scored = run_cli(args);
+  ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3) << scored.err;
+  for (const auto& s : nlohmann::json::parse(scored.out)) {
+    EXPECT_EQ(s["status"], s["feasible"].get<bool>() ? "feasible" : "infeasible") << s.dump();
+  }
 }
 
 TEST_F(FlowCommandsOnAGeneratedSet, EvaluateWritesRecomputableTables) {

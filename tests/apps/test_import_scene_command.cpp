@@ -71,13 +71,15 @@ void expect_verdict_with_reasons(const std::string& folder, std::size_t parts) {
   }
 }
 
-// The shipped model scores it: a finite log q and a verdict (exit 0 or 3).
+// The shipped model scores it (a finite log q) and says it is outside its domain: real parts have
+// no catalog type (exit 5).
 void expect_scored(const std::string& folder) {
   const auto r = test::run_cli({"score", folder, "--model", test::shipped_model(), "--json"});
-  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.exit_code << r.err;
+  ASSERT_EQ(r.exit_code, 5) << r.err;
   const auto scores = nlohmann::json::parse(r.out);
   ASSERT_EQ(scores.size(), 1u);
   EXPECT_TRUE(std::isfinite(scores[0].at("log_q").get<double>()));
+  EXPECT_EQ(scores[0].at("status"), "out_of_domain");
 }
 
 // Six two-brick stacks on a table (yijiangh/assembly_instances): the published contact list.

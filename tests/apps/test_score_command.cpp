@@ -21,20 +21,23 @@ using test::expect_one_line_error;
 using test::run_cli;
 
 
-TEST(ScoreCommand, ReportsLogQWithItsTermsAndGatesOnDelta) {
+// The shipped model was trained on 5- and 6-part designs: the sample designs (3, 8 and 4 parts) are
+// outside its domain, each saying so, and the exit code is 5; log q and its terms are still given.
+TEST(ScoreCommand, ReportsLogQWithItsTermsAndSaysWhenADesignIsOutsideTheDomain) {
   const auto r = run_cli({"score", test::sample_design("l_joint"), test::sample_design("frame"), test::sample_design("floating_part"), "--model", test::shipped_model(), "--json"});
-  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
+  EXPECT_EQ(r.exit_code, 5) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
   ASSERT_EQ(doc.size(), 3u);
   const auto model = nlohmann::json::parse(test::read_text(test::shipped_model() + "/model.json"));
-  bool all_feasible = true;
   for (const auto& s : doc) {
     EXPECT_NEAR(s["log_q"].get<double>(), s["base"].get<double>() + s["log_det"].get<double>(), 1e-3);
     EXPECT_EQ(s["delta"].get<double>(), model["delta"].get<double>());
     EXPECT_EQ(s["feasible"].get<bool>(), s["log_q"].get<double>() >= s["delta"].get<double>());
-    all_feasible = all_feasible && s["feasible"].get<bool>();
+    EXPECT_EQ(s["status"], "out_of_domain");
   }
-  EXPECT_EQ(r.exit_code, all_feasible ? 0 : 3);
+  EXPECT_NE(doc[0]["out_of_domain"][0].get<std::string>().find("3 parts, trained on 5–6"), std::string::npos) << doc[0].dump();
+  const auto text = run_cli({"score", test::sample_design("l_joint"), "--model", test::shipped_model()});
+  EXPECT_NE(text.out.find("OUTSIDE THE MODEL'S DOMAIN (3 parts, trained on 5–6)"), std::string::npos) << text.out;
   // The same designs one at a time give the same numbers (batching changes nothing but the order
   // of float32 sums: a relative 1e-6, a few units in the last place).
   const auto one = nlohmann::json::parse(run_cli({"score", test::sample_design("frame"), "--model", test::shipped_model(), "--json"}).out);
@@ -49,7 +52,7 @@ TEST(ScoreCommand, TakesTheGeometryOptionsAndLogsItsStagesOnVerbose) {
     std::vector<std::string> args{"score", test::sample_design("floating_part"), "--model", test::shipped_model(), "--json"};
     args.insert(args.end(), extra.begin(), extra.end());
     const auto r = run_cli(args);
-    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 3 || r.exit_code == 5) << r.err;
     return nlohmann::json::parse(r.out)[0]["log_q"].get<double>();
   };
   EXPECT_NE(score({}), score({"--max-gap-mm", "20"}));

@@ -18,7 +18,7 @@ status=0
 [ "$status" -eq 0 ] || [ "$status" -eq 3 ] || { echo "score_design exited $status"; cat "$work/example.txt"; exit 1; }
 status=0
 "$prefix/bin/feasiflow" --quiet score "$samples"/assemblies/*/ --model "$samples/model" --json > "$work/cli.json" || status=$?
-[ "$status" -eq 0 ] || [ "$status" -eq 3 ] || { echo "feasiflow score exited $status"; exit 1; }
+[ "$status" -eq 0 ] || [ "$status" -eq 3 ] || [ "$status" -eq 5 ] || { echo "feasiflow score exited $status"; exit 1; }
 python3 - "$work/example.txt" "$work/cli.json" <<'PY'
 import json, sys
 example = {}
