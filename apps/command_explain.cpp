@@ -126,7 +126,7 @@ Command add_analyse_command(CLI::App& app) {
   sub->add_option("--split", o->split, "split to analyse (all: every labelled assembly)")->capture_default_str();
   sub->add_option("--perplexity", o->tsne.perplexity, "t-SNE perplexity")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--iterations", o->tsne.iterations, "t-SNE iterations")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--seed", o->tsne.seed, "t-SNE seed")->capture_default_str();
+  sub->add_option("--seed", o->tsne.seed, "t-SNE seed")->check(CLI::NonNegativeNumber)->capture_default_str();
   return {sub, [o] {
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
             std::vector<samples::LoadedAssembly> loaded;

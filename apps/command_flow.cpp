@@ -27,7 +27,7 @@ void add_flow_training_options(CLI::App* sub, flow::FlowConfig& config, flow::Fl
   sub->add_option("--patience", training.patience, "epochs without a better val AUROC before stopping")->capture_default_str();
   sub->add_option("--batch-size", training.batch_size, "vectors per step")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--lr", training.learning_rate, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--seed", training.seed, "random seed")->capture_default_str();
+  sub->add_option("--seed", training.seed, "random seed")->check(CLI::NonNegativeNumber)->capture_default_str();
   sub->add_option("--noise", training.input_noise, "training noise, a fraction of each coordinate's std")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   sub->add_option("--threads", threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();

@@ -57,7 +57,9 @@ Command add_generate_command(CLI::App& app) {
                                          "matched pairs round it up to even")
       ->delimiter(',')->required();
   add_contact_options(sub, o->dataset.contact);
-  sub->add_option("--seed", o->dataset.seed, "random seed (the same seed gives the same data set)")->capture_default_str();
+  sub->add_option("--seed", o->dataset.seed, "random seed (the same seed gives the same data set)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   sub->add_option("--out", o->out, "output folder (a rerun with the same options resumes)")->required();
   sub->add_option("--robot", o->robot, "robot config JSON for the planner (default cell when absent)")->check(CLI::ExistingFile);
   sub->add_option("--threads", o->dataset.threads, "worker threads (0: all cores); the output does not depend on it")

@@ -69,7 +69,7 @@ Command add_train_grace_command(CLI::App& app) {
                   "instance norm) or part_mean (the reference: the mean of the final part embeddings)")
       ->check(CLI::IsMember(graph::grace_embedding_names()))
       ->capture_default_str();
-  sub->add_option("--seed", o->training.seed, "random seed")->capture_default_str();
+  sub->add_option("--seed", o->training.seed, "random seed")->check(CLI::NonNegativeNumber)->capture_default_str();
   sub->add_option("--threads", o->threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
   return {sub, [o] {
             graph::set_torch_threads(o->threads);
@@ -100,7 +100,7 @@ Command add_sequence_command(CLI::App& app) {
                                                  "next-part probability exceeds the threshold).");
   sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files")->required();
   sub->add_option("--model", o->model, "GRACE model folder")->required();
-  sub->add_option("--threshold", o->threshold, "confidence threshold (default: the model's, 0.87)");
+  sub->add_option("--threshold", o->threshold, "confidence threshold (default: the model's, 0.87)")->check(CLI::Range(0.0, 1.0));
   sub->add_flag("--json", o->json, "print JSON: per assembly its sequences, step probabilities and score");
   return {sub, [o] {
             const graph::GraceModel model = graph::GraceModel::load(o->model);

@@ -38,6 +38,7 @@ Command add_report_command(CLI::App& app) {
   add_geometry_options(sub, o->report.geometry, true);
   return {sub, [o] {
             const geometry::GeometryOptions& geometry = o->report.geometry;
+            reports::check_report_folder(o->out);  // before minutes of work
             if (o->assemblies.empty() == o->data.empty()) {
               throw common::InputError("report", "", "give either assembly folders or --data DIR");
             }

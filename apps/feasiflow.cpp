@@ -5,6 +5,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
@@ -43,6 +45,23 @@ void add_model_commands(CLI::App& app, std::vector<Command>& commands) {
   add(app, commands);
 }
 
+// CLI11's range checks compare, and NaN compares false: a NaN or infinite number is refused for
+// every option at once, before any command sees it. Throws InputError naming the option.
+void refuse_non_finite_numbers(const CLI::App& app) {
+  for (const CLI::App* sub : app.get_subcommands()) {
+    for (const CLI::Option* option : sub->get_options()) {
+      for (const std::string& value : option->results()) {
+        char* end = nullptr;
+        const double x = std::strtod(value.c_str(), &end);
+        if (end != value.c_str() && *end == '\0' && !std::isfinite(x)) {
+          throw feasiflow::common::InputError(option->get_name(), "", value + " is not a finite number");
+        }
+      }
+    }
+    refuse_non_finite_numbers(*sub);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,6 +96,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(quiet ? spdlog::level::err : verbose ? spdlog::level::debug : spdlog::level::info);
 
   try {
+    refuse_non_finite_numbers(app);
     for (const Command& command : commands) {
       if (command.app->parsed()) return command.run();
     }

@@ -129,6 +129,9 @@ Assembly parse_assembly(const json& doc, const std::filesystem::path& path) {
     if (!p.contains("pose")) throw InputError(file, where + "pose", "missing");
     part.pose = parse_pose(p.at("pose"), file, where + "pose");
     part.pose.translation() *= assembly.mesh_scale_to_mm;
+    if (part.pose.translation().cwiseAbs().maxCoeff() > kMaxCoordinateMm) {
+      throw InputError(file, where + "pose", "translation farther than 1 km (1e6 mm) from the origin: move the design nearer");
+    }
     assembly.parts.push_back(std::move(part));
   }
   if (doc.contains("label")) {

@@ -36,10 +36,16 @@ struct Assembly {
 };
 
 // Reads path (an assembly folder or its assembly.json) and validates it: schema and types, unique
-// part ids, finite rigid 4×4 poses (orthonormal rotation, det +1, last row 0 0 0 1, within 1e-4),
+// part ids, finite rigid 4×4 poses (orthonormal rotation, det +1, last row 0 0 0 1, within 1e-4;
+// translations within kMaxCoordinateMm),
 // label sequences naming known parts. Mesh files are resolved relative to the JSON file but not
 // read here. Throws InputError naming the file and the field.
 Assembly read_assembly(const std::filesystem::path& path);
+
+// Coordinates farther than this from the origin (1 km) are refused, in poses and in meshes: assimp
+// reads meshes and PCL samples surfaces in single precision, whose step there (0.06 mm) is already
+// the size of the contact tolerances; a box 100 km out would lose its contacts.
+constexpr double kMaxCoordinateMm = 1e6;
 
 // Validates a 4×4 matrix as a rigid transform (finite, orthonormal rotation with det +1, last row
 // 0 0 0 1, within 1e-4) and returns it; throws InputError(file, field) otherwise.

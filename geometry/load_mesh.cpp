@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "common/input_error.h"
+#include "geometry/assembly.h"
 #include "geometry/internal/assimp_scene.h"
 #include "geometry/internal/cgal_surface_mesh.h"
 
@@ -68,14 +69,87 @@ TriangleMesh to_triangle_mesh(const SurfaceMesh& mesh) {
 
 namespace {
 
-// assimp 5.2's PLY reader never returns on a header without "end_header"; refuse such files first.
-void check_ply_header(const std::filesystem::path& file) {
+// assimp 5.2 trusts the element counts of a PLY or OFF header: a PLY header without "end_header"
+// never returns, a count far beyond the file's size allocates gigabytes or hangs, and an OFF file
+// holding fewer faces than its header says aborts the process. Refused first: counts that the
+// file's bytes cannot hold (at least one byte per PLY element; an OFF vertex line takes 6, a face
+// line 8), and ASCII PLY and OFF files with fewer data lines than their counts announce.
+void check_header_counts(const std::filesystem::path& file, const std::string& extension) {
+  if (extension != ".ply" && extension != ".off") return;
+  std::error_code ec;
+  const auto size = static_cast<double>(std::filesystem::file_size(file, ec));
   std::ifstream in(file, std::ios::binary);
   std::string head(1 << 16, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
-  if (head.rfind("ply", 0) != 0 || head.find("end_header") == std::string::npos) {
-    throw InputError(file.string(), "", "cannot read mesh: PLY header without 'ply' … 'end_header'");
+  const auto refuse = [&](const std::string& field, const std::string& what) { throw InputError(file.string(), field, "cannot read mesh: " + what); };
+  if (extension == ".ply") {
+    const std::size_t end = head.find("end_header");
+    if (head.rfind("ply", 0) != 0 || end == std::string::npos) refuse("", "PLY header without 'ply' … 'end_header'");
+    std::istringstream lines(head.substr(0, end));
+    std::string line;
+    double announced = 0;
+    while (std::getline(lines, line)) {
+      std::istringstream words(line);
+      std::string keyword, element;
+      double count = 0;
+      if (!(words >> keyword) || keyword != "element") continue;
+      if (!(words >> element >> count) || count < 0 || count > size) {
+        refuse("element " + element, "the header's count exceeds what the file's " + std::to_string(static_cast<long long>(size)) + " bytes can hold");
+      }
+      announced += count;
+    }
+    if (head.find("format ascii") != std::string::npos) {
+      std::ifstream text(file);
+      std::size_t data_lines = 0;
+      bool in_data = false;
+      while (std::getline(text, line)) {
+        if (in_data && line.find_first_not_of(" \t\r") != std::string::npos) ++data_lines;
+        in_data = in_data || line.rfind("end_header", 0) == 0;
+      }
+      if (static_cast<double>(data_lines) < announced) {
+        refuse("header", "it announces " + std::to_string(static_cast<long long>(announced)) + " elements, the file holds " +
+                             std::to_string(data_lines) + " lines");
+      }
+    }
+    return;
+  }
+  // OFF: "OFF" (its counts on the same line or the next), then a vertex line per vertex and a face
+  // line per face; '#' starts a comment.
+  std::ifstream text(file);
+  std::string line;
+  std::vector<double> counts;
+  std::size_t data_lines = 0;
+  bool seen_keyword = false;
+  while (std::getline(text, line)) {
+    line = line.substr(0, line.find('#'));
+    std::istringstream words(line);
+    std::string word;
+    if (!(words >> word)) continue;
+    if (!seen_keyword) {
+      seen_keyword = true;
+      if (word.find("OFF") == std::string::npos) refuse("header", "no OFF keyword");
+      if (!(words >> word)) continue;
+    }
+    if (counts.empty()) {
+      do {
+        try {
+          counts.push_back(std::stod(word));
+        } catch (const std::exception&) {
+          refuse("header", "'" + word + "' is no count");
+        }
+      } while (words >> word);
+      if (counts.size() < 2 || counts[0] < 0 || counts[1] < 0 || 6.0 * counts[0] + 8.0 * counts[1] > size) {
+        refuse("header", "its counts exceed what the file's " + std::to_string(static_cast<long long>(size)) + " bytes can hold");
+      }
+      continue;
+    }
+    ++data_lines;
+  }
+  if (counts.size() < 2) refuse("header", "no vertex and face counts");
+  if (static_cast<double>(data_lines) < counts[0] + counts[1]) {
+    refuse("header", "it announces " + std::to_string(static_cast<long long>(counts[0])) + " vertices and " +
+                         std::to_string(static_cast<long long>(counts[1])) + " faces, the file holds " + std::to_string(data_lines) + " lines");
   }
 }
 
@@ -157,7 +231,7 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
     throw InputError(name, "", "mesh file not found");
   }
   const std::string extension = lower_case_extension(file);
-  if (extension == ".ply") check_ply_header(file);
+  check_header_counts(file, extension);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const unsigned steps = aiProcess_Triangulate | (pretransform ? static_cast<unsigned>(aiProcess_PreTransformVertices) : 0u) |
                          aiProcess_SortByPType | aiProcess_JoinIdenticalVertices;
@@ -176,7 +250,13 @@ TriangleMesh mesh_from_soup(std::vector<std::array<double, 3>> xyz, std::vector<
   if (triangles.empty()) throw InputError(file.string(), field, "mesh has no triangles");
   std::vector<CgalPoint> points;
   points.reserve(xyz.size());
-  for (const auto& p : xyz) points.emplace_back(p[0], p[1], p[2]);
+  for (const auto& p : xyz) {
+    if (std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])}) > kMaxCoordinateMm) {
+      throw InputError(file.string(), field.empty() ? "vertex " + std::to_string(points.size()) : field + ", vertex " + std::to_string(points.size()),
+                       "farther than 1 km (1e6 mm) from the origin, where single precision loses the geometry: move the mesh nearer its origin");
+    }
+    points.emplace_back(p[0], p[1], p[2]);
+  }
   PMP::repair_polygon_soup(points, triangles);
   if (triangles.empty()) throw InputError(file.string(), field, "mesh has only degenerate triangles");
   PMP::orient_polygon_soup(points, triangles);

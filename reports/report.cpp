@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <functional>
 #include <map>
+#include <set>
 #include <utility>
 
 #include "analysis/discussion/cosine_similarity.h"
@@ -13,6 +15,7 @@
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/metrics/roc.h"
 #include "common/atomic_file.h"
+#include "common/input_error.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/grace_features.h"
 #include "reports/colours.h"
@@ -103,6 +106,7 @@ ScoredDesigns score_designs(const analysis::FeasibilityModel& model, const std::
   s.embeddings = model.embed(graphs);
   s.flow_scores = model.flow.score(s.embeddings);
   s.scores = model.verdicts(s.flow_scores, ids);
+  for (std::size_t i = 0; i < s.scores.size(); ++i) model.check_domain(s.scores[i], graphs[i], s.embeddings.row(static_cast<Eigen::Index>(i)));
   bool seen[2] = {false, false};
   for (const auto& d : designs) {
     s.labelled.push_back(d.assembly.label.has_value());
@@ -126,12 +130,31 @@ analysis::Evaluation own_evaluation(const analysis::FeasibilityModel& model, con
   return own;
 }
 
-// A design's section of the page and its summary.json entry; writes its PNGs.
+// The file name stem of each design's images under designs/: its id with every character but
+// letters, digits, '-', '_' and inner '.' replaced by '_' (a design named "../.." or "a/b" writes
+// nowhere but designs/), made unique with "-2", "-3"… (two designs of one name keep their own images).
+std::vector<std::string> image_stems(const std::vector<ReportDesign>& designs) {
+  std::vector<std::string> stems;
+  std::set<std::string> taken;
+  for (const ReportDesign& d : designs) {
+    std::string name = d.id.empty() ? "design" : d.id;
+    for (std::size_t c = 0; c < name.size(); ++c) {
+      const unsigned char ch = static_cast<unsigned char>(name[c]);
+      if (!(std::isalnum(ch) || ch == '-' || ch == '_' || (ch == '.' && c > 0))) name[c] = '_';
+    }
+    std::string stem = name;
+    for (int k = 2; !taken.insert(stem).second; ++k) stem = name + "-" + std::to_string(k);
+    stems.push_back("designs/" + stem);
+  }
+  return stems;
+}
+
+// A design's section of the page and its summary.json entry; writes its PNGs (folder/stem*.png).
 std::pair<std::string, nlohmann::json> design_section(const analysis::FeasibilityModel& model, const ReportDesign& d, const ScoredDesigns& scored,
-                                                      std::size_t i, geometry::SegmentedMeshCache& cache, const std::filesystem::path& folder) {
+                                                      std::size_t i, const std::string& stem, geometry::SegmentedMeshCache& cache,
+                                                      const std::filesystem::path& folder) {
   const analysis::FeasibilityScore& s = scored.scores[i];
   const analysis::DesignExplanation& e = d.explanation;
-  const std::string stem = "designs/" + d.id;
   const geometry::AssemblyGeometry& geometry = scored.geometries[i];
   RenderOptions view;
   const Image three_quarter = render_assembly(geometry, view);
@@ -276,9 +299,21 @@ std::string summary_figures(const analysis::FeasibilityModel& model, const Score
 
 }  // namespace
 
+std::filesystem::path check_report_folder(const std::filesystem::path& out) {
+  std::filesystem::path target = std::filesystem::absolute(out).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();
+  if (std::filesystem::exists(target)) {
+    if (!std::filesystem::is_directory(target)) throw common::InputError(out.string(), "--out", "is a file, not a report folder");
+    if (!std::filesystem::is_empty(target) && !std::filesystem::exists(target / "summary.json")) {
+      throw common::InputError(out.string(), "--out", "holds files that are no feasiflow report: give a new or empty folder");
+    }
+  }
+  return target;
+}
+
 ReportSummary write_report(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs,
                            std::optional<analysis::Evaluation> evaluation, const ReportOptions& options,
-                           const std::filesystem::path& folder, const std::function<void(std::size_t, std::size_t)>& progress) {
+                           const std::filesystem::path& out, const std::function<void(std::size_t, std::size_t)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   if (designs.empty()) throw std::invalid_argument("report: no designs");
   for (const auto& d : designs) {
@@ -286,19 +321,25 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
       throw std::invalid_argument("report: the explanation of " + d.id + " is not of its design");
     }
   }
+  // Written into a staging folder beside the target and moved into place at the end: a run killed
+  // mid-way leaves the previous report (or none), never a mix of two.
+  const std::filesystem::path target = check_report_folder(out);
+  const std::filesystem::path folder = target.parent_path() / ("." + target.filename().string() + ".partial");
+  std::filesystem::remove_all(folder);
   std::filesystem::create_directories(folder / "designs");
   geometry::SegmentedMeshCache cache(options.geometry);
   const ScoredDesigns scored = score_designs(model, designs, cache);
   if (!evaluation && scored.both_classes) evaluation = own_evaluation(model, designs, scored);
 
   nlohmann::json summary_designs = nlohmann::json::array();
+  const std::vector<std::string> stems = image_stems(designs);
   std::string sections;
   ReportSummary summary;
   summary.designs = designs.size();
   for (std::size_t i = 0; i < designs.size(); ++i) {
     const analysis::FeasibilityScore& s = scored.scores[i];
     (!s.out_of_domain.empty() ? summary.outside_domain : s.feasible ? summary.predicted_feasible : summary.predicted_infeasible)++;
-    auto [html, entry] = design_section(model, designs[i], scored, i, cache, folder);
+    auto [html, entry] = design_section(model, designs[i], scored, i, stems[i], cache, folder);
     sections += html;
     summary_designs.push_back(std::move(entry));
     if (progress) progress(i + 1, designs.size());
@@ -323,6 +364,8 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
                                                {"evaluation", evaluation ? analysis::evaluation_metrics(*evaluation) : nlohmann::json()},
                                                {"seconds", summary.seconds}, {"seconds_per_design", summary.seconds_per_design}}
                                     .dump(2) + "\n");
+  std::filesystem::remove_all(target);
+  std::filesystem::rename(folder, target);
   return summary;
 }
 

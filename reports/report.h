@@ -36,11 +36,17 @@ struct ReportSummary {
   double seconds = 0.0, seconds_per_design = 0.0;
 };
 
+// Checks that out can take a report: absent, empty or an earlier report (which the new one
+// replaces); throws common::InputError naming --out otherwise (a file, a folder of other files).
+// Returns its absolute path.
+std::filesystem::path check_report_folder(const std::filesystem::path& out);
+
 // evaluation: the classifiers' scores on the same designs (e.g. from analysis::evaluate_classifiers),
 // drawn as ROC curves and Table 1; without it, designs labelled with both classes give the flow's
-// own ROC and row. progress(done, total) after each design.
+// own ROC and row. progress(done, total) after each design. The report is written beside out and
+// moved into place at the end, replacing an earlier report there.
 ReportSummary write_report(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs,
                            std::optional<analysis::Evaluation> evaluation, const ReportOptions& options,
-                           const std::filesystem::path& folder, const std::function<void(std::size_t, std::size_t)>& progress = {});
+                           const std::filesystem::path& out, const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace feasiflow::reports

@@ -45,6 +45,7 @@ feasiflow_test(test_samples
     samples/catalog/test_part_catalog.cpp
     samples/generator/test_generator.cpp
     samples/dataset/test_dataset_generation.cpp
+    samples/dataset/test_dataset_reading.cpp
     samples/dataset/test_grace_import.cpp
   LIBRARIES feasiflow::dataset feasiflow::catalog)
 feasiflow_test(test_analysis

@@ -1,5 +1,7 @@
 #include "graph/planner/robot_config.h"
 
+#include <fmt/format.h>
+
 #include <fstream>
 #include <stdexcept>
 
@@ -56,30 +58,37 @@ RobotConfig parse_robot_config(const json& doc, const std::string& file) {
                            (d.is_boolean() && value.is_boolean());
     if (!same_kind) throw InputError(file, key, std::string("expected ") + d.type_name());
   }
-  auto number = [&](const char* key, double& out, double lo) {
+  // Bounds a real cell never leaves, so that an absurd value (1e308 mm fingers, a holding limit
+  // that wraps around an int) is refused by name instead of breaking the planner.
+  auto number = [&](const char* key, double& out, double lo, double hi) {
     if (!doc.contains(key)) return;
     out = doc.at(key).get<double>();
-    if (!(out >= lo)) throw InputError(file, key, "must be at least " + std::to_string(lo));
+    if (!(out >= lo && out <= hi)) throw InputError(file, key, fmt::format("must be in [{}, {}]", lo, hi));
   };
-  auto integer = [&](const char* key, auto& out, long lo) {
+  auto integer = [&](const char* key, auto& out, long long lo, long long hi) {
     if (!doc.contains(key)) return;
-    if (!doc.at(key).is_number_integer()) throw InputError(file, key, "expected an integer");
-    out = doc.at(key).get<std::decay_t<decltype(out)>>();
-    if (out < lo) throw InputError(file, key, "must be at least " + std::to_string(lo));
+    const json& v = doc.at(key);
+    if (!v.is_number_integer()) throw InputError(file, key, "expected an integer");
+    const auto range_error = [&] { return InputError(file, key, fmt::format("must be an integer in [{}, {}]", lo, hi)); };
+    if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi)) throw range_error();
+    const long long x = v.get<long long>();
+    if (x < lo || x > hi) throw range_error();
+    out = static_cast<std::decay_t<decltype(out)>>(x);
   };
-  number("finger_thickness_mm", c.finger_thickness_mm, 0.0);
-  number("finger_width_mm", c.finger_width_mm, 0.0);
-  number("finger_depth_mm", c.finger_depth_mm, 0.0);
-  number("finger_height_mm", c.finger_height_mm, 0.0);
-  number("grasp_spacing_mm", c.grasp_spacing_mm, 0.0);
+  constexpr double kMaxLengthMm = 10000.0;  // 10 m
+  number("finger_thickness_mm", c.finger_thickness_mm, 0.0, kMaxLengthMm);
+  number("finger_width_mm", c.finger_width_mm, 0.0, kMaxLengthMm);
+  number("finger_depth_mm", c.finger_depth_mm, 0.0, kMaxLengthMm);
+  number("finger_height_mm", c.finger_height_mm, 0.0, kMaxLengthMm);
+  number("grasp_spacing_mm", c.grasp_spacing_mm, 0.0, kMaxLengthMm);
   if (c.grasp_spacing_mm > 0.0 && c.grasp_spacing_mm < 1.0) throw InputError(file, "grasp_spacing_mm", "must be 0 (off) or at least 1 mm");
-  number("approach_length_mm", c.approach_length_mm, 0.0);
-  number("touch_tolerance_mm", c.touch_tolerance_mm, 0.0);
-  integer("holding_limit", c.holding_limit, 0);
+  number("approach_length_mm", c.approach_length_mm, 0.0, kMaxLengthMm);
+  number("touch_tolerance_mm", c.touch_tolerance_mm, 0.0, 100.0);
+  integer("holding_limit", c.holding_limit, 0, 64);
   if (doc.contains("table_holds_parts")) c.table_holds_parts = doc.at("table_holds_parts").get<bool>();
-  integer("contacts_to_fasten", c.contacts_to_fasten, 1);
-  integer("state_budget", c.state_budget, 1);
-  integer("max_sequences", c.max_sequences, 1);
+  integer("contacts_to_fasten", c.contacts_to_fasten, 1, 64);
+  integer("state_budget", c.state_budget, 1, 1000000000);
+  integer("max_sequences", c.max_sequences, 1, 10000000);
   if (doc.contains("grasp_offsets")) {
     c.grasp_offsets.clear();
     for (const json& v : doc.at("grasp_offsets")) {

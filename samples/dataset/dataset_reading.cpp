@@ -1,6 +1,9 @@
 #include "samples/dataset/dataset_reading.h"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "common/input_error.h"
@@ -19,6 +22,7 @@ std::vector<ManifestRow> read_manifest(const std::filesystem::path& data) {
     throw common::InputError(file.string(), "line 1", "expected header id,n_parts,feasible,n_sequences,split");
   }
   std::vector<ManifestRow> rows;
+  std::set<std::string> ids;
   for (int number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
     std::stringstream fields(line);
@@ -38,6 +42,12 @@ std::vector<ManifestRow> read_manifest(const std::filesystem::path& data) {
     if (r.id.empty() || (r.feasible != "true" && r.feasible != "false" && r.feasible != "unknown") || r.split.empty()) {
       throw common::InputError(file.string(), "line " + std::to_string(number), "malformed row");
     }
+    // An id names a design folder inside the data set: never a path out of it.
+    const bool folder_name = r.id != "." && r.id != ".." && std::all_of(r.id.begin(), r.id.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+    });
+    if (!folder_name) throw common::InputError(file.string(), "line " + std::to_string(number), "id '" + r.id + "' is no folder name of the data set");
+    if (!ids.insert(r.id).second) throw common::InputError(file.string(), "line " + std::to_string(number), "duplicate id '" + r.id + "'");
     rows.push_back(r);
   }
   if (rows.empty()) throw common::InputError(file.string(), "", "the data set is empty");
@@ -58,6 +68,16 @@ LoadedAssembly load_one(const ManifestRow& row, const std::filesystem::path& pat
   LoadedAssembly a;
   a.row = row;
   a.assembly = geometry::read_assembly(path);
+  // The manifest is derived from the designs: where it disagrees with one, it is corrupt.
+  if (!row.feasible.empty()) {
+    const std::string manifest = (path.parent_path() / "manifest.csv").string();
+    if (row.n_parts != static_cast<int>(a.assembly.parts.size())) {
+      throw common::InputError(manifest, "id " + row.id, "n_parts differs from the design's " + std::to_string(a.assembly.parts.size()) + " parts");
+    }
+    if (a.assembly.label && row.feasible != "unknown" && a.assembly.label->feasible != (row.feasible == "true")) {
+      throw common::InputError(manifest, "id " + row.id, "feasible differs from the design's own label");
+    }
+  }
   a.graph = graph::grace_graph_of_assembly(a.assembly, cache);
   return a;
 }

@@ -36,5 +36,20 @@ TEST(Cli, BadInputIsOneLineAndExitCodeTwo) {
   EXPECT_EQ(usage.exit_code, 2);
 }
 
+// A range check lets NaN through (it compares false): every option refuses a non-finite number.
+TEST(Cli, RefusesNonFiniteNumbersForEveryOption) {
+  expect_one_line_error(run_cli({"graph", test::sample_design("l_joint"), "--spacing-mm", "nan"}), "--spacing-mm: nan is not a finite number");
+  EXPECT_EQ(run_cli({"plan", test::sample_design("l_joint"), "--max-gap-mm", "inf"}).exit_code, 2);  // CLI11's range refuses it
+  expect_one_line_error(run_cli({"explain", test::sample_design("l_joint"), "--model", test::shipped_model(), "--out", "unused",
+                                 "--max-displacement", "nan"}),
+                        "--max-displacement: nan is not a finite number");
+  expect_one_line_error(run_cli({"score", test::sample_design("l_joint"), "--model", test::shipped_model(), "--radius-mm", "-NaN"}),
+                        "--radius-mm");
+  EXPECT_EQ(run_cli({"graph", test::sample_design("l_joint"), "--spacing-mm", "5", "--format", "text"}).exit_code, 0);
+  // Out-of-range numbers that a type would wrap or accept: a negative seed, a probability of 5.
+  EXPECT_EQ(run_cli({"generate", "--parts", "5", "--count", "2", "--seed", "-1", "--out", "unused"}).exit_code, 2);
+  EXPECT_EQ(run_cli({"sequence", test::sample_design("l_joint"), "--model", test::shipped_model() + "/encoder", "--threshold", "5"}).exit_code, 2);
+}
+
 }  // namespace
 }  // namespace feasiflow

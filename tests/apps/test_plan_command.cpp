@@ -43,6 +43,15 @@ TEST(CliPlan, BadRobotConfigIsOneLine) {
   test::write_text(folder.path() / "robot.json", "{\"approach_directions\": [\"sideways\"]}");
   expect_one_line_error(test::run_cli({"plan", test::sample_design("l_joint"), "--robot", (folder.path() / "robot.json").string()}),
                         "approach_directions");
+  // Absurd values are refused by name: an integer that wraps around an int, fingers 1e308 mm wide,
+  // a tolerance that is no number.
+  for (const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
+           {"{\"holding_limit\": 4294967297}", "holding_limit: must be an integer in [0, 64]"},
+           {"{\"state_budget\": -3}", "state_budget: must be an integer in [1, 1000000000]"},
+           {"{\"finger_width_mm\": 1e308}", "finger_width_mm: must be in [0, 10000]"}}) {
+    test::write_text(folder.path() / "robot.json", text);
+    expect_one_line_error(test::run_cli({"plan", test::sample_design("l_joint"), "--robot", (folder.path() / "robot.json").string()}), field);
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <regex>
+#include <set>
 
 #include "geometry/assembly_geometry.h"
 #include "reports/colours.h"
@@ -19,9 +20,10 @@ double ink(const reports::Image& image) {
   return static_cast<double>(coloured) / (image.width * image.height);
 }
 
-// The CI gate on a known verdict: the shipped model with δ below every log q calls every design
-// feasible (exit 0 with --fail-on-infeasible), with δ above every log q none (exit 3); without the
-// flag the exit is 0 either way.
+// The CI gate on a known verdict: the shipped model without its domain and with δ below every log q
+// calls every design feasible (exit 0 with --fail-on-infeasible), with δ above every log q none
+// (exit 3); without the flag the exit is 0 either way. With its domain the two sample designs (3 and
+// 8 parts) are outside it: no verdict, exit 5.
 TEST(ReportCommand, ExitCodesForCi) {
   test::TemporaryFolder folder;
   auto model_with_delta = [&](const std::string& name, double delta) {
@@ -29,6 +31,7 @@ TEST(ReportCommand, ExitCodesForCi) {
     std::filesystem::copy(test::shipped_model(), copy, std::filesystem::copy_options::recursive);
     auto doc = nlohmann::json::parse(test::read_text(copy / "model.json"));
     doc["delta"] = delta;
+    doc.erase("domain");
     test::write_text(copy / "model.json", doc.dump());
     return copy.string();
   };
@@ -45,8 +48,64 @@ TEST(ReportCommand, ExitCodesForCi) {
   EXPECT_EQ(gated.exit_code, 3) << gated.err;
   EXPECT_EQ(nlohmann::json::parse(test::read_text(folder.path() / "b" / "summary.json"))["predicted_infeasible"], 2);
   EXPECT_EQ(report(rejecting, "c", false).exit_code, 0);
+  const auto outside = report(test::shipped_model(), "e", true);
+  EXPECT_EQ(outside.exit_code, 5) << outside.err;
+  const auto summary = nlohmann::json::parse(test::read_text(folder.path() / "e" / "summary.json"));
+  EXPECT_EQ(summary["outside_domain"], 2);
+  EXPECT_EQ(summary["designs"][0]["status"], "out_of_domain");
+  EXPECT_NE(test::read_text(folder.path() / "e" / "index.html").find("outside the model's domain: 3 parts, trained on 5–6"), std::string::npos);
   test::expect_one_line_error(test::run_cli({"report", "--model", accepting, "--out", (folder.path() / "d").string()}), "report");
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "d" / "index.html"));
+}
+
+// Design names are no paths: two designs named "../../x" write their images under the report's
+// designs/ folder, each its own, and nothing outside the report folder.
+TEST(ReportCommand, DesignNamesNeverLeaveTheReportFolder) {
+  test::TemporaryFolder folder;
+  std::filesystem::copy(test::source_path("samples/data/parts"), folder.path() / "parts", std::filesystem::copy_options::recursive);
+  std::vector<std::string> args{"report"};
+  for (const char* copy : {"one", "two"}) {
+    const auto design = folder.path() / "a" / copy;
+    std::filesystem::create_directories(design);
+    auto doc = nlohmann::json::parse(test::read_text(test::source_path("samples/data/assemblies/l_joint/assembly.json")));
+    doc["name"] = "../../x";
+    test::write_text(design / "assembly.json", doc.dump());
+    args.push_back(design.string());
+  }
+  const auto out = folder.path() / "a" / "b" / "report";
+  args.insert(args.end(), {"--model", test::shipped_model(), "--out", out.string(), "--no-counterfactuals", "--quiet"});
+  const auto r = test::run_cli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::set<std::string> images;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder.path())) {
+    if (entry.path().extension() != ".png") continue;
+    EXPECT_EQ(entry.path().string().rfind(out.string(), 0), 0u) << entry.path();
+    images.insert(std::filesystem::relative(entry.path(), out).string());
+  }
+  EXPECT_EQ(images.count("designs/_._.._x.png"), 1u);
+  EXPECT_EQ(images.count("designs/_._.._x-2.png"), 1u);
+}
+
+// A report replaces an earlier one whole (no stale image survives) and refuses an --out that is a
+// file or a folder of other files before any work.
+TEST(ReportCommand, ReplacesAnEarlierReportAndRefusesOtherFolders) {
+  test::TemporaryFolder folder;
+  const auto out = folder.path() / "report";
+  const auto report = [&](const std::filesystem::path& where) {
+    return test::run_cli({"report", test::sample_design("l_joint"), "--model", test::shipped_model(), "--out", where.string(),
+                          "--no-counterfactuals", "--quiet"});
+  };
+  ASSERT_EQ(report(out).exit_code, 0);
+  test::write_text(out / "designs" / "stale.png", "an image of an earlier run");
+  ASSERT_EQ(report(out).exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(out / "designs" / "stale.png"));
+  EXPECT_TRUE(std::filesystem::exists(out / "index.html"));
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / ".report.partial"));
+  test::write_text(folder.path() / "a_file", "x");
+  test::expect_one_line_error(report(folder.path() / "a_file"), "a_file: --out: is a file");
+  test::write_text(folder.path() / "mine" / "notes.txt", "my own files");
+  test::expect_one_line_error(report(folder.path() / "mine"), "mine: --out: holds files that are no feasiflow report");
+  EXPECT_TRUE(std::filesystem::exists(folder.path() / "mine" / "notes.txt"));
 }
 
 // Labelled designs without a data set: the flow's own ROC and Table 1 row.

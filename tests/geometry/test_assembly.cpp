@@ -97,6 +97,9 @@ TEST(Assembly, RejectsNonNumericAndOverflowingPose) {
   test::TemporaryFolder folder;
   EXPECT_EQ(error_field(write_assembly(folder, "[" + cube_part("a", "[[1,0,0,null],[0,1,0,0],[0,0,1,0],[0,0,0,1]]") + "]")),
             "parts[0].pose");
+  // 1e300 mm is a number but no place: farther than 1 km, refused by name (also in metres).
+  EXPECT_EQ(error_field(write_assembly(folder, "[" + cube_part("a", "[[1,0,0,1e300],[0,1,0,0],[0,0,1,0],[0,0,0,1]]") + "]")),
+            "parts[0].pose");
   // Out of double range: JSON itself is rejected (no field to name).
   EXPECT_EQ(error_field(write_assembly(folder, "[" + cube_part("a", "[[1,0,0,1e999],[0,1,0,0],[0,0,1,0],[0,0,0,1]]") + "]")),
             "");

@@ -84,5 +84,45 @@ TEST(LoadMesh, NanCoordinateIsRejected) {
   }
 }
 
+// A mesh 100 km from its origin (in metres, as a survey-placed export would be) is refused: read in
+// single precision it would lose its shape.
+TEST(LoadMesh, AMeshFarFromItsOriginIsRefused) {
+  test::TemporaryFolder folder;
+  test::write_text(folder.path() / "far.obj", "v 100000 0 0\nv 100000.04 0 0\nv 100000 0.04 0\nv 100000 0 0.04\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  try {
+    load_mesh(folder.path() / "far.obj", 1000.0);
+    FAIL() << "a mesh 100 km out was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("farther than 1 km"), std::string::npos) << e.what();
+  }
+}
+
+// Headers whose counts the file does not hold: assimp would abort (OFF) or allocate gigabytes and
+// hang (PLY); each is refused in milliseconds, naming the file and the header.
+TEST(LoadMesh, HeadersClaimingMoreThanTheFileHoldsAreRefused) {
+  test::TemporaryFolder folder;
+  const std::string tetra_vertices = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  const std::string tetra_faces = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const std::vector<std::pair<std::string, std::string>> hostile{
+      {"million_faces.off", "OFF\n4 1000000 0\n" + tetra_vertices + "3 0 1 2\n"},
+      {"two_faces_short.off", "OFF\n4 5 0\n" + tetra_vertices + tetra_faces},
+      {"huge_count.ply", "ply\nformat ascii 1.0\nelement vertex 400000000\nproperty float x\nproperty float y\nproperty float z\n"
+                         "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
+      {"short.ply", "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"}};
+  for (const auto& [name, text] : hostile) {
+    test::write_text(folder.path() / name, text);
+    try {
+      load_mesh(folder.path() / name);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), (folder.path() / name).string());
+      EXPECT_NE(std::string(e.what()).find("header"), std::string::npos) << e.what();
+    }
+  }
+  test::write_text(folder.path() / "tetra.off", "OFF\n4 4 6\n" + tetra_vertices + tetra_faces);
+  EXPECT_EQ(load_mesh(folder.path() / "tetra.off").faces.rows(), 4);
+}
+
 }  // namespace
 }  // namespace feasiflow
