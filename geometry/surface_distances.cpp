@@ -4,6 +4,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -29,6 +30,14 @@ std::pair<double, double> directed_distance(const SampledSurface& from, const Sa
     sum += d;
   }
   return {min_d, sum / static_cast<double>(from.cloud->size())};
+}
+
+// The tie-break between two surfaces with as many samples: the smaller area, then the
+// lexicographically smaller centroid.
+bool queries_first(const Surface& a, const Surface& b) {
+  const double scale = std::max({1.0, a.area_mm2, b.area_mm2});
+  if (std::abs(a.area_mm2 - b.area_mm2) > 1e-9 * scale) return a.area_mm2 < b.area_mm2;
+  return std::lexicographical_compare(a.centroid_mm.data(), a.centroid_mm.data() + 3, b.centroid_mm.data(), b.centroid_mm.data() + 3);
 }
 
 }  // namespace
@@ -60,8 +69,12 @@ std::vector<SurfaceDistance> surface_distances(const std::vector<Surface>& surfa
       const Eigen::Vector3d box_gap =
           (sampled[b].lo - sampled[a].hi).cwiseMax(sampled[a].lo - sampled[b].hi).cwiseMax(0.0);
       if (box_gap.norm() > options.radius_mm) continue;
-      // One direction suffices for the minimum; querying from the smaller sample set is cheaper.
-      const bool a_queries = sampled[a].cloud->size() <= sampled[b].cloud->size();
+      // One direction suffices for the minimum; the mean is the smaller sample set's (the cheaper
+      // query). A tie is broken by the surfaces' geometry, never by their index, so that the
+      // distances do not depend on the order of the parts.
+      const bool a_queries = sampled[a].cloud->size() != sampled[b].cloud->size()
+                                 ? sampled[a].cloud->size() < sampled[b].cloud->size()
+                                 : queries_first(surfaces[a], surfaces[b]);
       const auto [min_d, mean_d] = a_queries ? directed_distance(sampled[a], sampled[b])
                                              : directed_distance(sampled[b], sampled[a]);
       if (min_d > options.radius_mm) continue;

@@ -11,8 +11,9 @@ struct SurfaceDistance {
   int surface_a = -1;   // index into the surface list, surface_a < surface_b
   int surface_b = -1;
   double min_mm = 0.0;  // smallest distance between the two point samples
-  double mean_mm = 0.0; // mean distance from the samples of the surface with fewer samples (the
-                        // lower index on a tie) to their nearest samples on the other
+  double mean_mm = 0.0; // mean distance from the samples of the surface with fewer samples (on a
+                        // tie the smaller, then the one with the smaller centroid) to their
+                        // nearest samples on the other: independent of the parts' order
 };
 
 struct DistanceOptions {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <fstream>
 #include <map>
 #include <set>
@@ -22,6 +24,45 @@ TEST(Generator, SameSeedSameDesign) {
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
   EXPECT_EQ(a["parts"].size(), 6u);
+}
+
+// A design's geometry is the same whatever the order of its parts: every surface distance and
+// contact, keyed by part id and the surface's place in its part, is equal with the parts listed in
+// reverse (before, a tie in sample counts fell back on the surfaces' index and changed mean
+// distances by up to 17 mm, log q by up to 18 nats).
+TEST(Generator, GeometryDoesNotDependOnThePartsOrder) {
+  test::TemporaryFolder folder;
+  samples::write_part_catalog(folder.path() / "parts");
+  geometry::SegmentedMeshCache cache;
+  // Per pair of surfaces (named part id / place in its part): min distance, mean distance, contact area.
+  const auto keyed = [&](const geometry::Assembly& a) {
+    const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(a, cache);
+    const auto name = [&](int s) {
+      const geometry::PartGeometry& part = g.parts[static_cast<std::size_t>(g.surface_part[static_cast<std::size_t>(s)])];
+      return part.id + "/" + std::to_string(std::find(part.surfaces.begin(), part.surfaces.end(), s) - part.surfaces.begin());
+    };
+    std::map<std::pair<std::string, std::string>, std::array<double, 3>> values;
+    for (const auto& d : g.distances) {
+      auto& v = values[std::minmax(name(d.surface_a), name(d.surface_b))];
+      v[0] = d.min_mm;
+      v[1] = d.mean_mm;
+    }
+    for (const auto& c : g.contacts) values[std::minmax(name(c.surface_a), name(c.surface_b))][2] = c.area_mm2;
+    return values;
+  };
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    geometry::Assembly a = samples::generate_assembly(5 + static_cast<int>(seed % 2), seed, "g", "../parts");
+    for (auto& p : a.parts) p.mesh_file = folder.path() / "parts" / samples::catalog_mesh_file_name(p.type);
+    geometry::Assembly reversed = a;
+    std::reverse(reversed.parts.begin(), reversed.parts.end());
+    const auto forward = keyed(a), backward = keyed(reversed);
+    ASSERT_EQ(forward.size(), backward.size()) << "seed " << seed;
+    for (const auto& [pair, v] : forward) {
+      const auto it = backward.find(pair);
+      ASSERT_NE(it, backward.end()) << pair.first << " " << pair.second;
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(v[k], it->second[k], 1e-4 * std::max(1.0, v[k])) << "seed " << seed << " " << pair.first << " " << pair.second << " " << k;
+    }
+  }
 }
 
 // Checked on the meshes, not on the generator's boxes: no two parts overlap beyond the touching
