@@ -67,7 +67,7 @@ Command add_train_flow_command(CLI::App& app) {
   sub->add_option("--out", o->out, "feasibility model folder to write (model.json, encoder/, flow/)")->required();
   sub->add_option("--base", o->base, "base distribution")->check(CLI::IsMember({"gaussian", "resampled"}))->capture_default_str();
   sub->add_option("--layers", o->layers, "coupling-block counts to try; the best val AUROC wins")
-      ->delimiter(',')->check(CLI::PositiveNumber)->capture_default_str();
+      ->delimiter(',')->check(CLI::Range(1, 10000))->capture_default_str();
   sub->add_option("--embedding", o->embedding, "the flow's input, surface_messages or part_mean (default: the encoder's own)")
       ->check(CLI::IsMember(graph::grace_embedding_names()));
   add_flow_training_options(sub, o->config, o->training, o->threads);

@@ -55,7 +55,7 @@ Command add_generate_command(CLI::App& app) {
   sub->add_option("--parts", o->dataset.part_counts, "part counts, e.g. 5,6")->delimiter(',')->capture_default_str();
   sub->add_option("--count", o->counts, "designs per part count: one number for all, or one per part count (6036,2865); "
                                          "matched pairs round it up to even")
-      ->delimiter(',')->required();
+      ->delimiter(',')->check(CLI::Range(1, 10000000))->required();
   add_contact_options(sub, o->dataset.contact);
   sub->add_option("--seed", o->dataset.seed, "random seed (the same seed gives the same data set)")
       ->check(CLI::NonNegativeNumber)
@@ -77,6 +77,9 @@ Command add_generate_command(CLI::App& app) {
             }
             for (int n : o->dataset.part_counts) {
               if (n < 1 || n > 12) throw common::InputError("--parts", "", "part counts must be between 1 and 12");
+              if (std::count(o->dataset.part_counts.begin(), o->dataset.part_counts.end(), n) > 1) {
+                throw common::InputError("--parts", "", std::to_string(n) + " is given twice");
+              }
             }
             if (o->counts.size() == 1) o->counts.assign(o->dataset.part_counts.size(), o->counts[0]);
             if (o->counts.size() != o->dataset.part_counts.size()) {

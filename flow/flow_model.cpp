@@ -63,10 +63,13 @@ FlowConfig config_from_json(const nlohmann::json& j) {
   return c;
 }
 
+// Bounds far above any flow worth training (the paper's largest has 749 blocks of 94 values), so
+// that a config asking for 10^9 blocks is refused instead of allocating until the machine dies.
 void check_config(const FlowConfig& c) {
-  if (c.dim < 2) throw std::invalid_argument("flow: dim must be at least 2");
-  if (c.blocks < 1) throw std::invalid_argument("flow: blocks must be at least 1");
-  if (c.hidden < 1) throw std::invalid_argument("flow: hidden must be at least 1");
+  if (c.dim < 2 || c.dim > 4096) throw std::invalid_argument("flow: dim must be in [2, 4096]");
+  if (c.blocks < 1 || c.blocks > 10000) throw std::invalid_argument("flow: blocks must be in [1, 10000]");
+  if (c.hidden < 1 || c.hidden > 4096) throw std::invalid_argument("flow: hidden must be in [1, 4096]");
+  if (c.truncation < 1 || c.truncation > 1000000) throw std::invalid_argument("flow: truncation must be in [1, 1000000]");
 }
 
 // The flow of config c; with c.standardise_input its last layer standardises by mean and std

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "common/part_types.h"
 
@@ -138,6 +140,19 @@ FeatureNormalisation normalisation_from_json(const nlohmann::json& doc) {
   n.part_std = row(doc.at("part").at("std"));
   n.edge_mean = row(doc.at("edge").at("mean"));
   n.edge_std = row(doc.at("edge").at("std"));
+  // One finite mean and one positive standard deviation per feature column, else the features
+  // would be standardised against garbage (or read past the vectors).
+  const auto check = [](const Eigen::RowVectorXd& mean, const Eigen::RowVectorXd& std, std::size_t columns, const char* kind) {
+    if (static_cast<std::size_t>(mean.size()) != columns || static_cast<std::size_t>(std.size()) != columns) {
+      throw std::invalid_argument(std::string(kind) + ": expected " + std::to_string(columns) + " means and standard deviations");
+    }
+    if (!mean.allFinite() || !std.allFinite() || (std.array() <= 0.0).any()) {
+      throw std::invalid_argument(std::string(kind) + ": means must be finite and standard deviations positive");
+    }
+  };
+  check(n.surface_mean, n.surface_std, grace_surface_feature_names().size(), "surface");
+  check(n.part_mean, n.part_std, grace_part_feature_names().size(), "part");
+  check(n.edge_mean, n.edge_std, grace_edge_feature_names().size(), "edge");
   return n;
 }
 

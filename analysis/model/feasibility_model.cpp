@@ -5,11 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <stdexcept>
 
 #include "analysis/metrics/roc.h"
 #include "analysis/metrics/threshold.h"
 #include "common/atomic_file.h"
+#include "common/file_checksum.h"
 #include "common/input_error.h"
 #include "common/json_file.h"
 #include "common/stage_log.h"
@@ -63,16 +65,44 @@ std::string verdict_text(const FeasibilityScore& score) {
   return score.feasible ? "feasible" : "INFEASIBLE";
 }
 
+namespace {
+
+// The checksum of every file of the encoder and the flow, by path relative to the model folder.
+nlohmann::json weight_checksums(const std::filesystem::path& folder) {
+  std::map<std::string, std::string> sums;
+  for (const char* part : {"encoder", "flow"}) {
+    if (!std::filesystem::is_directory(folder / part)) continue;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(folder / part)) {
+      if (entry.is_regular_file()) sums[std::filesystem::relative(entry.path(), folder).generic_string()] = common::file_checksum(entry.path());
+    }
+  }
+  return sums;
+}
+
+}  // namespace
+
 void FeasibilityModel::save(const std::filesystem::path& folder) const {
-  std::filesystem::create_directories(folder);
-  encoder.save(folder / "encoder");
-  flow.save(folder / "flow");
-  save_description(folder);
+  // Written whole beside folder, then moved into place: a save killed mid-way leaves the previous
+  // model (or none), never a new flow beside an old δ.
+  std::filesystem::path target = std::filesystem::absolute(folder).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();
+  if (std::filesystem::exists(target) &&
+      (!std::filesystem::is_directory(target) || (!std::filesystem::is_empty(target) && !std::filesystem::exists(target / "model.json")))) {
+    throw common::InputError(folder.string(), "", "is no feasibility model folder: give a new or empty folder");
+  }
+  const std::filesystem::path staging = target.parent_path() / ("." + target.filename().string() + ".partial");
+  std::filesystem::remove_all(staging);
+  std::filesystem::create_directories(staging);
+  encoder.save(staging / "encoder");
+  flow.save(staging / "flow");
+  save_description(staging);
+  std::filesystem::remove_all(target);
+  std::filesystem::rename(staging, target);
 }
 
 void FeasibilityModel::save_description(const std::filesystem::path& folder) const {
   nlohmann::json doc = {{"format", kFormat}, {"format_version", kFormatVersion}, {"delta", delta},
-                        {"encoder", "encoder"}, {"flow", "flow"}, {"report", report}};
+                        {"encoder", "encoder"}, {"flow", "flow"}, {"report", report}, {"files", weight_checksums(folder)}};
   if (domain) doc["domain"] = to_json(*domain);
   common::write_file_atomically(folder / "model.json", doc.dump(2) + "\n");
 }
@@ -86,6 +116,19 @@ FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
   model.delta = doc["delta"].get<double>();
   model.report = doc.value("report", nlohmann::json::object());
   if (doc.contains("domain")) model.domain = model_domain_from_json(doc["domain"], file);
+  // Weights whose bytes changed since the save (a flipped byte, a hand-edited flow config) would
+  // load as a different model: refused, naming the file.
+  if (doc.contains("files")) {
+    if (!doc["files"].is_object()) throw common::InputError(file, "files", "must map file names to checksums");
+    for (const auto& [name, sum] : doc["files"].items()) {
+      const std::filesystem::path weights = folder / name;
+      if (!sum.is_string()) throw common::InputError(file, "files." + name, "must be a checksum");
+      if (!std::filesystem::is_regular_file(weights)) throw common::InputError(weights.string(), "", "missing: model.json lists it");
+      if (common::file_checksum(weights) != sum.get<std::string>()) {
+        throw common::InputError(weights.string(), "", "its bytes differ from the checksum in model.json: changed or damaged since the model was saved");
+      }
+    }
+  }
   model.encoder = graph::GraceModel::load(folder / doc.value("encoder", "encoder"));
   model.flow = flow::FlowModel::load(folder / doc.value("flow", "flow"));
   if (model.flow.config().dim != model.encoder.hidden()) {

@@ -49,9 +49,12 @@ struct FeasibilityModel {
   // Sets score.out_of_domain for the design of graph and embedding (nothing without a domain).
   void check_domain(FeasibilityScore& score, const graph::GraceGraph& graph, const Eigen::RowVectorXd& embedding) const;
 
-  // Folder: model.json (δ, report, domain, versions), encoder/ (GraceModel), flow/ (FlowModel).
+  // Folder: model.json (δ, report, domain, versions, a checksum of every weight file), encoder/
+  // (GraceModel), flow/ (FlowModel). Written beside folder and moved into place, replacing an
+  // earlier model there; a folder of other files is refused (common::InputError). Loading refuses
+  // weight files whose checksum differs, naming the file.
   void save(const std::filesystem::path& folder) const;
-  // Rewrites model.json only (δ, report, domain), the weights as they are.
+  // Rewrites model.json only (δ, report, domain, the checksums of the weights as they are).
   void save_description(const std::filesystem::path& folder) const;
   static FeasibilityModel load(const std::filesystem::path& folder);
 };

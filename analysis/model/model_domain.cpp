@@ -106,7 +106,7 @@ std::vector<std::string> out_of_domain_reasons(const ModelDomain& domain, const 
     reasons.push_back(fmt::format("embedding {:.3g} from the training centre, validation designs at most {:.3g}", distance,
                                   domain.val_embedding_distance_max));
   }
-  const double floor = domain.val_log_q_min - std::max(0.0, domain.val_log_q_median - domain.val_log_q_min);
+  const double floor = domain.val_log_q_min - kLogQSpreadTolerance * std::max(0.0, domain.val_log_q_median - domain.val_log_q_min);
   if (!(log_q >= floor)) {
     reasons.push_back(fmt::format("log q {:.4g} far below every validation design's (lowest {:.4g})", log_q, domain.val_log_q_min));
   }

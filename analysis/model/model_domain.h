@@ -18,8 +18,9 @@ struct ModelDomain {
   int min_parts = 0, max_parts = 0;     // part counts of the training designs
   double min_part_length_mm = 0.0;      // range of the training parts' longest bounding-box side
   double max_part_length_mm = 0.0;
-  // log q of the validation designs (nats): the lowest and the median. A design far below the
-  // lowest — by more than the median's distance above it — is outside.
+  // log q of the validation designs (nats), feasible and infeasible: the lowest and the median. A
+  // design far below the lowest — by more than kLogQSpreadTolerance times the median's distance
+  // above it — is outside; a low log q within that is the infeasibility the model is there to see.
   double val_log_q_min = 0.0, val_log_q_median = 0.0;
   // The embedding's distance to the training embeddings' centre: root mean square of its z-scores
   // against their per-value mean and standard deviation; outside beyond 1.5× the largest among
@@ -31,6 +32,7 @@ struct ModelDomain {
 // A part longer or shorter than the training range by more than this factor is outside.
 constexpr double kPartLengthTolerance = 1.25;
 constexpr double kEmbeddingDistanceTolerance = 1.5;
+constexpr double kLogQSpreadTolerance = 3.0;
 
 // Inputs: the training designs' graphs (raw features, as make_grace_graph gives them) and
 // embeddings (#train × d), the validation designs' embeddings (#val × d) and their log q (#val).

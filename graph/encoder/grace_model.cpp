@@ -250,7 +250,13 @@ GraceModel GraceModel::load(const std::filesystem::path& folder) {
     m.training = doc.value("training", nlohmann::json());
   } catch (const nlohmann::json::exception& e) {
     throw common::InputError(file, "config", e.what());
+  } catch (const std::invalid_argument& e) {
+    throw common::InputError(file, "normalisation", e.what());
   }
+  if (m.config.hidden < 1 || m.config.hidden > 4096 || m.config.surface_layers < 1 || m.config.surface_layers > 64) {
+    throw common::InputError(file, "config", "hidden must be in [1, 4096] and surface_layers in [1, 64]");
+  }
+  if (!(m.threshold >= 0.0 && m.threshold <= 1.0)) throw common::InputError(file, "threshold", "must be a probability in [0, 1]");
   try {
     m.embedding = grace_embedding_from_string(doc.value("embedding", std::string("part_mean")));
   } catch (const std::exception& e) {

@@ -26,6 +26,13 @@ TEST(CliGenerate, WritesADataSet) {
   EXPECT_EQ(again.exit_code, 2);
 }
 
+// A count no machine can hold is refused at once, not after memory grows.
+TEST(CliGenerate, RefusesAnAbsurdCountOrARepeatedPartCount) {
+  EXPECT_EQ(test::run_cli({"generate", "--parts", "5", "--count", "2000000000", "--out", "unused"}).exit_code, 2);
+  test::expect_one_line_error(test::run_cli({"generate", "--parts", "5,5", "--count", "4", "--out", "unused"}), "--parts: 5 is given twice");
+  EXPECT_FALSE(std::filesystem::exists("unused"));
+}
+
 // A data set's contact options are part of its description when they are not the defaults.
 TEST(CliGenerate, RecordsContactOptionsThatAreNotTheDefaults) {
   test::TemporaryFolder folder;

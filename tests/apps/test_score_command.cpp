@@ -67,6 +67,30 @@ TEST(ScoreCommand, BadInputIsOneLineAndExitTwo) {
   expect_one_line_error(run_cli({"score", "/nonexistent/design", "--model", test::shipped_model()}), "/nonexistent/design");
   // A GRACE encoder folder is not a feasibility model.
   expect_one_line_error(run_cli({"score", test::sample_design("l_joint"), "--model", test::shipped_model() + "/encoder"}), "format");
+  // Damaged or absurd models: a flipped byte in the weights (the checksum names the file), and a
+  // flow config asking for 10^9 blocks (refused by its bound, not by exhausting memory).
+  test::TemporaryFolder folder;
+  const auto copy = folder.path() / "model";
+  std::filesystem::copy(test::shipped_model(), copy, std::filesystem::copy_options::recursive);
+  std::string weights = test::read_text(copy / "encoder" / "grace.pt");
+  weights[weights.size() / 3] = static_cast<char>(weights[weights.size() / 3] ^ 1);
+  test::write_text(copy / "encoder" / "grace.pt", weights);
+  expect_one_line_error(run_cli({"score", test::sample_design("l_joint"), "--model", copy.string()}), "grace.pt: its bytes differ");
+  std::filesystem::remove_all(copy);
+  std::filesystem::copy(test::shipped_model(), copy, std::filesystem::copy_options::recursive);
+  auto doc = nlohmann::json::parse(test::read_text(copy / "model.json"));
+  doc.erase("files");
+  test::write_text(copy / "model.json", doc.dump());
+  auto flow = nlohmann::json::parse(test::read_text(copy / "flow" / "flow.json"));
+  flow["config"]["blocks"] = 1000000000;
+  test::write_text(copy / "flow" / "flow.json", flow.dump());
+  expect_one_line_error(run_cli({"score", test::sample_design("l_joint"), "--model", copy.string()}), "blocks must be in [1, 10000]");
+  // An encoder whose normalisation is one value short.
+  std::filesystem::copy(test::shipped_model() + "/flow/flow.json", copy / "flow" / "flow.json", std::filesystem::copy_options::overwrite_existing);
+  auto encoder = nlohmann::json::parse(test::read_text(copy / "encoder" / "model.json"));
+  encoder["normalisation"]["surface"]["mean"].erase(0);
+  test::write_text(copy / "encoder" / "model.json", encoder.dump());
+  expect_one_line_error(run_cli({"score", test::sample_design("l_joint"), "--model", copy.string()}), "normalisation: surface: expected");
 }
 
 }  // namespace

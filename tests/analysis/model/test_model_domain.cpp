@@ -71,9 +71,9 @@ TEST(ModelDomain, EachRuleNamesWhatIsOutside) {
   Eigen::RowVectorXd far(2);
   far << 3, 3;
   EXPECT_EQ(one(f.inside, far, 20).rfind("embedding ", 0), 0u);
-  // The floor is the lowest validation log q minus the median's distance above it: 10 − 30 = −20.
-  EXPECT_TRUE(analysis::out_of_domain_reasons(f.domain, f.inside, centre, -19.9).empty());
-  EXPECT_EQ(one(f.inside, centre, -20.1).rfind("log q -20.1 far below", 0), 0u);
+  // The floor is the lowest validation log q minus 3× the median's distance above it: 10 − 90 = −80.
+  EXPECT_TRUE(analysis::out_of_domain_reasons(f.domain, f.inside, centre, -79.9).empty());
+  EXPECT_EQ(one(f.inside, centre, -80.1).rfind("log q -80.1 far below", 0), 0u);
   EXPECT_EQ(analysis::out_of_domain_reasons(f.domain, f.inside, centre, std::nan("")).size(), 1u);
 }
 
