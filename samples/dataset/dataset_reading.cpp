@@ -1,8 +1,14 @@
 #include "samples/dataset/dataset_reading.h"
 
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cctype>
+#include <exception>
 #include <fstream>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -82,6 +88,40 @@ LoadedAssembly load_one(const ManifestRow& row, const std::filesystem::path& pat
   return a;
 }
 
+// Loads rows[i] from paths[i] for every i on all cores (TBB), each thread with its own mesh cache:
+// a design's geometry does not depend on which thread derived it, so the result is the one of a
+// single thread, in order. progress(done, total) is called under a lock as designs complete.
+std::vector<LoadedAssembly> load_in_parallel(const std::vector<ManifestRow>& rows, const std::vector<std::filesystem::path>& paths,
+                                             const geometry::GeometryOptions& options,
+                                             const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::vector<std::optional<LoadedAssembly>> loaded(rows.size());
+  tbb::enumerable_thread_specific<geometry::SegmentedMeshCache> caches([&] { return geometry::SegmentedMeshCache(options); });
+  std::mutex mutex;
+  std::size_t done = 0;
+  std::exception_ptr first_error;
+  std::size_t first_error_index = rows.size();
+  tbb::parallel_for(std::size_t{0}, rows.size(), [&](std::size_t i) {
+    try {
+      loaded[i] = load_one(rows[i], paths[i], caches.local());
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (i < first_error_index) {
+        first_error_index = i;
+        first_error = std::current_exception();
+      }
+      return;
+    }
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (progress) progress(++done, rows.size());
+  });
+  // The error of the first bad design in input order, as a sequential load would report it.
+  if (first_error) std::rethrow_exception(first_error);
+  std::vector<LoadedAssembly> out;
+  out.reserve(rows.size());
+  for (auto& a : loaded) out.push_back(std::move(*a));
+  return out;
+}
+
 }  // namespace
 
 std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, const std::string& split, bool feasible_only,
@@ -91,23 +131,17 @@ std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, c
   for (const ManifestRow& r : read_manifest(data)) {
     if ((split.empty() || r.split == split) && (!feasible_only || r.feasible == "true")) rows.push_back(r);
   }
-  geometry::SegmentedMeshCache cache(options);
-  std::vector<LoadedAssembly> out;
-  for (const ManifestRow& r : rows) {
-    out.push_back(load_one(r, data / r.id, cache));
-    if (progress) progress(out.size(), rows.size());
-  }
-  return out;
+  std::vector<std::filesystem::path> paths;
+  for (const ManifestRow& r : rows) paths.push_back(data / r.id);
+  return load_in_parallel(rows, paths, options, progress);
 }
 
 std::vector<LoadedAssembly> load_assembly_paths(const std::vector<std::string>& paths, const geometry::GeometryOptions& options) {
-  geometry::SegmentedMeshCache cache(options);
-  std::vector<LoadedAssembly> out;
-  for (const std::string& p : paths) {
-    ManifestRow row;
-    out.push_back(load_one(row, p, cache));
-    out.back().row.id = out.back().assembly.name;
-    out.back().row.n_parts = static_cast<int>(out.back().assembly.parts.size());
+  std::vector<std::filesystem::path> folders(paths.begin(), paths.end());
+  std::vector<LoadedAssembly> out = load_in_parallel(std::vector<ManifestRow>(paths.size()), folders, options, {});
+  for (LoadedAssembly& a : out) {
+    a.row.id = a.assembly.name;
+    a.row.n_parts = static_cast<int>(a.assembly.parts.size());
   }
   return out;
 }

@@ -75,5 +75,28 @@ TEST_F(TamperedManifest, AFlippedLabelOrPartCountIsRefused) {
   EXPECT_NE(error_after([](std::string row) { return with_field(row, 1, "6"); }).find("n_parts differs"), std::string::npos);
 }
 
+// Designs load on all cores: the same graphs, in the same order, as one at a time; and the error
+// is the first bad design's in input order, whichever thread met it first.
+TEST_F(TamperedManifest, LoadsOnAllCoresAsOneAtATime) {
+  const auto all = samples::load_assemblies(folder_->path(), "", false);
+  for (const auto& a : all) {
+    const auto one = samples::load_assembly_paths({(folder_->path() / a.row.id).string()});
+    ASSERT_EQ(one.size(), 1u);
+    EXPECT_EQ(one[0].graph.surface_features, a.graph.surface_features) << a.row.id;
+    EXPECT_EQ(one[0].graph.edge_features, a.graph.edge_features) << a.row.id;
+    EXPECT_EQ(one[0].graph.part_ids, a.graph.part_ids) << a.row.id;
+  }
+  std::vector<std::string> paths;
+  for (const auto& a : all) paths.push_back((folder_->path() / a.row.id).string());
+  paths.insert(paths.begin() + 3, (folder_->path() / "missing-1").string());
+  paths.push_back((folder_->path() / "missing-2").string());
+  try {
+    samples::load_assembly_paths(paths);
+    FAIL() << "missing designs were loaded";
+  } catch (const common::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing-1"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace feasiflow
