@@ -78,12 +78,12 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
   if (extension != ".ply" && extension != ".off") return;
   std::error_code ec;
   const auto size = static_cast<double>(std::filesystem::file_size(file, ec));
-  std::ifstream in(file, std::ios::binary);
-  std::string head(1 << 16, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
   const auto refuse = [&](const std::string& field, const std::string& what) { throw InputError(file.string(), field, "cannot read mesh: " + what); };
   if (extension == ".ply") {
+    std::ifstream in(file, std::ios::binary);
+    std::string head(1 << 16, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
     const std::size_t end = head.find("end_header");
     if (head.rfind("ply", 0) != 0 || end == std::string::npos) refuse("", "PLY header without 'ply' … 'end_header'");
     std::istringstream lines(head.substr(0, end));

@@ -15,7 +15,7 @@
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/metrics/roc.h"
 #include "common/atomic_file.h"
-#include "common/input_error.h"
+#include "common/staged_folder.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/grace_features.h"
 #include "reports/colours.h"
@@ -300,15 +300,7 @@ std::string summary_figures(const analysis::FeasibilityModel& model, const Score
 }  // namespace
 
 std::filesystem::path check_report_folder(const std::filesystem::path& out) {
-  std::filesystem::path target = std::filesystem::absolute(out).lexically_normal();
-  if (target.filename().empty()) target = target.parent_path();
-  if (std::filesystem::exists(target)) {
-    if (!std::filesystem::is_directory(target)) throw common::InputError(out.string(), "--out", "is a file, not a report folder");
-    if (!std::filesystem::is_empty(target) && !std::filesystem::exists(target / "summary.json")) {
-      throw common::InputError(out.string(), "--out", "holds files that are no feasiflow report: give a new or empty folder");
-    }
-  }
-  return target;
+  return common::checked_folder_target(out, "summary.json", "--out", "feasiflow report");
 }
 
 ReportSummary write_report(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs,
@@ -321,11 +313,8 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
       throw std::invalid_argument("report: the explanation of " + d.id + " is not of its design");
     }
   }
-  // Written into a staging folder beside the target and moved into place at the end: a run killed
-  // mid-way leaves the previous report (or none), never a mix of two.
-  const std::filesystem::path target = check_report_folder(out);
-  const std::filesystem::path folder = target.parent_path() / ("." + target.filename().string() + ".partial");
-  std::filesystem::remove_all(folder);
+  common::StagedFolder staged(out, "summary.json", "--out", "feasiflow report");
+  const std::filesystem::path& folder = staged.path();
   std::filesystem::create_directories(folder / "designs");
   geometry::SegmentedMeshCache cache(options.geometry);
   const ScoredDesigns scored = score_designs(model, designs, cache);
@@ -364,8 +353,7 @@ ReportSummary write_report(const analysis::FeasibilityModel& model, const std::v
                                                {"evaluation", evaluation ? analysis::evaluation_metrics(*evaluation) : nlohmann::json()},
                                                {"seconds", summary.seconds}, {"seconds_per_design", summary.seconds_per_design}}
                                     .dump(2) + "\n");
-  std::filesystem::remove_all(target);
-  std::filesystem::rename(folder, target);
+  staged.commit();
   return summary;
 }
 

@@ -14,6 +14,7 @@
 #include "common/file_checksum.h"
 #include "common/input_error.h"
 #include "common/json_file.h"
+#include "common/staged_folder.h"
 #include "common/stage_log.h"
 #include "geometry/assembly.h"
 
@@ -82,22 +83,13 @@ nlohmann::json weight_checksums(const std::filesystem::path& folder) {
 }  // namespace
 
 void FeasibilityModel::save(const std::filesystem::path& folder) const {
-  // Written whole beside folder, then moved into place: a save killed mid-way leaves the previous
-  // model (or none), never a new flow beside an old δ.
-  std::filesystem::path target = std::filesystem::absolute(folder).lexically_normal();
-  if (target.filename().empty()) target = target.parent_path();
-  if (std::filesystem::exists(target) &&
-      (!std::filesystem::is_directory(target) || (!std::filesystem::is_empty(target) && !std::filesystem::exists(target / "model.json")))) {
-    throw common::InputError(folder.string(), "", "is no feasibility model folder: give a new or empty folder");
-  }
-  const std::filesystem::path staging = target.parent_path() / ("." + target.filename().string() + ".partial");
-  std::filesystem::remove_all(staging);
-  std::filesystem::create_directories(staging);
-  encoder.save(staging / "encoder");
-  flow.save(staging / "flow");
-  save_description(staging);
-  std::filesystem::remove_all(target);
-  std::filesystem::rename(staging, target);
+  // Written whole: a save killed mid-way leaves the previous model (or none), never a new flow
+  // beside an old δ.
+  common::StagedFolder staged(folder, "model.json", "", "feasibility model");
+  encoder.save(staged.path() / "encoder");
+  flow.save(staged.path() / "flow");
+  save_description(staged.path());
+  staged.commit();
 }
 
 void FeasibilityModel::save_description(const std::filesystem::path& folder) const {
