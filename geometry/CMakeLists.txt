@@ -4,6 +4,8 @@ feasiflow_library(geometry
     assembly_checks.cpp
     assembly_geometry.cpp
     import_scene.cpp
+    internal/face_adjacency.cpp
+    internal/planar_regions.cpp
     load_mesh.cpp
     surface.cpp
     segment_surfaces.cpp

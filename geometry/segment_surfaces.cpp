@@ -4,28 +4,17 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Simple_cartesian.h>
-#include <CGAL/Shape_detection/Region_growing/Region_growing.h>
-#include <CGAL/Shape_detection/Region_growing/Region_growing_on_polygon_mesh.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "geometry/internal/cgal_surface_mesh.h"
+#include "geometry/internal/face_adjacency.h"
+#include "geometry/internal/planar_regions.h"
 
 namespace feasiflow::geometry {
 
 namespace {
 
-using FaceRange = SurfaceMesh::Face_range;
-using NeighborQuery = CGAL::Shape_detection::Polygon_mesh::One_ring_neighbor_query<SurfaceMesh>;
-using PlaneRegion =
-    CGAL::Shape_detection::Polygon_mesh::Least_squares_plane_fit_region<CgalKernel, SurfaceMesh>;
-using PlaneSorting =
-    CGAL::Shape_detection::Polygon_mesh::Least_squares_plane_fit_sorting<CgalKernel, SurfaceMesh,
-                                                                         NeighborQuery>;
-using RegionGrowing =
-    CGAL::Shape_detection::Region_growing<FaceRange, NeighborQuery, PlaneRegion,
-                                          PlaneSorting::Seed_map>;
 // Visibility is an estimate over many rays: plain double arithmetic is enough and much faster than
 // exact predicates on rays that graze faces.
 using RayKernel = CGAL::Simple_cartesian<double>;
@@ -136,8 +125,12 @@ std::vector<Surface> ordered_and_bounded(std::vector<Surface> surfaces, const Su
   const auto area_key = [&](const Surface& s) { return std::llround(s.area_mm2 / (1e-6 * largest)); };
   std::sort(surfaces.begin(), surfaces.end(), [&](const Surface& a, const Surface& b) {
     if (area_key(a) != area_key(b)) return area_key(a) > area_key(b);
-    return std::lexicographical_compare(a.centroid_mm.data(), a.centroid_mm.data() + 3,
-                                        b.centroid_mm.data(), b.centroid_mm.data() + 3);
+    // Centroids to 1e-6 mm: two faces centred on one line differ along it by rounding only.
+    for (int k = 0; k < 3; ++k) {
+      const long long ka = std::llround(a.centroid_mm[k] * 1e6), kb = std::llround(b.centroid_mm[k] * 1e6);
+      if (ka != kb) return ka < kb;
+    }
+    return false;
   });
   if (static_cast<int>(surfaces.size()) > options.max_surfaces) surfaces.resize(static_cast<std::size_t>(std::max(0, options.max_surfaces)));
   return surfaces;
@@ -146,7 +139,7 @@ std::vector<Surface> ordered_and_bounded(std::vector<Surface> surfaces, const Su
 // Grows the free faces (those in no planar surface) into curved patches: breadth-first over shared
 // edges from the largest free face not yet taken (ties: the lower centroid), so that the patches do
 // not depend on face order.
-std::vector<std::vector<std::size_t>> curved_patches(const TriangleMesh& mesh, const SurfaceMesh& cgal_mesh,
+std::vector<std::vector<std::size_t>> curved_patches(const TriangleMesh& mesh, const FaceAdjacency& adjacency,
                                                      const std::vector<bool>& free_face,
                                                      const SurfaceSegmentationOptions& options) {
   const std::size_t n = free_face.size();
@@ -176,11 +169,9 @@ std::vector<std::vector<std::size_t>> curved_patches(const TriangleMesh& mesh, c
     std::vector<std::size_t> patch{seed};
     for (std::size_t next = 0; next < patch.size(); ++next) {
       const std::size_t f = patch[next];
-      for (const auto h : CGAL::halfedges_around_face(cgal_mesh.halfedge(SurfaceMesh::Face_index(static_cast<SurfaceMesh::size_type>(f))), cgal_mesh)) {
-        const auto g_index = cgal_mesh.face(cgal_mesh.opposite(h));
-        if (g_index == SurfaceMesh::null_face()) continue;
-        const auto g = static_cast<std::size_t>(g_index.idx());
-        if (g >= n || taken[g] || area[g] <= 0.0) continue;
+      for (std::size_t i = adjacency.offsets[f]; i < adjacency.offsets[f + 1]; ++i) {
+        const std::size_t g = adjacency.neighbours[i];
+        if (taken[g] || area[g] <= 0.0) continue;
         if (unit_normal[g].dot(unit_normal[f]) < cos_bend || unit_normal[g].dot(unit_normal[seed]) < cos_spread) continue;
         taken[g] = true;
         patch.push_back(g);
@@ -196,16 +187,9 @@ std::vector<std::vector<std::size_t>> curved_patches(const TriangleMesh& mesh, c
 
 SegmentedSurfaces segment_surfaces(const TriangleMesh& mesh, const SurfaceSegmentationOptions& options) {
   if (mesh.faces.rows() == 0) return {};
-  const SurfaceMesh cgal_mesh = to_surface_mesh(mesh);
-  NeighborQuery neighbors(cgal_mesh);
-  // The point maps must be passed: default-constructed Surface_mesh property maps are empty.
-  PlaneRegion plane_fit(cgal_mesh, options.max_plane_distance_mm, options.max_normal_angle_deg, 1,
-                        cgal_mesh.points());
-  PlaneSorting sorting(cgal_mesh, neighbors, cgal_mesh.points());
-  sorting.sort();
-  RegionGrowing growing(faces(cgal_mesh), neighbors, plane_fit, sorting.seed_map());
-  std::vector<std::vector<std::size_t>> grown;
-  growing.detect(std::back_inserter(grown));
+  const FaceAdjacency adjacency = face_adjacency(mesh);
+  const std::vector<std::vector<std::size_t>> grown =
+      grow_planar_regions(mesh, adjacency, options.max_plane_distance_mm, options.max_normal_angle_deg);
 
   RayTriangles triangles;
   triangles.reserve(static_cast<std::size_t>(mesh.faces.rows()));
@@ -235,7 +219,7 @@ SegmentedSurfaces segment_surfaces(const TriangleMesh& mesh, const SurfaceSegmen
     for (const std::size_t f : faces_of_region) free_face[f] = true;
   }
   SegmentedSurfaces out{merged_surfaces(mesh, exterior, options), merged_surfaces(mesh, interior, options)};
-  for (const std::vector<std::size_t>& patch : curved_patches(mesh, cgal_mesh, free_face, options)) {
+  for (const std::vector<std::size_t>& patch : curved_patches(mesh, adjacency, free_face, options)) {
     const Eigen::Vector3d normal = region_normal(mesh, patch);
     if (!normal.allFinite()) continue;
     Surface surface = surface_from_triangles(region_triangles(mesh, patch), normal);

@@ -45,7 +45,7 @@ struct SegmentedSurfaces {
 };
 
 // Input: mesh, a closed, outward-oriented part mesh (mm) in any frame.
-// Output: its surfaces in the same frame. Faces are grown into planar regions (CGAL region growing,
+// Output: its surfaces in the same frame. Faces are grown into planar regions (region growing with a
 // least-squares plane fit); regions below min_area_fraction of the mesh's area or narrower than
 // min_width_mm are no planar surfaces, and their facets are grown into curved patches instead.
 // Each region is exterior or interior by what its sample points see along the outward normal;

@@ -174,6 +174,52 @@ TEST(PlanarSurfaces, ANoisyTessellationMergesIntoItsFaces) {
   EXPECT_NEAR(std::abs(surfaces[0].normal.z()), 1.0, 1e-5);
 }
 
+// A gently curved plate (radius 2000 mm, 300 mm across, so its top bows 5.6 mm): no planar region may
+// stray from its own plane by more than the growing tolerance, however far the growing runs.
+TEST(PlanarSurfaces, AGentleCurveSplitsIntoRegionsWithinThePlaneTolerance) {
+  const double radius = 2000.0, width = 300.0, length = 100.0, thickness = 10.0;
+  const int steps = 600;
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> faces;
+  for (int i = 0; i <= steps; ++i) {
+    const double a = (static_cast<double>(i) / steps - 0.5) * width / radius;
+    for (const double r : {radius, radius - thickness}) {
+      for (const double y : {0.0, length}) vertices.emplace_back(r * std::sin(a), y, r * std::cos(a) - radius);
+    }
+  }
+  // Vertex (i, outer/inner, y) at 4i + 2·inner + y-index.
+  const auto v = [](int i, int inner, int far) { return 4 * i + 2 * inner + far; };
+  for (int i = 0; i < steps; ++i) {
+    faces.emplace_back(v(i, 0, 0), v(i + 1, 0, 0), v(i + 1, 0, 1));  // outer, facing +z
+    faces.emplace_back(v(i, 0, 0), v(i + 1, 0, 1), v(i, 0, 1));
+    faces.emplace_back(v(i, 1, 0), v(i + 1, 1, 1), v(i + 1, 1, 0));  // inner, facing −z
+    faces.emplace_back(v(i, 1, 0), v(i, 1, 1), v(i + 1, 1, 1));
+    faces.emplace_back(v(i, 0, 0), v(i, 1, 0), v(i + 1, 1, 0));      // the sides at y = 0 and y = length
+    faces.emplace_back(v(i, 0, 0), v(i + 1, 1, 0), v(i + 1, 0, 0));
+    faces.emplace_back(v(i, 0, 1), v(i + 1, 0, 1), v(i + 1, 1, 1));
+    faces.emplace_back(v(i, 0, 1), v(i + 1, 1, 1), v(i, 1, 1));
+  }
+  for (const int i : {0, steps}) {
+    const bool left = i == 0;
+    faces.emplace_back(v(i, 0, 0), left ? v(i, 0, 1) : v(i, 1, 0), left ? v(i, 1, 0) : v(i, 0, 1));
+    faces.emplace_back(v(i, 1, 1), left ? v(i, 1, 0) : v(i, 0, 1), left ? v(i, 0, 1) : v(i, 1, 0));
+  }
+  const geometry::TriangleMesh mesh = test::mesh_of(vertices, faces);
+  ASSERT_EQ(geometry::boundary_edge_count(mesh), 0);
+  ASSERT_GT(geometry::enclosed_volume(mesh), 0.0);
+  const geometry::SurfaceSegmentationOptions options;
+  int bowed = 0;
+  for (const Surface& s : geometry::segment_surfaces(mesh, options).exterior) {
+    if (s.curved || std::abs(s.normal.z()) < 0.5) continue;
+    ++bowed;
+    for (Eigen::Index k = 0; k < s.triangles_mm.rows(); ++k) {
+      const double distance = s.normal.dot(s.triangles_mm.row(k).transpose()) - s.offset_mm;
+      EXPECT_LE(std::abs(distance), options.max_plane_distance_mm + options.coplanar_offset_mm) << "surface of " << s.area_mm2 << " mm²";
+    }
+  }
+  EXPECT_GE(bowed, 4);  // 5.6 mm of bow in 0.05 mm plane steps cannot be one or two regions
+}
+
 TEST(PlanarSurfaces, SamplesLieOnTheSurface) {
   const auto surfaces = exterior_surfaces(test::box_mesh({0, 0, 0}, {40, 20, 10}));
   for (const Surface& s : surfaces) {
