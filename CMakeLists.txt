@@ -26,7 +26,7 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 # Eigen before PCL (PCL's config otherwise fails on MPI::MPI_C).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
-find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree)
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search)
 find_package(assimp REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(TBB REQUIRED)

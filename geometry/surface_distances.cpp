@@ -1,12 +1,13 @@
 #include "geometry/surface_distances.h"
 
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/search/flann_search.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace feasiflow::geometry {
 
@@ -14,18 +15,20 @@ namespace {
 
 struct SampledSurface {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  // An exact k-d tree queried with whole clouds: FLANN opens an OpenMP region per query call, and
+  // one per point made threads scoring designs side by side spend most of their time in futexes.
+  std::unique_ptr<pcl::search::FlannSearch<pcl::PointXYZ>> tree;
   Eigen::Vector3d lo, hi;  // bounding box of the samples
 };
 
 // Nearest-neighbour distances from the points of `from` to the tree of `to`: (min, mean).
 std::pair<double, double> directed_distance(const SampledSurface& from, const SampledSurface& to) {
-  std::vector<int> index(1);
-  std::vector<float> squared(1);
+  std::vector<pcl::Indices> index;
+  std::vector<std::vector<float>> squared;
+  to.tree->nearestKSearch(*from.cloud, pcl::Indices(), 1, index, squared);
   double min_d = std::numeric_limits<double>::infinity(), sum = 0.0;
-  for (const pcl::PointXYZ& p : from.cloud->points) {
-    to.tree.nearestKSearch(p, 1, index, squared);
-    const double d = std::sqrt(static_cast<double>(squared[0]));
+  for (const std::vector<float>& nearest : squared) {
+    const double d = std::sqrt(static_cast<double>(nearest[0]));
     min_d = std::min(min_d, d);
     sum += d;
   }
@@ -56,7 +59,8 @@ std::vector<SurfaceDistance> surface_distances(const std::vector<Surface>& surfa
                                                 static_cast<float>(points(r, 1)),
                                                 static_cast<float>(points(r, 2))));
     }
-    sampled[i].tree.setInputCloud(sampled[i].cloud);
+    sampled[i].tree = std::make_unique<pcl::search::FlannSearch<pcl::PointXYZ>>(false);
+    sampled[i].tree->setInputCloud(sampled[i].cloud);
     sampled[i].lo = points.colwise().minCoeff().transpose();
     sampled[i].hi = points.colwise().maxCoeff().transpose();
   }
