@@ -24,9 +24,10 @@ include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Eigen before PCL (PCL's config otherwise fails on MPI::MPI_C).
+# The kdtree component brings FLANN (FLANN::FLANN), whose k-d trees the surface distances use.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
-find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search)
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree)
 find_package(assimp REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(TBB REQUIRED)

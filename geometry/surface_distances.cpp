@@ -1,8 +1,9 @@
 #include "geometry/surface_distances.h"
 
+#include <flann/algorithms/dist.h>
+#include <flann/algorithms/kdtree_single_index.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/search/flann_search.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,26 +14,37 @@ namespace feasiflow::geometry {
 
 namespace {
 
+using SampleTree = flann::KDTreeSingleIndex<flann::L2_Simple<float>>;
+
+// FLANN's view of a cloud: its points' x, y, z, strided as PCL stores them.
+flann::Matrix<float> as_matrix(const pcl::PointCloud<pcl::PointXYZ>& cloud) {
+  return {const_cast<float*>(&cloud.points[0].x), cloud.size(), 3, sizeof(pcl::PointXYZ)};
+}
+
 struct SampledSurface {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
-  // An exact k-d tree queried with whole clouds: FLANN opens an OpenMP region per query call, and
-  // one per point made threads scoring designs side by side spend most of their time in futexes.
-  std::unique_ptr<pcl::search::FlannSearch<pcl::PointXYZ>> tree;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  // PCL's k-d tree, FLANN's exact single tree, used directly: PCL's KdTreeFLANN opens an OpenMP
+  // region per query point, and threads scoring designs side by side then spent most of their
+  // time in futex wake-ups; a whole cloud per query call here, compiled without OpenMP.
+  std::unique_ptr<SampleTree> tree;
   Eigen::Vector3d lo, hi;  // bounding box of the samples
 };
 
 // Nearest-neighbour distances from the points of `from` to the tree of `to`: (min, mean).
 std::pair<double, double> directed_distance(const SampledSurface& from, const SampledSurface& to) {
-  std::vector<pcl::Indices> index;
-  std::vector<std::vector<float>> squared;
-  to.tree->nearestKSearch(*from.cloud, pcl::Indices(), 1, index, squared);
+  const std::size_t n = from.cloud.size();
+  std::vector<std::size_t> index(n);
+  std::vector<float> squared(n);
+  flann::Matrix<std::size_t> index_matrix(index.data(), n, 1);
+  flann::Matrix<float> squared_matrix(squared.data(), n, 1);
+  to.tree->knnSearch(as_matrix(from.cloud), index_matrix, squared_matrix, 1, flann::SearchParams(flann::FLANN_CHECKS_UNLIMITED, 0.0f, false));
   double min_d = std::numeric_limits<double>::infinity(), sum = 0.0;
-  for (const std::vector<float>& nearest : squared) {
-    const double d = std::sqrt(static_cast<double>(nearest[0]));
+  for (const float d2 : squared) {
+    const double d = std::sqrt(static_cast<double>(d2));
     min_d = std::min(min_d, d);
     sum += d;
   }
-  return {min_d, sum / static_cast<double>(from.cloud->size())};
+  return {min_d, sum / static_cast<double>(n)};
 }
 
 // The tie-break between two surfaces with as many samples: the smaller area, then the
@@ -52,15 +64,13 @@ std::vector<SurfaceDistance> surface_distances(const std::vector<Surface>& surfa
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
     const double spacing = std::max(options.sample_spacing_mm, std::sqrt(surfaces[i].area_mm2 / options.max_samples_per_surface));
     const Eigen::MatrixX3d points = sample_surface(surfaces[i], spacing);
-    sampled[i].cloud.reset(new pcl::PointCloud<pcl::PointXYZ>);
-    sampled[i].cloud->reserve(points.rows());
+    sampled[i].cloud.reserve(points.rows());
     for (Eigen::Index r = 0; r < points.rows(); ++r) {
-      sampled[i].cloud->push_back(pcl::PointXYZ(static_cast<float>(points(r, 0)),
-                                                static_cast<float>(points(r, 1)),
-                                                static_cast<float>(points(r, 2))));
+      sampled[i].cloud.push_back(pcl::PointXYZ(static_cast<float>(points(r, 0)), static_cast<float>(points(r, 1)),
+                                               static_cast<float>(points(r, 2))));
     }
-    sampled[i].tree = std::make_unique<pcl::search::FlannSearch<pcl::PointXYZ>>(false);
-    sampled[i].tree->setInputCloud(sampled[i].cloud);
+    sampled[i].tree = std::make_unique<SampleTree>(as_matrix(sampled[i].cloud), flann::KDTreeSingleIndexParams(15));
+    sampled[i].tree->buildIndex();
     sampled[i].lo = points.colwise().minCoeff().transpose();
     sampled[i].hi = points.colwise().maxCoeff().transpose();
   }
@@ -76,8 +86,8 @@ std::vector<SurfaceDistance> surface_distances(const std::vector<Surface>& surfa
       // One direction suffices for the minimum; the mean is the smaller sample set's (the cheaper
       // query). A tie is broken by the surfaces' geometry, never by their index, so that the
       // distances do not depend on the order of the parts.
-      const bool a_queries = sampled[a].cloud->size() != sampled[b].cloud->size()
-                                 ? sampled[a].cloud->size() < sampled[b].cloud->size()
+      const bool a_queries = sampled[a].cloud.size() != sampled[b].cloud.size()
+                                 ? sampled[a].cloud.size() < sampled[b].cloud.size()
                                  : queries_first(surfaces[a], surfaces[b]);
       const auto [min_d, mean_d] = a_queries ? directed_distance(sampled[a], sampled[b])
                                              : directed_distance(sampled[b], sampled[a]);

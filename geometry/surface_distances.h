@@ -26,7 +26,7 @@ struct DistanceOptions {
 
 // Inputs: surfaces (world frame, mm); part_of_surface[i], the part of surface i.
 // Output: every pair of surfaces of different parts whose sampled min distance is ≤ radius_mm,
-// computed with PCL k-d trees over the samples of sample_surface() (spacing enlarged to keep within
+// computed with FLANN k-d trees (exact) over the samples of sample_surface() (spacing enlarged to keep within
 // max_samples_per_surface). Sorted by (a, b).
 std::vector<SurfaceDistance> surface_distances(const std::vector<Surface>& surfaces,
                                                const std::vector<int>& part_of_surface,
