@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 
 #include "common/input_error.h"
 #include "common/stage_log.h"
@@ -43,7 +44,10 @@ AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const Geomet
   return derive_assembly_geometry(assembly, cache);
 }
 
-AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, SegmentedMeshCache& meshes) {
+namespace {
+
+// Everything of derive_assembly_geometry but the surface distances.
+AssemblyGeometry derive_without_distances(const Assembly& assembly, SegmentedMeshCache& meshes) {
   const GeometryOptions& options = meshes.options();
   AssemblyGeometry geometry;
   geometry.name = assembly.name;
@@ -134,11 +138,56 @@ AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, SegmentedMes
     }
     contact_stage.set_result(std::to_string(geometry.contacts.size()) + " among " + std::to_string(geometry.surfaces.size()) + " surfaces");
   }
-  if (options.with_distances) {
+  return geometry;
+}
+
+// The parts' surfaces of a and b are the same (count, part and place of each).
+bool same_surfaces(const AssemblyGeometry& a, const AssemblyGeometry& b) {
+  if (a.surfaces.size() != b.surfaces.size() || a.surface_part != b.surface_part) return false;
+  for (std::size_t i = 0; i < a.surfaces.size(); ++i) {
+    if (a.surfaces[i].area_mm2 != b.surfaces[i].area_mm2 || a.surfaces[i].centroid_mm != b.surfaces[i].centroid_mm) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, SegmentedMeshCache& meshes) {
+  AssemblyGeometry geometry = derive_without_distances(assembly, meshes);
+  if (meshes.options().with_distances) {
     common::StageLog stage(assembly.name + ": surface distances", common::StageLog::kPerDesignMinimumMs);
-    geometry.distances = surface_distances(geometry.surfaces, geometry.surface_part, options.distance);
+    geometry.distances = surface_distances(geometry.surfaces, geometry.surface_part, meshes.options().distance);
     stage.set_result(std::to_string(geometry.distances.size()) + " surface pairs");
   }
+  return geometry;
+}
+
+AssemblyGeometry derive_moved_geometry(const Assembly& moved_assembly, int moved_part, const AssemblyGeometry& before,
+                                       SegmentedMeshCache& meshes) {
+  AssemblyGeometry geometry = derive_without_distances(moved_assembly, meshes);
+  if (!meshes.options().with_distances) return geometry;
+  if (moved_part < 0 || moved_part >= static_cast<int>(geometry.parts.size()) || geometry.parts.size() != before.parts.size()) {
+    throw std::invalid_argument("derive_moved_geometry: no part " + std::to_string(moved_part) + " in both designs");
+  }
+  // The other parts' surfaces as they were (the move touches no other interior wall): their pairs'
+  // distances stand; otherwise the surface indices differ and every pair is measured again.
+  AssemblyGeometry others_as_before = geometry;
+  for (std::size_t i = 0; i < geometry.surfaces.size(); ++i) {
+    if (geometry.surface_part[i] == moved_part && i < before.surfaces.size()) others_as_before.surfaces[i] = before.surfaces[i];
+  }
+  if (!same_surfaces(others_as_before, before)) {
+    geometry.distances = surface_distances(geometry.surfaces, geometry.surface_part, meshes.options().distance);
+    return geometry;
+  }
+  geometry.distances = surface_distances(geometry.surfaces, geometry.surface_part, meshes.options().distance, moved_part);
+  for (const SurfaceDistance& d : before.distances) {
+    if (before.surface_part[static_cast<std::size_t>(d.surface_a)] != moved_part && before.surface_part[static_cast<std::size_t>(d.surface_b)] != moved_part) {
+      geometry.distances.push_back(d);
+    }
+  }
+  std::sort(geometry.distances.begin(), geometry.distances.end(), [](const SurfaceDistance& a, const SurfaceDistance& b) {
+    return std::make_pair(a.surface_a, a.surface_b) < std::make_pair(b.surface_a, b.surface_b);
+  });
   return geometry;
 }
 

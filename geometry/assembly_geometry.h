@@ -86,4 +86,14 @@ AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, SegmentedMes
 // The same with a cache of its own.
 AssemblyGeometry derive_assembly_geometry(const Assembly& assembly, const GeometryOptions& options = {});
 
+// The geometry of a design after one of its parts moved, from `before`, the geometry of the design
+// before the move (both through this cache): contacts are found again in full (a curved facet
+// touches its nearest surface, whichever part moved), surface distances only for the pairs with
+// moved_part, the others taken from `before` — unless the move changed the other parts' surfaces
+// (an interior wall now touched or free), when all are measured again. Equal to
+// derive_assembly_geometry(moved_assembly, cache); for probes that move one part a little
+// (gradient maps, counterfactual searches), where distances cost the most.
+AssemblyGeometry derive_moved_geometry(const Assembly& moved_assembly, int moved_part, const AssemblyGeometry& before,
+                                       SegmentedMeshCache& cache);
+
 }  // namespace feasiflow::geometry

@@ -26,12 +26,16 @@ struct SampledSurface {
   // PCL's k-d tree, FLANN's exact single tree, used directly: PCL's KdTreeFLANN opens an OpenMP
   // region per query point, and threads scoring designs side by side then spent most of their
   // time in futex wake-ups; a whole cloud per query call here, compiled without OpenMP.
-  std::unique_ptr<SampleTree> tree;
+  std::unique_ptr<SampleTree> tree;  // built when the surface is first queried against
   Eigen::Vector3d lo, hi;  // bounding box of the samples
 };
 
 // Nearest-neighbour distances from the points of `from` to the tree of `to`: (min, mean).
-std::pair<double, double> directed_distance(const SampledSurface& from, const SampledSurface& to) {
+std::pair<double, double> directed_distance(const SampledSurface& from, SampledSurface& to) {
+  if (!to.tree) {
+    to.tree = std::make_unique<SampleTree>(as_matrix(to.cloud), flann::KDTreeSingleIndexParams(15));
+    to.tree->buildIndex();
+  }
   const std::size_t n = from.cloud.size();
   std::vector<std::size_t> index(n);
   std::vector<float> squared(n);
@@ -59,7 +63,7 @@ bool queries_first(const Surface& a, const Surface& b) {
 
 std::vector<SurfaceDistance> surface_distances(const std::vector<Surface>& surfaces,
                                                const std::vector<int>& part_of_surface,
-                                               const DistanceOptions& options) {
+                                               const DistanceOptions& options, int only_part) {
   std::vector<SampledSurface> sampled(surfaces.size());
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
     const double spacing = std::max(options.sample_spacing_mm, std::sqrt(surfaces[i].area_mm2 / options.max_samples_per_surface));
@@ -69,8 +73,6 @@ std::vector<SurfaceDistance> surface_distances(const std::vector<Surface>& surfa
       sampled[i].cloud.push_back(pcl::PointXYZ(static_cast<float>(points(r, 0)), static_cast<float>(points(r, 1)),
                                                static_cast<float>(points(r, 2))));
     }
-    sampled[i].tree = std::make_unique<SampleTree>(as_matrix(sampled[i].cloud), flann::KDTreeSingleIndexParams(15));
-    sampled[i].tree->buildIndex();
     sampled[i].lo = points.colwise().minCoeff().transpose();
     sampled[i].hi = points.colwise().maxCoeff().transpose();
   }
@@ -79,6 +81,7 @@ std::vector<SurfaceDistance> surface_distances(const std::vector<Surface>& surfa
   for (std::size_t a = 0; a < surfaces.size(); ++a) {
     for (std::size_t b = a + 1; b < surfaces.size(); ++b) {
       if (part_of_surface[a] == part_of_surface[b]) continue;
+      if (only_part >= 0 && part_of_surface[a] != only_part && part_of_surface[b] != only_part) continue;
       // The distance between bounding boxes is a lower bound: skip pairs surely out of range.
       const Eigen::Vector3d box_gap =
           (sampled[b].lo - sampled[a].hi).cwiseMax(sampled[a].lo - sampled[b].hi).cwiseMax(0.0);

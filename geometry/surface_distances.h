@@ -24,12 +24,14 @@ struct DistanceOptions {
   double max_samples_per_surface = 400;
 };
 
-// Inputs: surfaces (world frame, mm); part_of_surface[i], the part of surface i.
+// Inputs: surfaces (world frame, mm); part_of_surface[i], the part of surface i; only_part, when
+// not −1, the part every reported pair must include (a pair's distance depends on its two surfaces
+// alone, so the pairs of a moved part can be found again without the others).
 // Output: every pair of surfaces of different parts whose sampled min distance is ≤ radius_mm,
-// computed with FLANN k-d trees (exact) over the samples of sample_surface() (spacing enlarged to keep within
-// max_samples_per_surface). Sorted by (a, b).
+// computed with FLANN k-d trees (exact) over the samples of sample_surface() (spacing enlarged to
+// keep within max_samples_per_surface). Sorted by (a, b).
 std::vector<SurfaceDistance> surface_distances(const std::vector<Surface>& surfaces,
                                                const std::vector<int>& part_of_surface,
-                                               const DistanceOptions& options = {});
+                                               const DistanceOptions& options = {}, int only_part = -1);
 
 }  // namespace feasiflow::geometry

@@ -28,10 +28,14 @@ struct Evaluated {
   bool valid = false;
 };
 
+// With `from` and moved_part, design is `from`'s with that part moved: only its distances are
+// measured again.
 Evaluated evaluate(const FeasibilityModel& model, geometry::Assembly design, geometry::SegmentedMeshCache& cache,
-                   geometry::InterpenetrationChecker& overlaps, int max_components, int& scored) {
+                   geometry::InterpenetrationChecker& overlaps, int max_components, int& scored, const Evaluated* from = nullptr,
+                   int moved_part = -1) {
   Evaluated e;
-  e.geometry = geometry::derive_assembly_geometry(design, cache);
+  e.geometry = from != nullptr ? geometry::derive_moved_geometry(design, moved_part, from->geometry, cache)
+                               : geometry::derive_assembly_geometry(design, cache);
   e.design = std::move(design);
   e.components = geometry::contact_components(e.geometry);
   const std::optional<double> log_q = candidate_log_q(model, e.geometry, max_components, overlaps);
@@ -228,8 +232,7 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
           geometry::Assembly next = geometry::moved(current.design.design, cand.part, cand.t);
           if (std::find(visited.begin(), visited.end(), translations(next)) != visited.end()) continue;
           ++tried;
-          Evaluated e =
-              evaluate(model, std::move(next), cache, overlaps, current.design.components, designs_scored);
+          Evaluated e = evaluate(model, std::move(next), cache, overlaps, current.design.components, designs_scored, &current.design, cand.part);
           if (e.valid && (!best.found || e.log_q > best.design.log_q)) {
             best.design = std::move(e);
             best.move = {current.design.design.parts[static_cast<std::size_t>(cand.part)].id, cand.t};
@@ -272,7 +275,8 @@ Counterfactual random_counterfactual(const FeasibilityModel& model, const geomet
       const int d = direction(rng);
       t(d / 2) = (d % 2 ? -1.0 : 1.0) * options.grid_mm;
       const int p = part(rng);
-      Evaluated e = evaluate(model, geometry::moved(current.design.design, p, t), cache, overlaps, current.design.components, designs_scored);
+      Evaluated e = evaluate(model, geometry::moved(current.design.design, p, t), cache, overlaps, current.design.components, designs_scored,
+                             &current.design, p);
       if (!e.valid) continue;
       Reached next{std::move(e), current.moves, current.total_mm + t.norm()};
       next.moves.push_back({current.design.design.parts[static_cast<std::size_t>(p)].id, t});

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "geometry/assembly_checks.h"
+#include "graph/assembly_graph.h"
 #include "graph/grace_features.h"
 
 namespace feasiflow::analysis {
@@ -36,7 +37,8 @@ std::vector<FeatureDerivative> derivatives(const Eigen::RowVectorXd& gradient, c
 
 GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly& assembly, geometry::SegmentedMeshCache& cache,
                          const GradientMapOptions& options) {
-  const graph::GraceGraph graph = graph::grace_graph_of_assembly(assembly, cache);
+  const geometry::AssemblyGeometry geometry = geometry::derive_assembly_geometry(assembly, cache);
+  const graph::GraceGraph graph = graph::make_grace_graph(graph::build_assembly_graph(geometry));
   GradientMap map;
   map.delta = model.delta;
   const Eigen::MatrixXd embedding = model.encoder.embed({graph});
@@ -95,8 +97,11 @@ GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly
       for (int axis = 0; axis < 2; ++axis) {
         Eigen::Vector2d step = Eigen::Vector2d::Zero();
         step(axis) = h;
-        const graph::GraceGraph plus = graph::grace_graph_of_assembly(geometry::moved(assembly, p, step), cache);
-        const graph::GraceGraph minus = graph::grace_graph_of_assembly(geometry::moved(assembly, p, -step), cache);
+        const auto probe = [&](const Eigen::Vector2d& translation_mm) {
+          return graph::make_grace_graph(
+              graph::build_assembly_graph(geometry::derive_moved_geometry(geometry::moved(assembly, p, translation_mm), p, geometry, cache)));
+        };
+        const graph::GraceGraph plus = probe(step), minus = probe(-step);
         std::map<std::pair<int, int>, Eigen::Index> minus_edge;
         for (Eigen::Index e = 0; e < minus.surface_edges.rows(); ++e) minus_edge[{minus.surface_edges(e, 0), minus.surface_edges(e, 1)}] = e;
         double derivative = 0.0;

@@ -7,8 +7,9 @@
 // Sensitivities are unit-free: Σ_features |∂log q/∂f| · σ_f, the change of log q per one
 // training-set standard deviation σ_f of each feature. The pose derivative chains the autograd
 // gradient with the features' derivatives by central differences of the geometry (contacts and
-// distances are computed by CGAL and PCL, not by differentiable code): ∂f/∂t ≈ (f(t + h) −
-// f(t − h)) / 2h over the edges present at both.
+// distances are computed by CGAL and FLANN, not by differentiable code): ∂f/∂t ≈ (f(t + h) −
+// f(t − h)) / 2h over the edges present at both; each probe measures again only the distances of
+// the part it moves (geometry::derive_moved_geometry).
 #pragma once
 
 #include <Eigen/Core>

@@ -87,6 +87,35 @@ TEST(CadJoints, AKeyInAGrooveTouchesItsFloorAndBothWalls) {
   EXPECT_EQ(j.geometry.parts[0].surfaces.size(), 9u);
 }
 
+// Probes that move one part measure again only that part's distances: the result is the geometry
+// derived afresh, for small moves and for one that takes the key out of the groove (its walls are
+// then no surfaces of the block, every index changes and all distances are measured again).
+TEST(CadJoints, TheGeometryOfAMovedPartIsTheGeometryDerivedAfresh) {
+  test::TemporaryFolder folder;
+  const Joint j = joint(folder, {20, 20, 20}, {40, 80, 60});
+  const geometry::Assembly assembly = geometry::read_assembly(folder.path());
+  geometry::SegmentedMeshCache cache;
+  const geometry::AssemblyGeometry before = geometry::derive_assembly_geometry(assembly, cache);
+  for (const Eigen::Vector2d& step : {Eigen::Vector2d(0.0, 0.5), Eigen::Vector2d(0.0, -0.5), Eigen::Vector2d(0.0, 30.0), Eigen::Vector2d(70.0, 0.0)}) {
+    for (int part = 0; part < 2; ++part) {
+      const geometry::Assembly moved = geometry::moved(assembly, part, step);
+      const geometry::AssemblyGeometry fresh = geometry::derive_assembly_geometry(moved, cache);
+      const geometry::AssemblyGeometry probe = geometry::derive_moved_geometry(moved, part, before, cache);
+      ASSERT_EQ(probe.surfaces.size(), fresh.surfaces.size());
+      ASSERT_EQ(probe.contacts.size(), fresh.contacts.size());
+      ASSERT_EQ(probe.distances.size(), fresh.distances.size()) << "part " << part << " by " << step.transpose();
+      for (std::size_t d = 0; d < fresh.distances.size(); ++d) {
+        EXPECT_EQ(probe.distances[d].surface_a, fresh.distances[d].surface_a);
+        EXPECT_EQ(probe.distances[d].surface_b, fresh.distances[d].surface_b);
+        EXPECT_EQ(probe.distances[d].min_mm, fresh.distances[d].min_mm);
+        EXPECT_EQ(probe.distances[d].mean_mm, fresh.distances[d].mean_mm);
+      }
+    }
+  }
+  // Out of the groove the walls are gone: the fallback was taken.
+  EXPECT_LT(geometry::derive_assembly_geometry(geometry::moved(assembly, 1, {70.0, 0.0}), cache).surfaces.size(), before.surfaces.size());
+}
+
 // With 1 mm of clearance on each side the walls are no contact at the default 0.5 mm gap, and are
 // at 1.5 mm (a clearance fit counted as a contact).
 TEST(CadJoints, AClearanceFitIsAContactWithinALargerGap) {
