@@ -33,6 +33,21 @@ void draw_mesh(const geometry::TriangleMesh& mesh) {
   glEnd();
 }
 
+// The calling thread's OSMesa context, made once and kept: llvmpipe compiles its shaders per
+// context, and compiling them for every image cost more than drawing it.
+OSMesaContext thread_context() {
+  struct Holder {
+    OSMesaContext context = nullptr;
+    ~Holder() {
+      if (context) OSMesaDestroyContext(context);
+    }
+  };
+  thread_local Holder holder;
+  if (!holder.context) holder.context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  if (!holder.context) throw std::runtime_error("render: cannot create an OSMesa context");
+  return holder.context;
+}
+
 }  // namespace
 
 std::vector<Colour> colours_for_values(const std::vector<double>& values) {
@@ -46,11 +61,8 @@ std::vector<Colour> colours_for_values(const std::vector<double>& values) {
 
 Image render_assembly(const geometry::AssemblyGeometry& geometry, const RenderOptions& options) {
   const int w = options.width, h = options.height;
-  OSMesaContext context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
-  if (!context) throw std::runtime_error("render: cannot create an OSMesa context");
   std::vector<std::uint8_t> rgba(static_cast<std::size_t>(w) * h * 4);
-  if (!OSMesaMakeCurrent(context, rgba.data(), GL_UNSIGNED_BYTE, w, h)) {
-    OSMesaDestroyContext(context);
+  if (!OSMesaMakeCurrent(thread_context(), rgba.data(), GL_UNSIGNED_BYTE, w, h)) {
     throw std::runtime_error("render: cannot bind the OSMesa buffer");
   }
   // Scene bounds.
@@ -65,7 +77,9 @@ Image render_assembly(const geometry::AssemblyGeometry& geometry, const RenderOp
   const double radius = std::max(1.0, (hi - lo).norm() / 2.0);
   const double aspect = static_cast<double>(w) / h;
 
+  // The context is reused: every state this drawing relies on is set here.
   glViewport(0, 0, w, h);
+  glDisable(GL_BLEND);
   glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
@@ -162,7 +176,6 @@ Image render_assembly(const geometry::AssemblyGeometry& geometry, const RenderOp
       for (int c = 0; c < 3; ++c) image.rgb[to + c] = rgba[from + c];
     }
   }
-  OSMesaDestroyContext(context);
   return image;
 }
 
