@@ -1,6 +1,6 @@
-# speed/: benchmarks that print how fast things run. studies/: research programs that print what
-# a method achieves on a data set (counterfactual rates, embedding probes, the difficulty of a data
-# set's labels).
+# speed/: benchmarks that print how fast things run; cli/: scripts that time the CLI end to end on
+# many designs. studies/: research programs that print what a method achieves on a data set
+# (counterfactual rates, embedding probes, the difficulty of a data set's labels).
 add_executable(bench_geometry speed/bench_geometry.cpp)
 target_link_libraries(bench_geometry PRIVATE feasiflow::graph feasiflow::catalog)
 target_compile_definitions(bench_geometry PRIVATE FEASIFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
