@@ -16,6 +16,7 @@ option(FEASIFLOW_NATIVE "Compile the fused flow kernels for this machine's CPU (
 option(FEASIFLOW_WERROR "Treat compiler warnings as errors (CI builds with it)" OFF)
 option(FEASIFLOW_TESTS "Build the tests" ON)
 option(FEASIFLOW_BENCH "Build the benchmarks and studies" ON)
+option(FEASIFLOW_MPI "Split the batch commands across the ranks of an mpirun launch (Open MPI); OFF: one process only" ON)
 # Shared libraries, so that an installed feasiflow carries its private dependencies (CGAL, PCL,
 # assimp, FCL, OpenCV, OSMesa) inside itself and find_package(feasiflow) needs only the public ones.
 option(BUILD_SHARED_LIBS "Build the feasiflow libraries as shared libraries" ON)
@@ -36,6 +37,9 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core ml imgproc imgcodecs freetype)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
+if(FEASIFLOW_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(FEASIFLOW_WERROR)

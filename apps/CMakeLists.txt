@@ -7,8 +7,13 @@ add_library(feasiflow_model_commands MODULE
   command_generate.cpp
   command_grace.cpp
   command_report.cpp
-  geometry_options.cpp)
+  geometry_options.cpp
+  mpi_world.cpp)
 target_link_libraries(feasiflow_model_commands PRIVATE feasiflow::reports feasiflow::catalog CLI11::CLI11 spdlog::spdlog)
+if(FEASIFLOW_MPI)
+  target_link_libraries(feasiflow_model_commands PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(feasiflow_model_commands PRIVATE FEASIFLOW_WITH_MPI)
+endif()
 install(TARGETS feasiflow_model_commands LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 add_executable(feasiflow

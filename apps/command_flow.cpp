@@ -10,6 +10,7 @@
 #include "analysis/model/feasibility_model.h"
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
+#include "apps/mpi_world.h"
 #include "apps/progress.h"
 #include "common/input_error.h"
 
@@ -115,26 +116,45 @@ Command add_score_command(CLI::App& app) {
   sub->add_flag("--json", o->json, "print JSON: per assembly log q, its terms, δ and the verdict");
   add_geometry_options(sub, o->geometry, true);
   return {sub, [o] {
-            const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
-            const auto loaded = samples::load_assembly_paths(o->assemblies, o->geometry);
-            const auto scores = model.score(analysis::graphs_of(loaded), ids_of(loaded));
-            nlohmann::json out = nlohmann::json::array();
-            bool any_infeasible = false, any_outside = false;
-            for (std::size_t i = 0; i < loaded.size(); ++i) {
-              const auto& s = scores[i];
-              any_outside = any_outside || !s.out_of_domain.empty();
-              any_infeasible = any_infeasible || (s.out_of_domain.empty() && !s.feasible);
-              out.push_back({{"assembly", loaded[i].row.id}, {"log_q", s.log_q}, {"base", s.base}, {"log_det", s.log_det},
-                             {"delta", model.delta}, {"feasible", s.feasible}, {"status", analysis::status(s)},
-                             {"out_of_domain", s.out_of_domain}});
-              if (!o->json) {
-                std::cout << fmt::format("{}: log q {:.2f} (base {:.2f}, log-det {:.2f}) {} δ {:.2f}: {}\n", loaded[i].row.id, s.log_q,
-                                         s.base, s.log_det, s.feasible ? "≥" : "<", model.delta, analysis::verdict_text(s));
+            // Under mpirun each rank scores its block of designs (whole encoder batches, so the
+            // numbers are those of one process) and rank 0 prints them all in input order.
+            const auto work = [&](const RankShare share) {
+              const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+              const std::vector<std::string> mine(o->assemblies.begin() + static_cast<std::ptrdiff_t>(share.begin),
+                                                  o->assemblies.begin() + static_cast<std::ptrdiff_t>(share.end));
+              const auto loaded = samples::load_assembly_paths(mine, o->geometry);
+              const auto scores = model.score(analysis::graphs_of(loaded), ids_of(loaded));
+              nlohmann::json rows = nlohmann::json::array();
+              for (std::size_t i = 0; i < loaded.size(); ++i) {
+                const auto& s = scores[i];
+                rows.push_back({{"assembly", loaded[i].row.id}, {"log_q", s.log_q}, {"base", s.base}, {"log_det", s.log_det},
+                                {"delta", model.delta}, {"feasible", s.feasible}, {"status", analysis::status(s)},
+                                {"out_of_domain", s.out_of_domain},
+                                {"text", fmt::format("{}: log q {:.2f} (base {:.2f}, log-det {:.2f}) {} δ {:.2f}: {}", loaded[i].row.id, s.log_q,
+                                                     s.base, s.log_det, s.feasible ? "≥" : "<", model.delta, analysis::verdict_text(s))}});
               }
-            }
-            if (o->json) std::cout << out.dump(2) << "\n";
-            if (!model.domain) spdlog::warn("{}: the model records no domain (made before domains): designs unlike its training ones are not flagged", o->model);
-            return any_infeasible ? 3 : any_outside ? 5 : 0;
+              return nlohmann::json{{"rows", rows}, {"has_domain", model.domain.has_value()}}.dump();
+            };
+            const auto finish = [&](const std::vector<std::string>& ranks) {
+              nlohmann::json out = nlohmann::json::array();
+              bool any_infeasible = false, any_outside = false, has_domain = true;
+              for (const std::string& bytes : ranks) {
+                const nlohmann::json part = nlohmann::json::parse(bytes);
+                has_domain = has_domain && part.at("has_domain").get<bool>();
+                for (nlohmann::json row : part.at("rows")) {
+                  const bool outside = !row.at("out_of_domain").empty();
+                  any_outside = any_outside || outside;
+                  any_infeasible = any_infeasible || (!outside && !row.at("feasible").get<bool>());
+                  if (!o->json) std::cout << row.at("text").get<std::string>() << "\n";
+                  row.erase("text");
+                  out.push_back(std::move(row));
+                }
+              }
+              if (o->json) std::cout << out.dump(2) << "\n";
+              if (!has_domain) spdlog::warn("{}: the model records no domain (made before domains): designs unlike its training ones are not flagged", o->model);
+              return any_infeasible ? 3 : any_outside ? 5 : 0;
+            };
+            return run_across_ranks(o->assemblies.size(), graph::kEmbeddingBatchDesigns, work, finish);
           }};
 }
 

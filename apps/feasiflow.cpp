@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/mpi_world.h"
 #include "common/input_error.h"
 
 namespace {
@@ -93,16 +94,24 @@ int main(int argc, char** argv) {
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("feasiflow"));
   spdlog::set_pattern("feasiflow: %^%l%$: %v");
-  spdlog::set_level(quiet ? spdlog::level::err : verbose ? spdlog::level::debug : spdlog::level::info);
+  // Under mpirun the other ranks log errors only: rank 0 speaks for the launch.
+  spdlog::set_level(quiet || launch_rank() > 0 ? spdlog::level::err : verbose ? spdlog::level::debug : spdlog::level::info);
 
   try {
     refuse_non_finite_numbers(app);
     for (const Command& command : commands) {
-      if (command.app->parsed()) return command.run();
+      if (!command.app->parsed()) continue;
+      const auto& split = rank_split_command_names();
+      if (launch_size() > 1 && std::find(split.begin(), split.end(), command.app->get_name()) == split.end()) {
+        // Every rank would do all the work and write the same files.
+        throw feasiflow::common::InputError("mpirun", "", command.app->get_name() + " does not split its work across ranks: run it as one process");
+      }
+      return command.run();
     }
     return 1;
   } catch (const feasiflow::common::InputError& e) {
-    std::cerr << "feasiflow: error: " << e.what() << "\n";
+    // Under mpirun every rank meets the same bad input: rank 0 reports it.
+    if (launch_rank() == 0) std::cerr << "feasiflow: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "feasiflow: internal error: " << e.what() << "\n";

@@ -78,6 +78,9 @@ feasiflow_test(test_apps
     apps/test_report_command.cpp
     apps/test_score_command.cpp
   LIBRARIES feasiflow::reports)
+if(FEASIFLOW_MPI)
+  target_compile_definitions(test_apps PRIVATE FEASIFLOW_WITH_MPI)
+endif()
 
 # The installed package: find_package(feasiflow) from an install prefix builds and runs the example.
 add_test(NAME Packaging.InstallAndBuildTheExample

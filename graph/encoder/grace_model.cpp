@@ -331,15 +331,11 @@ SequencingResult GraceModel::sequence(const GraceGraph& graph, double threshold,
   return result;
 }
 
-// Designs embedded per forward pass: the edge tensors (edges × hidden floats) of a few dozen designs
-// stay within the caches; hundreds at once are hundreds of MB per tensor, freshly paged in per op.
-constexpr std::size_t kEmbeddingBatch = 16;
-
 Eigen::MatrixXd GraceModel::embed(const std::vector<GraceGraph>& graphs) const {
   torch::NoGradGuard no_grad;
   Eigen::MatrixXd out(static_cast<Eigen::Index>(graphs.size()), impl_->config.hidden);
-  for (std::size_t begin = 0; begin < graphs.size(); begin += kEmbeddingBatch) {
-    const std::size_t end = std::min(graphs.size(), begin + kEmbeddingBatch);
+  for (std::size_t begin = 0; begin < graphs.size(); begin += kEmbeddingBatchDesigns) {
+    const std::size_t end = std::min(graphs.size(), begin + kEmbeddingBatchDesigns);
     std::vector<GraceGraph> normalised_graphs;
     for (std::size_t i = begin; i < end; ++i) normalised_graphs.push_back(normalised(graphs[i], impl_->normalisation));
     std::vector<const GraceGraph*> members;

@@ -85,6 +85,13 @@ void configure_process_for_torch();
 // it: the program does, once (the CLI's --threads).
 void set_torch_threads(int threads);
 
+// Designs embedded per forward pass by GraceModel::embed. The edge tensors (edges × hidden floats)
+// of a few dozen designs stay within the caches; hundreds at once are hundreds of MB per tensor,
+// paged in afresh per op. A design's embedding can differ in its last bits with the designs that
+// share its pass (the BLAS kernels' blocking): work split into blocks of multiples of this (the
+// ranks of an mpirun launch) gives the numbers of one process.
+constexpr std::size_t kEmbeddingBatchDesigns = 16;
+
 class GraceModel {
  public:
   GraceModel();
@@ -110,7 +117,8 @@ class GraceModel {
   double step_accuracy(const std::vector<GraceTrainingAssembly>& assemblies) const;
   // Walks the tree of next parts whose probability exceeds threshold (model default when < 0).
   SequencingResult sequence(const GraceGraph& graph, double threshold = -1.0, std::size_t max_sequences = 1000) const;
-  // The embedding() of each unplaced graph: graphs.size() × hidden.
+  // The embedding() of each unplaced graph: graphs.size() × hidden, kEmbeddingBatchDesigns graphs
+  // per forward pass.
   Eigen::MatrixXd embed(const std::vector<GraceGraph>& graphs) const;
   // The vector-Jacobian product of the embedding: ∂(weight · embed(graph))/∂(raw features), by
   // autograd through the network and the feature normalisation. weight: hidden values.

@@ -93,5 +93,54 @@ TEST(ScoreCommand, BadInputIsOneLineAndExitTwo) {
   expect_one_line_error(run_cli({"score", test::sample_design("l_joint"), "--model", copy.string()}), "normalisation: surface: expected");
 }
 
+// Under mpirun each rank scores its block (whole encoder batches) and rank 0 prints them all: the
+// output is byte for byte that of one process, in JSON and as text, with its exit code. 36 designs
+// make blocks of 16 and 20 on two ranks.
+TEST(ScoreCommand, OnTwoRanksGivesTheOutputOfOneProcess) {
+#ifndef FEASIFLOW_WITH_MPI
+  GTEST_SKIP() << "built without MPI (FEASIFLOW_MPI=OFF)";
+#endif
+  std::vector<std::string> args{"score", "--model", test::shipped_model()};
+  for (int k = 0; k < 12; ++k) {
+    for (const char* name : {"l_joint", "frame", "floating_part"}) args.push_back(test::sample_design(name));
+  }
+  for (const bool json : {true, false}) {
+    std::vector<std::string> a = args;
+    if (json) a.push_back("--json");
+    const auto one = run_cli(a), two = test::run_cli_on_ranks(2, a);
+    EXPECT_EQ(one.exit_code, 5) << one.err;
+    EXPECT_EQ(two.exit_code, one.exit_code) << two.err;
+    EXPECT_EQ(two.out, one.out);
+    EXPECT_FALSE(one.out.empty());
+  }
+}
+
+// A bad design in the second rank's block: rank 0 reports it, once, and every rank exits 2.
+TEST(ScoreCommand, OnTwoRanksABadDesignIsReportedOnceWithExitTwo) {
+#ifndef FEASIFLOW_WITH_MPI
+  GTEST_SKIP() << "built without MPI (FEASIFLOW_MPI=OFF)";
+#endif
+  test::TemporaryFolder folder;
+  test::write_text(folder.path() / "assembly.json", "{\"name\": \"broken\", \"parts\": [");
+  std::vector<std::string> args{"score", "--model", test::shipped_model()};
+  for (int k = 0; k < 20; ++k) args.push_back(test::sample_design("l_joint"));
+  args.push_back(folder.path().string());
+  const auto two = test::run_cli_on_ranks(2, args);
+  EXPECT_EQ(two.exit_code, 2) << two.err;
+  const std::string error = "feasiflow: error: " + (folder.path() / "assembly.json").string();
+  const auto first = two.err.find(error);
+  ASSERT_NE(first, std::string::npos) << two.err;
+  EXPECT_EQ(two.err.find(error, first + 1), std::string::npos) << two.err;
+  EXPECT_TRUE(two.out.empty()) << two.out;
+}
+
+// Commands that do not split their work refuse mpirun: every rank would write the same output.
+TEST(Cli, CommandsThatDoNotSplitRefuseMpirun) {
+  const auto r = test::run_cli_on_ranks(2, {"graph", test::sample_design("l_joint")});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("graph does not split its work across ranks"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
 }  // namespace
 }  // namespace feasiflow

@@ -156,9 +156,10 @@ std::string slurp_and_remove(const std::filesystem::path& file) {
 
 }  // namespace
 
-CliResult run_cli(const std::vector<std::string>& args) {
+namespace {
+
+CliResult run_command(std::string command, const std::vector<std::string>& args) {
   TemporaryFolder folder;
-  std::string command = std::string("'") + FEASIFLOW_CLI + "'";
   for (const std::string& a : args) command += " '" + a + "'";
   command += " >'" + (folder.path() / "out").string() + "' 2>'" + (folder.path() / "err").string() + "' </dev/null";
   const int status = std::system(command.c_str());
@@ -167,6 +168,16 @@ CliResult run_cli(const std::vector<std::string>& args) {
   result.out = slurp_and_remove(folder.path() / "out");
   result.err = slurp_and_remove(folder.path() / "err");
   return result;
+}
+
+}  // namespace
+
+CliResult run_cli(const std::vector<std::string>& args) { return run_command(std::string("'") + FEASIFLOW_CLI + "'", args); }
+
+CliResult run_cli_on_ranks(int ranks, const std::vector<std::string>& args) {
+  // Open MPI refuses root unless told; CI runs as root.
+  const std::string as_root = geteuid() == 0 ? " --allow-run-as-root" : "";
+  return run_command("mpirun" + as_root + " --oversubscribe -n " + std::to_string(ranks) + " '" + FEASIFLOW_CLI + "'", args);
 }
 
 void expect_one_line_error(const CliResult& r, const std::string& must_contain) {

@@ -58,6 +58,9 @@ struct CliResult {
 // Runs the feasiflow CLI built with the tests with the given arguments.
 CliResult run_cli(const std::vector<std::string>& args);
 
+// The same on `ranks` processes under mpirun (--oversubscribe: more ranks than cores).
+CliResult run_cli_on_ranks(int ranks, const std::vector<std::string>& args);
+
 // A bad-input error: exit code 2, exactly one line on stderr containing must_contain (the file
 // and field), nothing on stdout.
 void expect_one_line_error(const CliResult& r, const std::string& must_contain);
