@@ -1,13 +1,18 @@
 // train-grace, sequence and embed: the GRACE encoder's commands.
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
+#include "apps/mpi_world.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
@@ -142,29 +147,68 @@ Command add_embed_command(CLI::App& app) {
             if (out.extension() != ".csv" && out.extension() != ".npy") {
               throw common::InputError(o->out, "--out", "the output must end in .csv or .npy");
             }
-            const graph::GraceModel model = graph::GraceModel::load(o->model);
-            const auto loaded = load_split(o->data, o->split, false, o->geometry);
-            std::vector<graph::GraceGraph> graphs;
-            for (const auto& a : loaded) graphs.push_back(a.graph);
-            const Eigen::MatrixXd e = model.embed(graphs);
-            std::string ids = "id,n_parts,feasible,split\n";
-            for (const auto& a : loaded) ids += fmt::format("{},{},{},{}\n", a.row.id, a.row.n_parts, a.row.feasible, a.row.split);
-            if (out.extension() == ".npy") {
-              common::write_file_atomically(out, npy(e));
-              common::write_file_atomically(out.string() + ".ids.csv", ids);
-            } else {
-              std::string csv = "id,n_parts,feasible,split";
-              for (Eigen::Index c = 0; c < e.cols(); ++c) csv += ",e" + std::to_string(c);
-              csv += "\n";
+            // Under mpirun each rank embeds its block of the manifest's rows (whole encoder passes,
+            // so the numbers are those of one process); rank 0 writes the file.
+            const std::vector<samples::ManifestRow> rows = samples::manifest_rows(o->data, o->split, false);
+            std::size_t embedded = 0;
+            Eigen::Index columns = 0;
+            const auto work = [&](const RankShare share) {
+              const graph::GraceModel model = graph::GraceModel::load(o->model);
+              const std::vector<samples::ManifestRow> mine(rows.begin() + static_cast<std::ptrdiff_t>(share.begin),
+                                                           rows.begin() + static_cast<std::ptrdiff_t>(share.end));
+              std::unique_ptr<Progress> progress;
+              const auto loaded = samples::load_rows(o->data, mine, [&](std::size_t, std::size_t total) {
+                if (!progress) progress = std::make_unique<Progress>("loading " + (o->split.empty() ? std::string("assemblies") : o->split), total);
+                progress->step();
+              }, o->geometry);
+              progress.reset();
+              std::vector<graph::GraceGraph> graphs;
+              for (const auto& a : loaded) graphs.push_back(a.graph);
+              const Eigen::MatrixXd e = model.embed(graphs);
+              std::string ids, csv;
               for (std::size_t i = 0; i < loaded.size(); ++i) {
-                csv += fmt::format("{},{},{},{}", loaded[i].row.id, loaded[i].row.n_parts, loaded[i].row.feasible, loaded[i].row.split);
+                const std::string row = fmt::format("{},{},{},{}", loaded[i].row.id, loaded[i].row.n_parts, loaded[i].row.feasible, loaded[i].row.split);
+                ids += row + "\n";
+                csv += row;
                 for (Eigen::Index c = 0; c < e.cols(); ++c) csv += fmt::format(",{:.9g}", e(static_cast<Eigen::Index>(i), c));
                 csv += "\n";
               }
-              common::write_file_atomically(out, csv);
-            }
-            spdlog::info("embedded {} assemblies ({} values each) into {}", loaded.size(), e.cols(), o->out);
-            return 0;
+              const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = e;
+              const auto* bytes = reinterpret_cast<const std::uint8_t*>(row_major.data());
+              const nlohmann::json part{{"ids", ids}, {"csv", csv}, {"columns", model.hidden()},
+                                        {"values", nlohmann::json::binary(std::vector<std::uint8_t>(bytes, bytes + row_major.size() * sizeof(double)))}};
+              const std::vector<std::uint8_t> cbor = nlohmann::json::to_cbor(part);
+              return std::string(cbor.begin(), cbor.end());
+            };
+            const auto finish = [&](const std::vector<std::string>& ranks) {
+              std::string ids = "id,n_parts,feasible,split\n", csv = "id,n_parts,feasible,split";
+              std::vector<double> values;
+              for (const std::string& bytes : ranks) {
+                const nlohmann::json part = nlohmann::json::from_cbor(bytes);
+                columns = part.at("columns").get<Eigen::Index>();
+                ids += part.at("ids").get<std::string>();
+                const auto& binary = part.at("values").get_binary();
+                const std::size_t at = values.size();
+                values.resize(at + binary.size() / sizeof(double));
+                std::memcpy(values.data() + at, binary.data(), binary.size());
+              }
+              for (Eigen::Index c = 0; c < columns; ++c) csv += ",e" + std::to_string(c);
+              csv += "\n";
+              for (const std::string& bytes : ranks) csv += nlohmann::json::from_cbor(bytes).at("csv").get<std::string>();
+              embedded = values.size() / static_cast<std::size_t>(std::max<Eigen::Index>(1, columns));
+              if (out.extension() == ".npy") {
+                const Eigen::MatrixXd e = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                    values.data(), static_cast<Eigen::Index>(embedded), columns);
+                common::write_file_atomically(out, npy(e));
+                common::write_file_atomically(out.string() + ".ids.csv", ids);
+              } else {
+                common::write_file_atomically(out, csv);
+              }
+              return 0;
+            };
+            const int code = run_across_ranks(rows.size(), graph::kEmbeddingBatchDesigns, work, finish);
+            if (MpiWorld::get().is_root()) spdlog::info("embedded {} assemblies ({} values each) into {}", embedded, columns, o->out);
+            return code;
           }};
 }
 

@@ -78,6 +78,7 @@ feasiflow_test(test_apps
     apps/test_report_command.cpp
     apps/test_score_command.cpp
   LIBRARIES feasiflow::reports)
+# The MPI tests (mpirun -n 2) where the build splits commands across ranks.
 if(FEASIFLOW_MPI)
   target_compile_definitions(test_apps PRIVATE FEASIFLOW_WITH_MPI)
 endif()

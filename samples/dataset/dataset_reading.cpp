@@ -124,16 +124,26 @@ std::vector<LoadedAssembly> load_in_parallel(const std::vector<ManifestRow>& row
 
 }  // namespace
 
-std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, const std::string& split, bool feasible_only,
-                                            const std::function<void(std::size_t, std::size_t)>& progress,
-                                            const geometry::GeometryOptions& options) {
+std::vector<ManifestRow> manifest_rows(const std::filesystem::path& data, const std::string& split, bool feasible_only) {
   std::vector<ManifestRow> rows;
   for (const ManifestRow& r : read_manifest(data)) {
     if ((split.empty() || r.split == split) && (!feasible_only || r.feasible == "true")) rows.push_back(r);
   }
+  return rows;
+}
+
+std::vector<LoadedAssembly> load_rows(const std::filesystem::path& data, const std::vector<ManifestRow>& rows,
+                                      const std::function<void(std::size_t, std::size_t)>& progress,
+                                      const geometry::GeometryOptions& options) {
   std::vector<std::filesystem::path> paths;
   for (const ManifestRow& r : rows) paths.push_back(data / r.id);
   return load_in_parallel(rows, paths, options, progress);
+}
+
+std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, const std::string& split, bool feasible_only,
+                                            const std::function<void(std::size_t, std::size_t)>& progress,
+                                            const geometry::GeometryOptions& options) {
+  return load_rows(data, manifest_rows(data, split, feasible_only), progress, options);
 }
 
 std::vector<LoadedAssembly> load_assembly_paths(const std::vector<std::string>& paths, const geometry::GeometryOptions& options) {

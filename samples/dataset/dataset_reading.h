@@ -40,6 +40,16 @@ std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, c
                                             const std::function<void(std::size_t, std::size_t)>& progress = {},
                                             const geometry::GeometryOptions& options = {});
 
+// The manifest rows of one split (all when split is empty), only those labelled feasible with
+// feasible_only, in manifest order.
+std::vector<ManifestRow> manifest_rows(const std::filesystem::path& data, const std::string& split, bool feasible_only);
+
+// The given rows of data's manifest (some of manifest_rows', e.g. one rank's block), loaded as
+// load_assemblies loads its own.
+std::vector<LoadedAssembly> load_rows(const std::filesystem::path& data, const std::vector<ManifestRow>& rows,
+                                      const std::function<void(std::size_t, std::size_t)>& progress = {},
+                                      const geometry::GeometryOptions& options = {});
+
 // GRACE inputs of assembly folders or assembly.json files given on the command line.
 std::vector<LoadedAssembly> load_assembly_paths(const std::vector<std::string>& paths, const geometry::GeometryOptions& options = {});
 

@@ -48,6 +48,17 @@ TEST(CliGrace, TrainSequenceEmbed) {
   EXPECT_NE(binary.find("'shape': (" + std::to_string(rows) + ", 16)"), std::string::npos);
   const auto header_length = static_cast<unsigned char>(binary[8]) + 256 * static_cast<unsigned char>(binary[9]);
   EXPECT_EQ(binary.size(), 10 + header_length + rows * 16 * sizeof(double));
+#ifdef FEASIFLOW_WITH_MPI
+  // On two ranks (blocks of 16 and 16 designs), both files byte for byte those of one process.
+  const auto csv2 = folder.path() / "e2.csv", npy2 = folder.path() / "e2.npy";
+  const auto two = test::run_cli_on_ranks(2, {"embed", "--data", data, "--model", model, "--out", csv2.string(), "--quiet"});
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(test::read_text(csv2), text);
+  ASSERT_EQ(test::run_cli_on_ranks(2, {"embed", "--data", data, "--model", model, "--out", npy2.string(), "--quiet"}).exit_code, 0);
+  ASSERT_EQ(test::run_cli({"embed", "--data", data, "--model", model, "--out", npy.string(), "--quiet"}).exit_code, 0);
+  EXPECT_EQ(test::read_text(npy2), test::read_text(npy));
+  EXPECT_EQ(test::read_text(npy2.string() + ".ids.csv"), test::read_text(npy.string() + ".ids.csv"));
+#endif
 
   expect_one_line_error(test::run_cli({"sequence", test::sample_design("l_joint"), "--model", folder.path().string()}), "model.json");
 }
