@@ -16,6 +16,8 @@ option(FEASIFLOW_NATIVE "Compile the fused flow kernels for this machine's CPU (
 option(FEASIFLOW_WERROR "Treat compiler warnings as errors (CI builds with it)" OFF)
 option(FEASIFLOW_TESTS "Build the tests" ON)
 option(FEASIFLOW_BENCH "Build the benchmarks and studies" ON)
+option(FEASIFLOW_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (make sanitize)" OFF)
+option(FEASIFLOW_FUZZ "Build the libFuzzer harnesses of tests/fuzz, everything sanitised as with FEASIFLOW_SANITIZE (clang only)" OFF)
 # Shared libraries, so that an installed feasiflow carries its private dependencies (CGAL, PCL,
 # assimp, FCL, OpenCV, OSMesa) inside itself and find_package(feasiflow) needs only the public ones.
 option(BUILD_SHARED_LIBS "Build the feasiflow libraries as shared libraries" ON)
@@ -39,6 +41,20 @@ find_package(spdlog REQUIRED)
 add_compile_options(-Wall -Wextra)
 if(FEASIFLOW_WERROR)
   add_compile_options(-Werror)
+endif()
+
+if(FEASIFLOW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FEASIFLOW_FUZZ needs clang's libFuzzer: configure with -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage feedback for libFuzzer in every library; the harness executables add -fsanitize=fuzzer.
+  # Line tables, so that a finding's stack names the lines.
+  add_compile_options(-fsanitize=fuzzer-no-link -gline-tables-only)
+endif()
+if(FEASIFLOW_SANITIZE OR FEASIFLOW_FUZZ)
+  # Undefined behaviour stops the program like a memory error does, so that a test fails on it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 include(cmake/feasiflow_library.cmake)

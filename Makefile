@@ -4,7 +4,7 @@ JOBS ?= $(shell nproc)
 # Extra CMake options, e.g. CMAKE_FLAGS=-DFEASIFLOW_NATIVE=OFF for a portable build.
 CMAKE_FLAGS ?=
 
-.PHONY: setup build demo test bench clean
+.PHONY: setup build demo test bench sanitize clean
 
 setup:
 	@bash scripts/setup
@@ -23,5 +23,12 @@ bench: build
 	@$(BUILD)/bin/bench_geometry
 	@$(BUILD)/bin/bench_dataset
 
+# The test suite built with AddressSanitizer and UndefinedBehaviorSanitizer, in its own build folder.
+sanitize: export UBSAN_OPTIONS ?= print_stacktrace=1
+sanitize: setup
+	@cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Release -DFEASIFLOW_SANITIZE=ON -DFEASIFLOW_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
+	@cmake --build build-sanitize -j $(JOBS)
+	@cd build-sanitize && ctest --output-on-failure -j $(JOBS)
+
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) build-sanitize
