@@ -83,3 +83,6 @@ feasiflow_test(test_apps
 add_test(NAME Packaging.InstallAndBuildTheExample
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Packaging.InstallAndBuildTheExample PROPERTIES TIMEOUT 300)
+
+# The fuzz harnesses: libFuzzer executables with FEASIFLOW_FUZZ, else replays of their kept inputs.
+add_subdirectory(fuzz)
