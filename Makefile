@@ -3,8 +3,10 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 # Extra CMake options, e.g. CMAKE_FLAGS=-DFEASIFLOW_NATIVE=OFF for a portable build.
 CMAKE_FLAGS ?=
+# Fuzzing time per harness (make fuzz): short by default, FUZZ_SECONDS=600 for a real run.
+FUZZ_SECONDS ?= 30
 
-.PHONY: setup build demo test bench sanitize clean
+.PHONY: setup build demo test bench sanitize fuzz clean
 
 setup:
 	@bash scripts/setup
@@ -30,5 +32,9 @@ sanitize: setup
 	@cmake --build build-sanitize -j $(JOBS)
 	@cd build-sanitize && ctest --output-on-failure -j $(JOBS)
 
+# The libFuzzer harnesses of tests/fuzz (clang), each fuzzed for FUZZ_SECONDS (scripts/fuzz).
+fuzz: setup
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_JOBS=$(JOBS) bash scripts/fuzz
+
 clean:
-	rm -rf $(BUILD) build-sanitize
+	rm -rf $(BUILD) build-sanitize build-fuzz
