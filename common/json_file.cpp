@@ -19,10 +19,12 @@ nlohmann::json read_json_file(const std::filesystem::path& file, const std::stri
 nlohmann::json read_versioned_json_file(const std::filesystem::path& file, const std::string& what, const std::string& format,
                                         int version) {
   nlohmann::json doc = read_json_file(file, what);
-  if (!doc.is_object() || doc.value("format", "") != format) {
+  // Compared as JSON values, so that a format or version of another type is refused by name
+  // instead of escaping as a JSON type error.
+  if (!doc.is_object() || doc.value("format", nlohmann::json()) != format) {
     throw InputError(file.string(), "format", "expected \"" + format + "\" (is this " + what + "?)");
   }
-  if (doc.value("format_version", 0) != version) {
+  if (doc.value("format_version", nlohmann::json()) != version) {
     throw InputError(file.string(), "format_version", "unsupported version (this build reads " + std::to_string(version) + ")");
   }
   return doc;
