@@ -248,11 +248,25 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
 TriangleMesh mesh_from_soup(std::vector<std::array<double, 3>> xyz, std::vector<std::array<std::size_t, 3>> triangles,
                             const std::filesystem::path& file, const std::string& field) {
   if (triangles.empty()) throw InputError(file.string(), field, "mesh has no triangles");
+  const std::string where = field.empty() ? "" : field + ", ";
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    for (const std::size_t v : triangles[t]) {
+      if (v >= xyz.size()) throw InputError(file.string(), where + "face " + std::to_string(t), "refers to a vertex the mesh does not have");
+    }
+  }
+  // repair_polygon_soup cannot shorten fixed-size polygons, so it keeps a triangle with a corner
+  // twice (by index, or by position once it merges duplicate points), and orienting the soup then
+  // never returns. Such a triangle has no area: dropped first.
+  triangles.erase(std::remove_if(triangles.begin(), triangles.end(),
+                                 [&](const std::array<std::size_t, 3>& t) {
+                                   return xyz[t[0]] == xyz[t[1]] || xyz[t[1]] == xyz[t[2]] || xyz[t[0]] == xyz[t[2]];
+                                 }),
+                  triangles.end());
   std::vector<CgalPoint> points;
   points.reserve(xyz.size());
   for (const auto& p : xyz) {
     if (std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])}) > kMaxCoordinateMm) {
-      throw InputError(file.string(), field.empty() ? "vertex " + std::to_string(points.size()) : field + ", vertex " + std::to_string(points.size()),
+      throw InputError(file.string(), where + "vertex " + std::to_string(points.size()),
                        "farther than 1 km (1e6 mm) from the origin, where single precision loses the geometry: move the mesh nearer its origin");
     }
     points.emplace_back(p[0], p[1], p[2]);

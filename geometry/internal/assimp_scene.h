@@ -25,7 +25,7 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
 
 // A triangle soup (mm) as a clean mesh: duplicate points merged, degenerate faces dropped (CGAL
 // polygon-soup repair), faces oriented consistently and, when the mesh is closed, outward. Throws
-// InputError(file, field) when no triangle is left.
+// InputError(file, field) when a face refers to a vertex the soup lacks, or no triangle is left.
 TriangleMesh mesh_from_soup(std::vector<std::array<double, 3>> points, std::vector<std::array<std::size_t, 3>> triangles,
                             const std::filesystem::path& file, const std::string& field);
 
