@@ -14,6 +14,6 @@ feasiflow_library(geometry
     write_obj.cpp
   HEADERS .
   PUBLIC feasiflow::common Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL assimp::assimp fcl ${PCL_COMMON_LIBRARIES} ${PCL_KDTREE_LIBRARIES})
+  PRIVATE CGAL::CGAL assimp::assimp PkgConfig::minizip fcl ${PCL_COMMON_LIBRARIES} ${PCL_KDTREE_LIBRARIES})
 target_include_directories(feasiflow_geometry SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(feasiflow_geometry PRIVATE ${PCL_DEFINITIONS})

@@ -6,6 +6,7 @@
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <minizip/unzip.h>
 
 #include <algorithm>
 #include <array>
@@ -15,6 +16,7 @@
 #include <cstdint>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -153,6 +155,35 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
   }
 }
 
+// assimp 5.2, built with its assertions on as Debian's is, aborts the process on a 3MF archive
+// whose model part does not decompress. Refused first: a zip archive (a 3MF or a zipped COLLADA
+// file, whatever its name, since assimp also picks its reader by the first bytes) with an entry that
+// does not read back whole, at its recorded size and checksum, through minizip (assimp's own zip reader).
+void check_zip_entries(const std::filesystem::path& file, const std::string& extension) {
+  std::array<char, 4> signature{};
+  std::ifstream(file, std::ios::binary).read(signature.data(), signature.size());
+  if (extension != ".3mf" && std::string(signature.data(), signature.size()) != std::string("PK\x03\x04", 4)) return;
+  const auto refuse = [&](const std::string& what) { throw InputError(file.string(), "", "cannot read mesh: damaged zip archive: " + what); };
+  const std::unique_ptr<void, int (*)(unzFile)> zip(unzOpen(file.string().c_str()), unzClose);
+  if (!zip) refuse("not a zip archive");
+  std::vector<char> buffer(1 << 16);
+  int status = unzGoToFirstFile(zip.get());
+  for (; status == UNZ_OK; status = unzGoToNextFile(zip.get())) {
+    unz_file_info info{};
+    std::array<char, 256> name{};
+    if (unzGetCurrentFileInfo(zip.get(), &info, name.data(), name.size() - 1, nullptr, 0, nullptr, 0) != UNZ_OK ||
+        unzOpenCurrentFile(zip.get()) != UNZ_OK) {
+      refuse("an entry cannot be opened");
+    }
+    uLong total = 0;
+    int read = 0;
+    while ((read = unzReadCurrentFile(zip.get(), buffer.data(), static_cast<unsigned>(buffer.size()))) > 0) total += static_cast<uLong>(read);
+    const int closed = unzCloseCurrentFile(zip.get());
+    if (read < 0 || closed != UNZ_OK || total != info.uncompressed_size) refuse("entry '" + std::string(name.data()) + "' does not decompress");
+  }
+  if (status != UNZ_END_OF_LIST_OF_FILE) refuse("its directory is damaged");
+}
+
 std::string file_bytes(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -232,6 +263,7 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
   }
   const std::string extension = lower_case_extension(file);
   check_header_counts(file, extension);
+  check_zip_entries(file, extension);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const unsigned steps = aiProcess_Triangulate | (pretransform ? static_cast<unsigned>(aiProcess_PreTransformVertices) : 0u) |
                          aiProcess_SortByPType | aiProcess_JoinIdenticalVertices;
