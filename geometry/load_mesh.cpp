@@ -265,7 +265,9 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
   check_header_counts(file, extension);
   check_zip_entries(file, extension);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const unsigned steps = aiProcess_Triangulate | (pretransform ? static_cast<unsigned>(aiProcess_PreTransformVertices) : 0u) |
+  // Validation first: assimp's readers pass on what they misread (faces without indices, indices
+  // past the vertices), and its later steps crash on that instead of refusing the file.
+  const unsigned steps = aiProcess_ValidateDataStructure | aiProcess_Triangulate | (pretransform ? static_cast<unsigned>(aiProcess_PreTransformVertices) : 0u) |
                          aiProcess_SortByPType | aiProcess_JoinIdenticalVertices;
   const std::optional<std::string> repaired = repaired_bytes(file, extension);
   const aiScene* scene = repaired ? importer.ReadFileFromMemory(repaired->data(), repaired->size(), steps, extension.substr(1).c_str())
