@@ -17,6 +17,8 @@ option(FEASIFLOW_WERROR "Treat compiler warnings as errors (CI builds with it)" 
 option(FEASIFLOW_TESTS "Build the tests" ON)
 option(FEASIFLOW_BENCH "Build the benchmarks and studies" ON)
 option(FEASIFLOW_MPI "Split the batch commands across the ranks of an mpirun launch (Open MPI); OFF: one process only" ON)
+option(FEASIFLOW_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (make sanitize)" OFF)
+option(FEASIFLOW_FUZZ "Build the libFuzzer harnesses of tests/fuzz, everything sanitised as with FEASIFLOW_SANITIZE (clang only)" OFF)
 # Shared libraries, so that an installed feasiflow carries its private dependencies (CGAL, PCL,
 # assimp, FCL, OpenCV, OSMesa) inside itself and find_package(feasiflow) needs only the public ones.
 option(BUILD_SHARED_LIBS "Build the feasiflow libraries as shared libraries" ON)
@@ -30,6 +32,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree)
 find_package(assimp REQUIRED)
+# minizip, assimp's zip reader: 3MF archives are checked with it before assimp reads them.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(minizip REQUIRED IMPORTED_TARGET minizip)
 find_package(fcl 0.7 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Torch REQUIRED)
@@ -44,6 +49,20 @@ endif()
 add_compile_options(-Wall -Wextra)
 if(FEASIFLOW_WERROR)
   add_compile_options(-Werror)
+endif()
+
+if(FEASIFLOW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FEASIFLOW_FUZZ needs clang's libFuzzer: configure with -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage feedback for libFuzzer in every library; the harness executables add -fsanitize=fuzzer.
+  # Line tables, so that a finding's stack names the lines.
+  add_compile_options(-fsanitize=fuzzer-no-link -gline-tables-only)
+endif()
+if(FEASIFLOW_SANITIZE OR FEASIFLOW_FUZZ)
+  # Undefined behaviour stops the program like a memory error does, so that a test fails on it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 include(cmake/feasiflow_library.cmake)

@@ -3,8 +3,10 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 # Extra CMake options, e.g. CMAKE_FLAGS=-DFEASIFLOW_NATIVE=OFF for a portable build.
 CMAKE_FLAGS ?=
+# Fuzzing time per harness (make fuzz): short by default, FUZZ_SECONDS=600 for a real run.
+FUZZ_SECONDS ?= 30
 
-.PHONY: setup build demo test bench clean
+.PHONY: setup build demo test bench sanitize fuzz clean
 
 setup:
 	@bash scripts/setup
@@ -23,5 +25,16 @@ bench: build
 	@$(BUILD)/bin/bench_geometry
 	@$(BUILD)/bin/bench_dataset
 
+# The test suite built with AddressSanitizer and UndefinedBehaviorSanitizer, in its own build folder.
+sanitize: export UBSAN_OPTIONS ?= print_stacktrace=1
+sanitize: setup
+	@cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Release -DFEASIFLOW_SANITIZE=ON -DFEASIFLOW_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
+	@cmake --build build-sanitize -j $(JOBS)
+	@cd build-sanitize && ctest --output-on-failure -j $(JOBS)
+
+# The libFuzzer harnesses of tests/fuzz (clang), each fuzzed for FUZZ_SECONDS (scripts/fuzz).
+fuzz: setup
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_JOBS=$(JOBS) bash scripts/fuzz
+
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) build-sanitize build-fuzz

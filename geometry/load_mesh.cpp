@@ -6,6 +6,7 @@
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <minizip/unzip.h>
 
 #include <algorithm>
 #include <array>
@@ -15,6 +16,7 @@
 #include <cstdint>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -153,6 +155,35 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
   }
 }
 
+// assimp 5.2, built with its assertions on as Debian's is, aborts the process on a 3MF archive
+// whose model part does not decompress. Refused first: a zip archive (a 3MF or a zipped COLLADA
+// file, whatever its name, since assimp also picks its reader by the first bytes) with an entry that
+// does not read back whole, at its recorded size and checksum, through minizip (assimp's own zip reader).
+void check_zip_entries(const std::filesystem::path& file, const std::string& extension) {
+  std::array<char, 4> signature{};
+  std::ifstream(file, std::ios::binary).read(signature.data(), signature.size());
+  if (extension != ".3mf" && std::string(signature.data(), signature.size()) != std::string("PK\x03\x04", 4)) return;
+  const auto refuse = [&](const std::string& what) { throw InputError(file.string(), "", "cannot read mesh: damaged zip archive: " + what); };
+  const std::unique_ptr<void, int (*)(unzFile)> zip(unzOpen(file.string().c_str()), unzClose);
+  if (!zip) refuse("not a zip archive");
+  std::vector<char> buffer(1 << 16);
+  int status = unzGoToFirstFile(zip.get());
+  for (; status == UNZ_OK; status = unzGoToNextFile(zip.get())) {
+    unz_file_info info{};
+    std::array<char, 256> name{};
+    if (unzGetCurrentFileInfo(zip.get(), &info, name.data(), name.size() - 1, nullptr, 0, nullptr, 0) != UNZ_OK ||
+        unzOpenCurrentFile(zip.get()) != UNZ_OK) {
+      refuse("an entry cannot be opened");
+    }
+    uLong total = 0;
+    int read = 0;
+    while ((read = unzReadCurrentFile(zip.get(), buffer.data(), static_cast<unsigned>(buffer.size()))) > 0) total += static_cast<uLong>(read);
+    const int closed = unzCloseCurrentFile(zip.get());
+    if (read < 0 || closed != UNZ_OK || total != info.uncompressed_size) refuse("entry '" + std::string(name.data()) + "' does not decompress");
+  }
+  if (status != UNZ_END_OF_LIST_OF_FILE) refuse("its directory is damaged");
+}
+
 std::string file_bytes(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -232,8 +263,11 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
   }
   const std::string extension = lower_case_extension(file);
   check_header_counts(file, extension);
+  check_zip_entries(file, extension);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const unsigned steps = aiProcess_Triangulate | (pretransform ? static_cast<unsigned>(aiProcess_PreTransformVertices) : 0u) |
+  // Validation first: assimp's readers pass on what they misread (faces without indices, indices
+  // past the vertices), and its later steps crash on that instead of refusing the file.
+  const unsigned steps = aiProcess_ValidateDataStructure | aiProcess_Triangulate | (pretransform ? static_cast<unsigned>(aiProcess_PreTransformVertices) : 0u) |
                          aiProcess_SortByPType | aiProcess_JoinIdenticalVertices;
   const std::optional<std::string> repaired = repaired_bytes(file, extension);
   const aiScene* scene = repaired ? importer.ReadFileFromMemory(repaired->data(), repaired->size(), steps, extension.substr(1).c_str())
@@ -248,11 +282,25 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
 TriangleMesh mesh_from_soup(std::vector<std::array<double, 3>> xyz, std::vector<std::array<std::size_t, 3>> triangles,
                             const std::filesystem::path& file, const std::string& field) {
   if (triangles.empty()) throw InputError(file.string(), field, "mesh has no triangles");
+  const std::string where = field.empty() ? "" : field + ", ";
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    for (const std::size_t v : triangles[t]) {
+      if (v >= xyz.size()) throw InputError(file.string(), where + "face " + std::to_string(t), "refers to a vertex the mesh does not have");
+    }
+  }
+  // repair_polygon_soup cannot shorten fixed-size polygons, so it keeps a triangle with a corner
+  // twice (by index, or by position once it merges duplicate points), and orienting the soup then
+  // never returns. Such a triangle has no area: dropped first.
+  triangles.erase(std::remove_if(triangles.begin(), triangles.end(),
+                                 [&](const std::array<std::size_t, 3>& t) {
+                                   return xyz[t[0]] == xyz[t[1]] || xyz[t[1]] == xyz[t[2]] || xyz[t[0]] == xyz[t[2]];
+                                 }),
+                  triangles.end());
   std::vector<CgalPoint> points;
   points.reserve(xyz.size());
   for (const auto& p : xyz) {
     if (std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])}) > kMaxCoordinateMm) {
-      throw InputError(file.string(), field.empty() ? "vertex " + std::to_string(points.size()) : field + ", vertex " + std::to_string(points.size()),
+      throw InputError(file.string(), where + "vertex " + std::to_string(points.size()),
                        "farther than 1 km (1e6 mm) from the origin, where single precision loses the geometry: move the mesh nearer its origin");
     }
     points.emplace_back(p[0], p[1], p[2]);
