@@ -98,7 +98,7 @@ std::vector<Surface> merged_surfaces(const TriangleMesh& mesh, const std::vector
   const double cos_tolerance = std::cos(options.max_normal_angle_deg * M_PI / 180.0);
   std::vector<Region> merged;
   for (const auto& [normal, offset_mm, faces_of_region] : regions) {
-    auto same_plane = [&](const Region& r) {
+    auto same_plane = [&, &normal = normal, &offset_mm = offset_mm](const Region& r) {
       return r.normal.dot(normal) >= cos_tolerance && std::abs(r.offset_mm - offset_mm) <= options.coplanar_offset_mm;
     };
     auto it = std::find_if(merged.begin(), merged.end(), same_plane);
