@@ -121,8 +121,14 @@ FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
       }
     }
   }
-  model.encoder = graph::GraceModel::load(folder / doc.value("encoder", "encoder"));
-  model.flow = flow::FlowModel::load(folder / doc.value("flow", "flow"));
+  // The weight folders, "encoder" and "flow" unless model.json names others.
+  const auto weights_folder = [&](const std::string& key) {
+    if (!doc.contains(key)) return folder / key;
+    if (!doc[key].is_string()) throw common::InputError(file, key, "must be a folder name");
+    return folder / doc[key].get<std::string>();
+  };
+  model.encoder = graph::GraceModel::load(weights_folder("encoder"));
+  model.flow = flow::FlowModel::load(weights_folder("flow"));
   if (model.flow.config().dim != model.encoder.hidden()) {
     throw common::InputError((folder / "flow" / "flow.json").string(), "config.dim", "differs from the encoder's embedding size");
   }
