@@ -91,11 +91,28 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
     std::istringstream lines(head.substr(0, end));
     std::string line;
     double announced = 0;
-    while (std::getline(lines, line)) {
+    // Every header line well formed too: assimp passes over a line it does not know (a misspelt
+    // property) and then misreads the data, crashing or never returning.
+    static const std::set<std::string> types{"char",  "uchar",  "short",  "ushort", "int",    "uint",    "float",   "double",
+                                             "int8",  "uint8",  "int16",  "uint16", "int32",  "uint32",  "float32", "float64"};
+    for (int number = 1; std::getline(lines, line); ++number) {
       std::istringstream words(line);
-      std::string keyword, element;
+      std::string keyword, element, a, b, extra;
       double count = 0;
-      if (!(words >> keyword) || keyword != "element") continue;
+      words >> keyword;
+      if (keyword == "format") {
+        if (!(words >> a >> b) || (a != "ascii" && a != "binary_little_endian" && a != "binary_big_endian") || b != "1.0" || (words >> extra)) {
+          refuse("header line " + std::to_string(number), "format must be ascii, binary_little_endian or binary_big_endian 1.0");
+        }
+      } else if (keyword == "property") {
+        const bool list = (words >> a) && a == "list";
+        if ((list && !(words >> a)) || types.count(a) == 0 || !(words >> b) || (list && (types.count(b) == 0 || !(words >> b))) || (words >> extra)) {
+          refuse("header line " + std::to_string(number), "expected 'property <type> <name>' or 'property list <type> <type> <name>'");
+        }
+      } else if (!keyword.empty() && keyword != "element" && keyword != "comment" && keyword != "obj_info" && !(keyword == "ply" && number == 1)) {
+        refuse("header line " + std::to_string(number), "'" + keyword + "' is no PLY header keyword");
+      }
+      if (keyword != "element") continue;
       if (!(words >> element >> count) || count < 0 || count > size) {
         refuse("element " + element, "the header's count exceeds what the file's " + std::to_string(static_cast<long long>(size)) + " bytes can hold");
       }
