@@ -26,11 +26,12 @@ bench: build
 	@$(BUILD)/bin/bench_dataset
 
 # The test suite built with AddressSanitizer and UndefinedBehaviorSanitizer, in its own build folder.
+# Not the install test: its example is built unsanitised against the sanitised libraries.
 sanitize: export UBSAN_OPTIONS ?= print_stacktrace=1
 sanitize: setup
 	@cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Release -DFEASIFLOW_SANITIZE=ON -DFEASIFLOW_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-sanitize -j $(JOBS)
-	@cd build-sanitize && ctest --output-on-failure -j $(JOBS)
+	@cd build-sanitize && ctest --output-on-failure -j $(JOBS) -E '^Packaging\.'
 
 # The libFuzzer harnesses of tests/fuzz (clang), each fuzzed for FUZZ_SECONDS (scripts/fuzz).
 fuzz: setup
