@@ -90,6 +90,11 @@ Command add_train_flow_command(CLI::App& app) {
                 std::move(encoder), train_embeddings, val_embeddings, val_labels, o->config, o->layers, o->training,
                 [](const analysis::LayerCandidate& c) { spdlog::info("{}", analysis::to_string(c)); });
             model.report["provenance"] = {{"data", o->data}, {"encoder", o->encoder}};
+            model.catalog = analysis::model_catalog(samples::dataset_catalog(o->data));
+            if (model.catalog.type_names() != model.encoder.part_types()) {
+              throw common::InputError(o->encoder + "/model.json", "config.part_types",
+                                       "the encoder was trained on another catalog than the data set's (" + model.catalog.name + ")");
+            }
             model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
                                                       model.flow.score(val_embeddings).log_q);
             model.save(o->out);
@@ -200,7 +205,8 @@ Command add_evaluate_command(CLI::App& app) {
             std::vector<analysis::FeasibilityModel> models;
             for (const auto& m : o->models) models.push_back(analysis::FeasibilityModel::load(m));
             analysis::DatasetSplits splits{load_split(o->data, "train", true), load_split(o->data, "val", false),
-                                           load_split(o->data, "test", false), samples::dataset_robot(o->data)};
+                                           load_split(o->data, "test", false), samples::dataset_robot(o->data),
+                                           samples::dataset_catalog(o->data)};
             for (const auto* split : {&splits.train, &splits.val, &splits.test}) {
               if (split->empty()) throw common::InputError(o->data + "/manifest.csv", "split", "a train, val and test split are needed");
             }

@@ -41,6 +41,7 @@ struct GenerateOptions {
   samples::DatasetOptions dataset;
   std::vector<int> counts;
   std::string robot;
+  std::string catalog;
   std::string out;
 };
 
@@ -62,6 +63,10 @@ Command add_generate_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--out", o->out, "output folder (a rerun with the same options resumes)")->required();
   sub->add_option("--robot", o->robot, "robot config JSON for the planner (default cell when absent)")->check(CLI::ExistingFile);
+  sub->add_option("--catalog", o->catalog,
+                  "catalog.json of the parts to compose (the catalog generator; its connectors and fasteners become the robot's "
+                  "bracket_types); default: the built-in profiles and their generator")
+      ->check(CLI::ExistingFile);
   sub->add_option("--threads", o->dataset.threads, "worker threads (0: all cores); the output does not depend on it")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   sub->add_flag("!--unpaired", o->dataset.matched_pairs,
@@ -87,6 +92,10 @@ Command add_generate_command(CLI::App& app) {
             }
             o->dataset.counts = o->counts;
             if (!o->robot.empty()) o->dataset.robot = graph::read_robot_config(o->robot);
+            if (!o->catalog.empty()) {
+              o->dataset.catalog = common::read_part_catalog(o->catalog);
+              o->dataset.robot.bracket_types = o->dataset.catalog->fastening_names();
+            }
             std::size_t total = 0;
             for (int c : o->counts) total += static_cast<std::size_t>(c);
             Progress progress("generating", total);

@@ -79,6 +79,7 @@ Command add_train_grace_command(CLI::App& app) {
   return {sub, [o] {
             graph::set_torch_threads(o->threads);
             o->training.embedding = graph::grace_embedding_from_string(o->embedding);
+            o->training.part_types = samples::dataset_catalog(o->data).type_names();
             const auto train = training_set(load_split(o->data, "train", true));
             const auto val = training_set(load_split(o->data, "val", true));
             spdlog::info("training on {} assemblies, validating on {}", train.size(), val.size());

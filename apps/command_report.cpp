@@ -53,7 +53,7 @@ Command add_report_command(CLI::App& app) {
               if (chosen.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
               if (has_train_val && o->split == "test") {
                 analysis::DatasetSplits splits{load_split(o->data, "train", true, geometry), load_split(o->data, "val", false, geometry), chosen,
-                                               samples::dataset_robot(o->data)};
+                                               samples::dataset_robot(o->data), samples::dataset_catalog(o->data)};
                 evaluation = analysis::evaluate_classifiers({&model}, splits);
               }
               for (auto& a : chosen) designs.push_back({a.row.id, std::move(a.assembly), {}});

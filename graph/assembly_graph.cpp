@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <map>
 
-#include "common/part_types.h"
 
 namespace feasiflow::graph {
 
@@ -14,7 +13,6 @@ AssemblyGraph build_assembly_graph(const geometry::AssemblyGeometry& geometry) {
     PartNode node;
     node.id = p.id;
     node.type = p.type;
-    node.type_id = common::part_type_id(p.type).value_or(-1);
     node.extents_mm = p.extents_mm;
     node.volume_mm3 = p.volume_mm3;
     node.area_mm2 = p.area_mm2;
@@ -64,11 +62,7 @@ AssemblyGraph build_assembly_graph(const geometry::AssemblyGeometry& geometry) {
 }
 
 std::vector<std::string> part_feature_names() {
-  std::vector<std::string> names{"extent_0_mm", "extent_1_mm", "extent_2_mm", "volume_mm3",
-                                 "area_mm2", "surface_count"};
-  for (const common::PartType& t : common::part_types()) names.push_back("type_" + t.name);
-  names.push_back("type_unknown");
-  return names;
+  return {"extent_0_mm", "extent_1_mm", "extent_2_mm", "volume_mm3", "area_mm2", "surface_count"};
 }
 
 std::vector<std::string> surface_feature_names() {
@@ -80,8 +74,7 @@ std::vector<std::string> surface_edge_feature_names() {
 }
 
 Eigen::MatrixXd part_features(const AssemblyGraph& graph) {
-  const int n_types = static_cast<int>(common::part_types().size());
-  Eigen::MatrixXd f = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(graph.parts.size()), 7 + n_types);
+  Eigen::MatrixXd f(static_cast<Eigen::Index>(graph.parts.size()), 6);
   for (std::size_t i = 0; i < graph.parts.size(); ++i) {
     const PartNode& p = graph.parts[i];
     const auto r = static_cast<Eigen::Index>(i);
@@ -89,7 +82,6 @@ Eigen::MatrixXd part_features(const AssemblyGraph& graph) {
     f(r, 3) = p.volume_mm3;
     f(r, 4) = p.area_mm2;
     f(r, 5) = static_cast<double>(p.surfaces.size());
-    f(r, 6 + (p.type_id < 0 ? n_types : p.type_id)) = 1.0;
   }
   return f;
 }

@@ -13,8 +13,7 @@ namespace feasiflow::graph {
 
 struct PartNode {
   std::string id;
-  std::string type;                 // catalog type, empty when unknown
-  int type_id = -1;                 // index in common::part_types(), -1 when unknown
+  std::string type;                 // catalog type as assembly.json names it, empty when none
   Eigen::Vector3d extents_mm;       // part-frame bounding box, largest first
   double volume_mm3 = 0.0;
   double area_mm2 = 0.0;
@@ -56,7 +55,8 @@ struct AssemblyGraph {
 AssemblyGraph build_assembly_graph(const geometry::AssemblyGeometry& geometry);
 
 // Feature matrices (one row per node or edge, columns as named by the *_feature_names functions):
-// purely geometric, so meshes from anywhere work; the catalog type is one-hot when known.
+// purely geometric, so meshes from anywhere work. Part types are not among them: they are names,
+// made one-hot by the encoder against the catalog it was trained with (grace_features.h).
 Eigen::MatrixXd part_features(const AssemblyGraph& graph);
 Eigen::MatrixXd surface_features(const AssemblyGraph& graph);
 Eigen::MatrixXd surface_edge_features(const AssemblyGraph& graph);

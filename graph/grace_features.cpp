@@ -5,7 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "common/part_types.h"
 
 namespace feasiflow::graph {
 
@@ -14,8 +13,14 @@ namespace {
 // Which columns are continuous (normalised).
 std::vector<bool> continuous(const std::vector<std::string>& names) {
   std::vector<bool> out;
-  for (const auto& n : names) out.push_back(n.rfind("type_", 0) != 0 && n != "contact" && n != "same_part");
+  for (const auto& n : names) out.push_back(n != "contact" && n != "same_part");
   return out;
+}
+
+std::vector<std::string> with_types(std::vector<std::string> names, const std::vector<std::string>& types) {
+  for (const std::string& t : types) names.push_back("type_" + t);
+  names.push_back("type_unknown");
+  return names;
 }
 
 void fit(const std::vector<Eigen::MatrixXd>& blocks, const std::vector<bool>& is_continuous, Eigen::RowVectorXd& mean,
@@ -47,14 +52,31 @@ Eigen::RowVectorXd row(const nlohmann::json& j) {
 
 }  // namespace
 
-std::vector<std::string> grace_surface_feature_names() {
-  std::vector<std::string> names = surface_feature_names();
-  for (const common::PartType& t : common::part_types()) names.push_back("type_" + t.name);
-  names.push_back("type_unknown");
-  return names;
+std::vector<std::string> grace_surface_feature_names(const std::vector<std::string>& types) {
+  return with_types(surface_feature_names(), types);
 }
 
-std::vector<std::string> grace_part_feature_names() { return part_feature_names(); }
+std::vector<std::string> grace_part_feature_names(const std::vector<std::string>& types) {
+  return with_types(part_feature_names(), types);
+}
+
+std::vector<std::string> part_types_of_feature_names(const std::vector<std::string>& names) {
+  std::vector<std::string> types;
+  for (const std::string& n : names) {
+    if (n.rfind("type_", 0) == 0 && n != "type_unknown") types.push_back(n.substr(5));
+  }
+  return types;
+}
+
+Eigen::MatrixXd part_type_one_hot(const GraceGraph& graph, const std::vector<std::string>& types) {
+  const auto n_types = static_cast<Eigen::Index>(types.size());
+  Eigen::MatrixXd f = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(graph.part_types.size()), n_types + 1);
+  for (std::size_t p = 0; p < graph.part_types.size(); ++p) {
+    const auto it = std::find(types.begin(), types.end(), graph.part_types[p]);
+    f(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(it - types.begin())) = 1.0;
+  }
+  return f;
+}
 
 std::vector<std::string> grace_edge_feature_names() {
   std::vector<std::string> names = surface_edge_feature_names();
@@ -64,16 +86,12 @@ std::vector<std::string> grace_edge_feature_names() {
 
 GraceGraph make_grace_graph(const AssemblyGraph& graph) {
   GraceGraph g;
-  for (const auto& p : graph.parts) g.part_ids.push_back(p.id);
-  const Eigen::MatrixXd surfaces = surface_features(graph);
-  g.surface_features = Eigen::MatrixXd::Zero(surfaces.rows(), static_cast<Eigen::Index>(grace_surface_feature_names().size()));
-  g.surface_features.leftCols(surfaces.cols()) = surfaces;
-  for (std::size_t s = 0; s < graph.surfaces.size(); ++s) {
-    g.surface_part.push_back(graph.surfaces[s].part);
-    const int type_id = graph.parts[graph.surfaces[s].part].type_id;
-    const int unknown = static_cast<int>(common::part_types().size());  // the "type_unknown" column
-    g.surface_features(static_cast<Eigen::Index>(s), surfaces.cols() + (type_id < 0 ? unknown : type_id)) = 1.0;
+  for (const auto& p : graph.parts) {
+    g.part_ids.push_back(p.id);
+    g.part_types.push_back(p.type);
   }
+  g.surface_features = surface_features(graph);
+  for (const SurfaceNode& s : graph.surfaces) g.surface_part.push_back(s.part);
   g.part_features = part_features(graph);
 
   const Eigen::MatrixXd between = surface_edge_features(graph);
@@ -112,8 +130,8 @@ FeatureNormalisation fit_normalisation(const std::vector<GraceGraph>& graphs) {
     edges.push_back(g.edge_features);
   }
   FeatureNormalisation n;
-  fit(surfaces, continuous(grace_surface_feature_names()), n.surface_mean, n.surface_std);
-  fit(parts, continuous(grace_part_feature_names()), n.part_mean, n.part_std);
+  fit(surfaces, continuous(surface_feature_names()), n.surface_mean, n.surface_std);
+  fit(parts, continuous(part_feature_names()), n.part_mean, n.part_std);
   fit(edges, continuous(grace_edge_feature_names()), n.edge_mean, n.edge_std);
   return n;
 }
@@ -140,6 +158,18 @@ FeatureNormalisation normalisation_from_json(const nlohmann::json& doc) {
   n.part_std = row(doc.at("part").at("std"));
   n.edge_mean = row(doc.at("edge").at("mean"));
   n.edge_std = row(doc.at("edge").at("std"));
+  // Models made before catalogs standardised their one-hot type columns too, by mean 0 and std 1:
+  // those trailing entries change nothing and are dropped.
+  const auto drop_type_columns = [](Eigen::RowVectorXd& mean, Eigen::RowVectorXd& std, Eigen::Index columns) {
+    if (mean.size() <= columns || std.size() != mean.size()) return;
+    const Eigen::Index tail = mean.size() - columns;
+    if ((mean.tail(tail).array() == 0.0).all() && (std.tail(tail).array() == 1.0).all()) {
+      mean.conservativeResize(columns);
+      std.conservativeResize(columns);
+    }
+  };
+  drop_type_columns(n.surface_mean, n.surface_std, static_cast<Eigen::Index>(surface_feature_names().size()));
+  drop_type_columns(n.part_mean, n.part_std, static_cast<Eigen::Index>(part_feature_names().size()));
   // One finite mean and one positive standard deviation per feature column, else the features
   // would be standardised against garbage (or read past the vectors).
   const auto check = [](const Eigen::RowVectorXd& mean, const Eigen::RowVectorXd& std, std::size_t columns, const char* kind) {
@@ -150,8 +180,8 @@ FeatureNormalisation normalisation_from_json(const nlohmann::json& doc) {
       throw std::invalid_argument(std::string(kind) + ": means must be finite and standard deviations positive");
     }
   };
-  check(n.surface_mean, n.surface_std, grace_surface_feature_names().size(), "surface");
-  check(n.part_mean, n.part_std, grace_part_feature_names().size(), "part");
+  check(n.surface_mean, n.surface_std, surface_feature_names().size(), "surface");
+  check(n.part_mean, n.part_std, part_feature_names().size(), "part");
   check(n.edge_mean, n.edge_std, grace_edge_feature_names().size(), "edge");
   return n;
 }

@@ -125,8 +125,8 @@ Image render_assembly(const geometry::AssemblyGeometry& geometry, const RenderOp
 
   for (std::size_t i = 0; i < geometry.parts.size(); ++i) {
     const auto& p = geometry.parts[i];
-    const std::optional<int> type = common::part_type_id(p.type);
-    set_colour(i < options.part_colours.size() ? options.part_colours[i] : palette(type ? common::part_types()[*type].colour : 5));
+    const common::PartType* type = options.catalog.find(p.type);
+    set_colour(i < options.part_colours.size() ? options.part_colours[i] : palette(type ? type->colour : 5));
     draw_mesh(p.world_mesh);
   }
 

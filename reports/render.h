@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/part_types.h"
 #include "geometry/assembly_geometry.h"
 #include "reports/image.h"
 
@@ -23,6 +24,7 @@ struct RenderOptions {
   enum class View { three_quarter, top } view = View::three_quarter;
   int width = 480, height = 360;
   std::vector<Colour> part_colours;  // one per part; empty: by part type (palette)
+  common::PartCatalog catalog = common::builtin_part_catalog();  // whose colours the types get
   bool highlight_contacts = true;
   std::vector<PartArrow> arrows;
 };

@@ -157,6 +157,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
   const analysis::DesignExplanation& e = d.explanation;
   const geometry::AssemblyGeometry& geometry = scored.geometries[i];
   RenderOptions view;
+  view.catalog = model.catalog;
   const Image three_quarter = render_assembly(geometry, view);
   view.view = RenderOptions::View::top;
   const Image top = render_assembly(geometry, view);
@@ -165,6 +166,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
   std::vector<double> sensitivity;
   for (const auto& p : e.map.parts) sensitivity.push_back(p.sensitivity);
   RenderOptions gradient_view;
+  gradient_view.catalog = model.catalog;
   gradient_view.part_colours = colours_for_values(sensitivity);
   gradient_view.highlight_contacts = false;
   for (const auto& p : e.map.parts) {
@@ -196,6 +198,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
     if (!c.moves.empty()) {
       const geometry::AssemblyGeometry after = geometry::derive_assembly_geometry(c.design, cache);
       RenderOptions before_view;
+      before_view.catalog = model.catalog;
       before_view.view = RenderOptions::View::top;
       std::map<std::string, Eigen::Vector2d> total;
       for (const auto& m : c.moves) total[m.part] += m.translation_mm;
@@ -205,6 +208,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
         }
       }
       RenderOptions after_view;
+      after_view.catalog = model.catalog;
       after_view.view = RenderOptions::View::top;
       write_png(side_by_side({render_assembly(geometry, before_view), render_assembly(after, after_view)}),
                 folder / (stem + "-counterfactual.png"));

@@ -44,6 +44,7 @@ feasiflow_test(test_samples
   SOURCES
     samples/catalog/test_part_catalog.cpp
     samples/generator/test_generator.cpp
+    samples/generator/test_catalog_generator.cpp
     samples/dataset/test_dataset_generation.cpp
     samples/dataset/test_dataset_reading.cpp
     samples/dataset/test_grace_import.cpp

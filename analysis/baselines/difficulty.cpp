@@ -58,7 +58,9 @@ LabelledStatistics split_statistics(const std::filesystem::path& data, const std
   }
   std::vector<const geometry::Assembly*> pointers;
   for (const auto& d : designs) pointers.push_back(&d);
-  out.x = samples::design_statistics(pointers, robot, progress);
+  const common::PartCatalog catalog = samples::dataset_catalog(data);
+  out.names = samples::design_statistic_names(catalog);
+  out.x = samples::design_statistics(pointers, robot, catalog, progress);
   return out;
 }
 
@@ -86,7 +88,7 @@ DifficultyReport difficulty_report(const LabelledStatistics& val, const Labelled
   std::set<int> part_counts(test.n_parts.begin(), test.n_parts.end());
   std::vector<int> keys(part_counts.begin(), part_counts.end());
   keys.push_back(0);
-  const auto& names = samples::design_statistic_names();
+  const std::vector<std::string>& names = test.names;
   for (int n_parts : keys) {
     const LabelledStatistics v = group(val, n_parts), t = group(test, n_parts);
     if (!both_classes(t.feasible)) continue;

@@ -19,7 +19,8 @@ namespace feasiflow::analysis {
 // The design statistics of one split's labelled designs.
 struct LabelledStatistics {
   std::vector<std::string> ids;
-  Eigen::MatrixXd x;           // [n, samples::design_statistic_names().size()]
+  std::vector<std::string> names;  // the statistics' names (samples::design_statistic_names of the data set's catalog)
+  Eigen::MatrixXd x;           // [n, names.size()]
   std::vector<bool> feasible;  // the planner's labels
   std::vector<int> n_parts;
 };

@@ -33,6 +33,7 @@ DatasetSplits load_splits(const std::filesystem::path& data,
     if (out.empty()) throw common::InputError((data / "manifest.csv").string(), "split", "no " + split + " assemblies");
     return out;
   };
+  s.catalog = samples::dataset_catalog(data);
   s.train = read("train", true);
   s.val = read("val", false);
   s.test = read("test", false);
@@ -78,19 +79,20 @@ std::vector<const geometry::Assembly*> designs_of(const std::vector<samples::Loa
 void add_statistic_baselines(const DatasetSplits& splits, Evaluation& e) {
   const std::vector<bool> val_labels = feasible_labels(splits.val);
   if (std::count(val_labels.begin(), val_labels.end(), true) == 0 || std::count(val_labels.begin(), val_labels.end(), false) == 0) return;
-  const Eigen::MatrixXd val = samples::design_statistics(designs_of(splits.val), splits.robot),
-                        test = samples::design_statistics(designs_of(splits.test), splits.robot);
+  const Eigen::MatrixXd val = samples::design_statistics(designs_of(splits.val), splits.robot, splits.catalog),
+                        test = samples::design_statistics(designs_of(splits.test), splits.robot, splits.catalog);
+  const std::vector<std::string> names = samples::design_statistic_names(splits.catalog);
   const ChosenStatistic chosen = choose_statistic(val, val_labels);
-  const std::string name = samples::design_statistic_names()[static_cast<std::size_t>(chosen.column)];
+  const std::string& name = names[static_cast<std::size_t>(chosen.column)];
   e.classifiers.push_back({"Best single design statistic (" + name + ", chosen on val)", "best_statistic",
                            as_vector(chosen.sign * test.col(chosen.column)), std::nullopt,
                            {{"statistic", name}, {"higher_means_feasible", chosen.sign > 0}, {"val_auroc", chosen.val_auroc}}});
   e.classifiers.push_back({"Logistic regression on design statistics (uses labels)", "statistics_logistic",
                            as_vector(LogisticRegression::fit(val, val_labels).probability(test)), std::nullopt,
-                           {{"supervised", true}, {"trained_on", "val labels"}, {"features", samples::design_statistic_names()}}});
+                           {{"supervised", true}, {"trained_on", "val labels"}, {"features", names}}});
   e.classifiers.push_back({"Boosted trees on design statistics (uses labels)", "statistics_boosted",
                            as_vector(BoostedTrees::fit(val, val_labels).log_odds(test)), std::nullopt,
-                           {{"supervised", true}, {"trained_on", "val labels"}, {"features", samples::design_statistic_names()}}});
+                           {{"supervised", true}, {"trained_on", "val labels"}, {"features", names}}});
 }
 
 }  // namespace
@@ -170,7 +172,9 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     if (a.row.feasible == "true") val.push_back({a.row.id, a.graph, a.assembly.label->sequences});
   }
   stage = std::chrono::steady_clock::now();
-  const graph::GraceModel encoder = graph::GraceModel::train(train, val, options.grace);
+  graph::GraceTrainingOptions grace = options.grace;
+  grace.part_types = splits.catalog.type_names();
+  const graph::GraceModel encoder = graph::GraceModel::train(train, val, grace);
   run["grace_seconds"] = seconds_since(stage);
   encoder.save(out / "grace");
 
@@ -190,6 +194,7 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     run["nf_" + flow::to_string(base) + "_seconds"] = seconds_since(stage);
     m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", "data/ of the experiment folder"}};
     m.domain = fit_model_domain(graphs_of(splits.train), train_embeddings, val_embeddings, m.flow.score(val_embeddings).log_q);
+    m.catalog = model_catalog(splits.catalog);
     m.save(out / ("nf_" + flow::to_string(base)));
     models.push_back(std::move(m));
   }

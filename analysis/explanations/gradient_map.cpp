@@ -15,7 +15,7 @@ namespace {
 
 std::vector<bool> continuous_columns(const std::vector<std::string>& names) {
   std::vector<bool> out;
-  for (const auto& n : names) out.push_back(n.rfind("type_", 0) != 0 && n != "contact" && n != "same_part" && n != "surface_count");
+  for (const auto& n : names) out.push_back(n != "contact" && n != "same_part" && n != "surface_count");
   return out;
 }
 
@@ -47,7 +47,7 @@ GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly
   const Eigen::VectorXd d_log_q_d_embedding = model.flow.log_q_gradient(embedding).row(0).transpose();
   const graph::GraceFeatureGradient g = model.encoder.embedding_gradient(graph, d_log_q_d_embedding);
   const graph::FeatureNormalisation& n = model.encoder.normalisation();
-  const auto surface_names = graph::grace_surface_feature_names(), part_names = graph::grace_part_feature_names(),
+  const auto surface_names = graph::surface_feature_names(), part_names = graph::part_feature_names(),
              edge_names = graph::grace_edge_feature_names();
 
   const int n_parts = static_cast<int>(graph.part_ids.size());

@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "analysis/metrics/roc.h"
@@ -41,7 +43,18 @@ std::vector<FeasibilityScore> FeasibilityModel::score(const std::vector<graph::G
 }
 
 void FeasibilityModel::check_domain(FeasibilityScore& score, const graph::GraceGraph& graph, const Eigen::RowVectorXd& embedding) const {
-  if (domain) score.out_of_domain = out_of_domain_reasons(*domain, graph, embedding, score.log_q);
+  if (domain) {
+    score.out_of_domain = out_of_domain_reasons(*domain, graph, embedding, score.log_q);
+    return;
+  }
+  // A model without a domain still knows its catalog: a type outside it has no input column.
+  const std::vector<std::string>& known = encoder.part_types();
+  std::set<std::string> reported;
+  for (std::size_t p = 0; p < graph.part_types.size(); ++p) {
+    const std::string& t = graph.part_types[p];
+    if (t.empty() || std::find(known.begin(), known.end(), t) != known.end() || !reported.insert(t).second) continue;
+    score.out_of_domain.push_back(fmt::format("part '{}' is of type {}, not in the model's catalog ({})", graph.part_ids[p], t, fmt::join(known, ", ")));
+  }
 }
 
 std::vector<FeasibilityScore> FeasibilityModel::verdicts(const flow::FlowScores& s, const std::vector<std::string>& ids) const {
@@ -94,7 +107,8 @@ void FeasibilityModel::save(const std::filesystem::path& folder) const {
 
 void FeasibilityModel::save_description(const std::filesystem::path& folder) const {
   nlohmann::json doc = {{"format", kFormat}, {"format_version", kFormatVersion}, {"delta", delta},
-                        {"encoder", "encoder"}, {"flow", "flow"}, {"report", report}, {"files", weight_checksums(folder)}};
+                        {"encoder", "encoder"}, {"flow", "flow"}, {"report", report}, {"files", weight_checksums(folder)},
+                        {"catalog", common::part_catalog_to_json(catalog)}};
   if (domain) doc["domain"] = to_json(*domain);
   common::write_file_atomically(folder / "model.json", doc.dump(2) + "\n");
 }
@@ -135,7 +149,18 @@ FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
   if (model.domain && model.domain->embedding_mean.size() != model.flow.config().dim) {
     throw common::InputError(file, "domain.embedding.mean", "differs from the flow's dimension");
   }
+  // Models made before catalog files were all of the built-in catalog.
+  model.catalog = doc.contains("catalog") ? common::part_catalog_from_json(doc["catalog"], file + ": catalog", {}) : common::builtin_part_catalog();
+  if (model.catalog.type_names() != model.encoder.part_types()) {
+    throw common::InputError(file, "catalog.types", "differ from the part types the encoder was trained with");
+  }
   return model;
+}
+
+common::PartCatalog model_catalog(const common::PartCatalog& dataset_catalog) {
+  common::PartCatalog c = dataset_catalog;
+  c.folder.clear();
+  return c;
 }
 
 flow::FlowTrainingOptions feasibility_flow_training() {

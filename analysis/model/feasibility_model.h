@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "analysis/model/model_domain.h"
+#include "common/part_types.h"
 #include "flow/flow_model.h"
 #include "graph/encoder/grace_model.h"
 
@@ -38,6 +39,9 @@ struct FeasibilityModel {
   double delta = 0.0;     // threshold on log q
   nlohmann::json report;  // how it was chosen: the layer search, δ's method and rates, provenance
   std::optional<ModelDomain> domain;  // what it was trained on (absent in models made before domains)
+  // The part catalog of its data set (types, roles, colours; mesh paths as there, not read):
+  // its type names are the encoder's part_types().
+  common::PartCatalog catalog = common::builtin_part_catalog();
 
   // Scores graphs through embedding and flow, each checked against the domain. Throws
   // std::runtime_error naming the id of the first graph whose log q is not finite (never a silent score).
@@ -58,6 +62,9 @@ struct FeasibilityModel {
   void save_description(const std::filesystem::path& folder) const;
   static FeasibilityModel load(const std::filesystem::path& folder);
 };
+
+// A data set's catalog as a model keeps it: types, roles and colours, no folder.
+common::PartCatalog model_catalog(const common::PartCatalog& dataset_catalog);
 
 struct LayerCandidate {
   int blocks = 0;

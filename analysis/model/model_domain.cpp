@@ -13,18 +13,10 @@ namespace feasiflow::analysis {
 
 namespace {
 
-// The type of each part of a graph, from the one-hot columns of its part features.
+// The type of each part of a graph ("untyped" for a part without one).
 std::vector<std::string> part_types_of(const graph::GraceGraph& g) {
-  const std::vector<std::string> names = graph::grace_part_feature_names();
   std::vector<std::string> types;
-  for (Eigen::Index p = 0; p < g.part_features.rows(); ++p) {
-    std::string type = "untyped";
-    for (std::size_t c = 0; c < names.size(); ++c) {
-      if (names[c].rfind("type_", 0) != 0 || g.part_features(p, static_cast<Eigen::Index>(c)) != 1.0) continue;
-      if (names[c] != "type_unknown") type = names[c].substr(5);
-    }
-    types.push_back(type);
-  }
+  for (const std::string& t : g.part_types) types.push_back(t.empty() ? "untyped" : t);
   return types;
 }
 

@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
     const auto g = geometry::derive_assembly_geometry(a, cache);
     const int n = static_cast<int>(a.parts.size());
     auto& s = statistic[n];
-    for (const common::PartType& type : common::part_types()) {
+    for (const common::PartType& type : common::builtin_part_catalog().types) {
       s["count of " + type.name].push_back(static_cast<double>(std::count_if(a.parts.begin(), a.parts.end(), [&](const auto& p) { return p.type == type.name; })));
     }
     Eigen::AlignedBox3d box;

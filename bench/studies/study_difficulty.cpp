@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const analysis::LabelledStatistics val = analysis::split_statistics(argv[1], "val", {}), test = analysis::split_statistics(argv[1], "test", {});
-  const auto& names = samples::design_statistic_names();
+  const std::vector<std::string>& names = val.names;
   const int n = static_cast<int>(names.size());
   std::vector<int> all(static_cast<std::size_t>(n));
   for (int c = 0; c < n; ++c) all[static_cast<std::size_t>(c)] = c;

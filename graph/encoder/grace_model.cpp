@@ -75,7 +75,7 @@ struct GraceModel::Impl {
       members.push_back(&graphs[states[i].graph]);
       placed.push_back(states[i].placed);
     }
-    return encoder->forward(make_batch(members, placed)).next_part_logit;
+    return encoder->forward(make_batch(members, placed, config.part_types)).next_part_logit;
   }
 
   double accuracy(const std::vector<GraceGraph>& graphs, const std::vector<State>& states) const {
@@ -127,6 +127,7 @@ GraceModel::GraceModel(GraceModel&&) noexcept = default;
 GraceModel& GraceModel::operator=(GraceModel&&) noexcept = default;
 
 int GraceModel::hidden() const { return static_cast<int>(impl_->config.hidden); }
+const std::vector<std::string>& GraceModel::part_types() const { return impl_->config.part_types; }
 GraceEmbedding GraceModel::embedding() const { return impl_->embedding; }
 void GraceModel::set_embedding(GraceEmbedding embedding) { impl_->embedding = embedding; }
 double GraceModel::threshold() const { return impl_->threshold; }
@@ -138,7 +139,13 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
   const common::ScopedTorchSeed seeded(options.seed);
   GraceModel model;
   Impl& m = *model.impl_;
-  m.config = {options.hidden, options.surface_layers, options.negative_slope, options.edge_messages};
+  m.config = {options.hidden, options.surface_layers, options.negative_slope, options.edge_messages, options.part_types};
+  if (m.config.part_types.empty()) {
+    std::set<std::string> seen;
+    for (const auto& a : train) seen.insert(a.graph.part_types.begin(), a.graph.part_types.end());
+    seen.erase("");
+    m.config.part_types.assign(seen.begin(), seen.end());
+  }
   m.threshold = options.threshold;
   m.embedding = options.embedding;
   std::vector<GraceGraph> raw;
@@ -217,8 +224,9 @@ void GraceModel::save(const std::filesystem::path& folder) const {
                               {"format_version", kFormatVersion},
                               {"config", {{"hidden", impl_->config.hidden}, {"surface_layers", impl_->config.surface_layers},
                                           {"negative_slope", impl_->config.negative_slope},
-                                          {"edge_messages", impl_->config.edge_messages}}},
-                              {"features", {{"surface", grace_surface_feature_names()}, {"part", grace_part_feature_names()},
+                                          {"edge_messages", impl_->config.edge_messages}, {"part_types", impl_->config.part_types}}},
+                              {"features", {{"surface", grace_surface_feature_names(impl_->config.part_types)},
+                                            {"part", grace_part_feature_names(impl_->config.part_types)},
                                             {"edge", grace_edge_feature_names()}}},
                               {"normalisation", normalisation_to_json(impl_->normalisation)},
                               {"threshold", impl_->threshold},
@@ -234,17 +242,16 @@ void GraceModel::save(const std::filesystem::path& folder) const {
 GraceModel GraceModel::load(const std::filesystem::path& folder) {
   const std::string file = (folder / "model.json").string();
   const nlohmann::json doc = common::read_versioned_json_file(file, "a GRACE model", kFormat, kFormatVersion);
-  const nlohmann::json expected = {{"surface", grace_surface_feature_names()}, {"part", grace_part_feature_names()},
-                                   {"edge", grace_edge_feature_names()}};
-  if (doc.value("features", nlohmann::json()) != expected) {
-    throw common::InputError(file, "features", "the model was trained on other features than this build computes");
-  }
   GraceModel model;
   Impl& m = *model.impl_;
   try {
-    // Models written before edge messages existed have none.
+    // Models written before edge messages existed have none; before catalogs, no part_types (their
+    // feature names hold them).
     m.config = {doc.at("config").at("hidden").get<int64_t>(), doc.at("config").at("surface_layers").get<int64_t>(),
-                doc.at("config").at("negative_slope").get<double>(), doc.at("config").value("edge_messages", false)};
+                doc.at("config").at("negative_slope").get<double>(), doc.at("config").value("edge_messages", false),
+                doc.at("config").contains("part_types")
+                    ? doc.at("config").at("part_types").get<std::vector<std::string>>()
+                    : part_types_of_feature_names(doc.at("features").at("surface").get<std::vector<std::string>>())};
     m.normalisation = normalisation_from_json(doc.at("normalisation"));
     m.threshold = doc.at("threshold").get<double>();
     m.training = doc.value("training", nlohmann::json());
@@ -255,6 +262,13 @@ GraceModel GraceModel::load(const std::filesystem::path& folder) {
   }
   if (m.config.hidden < 1 || m.config.hidden > 4096 || m.config.surface_layers < 1 || m.config.surface_layers > 64) {
     throw common::InputError(file, "config", "hidden must be in [1, 4096] and surface_layers in [1, 64]");
+  }
+  if (m.config.part_types.size() > 64) throw common::InputError(file, "config.part_types", "at most 64 part types");
+  const nlohmann::json expected = {{"surface", grace_surface_feature_names(m.config.part_types)},
+                                   {"part", grace_part_feature_names(m.config.part_types)},
+                                   {"edge", grace_edge_feature_names()}};
+  if (doc.value("features", nlohmann::json()) != expected) {
+    throw common::InputError(file, "features", "the model was trained on other features than this build computes");
   }
   if (!(m.threshold >= 0.0 && m.threshold <= 1.0)) throw common::InputError(file, "threshold", "must be a probability in [0, 1]");
   try {
@@ -277,7 +291,7 @@ std::vector<std::vector<double>> GraceModel::next_part_probabilities(const Grace
   torch::NoGradGuard no_grad;
   const GraceGraph g = normalised(graph, impl_->normalisation);
   std::vector<const GraceGraph*> members(states.size(), &g);
-  const torch::Tensor p = torch::sigmoid(impl_->encoder->forward(make_batch(members, states)).next_part_logit);
+  const torch::Tensor p = torch::sigmoid(impl_->encoder->forward(make_batch(members, states, impl_->config.part_types)).next_part_logit);
   auto a = p.accessor<float, 1>();
   std::vector<std::vector<double>> out;
   const auto n = static_cast<int64_t>(g.part_ids.size());
@@ -340,7 +354,7 @@ Eigen::MatrixXd GraceModel::embed(const std::vector<GraceGraph>& graphs) const {
     for (std::size_t i = begin; i < end; ++i) normalised_graphs.push_back(normalised(graphs[i], impl_->normalisation));
     std::vector<const GraceGraph*> members;
     for (const auto& g : normalised_graphs) members.push_back(&g);
-    const torch::Tensor e = impl_->encoder->graph_embedding(make_batch(members, {}), impl_->embedding).contiguous();
+    const torch::Tensor e = impl_->encoder->graph_embedding(make_batch(members, {}, impl_->config.part_types), impl_->embedding).contiguous();
     auto a = e.accessor<float, 2>();
     for (int64_t r = 0; r < e.size(0); ++r) {
       for (int64_t c = 0; c < e.size(1); ++c) out(static_cast<Eigen::Index>(begin) + r, c) = a[r][c];
@@ -352,7 +366,7 @@ Eigen::MatrixXd GraceModel::embed(const std::vector<GraceGraph>& graphs) const {
 GraceFeatureGradient GraceModel::embedding_gradient(const GraceGraph& graph, const Eigen::VectorXd& weight) const {
   if (weight.size() != impl_->config.hidden) throw std::invalid_argument("embedding_gradient: one weight per embedding value");
   const GraceGraph g = normalised(graph, impl_->normalisation);
-  GraceBatch batch = make_batch({&g}, {});
+  GraceBatch batch = make_batch({&g}, {}, impl_->config.part_types);
   batch.surface_x.requires_grad_(true);
   batch.part_x.requires_grad_(true);
   batch.edge_attr.requires_grad_(true);

@@ -51,12 +51,14 @@ struct GraceTrainingOptions {
   double placed_penalty = 0.3;    // δ: loss = (1 − δ)·BCE + δ·mean probability of placed parts
   std::uint64_t seed = 1;
   double threshold = 0.87;        // stored with the model for sequencing
+  // The catalog's type names, the encoder's one-hot type columns in this order; empty: the types
+  // of the training designs, sorted.
+  std::vector<std::string> part_types;
   std::function<void(const GraceEpochReport&)> on_epoch;
 };
 
 // ∂(objective)/∂(raw input features) of one graph, shaped like GraceGraph's matrices (units: per
-// unit of each feature, e.g. per mm). Only continuous columns are meaningful; one-hot and flag
-// columns hold the formal derivative.
+// unit of each feature, e.g. per mm). Edge flag columns hold the formal derivative.
 struct GraceFeatureGradient {
   Eigen::MatrixXd surface;  // #S × surface features
   Eigen::MatrixXd part;     // #P × part features
@@ -124,6 +126,8 @@ class GraceModel {
   // autograd through the network and the feature normalisation. weight: hidden values.
   GraceFeatureGradient embedding_gradient(const GraceGraph& graph, const Eigen::VectorXd& weight) const;
   int hidden() const;
+  // The catalog type names the encoder was trained with (its one-hot type columns).
+  const std::vector<std::string>& part_types() const;
   // What embed() and embedding_gradient() compute. Models saved before the choice existed
   // load as part_mean, the only embedding they had.
   GraceEmbedding embedding() const;

@@ -36,22 +36,29 @@ torch::Tensor scatter_mean(const torch::Tensor& x, const torch::Tensor& group, i
   return sum / count.clamp_min(1.0).unsqueeze(1);
 }
 
-GraceBatch make_batch(const std::vector<const GraceGraph*>& graphs, const std::vector<std::vector<bool>>& placed) {
+GraceBatch make_batch(const std::vector<const GraceGraph*>& graphs, const std::vector<std::vector<bool>>& placed,
+                      const std::vector<std::string>& types) {
   Eigen::Index n_surfaces = 0, n_parts = 0, n_edges = 0;
   for (const GraceGraph* g : graphs) {
     n_surfaces += g->surface_features.rows();
     n_parts += g->part_features.rows();
     n_edges += g->surface_edges.rows();
   }
-  const Eigen::Index fs = graphs.front()->surface_features.cols(), fp = graphs.front()->part_features.cols(),
-                     fe = graphs.front()->edge_features.cols();
+  const auto n_type_columns = static_cast<Eigen::Index>(types.size()) + 1;
+  const Eigen::Index gs = graphs.front()->surface_features.cols(), gp = graphs.front()->part_features.cols();
+  const Eigen::Index fs = gs + n_type_columns, fp = gp + n_type_columns, fe = graphs.front()->edge_features.cols();
   Eigen::MatrixXd surface_x(n_surfaces, fs), part_x = Eigen::MatrixXd::Zero(n_parts, fp + 1), edge_attr(n_edges, fe);
   std::vector<int64_t> edge_source, edge_target, surface_part, surface_graph, part_graph;
   Eigen::Index s0 = 0, p0 = 0, e0 = 0;
   for (std::size_t i = 0; i < graphs.size(); ++i) {
     const GraceGraph& g = *graphs[i];
-    surface_x.middleRows(s0, g.surface_features.rows()) = g.surface_features;
-    part_x.block(p0, 0, g.part_features.rows(), fp) = g.part_features;
+    const Eigen::MatrixXd type = part_type_one_hot(g, types);
+    surface_x.block(s0, 0, g.surface_features.rows(), gs) = g.surface_features;
+    for (Eigen::Index s = 0; s < g.surface_features.rows(); ++s) {
+      surface_x.block(s0 + s, gs, 1, n_type_columns) = type.row(g.surface_part[static_cast<std::size_t>(s)]);
+    }
+    part_x.block(p0, 0, g.part_features.rows(), gp) = g.part_features;
+    part_x.block(p0, gp, g.part_features.rows(), n_type_columns) = type;
     if (!placed.empty() && !placed[i].empty()) {
       for (Eigen::Index p = 0; p < g.part_features.rows(); ++p) part_x(p0 + p, fp) = placed[i][static_cast<std::size_t>(p)] ? 1.0 : 0.0;
     }
@@ -132,8 +139,8 @@ torch::Tensor GraphInstanceNormImpl::forward(const torch::Tensor& x, const torch
 }
 
 GraceEncoderImpl::GraceEncoderImpl(const GraceConfig& c) : config(c) {
-  const auto fs = static_cast<int64_t>(grace_surface_feature_names().size());
-  const auto fp = static_cast<int64_t>(grace_part_feature_names().size()) + 1;
+  const auto fs = static_cast<int64_t>(grace_surface_feature_names(c.part_types).size());
+  const auto fp = static_cast<int64_t>(grace_part_feature_names(c.part_types).size()) + 1;
   const auto fe = static_cast<int64_t>(grace_edge_feature_names().size());
   for (int64_t l = 0; l < c.surface_layers; ++l) {
     const int64_t in = l == 0 ? fs : c.hidden;

@@ -15,8 +15,8 @@ namespace feasiflow::graph {
 
 // A batch of graphs as one disjoint graph. Features are float32; indices int64.
 struct GraceBatch {
-  torch::Tensor surface_x;        // [S, Fs]
-  torch::Tensor part_x;           // [P, Fp + 1]: part features then the placed flag
+  torch::Tensor surface_x;        // [S, Fs]: grace_surface_feature_names(types)
+  torch::Tensor part_x;           // [P, Fp + 1]: grace_part_feature_names(types), then the placed flag
   torch::Tensor edge_index;       // [2, E]: (source, target) surface indices
   torch::Tensor edge_attr;        // [E, Fe]
   torch::Tensor surface_part;     // [S]: the part of each surface (global part index)
@@ -25,8 +25,10 @@ struct GraceBatch {
   int64_t n_graphs = 0;
 };
 
-// graphs[i] with placed[i] (one flag per part; empty: none placed), in order.
-GraceBatch make_batch(const std::vector<const GraceGraph*>& graphs, const std::vector<std::vector<bool>>& placed);
+// graphs[i] with placed[i] (one flag per part; empty: none placed), in order; part types one-hot
+// against types (the catalog the encoder was made for).
+GraceBatch make_batch(const std::vector<const GraceGraph*>& graphs, const std::vector<std::vector<bool>>& placed,
+                      const std::vector<std::string>& types);
 
 // GATv2 (Brody et al.) with edge features: for each edge j → i,
 //   e_ij = aᵀ LeakyReLU(W_s x_j + W_t x_i + W_e a_ij),  α_ij = softmax over the edges into i,
@@ -68,6 +70,7 @@ struct GraceConfig {
   double negative_slope = 0.15;
   bool edge_messages = false;  // surface layers: edge features in the messages too (GATv2ConvImpl);
                                // false is the reference network and what older model files hold
+  std::vector<std::string> part_types;  // the catalog's type names: the one-hot input columns
 };
 
 struct GraceOutput {

@@ -44,7 +44,7 @@ struct RobotConfig {
   int contacts_to_fasten = 2;
   // Parts lying on the table are stable and need no holding (they count as fastened).
   bool table_holds_parts = true;
-  std::vector<std::string> bracket_types = common::part_types_with_role(common::PartRole::connector);
+  std::vector<std::string> bracket_types = common::builtin_part_catalog().fastening_names();
   // Search limits: states visited before the answer is "unknown"; sequences listed at most.
   long state_budget = 1L << 22;
   long max_sequences = 10000;

@@ -8,6 +8,7 @@
 #include <list>
 #include <stdexcept>
 
+#include "common/atomic_file.h"
 #include "common/part_types.h"
 #include "geometry/assembly.h"
 #include "geometry/write_obj.h"
@@ -163,7 +164,7 @@ std::string catalog_mesh_file_name(const std::string& type) { return type + ".ob
 std::vector<CatalogPart> part_catalog() {
   using namespace common::part_type;
   std::vector<CatalogPart> parts;
-  for (const common::PartType& t : common::part_types()) {
+  for (const common::PartType& t : common::builtin_part_catalog().types) {
     geometry::TriangleMesh mesh;
     if (t.name == profile_200) {
       mesh = make_profile_mesh(200.0);
@@ -172,22 +173,68 @@ std::vector<CatalogPart> part_catalog() {
     } else if (t.name == angle_bracket) {
       mesh = make_angle_bracket_mesh();
     } else {
-      throw std::logic_error("part catalog: no mesh for part type " + t.name);  // a type added to common/part_types without one
+      throw std::logic_error("part catalog: no mesh for part type " + t.name);  // a type added to the built-in catalog without one
     }
     parts.push_back({t.name, catalog_mesh_file_name(t.name), mesh});
   }
   return parts;
 }
 
-std::vector<std::filesystem::path> write_part_catalog(const std::filesystem::path& folder) {
+namespace {
+
+constexpr double kBoardMm = 18.0;  // chipboard thickness
+
+std::vector<CatalogPart> flat_pack_parts() {
+  const auto panel = [](double length) {
+    return geometry::box_mesh(Eigen::Vector3d(-length / 2, -kBoardMm / 2, 0), Eigen::Vector3d(length / 2, kBoardMm / 2, 200));
+  };
+  return {{"side_panel_400", catalog_mesh_file_name("side_panel_400"), panel(400)},
+          {"side_panel_600", catalog_mesh_file_name("side_panel_600"), panel(600)},
+          {"shelf_board_400", catalog_mesh_file_name("shelf_board_400"),
+           geometry::box_mesh(Eigen::Vector3d(-200, -75, 0), Eigen::Vector3d(200, 75, kBoardMm))},
+          {"corner_block", catalog_mesh_file_name("corner_block"), geometry::box_mesh(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(30))}};
+}
+
+std::vector<std::filesystem::path> write_catalog(const common::PartCatalog& catalog, const std::vector<CatalogPart>& parts,
+                                                 const std::filesystem::path& folder) {
   std::filesystem::create_directories(folder);
   std::vector<std::filesystem::path> written;
-  for (const CatalogPart& part : part_catalog()) {
+  for (const CatalogPart& part : parts) {
     const std::filesystem::path file = folder / part.file_name;
     geometry::write_obj(part.mesh, file, "feasiflow catalog part " + part.type + " (mm), see samples/catalog/part_catalog.h");
     written.push_back(file);
   }
+  common::write_file_atomically(folder / "catalog.json", common::part_catalog_to_json(catalog).dump(2) + "\n");
+  written.push_back(folder / "catalog.json");
   return written;
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> write_part_catalog(const std::filesystem::path& folder) {
+  return write_catalog(common::builtin_part_catalog(), part_catalog(), folder);
+}
+
+std::vector<std::string> shipped_catalog_names() { return {common::builtin_part_catalog().name, "flat-pack"}; }
+
+common::PartCatalog flat_pack_catalog() {
+  common::PartCatalog c;
+  c.name = "flat-pack";
+  c.grid_mm = 50.0;
+  const int colours[] = {0, 2, 3, 1};
+  const common::PartRole roles[] = {common::PartRole::member, common::PartRole::member, common::PartRole::member, common::PartRole::connector};
+  int i = 0;
+  for (const CatalogPart& p : flat_pack_parts()) {
+    c.types.push_back({p.type, roles[i], p.file_name, colours[i], "", 0});
+    ++i;
+  }
+  return c;
+}
+
+std::vector<std::filesystem::path> write_shipped_catalog(const std::string& name, const std::filesystem::path& folder) {
+  if (name == common::builtin_part_catalog().name) return write_part_catalog(folder);
+  if (name == "flat-pack") return write_catalog(flat_pack_catalog(), flat_pack_parts(), folder);
+  throw std::invalid_argument("no shipped catalog " + name);
 }
 
 }  // namespace feasiflow::samples

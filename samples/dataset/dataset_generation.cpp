@@ -22,6 +22,7 @@
 #include "graph/planner/assembly_planner.h"
 #include "samples/catalog/part_catalog.h"
 #include "samples/dataset/design_statistics.h"
+#include "samples/generator/catalog_generator.h"
 
 namespace feasiflow::samples {
 
@@ -52,7 +53,7 @@ struct Outcome {
 
 json options_json(const DatasetOptions& o) {
   const GeneratorOptions& g = o.generator;
-  json doc = {{"generator_version", o.matched_pairs ? kMatchedPairsVersion : kGeneratorVersion},
+  json doc = {{"generator_version", o.catalog ? kCatalogGeneratorVersion : o.matched_pairs ? kMatchedPairsVersion : kGeneratorVersion},
           {"seed", o.seed},
           {"part_counts", o.part_counts},
           {"counts", o.counts},
@@ -74,6 +75,11 @@ json options_json(const DatasetOptions& o) {
                       {"max_curved_angle_deg", o.contact.max_curved_angle_deg}, {"min_area_mm2", o.contact.min_area_mm2}};
   }
   if (o.matched_pairs) doc["pairing"] = {{"moves_mm", o.pair_moves_mm}, {"attempts", o.pair_attempts}};
+  if (o.catalog) {
+    common::PartCatalog described = *o.catalog;
+    for (common::PartType& t : described.types) t.mesh = std::filesystem::path(t.mesh).filename().string();
+    doc["catalog"] = common::part_catalog_to_json(described);
+  }
   return doc;
 }
 
@@ -100,9 +106,22 @@ struct Worker {
 
 // The design with its mesh files in the data set's catalog folder, ready for geometry.
 geometry::Assembly with_catalog_meshes(geometry::Assembly assembly, const std::filesystem::path& out) {
-  for (auto& part : assembly.parts) part.mesh_file = out / "parts" / catalog_mesh_file_name(part.type);
+  for (auto& part : assembly.parts) part.mesh_file = out / "parts" / std::filesystem::path(part.mesh_ref).filename();
   return assembly;
 }
+
+// Where designs come from: the built-in generator, or the catalog generator over the data set's
+// catalog (shapes read once from its parts/ folder).
+struct Composer {
+  const DatasetOptions& options;
+  common::PartCatalog catalog;
+  std::vector<CatalogPartShape> shapes;  // empty: the built-in generator
+
+  geometry::Assembly operator()(int n_parts, std::uint64_t seed, const std::string& name) const {
+    if (shapes.empty()) return generate_assembly(n_parts, seed, name, "../parts", options.generator);
+    return generate_catalog_assembly(shapes, catalog.grid_mm, n_parts, seed, name, "../parts", options.generator);
+  }
+};
 
 // The label the plan gives (none when its search ran out of budget).
 std::optional<geometry::AssemblyLabel> label_of(const graph::PlanResult& plan) {
@@ -130,8 +149,8 @@ void write_designs(const std::vector<geometry::Assembly>& designs, const std::fi
   }
 }
 
-std::vector<Outcome> make_single(const Job& job, const DatasetOptions& options, const std::filesystem::path& out, Worker& worker) {
-  geometry::Assembly assembly = generate_assembly(job.n_parts, job.seed, job.ids[0], "../parts", options.generator);
+std::vector<Outcome> make_single(const Job& job, const Composer& compose, const std::filesystem::path& out, Worker& worker) {
+  geometry::Assembly assembly = compose(job.n_parts, job.seed, job.ids[0]);
   const auto geometry = geometry::derive_assembly_geometry(with_catalog_meshes(assembly, out), worker.meshes);
   if (auto label = label_of(worker.planner.plan(geometry))) assembly.label = std::move(*label);
   write_designs({assembly}, out);
@@ -140,8 +159,7 @@ std::vector<Outcome> make_single(const Job& job, const DatasetOptions& options, 
 
 // How far apart two designs' statistics are: infinite when a count differs, else the sum of the
 // relative differences of the measures (mm, mm²).
-double statistics_distance(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& b) {
-  const std::vector<bool>& is_count = design_statistic_is_count();
+double statistics_distance(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& b, const std::vector<bool>& is_count) {
   double distance = 0.0;
   for (Eigen::Index c = 0; c < a.size(); ++c) {
     if (is_count[static_cast<std::size_t>(c)]) {
@@ -160,14 +178,16 @@ double statistics_distance(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd
 // halves apart by more than the few mm of their moves (one each, at most), so none predicts the
 // labels. A design without
 // such a pair is redrawn (up to pair_attempts times); none: the job yields nothing.
-std::vector<Outcome> make_pair(const Job& job, const DatasetOptions& options, const std::filesystem::path& out, Worker& worker) {
+std::vector<Outcome> make_pair(const Job& job, const Composer& compose, const std::filesystem::path& out, Worker& worker) {
+  const DatasetOptions& options = compose.options;
+  const std::vector<bool> is_count = design_statistic_is_count(compose.catalog);
   struct Variant {
     geometry::Assembly design;
     Eigen::RowVectorXd statistics;
   };
   for (int attempt = 0; attempt < options.pair_attempts; ++attempt) {
     const std::uint64_t seed = mix(job.seed ^ mix(static_cast<std::uint64_t>(attempt)));
-    const geometry::Assembly base = generate_assembly(job.n_parts, seed, job.ids[0], "../parts", options.generator);
+    const geometry::Assembly base = compose(job.n_parts, seed, job.ids[0]);
     std::vector<std::pair<int, Eigen::Vector2d>> moves{{-1, Eigen::Vector2d::Zero()}};  // -1: the design as drawn
     for (int p = 0; p < static_cast<int>(base.parts.size()); ++p) {
       for (double step : options.pair_moves_mm) {
@@ -188,13 +208,13 @@ std::vector<Outcome> make_pair(const Job& job, const DatasetOptions& options, co
       if (!label) continue;
       const bool feasible = label->feasible;
       design.label = std::move(*label);
-      variants[feasible ? 1 : 0].push_back({std::move(design), design_statistics(geometry, plan.blocking, options.robot.touch_tolerance_mm)});
+      variants[feasible ? 1 : 0].push_back({std::move(design), design_statistics(geometry, plan.blocking, options.robot.touch_tolerance_mm, compose.catalog)});
     }
     double best = std::numeric_limits<double>::infinity();
     std::size_t best_f = 0, best_i = 0;
     for (std::size_t f = 0; f < variants[1].size(); ++f) {
       for (std::size_t i = 0; i < variants[0].size(); ++i) {
-        const double d = statistics_distance(variants[1][f].statistics, variants[0][i].statistics);
+        const double d = statistics_distance(variants[1][f].statistics, variants[0][i].statistics, is_count);
         if (d < best) best = d, best_f = f, best_i = i;
       }
     }
@@ -208,6 +228,31 @@ std::vector<Outcome> make_pair(const Job& job, const DatasetOptions& options, co
     return {outcome_of(pair[0]), outcome_of(pair[1])};
   }
   return {};
+}
+
+// Writes the data set's catalog into parts/: the built-in one, or options.catalog's meshes copied
+// under their file names with its catalog.json. Returns the catalog as written there.
+common::PartCatalog write_dataset_catalog(const DatasetOptions& options, const std::filesystem::path& parts) {
+  if (!options.catalog) {
+    write_part_catalog(parts);
+    common::PartCatalog builtin = common::builtin_part_catalog();
+    builtin.folder = parts;
+    return builtin;
+  }
+  std::filesystem::create_directories(parts);
+  common::PartCatalog copied = *options.catalog;
+  copied.folder = parts;
+  for (common::PartType& t : copied.types) {
+    const std::filesystem::path from = options.catalog->mesh_file(t);
+    t.mesh = from.filename().string();
+    if (std::filesystem::weakly_canonical(from) != std::filesystem::weakly_canonical(parts / t.mesh)) {
+      std::ifstream in(from, std::ios::binary);
+      if (!in) throw common::InputError(from.string(), "", "cannot read the catalog's mesh");
+      common::write_file_atomically(parts / t.mesh, std::string(std::istreambuf_iterator<char>(in), {}));
+    }
+  }
+  common::write_file_atomically(parts / "catalog.json", common::part_catalog_to_json(copied).dump(2) + "\n");
+  return copied;
 }
 
 }  // namespace
@@ -229,7 +274,9 @@ DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesy
   } else {
     common::write_file_atomically(description, wanted.dump(2) + "\n");
   }
-  write_part_catalog(out / "parts");
+  common::PartCatalog catalog = write_dataset_catalog(options, out / "parts");
+  std::vector<CatalogPartShape> shapes = options.catalog ? catalog_part_shapes(catalog) : std::vector<CatalogPartShape>{};
+  const Composer compose{options, std::move(catalog), std::move(shapes)};
   for (const auto& entry : std::filesystem::directory_iterator(out)) {
     if (entry.path().filename().string().rfind(".partial-", 0) == 0) std::filesystem::remove_all(entry.path());
   }
@@ -267,7 +314,7 @@ DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesy
       } else {
         auto& worker = workers.local();
         if (!worker) worker = std::make_unique<Worker>(options.robot, options.contact);
-        outcomes[j] = options.matched_pairs ? make_pair(jobs[j], options, out, *worker) : make_single(jobs[j], options, out, *worker);
+        outcomes[j] = options.matched_pairs ? make_pair(jobs[j], compose, out, *worker) : make_single(jobs[j], compose, out, *worker);
       }
       const std::size_t now = done += jobs[j].ids.size();
       if (progress) progress(now, designs);

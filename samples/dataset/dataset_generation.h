@@ -1,5 +1,5 @@
 // generate_dataset: a labelled data set like the paper's, written in the data set format of
-// docs/design.md: <out>/parts/ (catalog meshes), <out>/<id>/assembly.json (design + planner label),
+// docs/design.md: <out>/parts/ (the catalog's meshes and catalog.json), <out>/<id>/assembly.json (design + planner label),
 // <out>/manifest.csv (id,n_parts,feasible,n_sequences,split) and <out>/dataset.json (generator
 // version, seed, options, robot config).
 //
@@ -25,8 +25,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <vector>
 
+#include "common/part_types.h"
 #include "geometry/surface_contacts.h"
 #include "graph/planner/robot_config.h"
 #include "samples/generator/assembly_generator.h"
@@ -43,6 +45,10 @@ struct DatasetOptions {
   graph::RobotConfig robot;
   geometry::ContactOptions contact;      // what the planner counts as touching (dataset.json "contact" when not the default)
   GeneratorOptions generator;
+  // Designs of this catalog, composed by the catalog generator (samples/generator/catalog_generator.h,
+  // version 3), its meshes copied into <out>/parts; none: the built-in catalog and generator. The
+  // robot's bracket_types should be its fastening types (the CLI sets them).
+  std::optional<common::PartCatalog> catalog;
   bool matched_pairs = true;
   std::vector<double> pair_moves_mm = {5, 10, 20};  // the moves a pair's second design may differ by
   int pair_attempts = 20;                           // random designs drawn per pair before giving up

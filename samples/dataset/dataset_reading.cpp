@@ -68,6 +68,14 @@ graph::RobotConfig dataset_robot(const std::filesystem::path& data) {
   return graph::parse_robot_config(doc.at("robot"), file.string() + ": robot");
 }
 
+common::PartCatalog dataset_catalog(const std::filesystem::path& data) {
+  const std::filesystem::path file = data / "parts" / "catalog.json";
+  if (std::filesystem::exists(file)) return common::read_part_catalog(file);
+  common::PartCatalog builtin = common::builtin_part_catalog();
+  builtin.folder = data / "parts";
+  return builtin;
+}
+
 namespace {
 
 LoadedAssembly load_one(const ManifestRow& row, const std::filesystem::path& path, geometry::SegmentedMeshCache& cache) {

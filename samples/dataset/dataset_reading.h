@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/part_types.h"
 #include "geometry/assembly.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/grace_features.h"
@@ -27,6 +28,10 @@ std::vector<ManifestRow> read_manifest(const std::filesystem::path& data);
 // The robot config a data set was labelled with (dataset.json's "robot"); the default cell when
 // the folder has no dataset.json. Throws InputError naming the file and field when it is invalid.
 graph::RobotConfig dataset_robot(const std::filesystem::path& data);
+
+// The part catalog a data set was made with: <data>/parts/catalog.json, or the built-in catalog
+// (meshes in <data>/parts) for data sets made before catalog files. Throws InputError when invalid.
+common::PartCatalog dataset_catalog(const std::filesystem::path& data);
 
 struct LoadedAssembly {
   ManifestRow row;

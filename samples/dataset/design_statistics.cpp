@@ -7,32 +7,27 @@
 
 namespace feasiflow::samples {
 
-const std::vector<std::string>& design_statistic_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n{"parts"};
-    for (const common::PartType& t : common::part_types()) n.push_back("count_" + t.name);
-    for (const char* s : {"contacts", "contact_area_mm2", "largest_contact_mm2", "surfaces", "extent_long_mm", "extent_short_mm",
-                          "height_mm", "footprint_area_mm2", "layers", "blocked_approaches", "blocked_grasps",
-                          "parts_that_cannot_go_last"}) {
-      n.push_back(s);
-    }
-    return n;
-  }();
-  return names;
+std::vector<std::string> design_statistic_names(const common::PartCatalog& catalog) {
+  std::vector<std::string> n{"parts"};
+  for (const common::PartType& t : catalog.types) n.push_back("count_" + t.name);
+  for (const char* s : {"contacts", "contact_area_mm2", "largest_contact_mm2", "surfaces", "extent_long_mm", "extent_short_mm",
+                        "height_mm", "footprint_area_mm2", "layers", "blocked_approaches", "blocked_grasps",
+                        "parts_that_cannot_go_last"}) {
+    n.push_back(s);
+  }
+  return n;
 }
 
-const std::vector<bool>& design_statistic_is_count() {
-  static const std::vector<bool> is_count = [] {
-    std::vector<bool> out;
-    for (const std::string& name : design_statistic_names()) out.push_back(name.find("_mm") == std::string::npos);
-    return out;
-  }();
-  return is_count;
+std::vector<bool> design_statistic_is_count(const common::PartCatalog& catalog) {
+  std::vector<bool> out;
+  for (const std::string& name : design_statistic_names(catalog)) out.push_back(name.find("_mm") == std::string::npos);
+  return out;
 }
 
-Eigen::RowVectorXd design_statistics(const geometry::AssemblyGeometry& g, const graph::BlockingCounts& b, double touch_tolerance_mm) {
+Eigen::RowVectorXd design_statistics(const geometry::AssemblyGeometry& g, const graph::BlockingCounts& b, double touch_tolerance_mm,
+                                     const common::PartCatalog& catalog) {
   std::vector<double> s{static_cast<double>(g.parts.size())};
-  for (const common::PartType& t : common::part_types()) {
+  for (const common::PartType& t : catalog.types) {
     s.push_back(static_cast<double>(std::count_if(g.parts.begin(), g.parts.end(), [&](const auto& p) { return p.type == t.name; })));
   }
   double total = 0.0, largest = 0.0;
@@ -60,13 +55,13 @@ Eigen::RowVectorXd design_statistics(const geometry::AssemblyGeometry& g, const 
 }
 
 Eigen::MatrixXd design_statistics(const std::vector<const geometry::Assembly*>& designs, const graph::RobotConfig& robot,
-                                  const std::function<void(std::size_t, std::size_t)>& progress) {
-  Eigen::MatrixXd x(static_cast<Eigen::Index>(designs.size()), static_cast<Eigen::Index>(design_statistic_names().size()));
+                                  const common::PartCatalog& catalog, const std::function<void(std::size_t, std::size_t)>& progress) {
+  Eigen::MatrixXd x(static_cast<Eigen::Index>(designs.size()), static_cast<Eigen::Index>(design_statistic_names(catalog).size()));
   geometry::SegmentedMeshCache cache(geometry::contacts_only());
   graph::AssemblyPlanner planner(robot);
   for (std::size_t i = 0; i < designs.size(); ++i) {
     const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(*designs[i], cache);
-    x.row(static_cast<Eigen::Index>(i)) = design_statistics(g, planner.blocking_counts(g), robot.touch_tolerance_mm);
+    x.row(static_cast<Eigen::Index>(i)) = design_statistics(g, planner.blocking_counts(g), robot.touch_tolerance_mm, catalog);
     if (progress) progress(i + 1, designs.size());
   }
   return x;

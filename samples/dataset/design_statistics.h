@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/part_types.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/planner/assembly_planner.h"
 
@@ -19,20 +20,21 @@ namespace feasiflow::samples {
 // the footprint), height_mm, footprint_area_mm2, layers (parts not resting on the table), and the
 // planner's BlockingCounts (blocked_approaches, blocked_grasps, parts_that_cannot_go_last, as
 // fractions of approaches, grasps and parts).
-const std::vector<std::string>& design_statistic_names();
+std::vector<std::string> design_statistic_names(const common::PartCatalog& catalog);
 
 // Which statistics are counts (compared exactly when the generator matches a pair) rather than
 // measures in mm or mm² (compared by relative difference); one flag per name.
-const std::vector<bool>& design_statistic_is_count();
+std::vector<bool> design_statistic_is_count(const common::PartCatalog& catalog);
 
-// One design's statistics ([design_statistic_names().size()]); geometry needs contacts, not
+// One design's statistics ([design_statistic_names(catalog).size()]); geometry needs contacts, not
 // distances; blocking: the planner's counts for it (AssemblyPlanner::blocking_counts, or
 // PlanResult::blocking).
 Eigen::RowVectorXd design_statistics(const geometry::AssemblyGeometry& geometry, const graph::BlockingCounts& blocking,
-                                     double touch_tolerance_mm);
+                                     double touch_tolerance_mm, const common::PartCatalog& catalog);
 
 // The statistics of many designs ([n, names]), meshes read once; progress(done, total) after each.
 Eigen::MatrixXd design_statistics(const std::vector<const geometry::Assembly*>& designs, const graph::RobotConfig& robot,
+                                  const common::PartCatalog& catalog,
                                   const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 

@@ -15,20 +15,63 @@ namespace feasiflow {
 namespace {
 
 TEST(PartTypes, ThePapersCatalogInGracesOrder) {
-  const auto& types = common::part_types();
-  ASSERT_EQ(types.size(), 3u);
-  EXPECT_EQ(types[0].name, "profile_200");
-  EXPECT_EQ(types[1].name, "profile_300");
-  EXPECT_EQ(types[2].name, "angle_bracket");
-  EXPECT_EQ(common::part_type_id("angle_bracket"), 2);
-  EXPECT_FALSE(common::part_type_id("bolt").has_value());
+  const common::PartCatalog& c = common::builtin_part_catalog();
+  EXPECT_EQ(c.type_names(), (std::vector<std::string>{"profile_200", "profile_300", "angle_bracket"}));
+  EXPECT_EQ(c.type_id("angle_bracket"), 2);
+  EXPECT_FALSE(c.type_id("bolt").has_value());
   ASSERT_NE(common::part_type_of_grace_name("item_profile_300"), nullptr);
   EXPECT_EQ(common::part_type_of_grace_name("item_profile_300")->name, "profile_300");
   EXPECT_EQ(common::part_type_of_grace_name("item_profile_300")->grace_surface_count, 4);
   EXPECT_EQ(common::part_type_of_grace_name("item_angle_bracket")->grace_surface_count, 2);
   EXPECT_EQ(common::part_type_of_grace_name("profile_300"), nullptr);
-  EXPECT_EQ(common::part_types_with_role(common::PartRole::connector), std::vector<std::string>{"angle_bracket"});
-  EXPECT_EQ(common::part_types_with_role(common::PartRole::member), (std::vector<std::string>{"profile_200", "profile_300"}));
+  EXPECT_EQ(c.fastening_names(), std::vector<std::string>{"angle_bracket"});
+  EXPECT_EQ(c.names_with_role(common::PartRole::member), (std::vector<std::string>{"profile_200", "profile_300"}));
+}
+
+TEST(PartCatalog, RoundTripsThroughItsFileAndResolvesMeshesBesideIt) {
+  test::TemporaryFolder folder;
+  common::PartCatalog c;
+  c.name = "joinery";
+  c.grid_mm = 25.0;
+  c.types = {{"beam_500", common::PartRole::member, "beam.stl", 3, "", 0},
+             {"dowel_8", common::PartRole::fastener, "meshes/dowel.obj", 1, "", 0},
+             {"base_plate", common::PartRole::base, "base.ply", 5, "", 0}};
+  for (const char* mesh : {"beam.stl", "meshes/dowel.obj", "base.ply"}) {
+    std::filesystem::create_directories((folder.path() / mesh).parent_path());
+    test::write_text(folder.path() / mesh, "x");
+  }
+  test::write_text(folder.path() / "catalog.json", common::part_catalog_to_json(c).dump());
+  const common::PartCatalog read = common::read_part_catalog(folder.path() / "catalog.json");
+  EXPECT_EQ(read.name, "joinery");
+  EXPECT_EQ(read.grid_mm, 25.0);
+  EXPECT_EQ(read.type_names(), c.type_names());
+  EXPECT_EQ(read.types[1].role, common::PartRole::fastener);
+  EXPECT_EQ(read.types[2].colour, 5);
+  EXPECT_EQ(read.mesh_file(read.types[1]), folder.path() / "meshes/dowel.obj");
+  EXPECT_EQ(read.fastening_names(), std::vector<std::string>{"dowel_8"});
+  EXPECT_EQ(read.names_with_role(common::PartRole::base), std::vector<std::string>{"base_plate"});
+}
+
+TEST(PartCatalog, RefusesABadFileNamingTheField) {
+  test::TemporaryFolder folder;
+  test::write_text(folder.path() / "beam.stl", "x");
+  const auto refused = [&](const std::string& types, const std::string& field) {
+    test::write_text(folder.path() / "catalog.json",
+               R"({"format": "feasiflow-catalog", "format_version": 1, "name": "c", "types": )" + types + "}");
+    try {
+      common::read_part_catalog(folder.path() / "catalog.json");
+      ADD_FAILURE() << "accepted " << types;
+    } catch (const common::InputError& e) {
+      EXPECT_EQ(e.field(), field) << types;
+    }
+  };
+  refused("[]", "types");
+  refused(R"([{"name": "Beam", "role": "member", "mesh": "beam.stl"}])", "types[0].name");
+  refused(R"([{"name": "beam", "role": "strut", "mesh": "beam.stl"}])", "types[0].role");
+  refused(R"([{"name": "beam", "role": "member", "mesh": "gone.stl"}])", "types[0].mesh");
+  refused(R"([{"name": "beam", "role": "member", "mesh": "beam.stl"}, {"name": "beam", "role": "member", "mesh": "beam.stl"}])",
+          "types[1].name");
+  refused(R"([{"name": "beam", "role": "member", "mesh": "beam.stl", "colour": 9}])", "types[0].colour");
 }
 
 // Scores by epoch: the best is epoch 3 (0.9); with patience 2 epochs 4 and 5 do not improve, so

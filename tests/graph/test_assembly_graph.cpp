@@ -114,8 +114,8 @@ TEST(AssemblyGraph, FeatureMatricesMatchTheirNames) {
   const Eigen::MatrixXd parts = graph::part_features(g);
   EXPECT_EQ(parts.rows(), 3);
   EXPECT_EQ(parts.cols(), static_cast<Eigen::Index>(graph::part_feature_names().size()));
-  EXPECT_EQ(parts(0, 6), 1.0);  // type_profile_200
-  EXPECT_EQ(parts(2, 8), 1.0);  // type_angle_bracket
+  EXPECT_EQ(g.parts[0].type, "profile_200");  // types are names; the encoder makes them one-hot
+  EXPECT_EQ(g.parts[2].type, "angle_bracket");
   EXPECT_NEAR(parts(0, 0), 200.0, 1e-9);
   EXPECT_EQ(graph::surface_features(g).cols(), static_cast<Eigen::Index>(graph::surface_feature_names().size()));
   EXPECT_EQ(graph::surface_edge_features(g).rows(), static_cast<Eigen::Index>(g.surface_edges.size()));

@@ -18,7 +18,7 @@ namespace {
 std::vector<double> values(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
 double statistic(const Eigen::RowVectorXd& s, const std::string& name) {
-  const auto& names = samples::design_statistic_names();
+  const auto& names = samples::design_statistic_names(common::builtin_part_catalog());
   const auto it = std::find(names.begin(), names.end(), name);
   EXPECT_NE(it, names.end()) << name;
   return s(it - names.begin());
@@ -27,8 +27,8 @@ double statistic(const Eigen::RowVectorXd& s, const std::string& name) {
 // The L joint (tests/graph: contacts of 968, 1280 and 1280 mm²; the bracket cannot go in last).
 TEST(DesignStatistics, LJointByHand) {
   const geometry::Assembly a = geometry::read_assembly(test::sample_design("l_joint"));
-  const Eigen::MatrixXd s = samples::design_statistics({&a}, graph::RobotConfig{});
-  ASSERT_EQ(s.cols(), static_cast<Eigen::Index>(samples::design_statistic_names().size()));
+  const Eigen::MatrixXd s = samples::design_statistics({&a}, graph::RobotConfig{}, common::builtin_part_catalog());
+  ASSERT_EQ(s.cols(), static_cast<Eigen::Index>(samples::design_statistic_names(common::builtin_part_catalog()).size()));
   EXPECT_EQ(statistic(s.row(0), "parts"), 3);
   EXPECT_EQ(statistic(s.row(0), "count_profile_200"), 2);
   EXPECT_EQ(statistic(s.row(0), "count_profile_300"), 0);
@@ -83,7 +83,8 @@ TEST(Difficulty, FindsTheStatisticThatGivesTheLabelsAway) {
   std::normal_distribution<double> noise(0.0, 1.0);
   auto split = [&](int n) {
     analysis::LabelledStatistics s;
-    s.x.resize(n, static_cast<Eigen::Index>(samples::design_statistic_names().size()));
+    s.names = samples::design_statistic_names(common::builtin_part_catalog());
+    s.x.resize(n, static_cast<Eigen::Index>(s.names.size()));
     for (int i = 0; i < n; ++i) {
       const bool feasible = i % 2 == 0;
       for (Eigen::Index c = 0; c < s.x.cols(); ++c) s.x(i, c) = noise(rng);
@@ -99,7 +100,7 @@ TEST(Difficulty, FindsTheStatisticThatGivesTheLabelsAway) {
   EXPECT_EQ(r.groups[0].part_count, "5");
   EXPECT_EQ(r.groups[2].part_count, "all");
   for (const auto& g : r.groups) {
-    EXPECT_EQ(g.best.name, samples::design_statistic_names()[0]);
+    EXPECT_EQ(g.best.name, samples::design_statistic_names(common::builtin_part_catalog())[0]);
     EXPECT_DOUBLE_EQ(g.best.auroc, 1.0);
     EXPECT_FALSE(g.best.higher_means_feasible);
     EXPECT_LT(g.statistics[1].auroc, 0.65);
@@ -107,7 +108,7 @@ TEST(Difficulty, FindsTheStatisticThatGivesTheLabelsAway) {
   }
   EXPECT_FALSE(r.within_bounds());
   const auto doc = analysis::to_json(r);
-  EXPECT_EQ(doc["by_part_count"]["6"]["best_statistic"]["name"], samples::design_statistic_names()[0]);
+  EXPECT_EQ(doc["by_part_count"]["6"]["best_statistic"]["name"], samples::design_statistic_names(common::builtin_part_catalog())[0]);
   EXPECT_FALSE(doc["within_bounds"].get<bool>());
 }
 

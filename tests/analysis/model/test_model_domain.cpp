@@ -4,34 +4,33 @@
 
 #include "analysis/model/model_domain.h"
 #include "common/input_error.h"
-#include "common/part_types.h"
 
 namespace feasiflow {
 namespace {
 
-// A graph of n parts of the given catalog type index (-1: untyped), each `length_mm` long.
-graph::GraceGraph parts_graph(int n, int type, double length_mm) {
+// A graph of n parts of the given type ("": untyped), each `length_mm` long.
+graph::GraceGraph parts_graph(int n, const std::string& type, double length_mm) {
   graph::GraceGraph g;
-  const auto names = graph::grace_part_feature_names();
-  g.part_features = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(names.size()));
-  const auto n_types = static_cast<int>(common::part_types().size());
+  g.part_features = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(graph::part_feature_names().size()));
   for (int p = 0; p < n; ++p) {
     g.part_ids.push_back("p" + std::to_string(p));
+    g.part_types.push_back(type);
     g.part_features(p, 0) = length_mm;
-    g.part_features(p, 6 + (type < 0 ? n_types : type)) = 1.0;
   }
   return g;
 }
 
+const std::string kType = "profile_200";
+
 struct Fitted {
   analysis::ModelDomain domain;
-  graph::GraceGraph inside = parts_graph(5, 0, 200);
+  graph::GraceGraph inside = parts_graph(5, kType, 200);
 };
 
 // Training: 5- and 6-part designs of type 0, parts 100–300 mm; embeddings on ±1 in two values;
 // validation log q from 10 (median 40) and embeddings within the training spread.
 Fitted fitted() {
-  std::vector<graph::GraceGraph> train{parts_graph(5, 0, 100), parts_graph(6, 0, 300), parts_graph(5, 0, 200)};
+  std::vector<graph::GraceGraph> train{parts_graph(5, kType, 100), parts_graph(6, kType, 300), parts_graph(5, kType, 200)};
   Eigen::MatrixXd train_embeddings(4, 2), val_embeddings(3, 2);
   train_embeddings << -1, -1, 1, 1, -1, 1, 1, -1;
   val_embeddings << 0, 0, 0.5, -0.5, 1, 1;
@@ -42,7 +41,7 @@ Fitted fitted() {
 
 TEST(ModelDomain, RecordsWhatTheModelWasTrainedOn) {
   const analysis::ModelDomain d = fitted().domain;
-  EXPECT_EQ(d.part_types, std::vector<std::string>{common::part_types()[0].name});
+  EXPECT_EQ(d.part_types, std::vector<std::string>{kType});
   EXPECT_EQ(d.min_parts, 5);
   EXPECT_EQ(d.max_parts, 6);
   EXPECT_DOUBLE_EQ(d.min_part_length_mm, 100);
@@ -64,10 +63,11 @@ TEST(ModelDomain, EachRuleNamesWhatIsOutside) {
     EXPECT_EQ(reasons.size(), 1u);
     return reasons.empty() ? std::string() : reasons[0];
   };
-  EXPECT_EQ(one(parts_graph(3, 0, 200), centre, 20), "3 parts, trained on 5–6");
-  EXPECT_EQ(one(parts_graph(5, -1, 200), centre, 20).rfind("part 'p0' is of no catalog type, trained on ", 0), 0u);
-  EXPECT_EQ(one(parts_graph(5, 0, 2400), centre, 20), "part 'p0' is 2400 mm long, trained on 100–300 mm");
-  EXPECT_TRUE(analysis::out_of_domain_reasons(f.domain, parts_graph(5, 0, 370), centre, 20).empty());  // within 25 %
+  EXPECT_EQ(one(parts_graph(3, kType, 200), centre, 20), "3 parts, trained on 5–6");
+  EXPECT_EQ(one(parts_graph(5, "", 200), centre, 20).rfind("part 'p0' is of no catalog type, trained on ", 0), 0u);
+  EXPECT_EQ(one(parts_graph(5, "bolt", 200), centre, 20), "part 'p0' is of type bolt, trained on profile_200");
+  EXPECT_EQ(one(parts_graph(5, kType, 2400), centre, 20), "part 'p0' is 2400 mm long, trained on 100–300 mm");
+  EXPECT_TRUE(analysis::out_of_domain_reasons(f.domain, parts_graph(5, kType, 370), centre, 20).empty());  // within 25 %
   Eigen::RowVectorXd far(2);
   far << 3, 3;
   EXPECT_EQ(one(f.inside, far, 20).rfind("embedding ", 0), 0u);

@@ -98,7 +98,7 @@ void expect_gradient_matches(const std::function<torch::Tensor(const torch::Tens
 }
 
 graph::GraceBatch double_batch(const std::vector<const graph::GraceGraph*>& graphs) {
-  graph::GraceBatch b = graph::make_batch(graphs, {});
+  graph::GraceBatch b = graph::make_batch(graphs, {}, {});
   b.surface_x = b.surface_x.to(torch::kFloat64);
   b.part_x = b.part_x.to(torch::kFloat64);
   b.edge_attr = b.edge_attr.to(torch::kFloat64);
@@ -157,7 +157,7 @@ TEST(GraceEncoder, EmbeddingsAreTheMeansTheirNamesSay) {
   const auto a = sample_graph("l_joint"), b = sample_graph("frame");
   const auto n = graph::fit_normalisation({a, b});
   const auto na = graph::normalised(a, n), nb = graph::normalised(b, n);
-  const graph::GraceBatch batch = graph::make_batch({&na, &nb}, {});
+  const graph::GraceBatch batch = graph::make_batch({&na, &nb}, {}, {});
   torch::NoGradGuard no_grad;
   torch::Tensor s = batch.surface_x, last;
   for (std::size_t l = 0; l < encoder->surface_convs.size(); ++l) {
@@ -188,8 +188,8 @@ TEST(GraceEncoder, ReorderingPartsLeavesTheEmbeddingUnchanged) {
   const auto na = graph::normalised(a, n), nb = graph::normalised(b, n);
   torch::NoGradGuard no_grad;
   for (const auto kind : kEmbeddings) {
-    const torch::Tensor ea = encoder->graph_embedding(graph::make_batch({&na}, {}), kind);
-    const torch::Tensor eb = encoder->graph_embedding(graph::make_batch({&nb}, {}), kind);
+    const torch::Tensor ea = encoder->graph_embedding(graph::make_batch({&na}, {}, {}), kind);
+    const torch::Tensor eb = encoder->graph_embedding(graph::make_batch({&nb}, {}, {}), kind);
     EXPECT_LT((ea - eb).abs().max().item<double>(), 1e-5) << graph::to_string(kind);
   }
 }
@@ -202,10 +202,10 @@ TEST(GraceEncoder, BatchingGivesTheSameOutputsAsOneGraphAtATime) {
   const auto na = graph::normalised(a, n), nb = graph::normalised(b, n), nc = graph::normalised(c, n);
   torch::NoGradGuard no_grad;
   for (const auto kind : kEmbeddings) {
-    const torch::Tensor together = encoder->graph_embedding(graph::make_batch({&na, &nb, &nc}, {}), kind);
+    const torch::Tensor together = encoder->graph_embedding(graph::make_batch({&na, &nb, &nc}, {}, {}), kind);
     const graph::GraceGraph* each[] = {&na, &nb, &nc};
     for (int i = 0; i < 3; ++i) {
-      const torch::Tensor alone = encoder->graph_embedding(graph::make_batch({each[i]}, {}), kind);
+      const torch::Tensor alone = encoder->graph_embedding(graph::make_batch({each[i]}, {}, {}), kind);
       EXPECT_LT((together[i] - alone[0]).abs().max().item<double>(), 1e-5) << graph::to_string(kind) << " " << i;
     }
   }

@@ -46,14 +46,27 @@ TEST(PartCatalog, AngleBracketIsAWatertightL) {
 }
 
 // The committed samples/data/parts/*.obj are what the catalog writes, and load back unchanged.
-TEST(PartCatalog, CommittedMeshesAreUpToDate) {
-  test::TemporaryFolder folder;
-  for (const auto& file : samples::write_part_catalog(folder.path())) {
-    const auto committed = test::source_path("samples/data/parts") / file.filename();
-    EXPECT_EQ(test::read_text(file), test::read_text(committed)) << committed << " is stale: run feasiflow parts --out samples/data/parts";
-    const geometry::TriangleMesh loaded = geometry::load_mesh(committed);
-    EXPECT_GT(geometry::enclosed_volume(loaded), 0.0);
+// Each shipped catalog's committed files are what the code writes, and read back as a catalog
+// whose meshes are closed solids.
+TEST(PartCatalog, CommittedCatalogsAreUpToDate) {
+  const std::map<std::string, std::string> folders{{"aluminium-profiles", "samples/data/parts"}, {"flat-pack", "samples/data/catalogs/flat-pack"}};
+  ASSERT_EQ(samples::shipped_catalog_names().size(), folders.size());
+  for (const std::string& name : samples::shipped_catalog_names()) {
+    test::TemporaryFolder folder;
+    const auto committed_folder = test::source_path(folders.at(name));
+    for (const auto& file : samples::write_shipped_catalog(name, folder.path())) {
+      const auto committed = committed_folder / file.filename();
+      EXPECT_EQ(test::read_text(file), test::read_text(committed))
+          << committed << " is stale: run feasiflow parts --catalog " << name << " --out " << folders.at(name);
+    }
+    const common::PartCatalog catalog = common::read_part_catalog(committed_folder / "catalog.json");
+    EXPECT_EQ(catalog.name, name);
+    for (const common::PartType& t : catalog.types) {
+      EXPECT_GT(geometry::enclosed_volume(geometry::load_mesh(catalog.mesh_file(t))), 0.0) << t.name;
+    }
   }
+  EXPECT_EQ(common::read_part_catalog(test::source_path("samples/data/parts/catalog.json")).type_names(),
+            common::builtin_part_catalog().type_names());
 }
 
 }  // namespace

@@ -42,7 +42,7 @@ TEST(Dataset, ByteIdenticalAtOneAndTwoThreads) {
   samples::generate_dataset(small_options(1), folder.path() / "one");
   samples::generate_dataset(small_options(2), folder.path() / "two");
   const auto one = tree(folder.path() / "one"), two = tree(folder.path() / "two");
-  EXPECT_EQ(one.size(), 70u + 3u + 2u);  // 35 pairs, catalog meshes, manifest and dataset.json
+  EXPECT_EQ(one.size(), 70u + 4u + 2u);  // 35 pairs, catalog meshes and catalog.json, manifest and dataset.json
   EXPECT_TRUE(one == two);
 }
 
@@ -80,7 +80,8 @@ TEST(Dataset, MatchedPairsAreVariantsOfOneDesignWithEqualCounts) {
   for (const Row& r : manifest_rows(folder.path())) by_id[r.id] = r;
   ASSERT_EQ(by_id.size(), 70u);
   const double largest_step = *std::max_element(options.pair_moves_mm.begin(), options.pair_moves_mm.end());
-  const std::vector<bool>& is_count = samples::design_statistic_is_count();
+  const common::PartCatalog& catalog = common::builtin_part_catalog();
+  const std::vector<bool> is_count = samples::design_statistic_is_count(catalog);
   std::map<std::string, int> pairs_in;
   for (const auto& [id, first_row] : by_id) {
     if (id.substr(id.size() - 2) != "-0") continue;
@@ -104,10 +105,10 @@ TEST(Dataset, MatchedPairsAreVariantsOfOneDesignWithEqualCounts) {
     }
     EXPECT_GE(differing, 1) << id;
     EXPECT_LE(differing, 2) << id;  // each half is the design or one move of it
-    const Eigen::MatrixXd statistics = samples::design_statistics({&first, &second}, options.robot);
+    const Eigen::MatrixXd statistics = samples::design_statistics({&first, &second}, options.robot, catalog);
     for (Eigen::Index c = 0; c < statistics.cols(); ++c) {
       if (is_count[static_cast<std::size_t>(c)]) {
-        EXPECT_EQ(statistics(0, c), statistics(1, c)) << id << " " << samples::design_statistic_names()[static_cast<std::size_t>(c)];
+        EXPECT_EQ(statistics(0, c), statistics(1, c)) << id << " " << samples::design_statistic_names(catalog)[static_cast<std::size_t>(c)];
       }
     }
     if (first_row.split == "val" || first_row.split == "test") {
