@@ -222,9 +222,9 @@ Command add_evaluate_command(CLI::App& app) {
 
 Command add_experiment_command(CLI::App& app) {
   struct Options {
-    std::string out, embedding = graph::to_string(graph::GraceTrainingOptions().embedding);
+    std::string out, catalog, embedding = graph::to_string(graph::GraceTrainingOptions().embedding);
     bool small = false, edge_messages = true, standardise = true, matched_pairs = true;
-    std::vector<int> counts, gaussian_layers, resampled_layers;
+    std::vector<int> parts, counts, gaussian_layers, resampled_layers;
     int grace_epochs = 0, flow_epochs = 0, threads = 0;
     double flow_lr = 0.0, flow_noise = analysis::feasibility_flow_training().input_noise;
   };
@@ -232,10 +232,13 @@ Command add_experiment_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("experiment", "Run one of the paper's experiments from nothing.");
   sub->require_subcommand(1);
   CLI::App* table1 = sub->add_subcommand("table1", "Generate the data set, train GRACE, train both flows with the layer search, "
-                                                   "evaluate every classifier (Table 1).");
+                                                   "evaluate every classifier (Table 1): of the paper's parts, or of any catalog (--catalog).");
   table1->add_option("--out", o->out, "output folder (data/, grace/, nf_gaussian/, nf_resampled/, table1.md, …)")->required();
   table1->add_flag("--small", o->small, "a preset that finishes in minutes: 300 + 150 designs, 8/16- and 4-layer flows");
-  table1->add_option("--counts", o->counts, "designs per part count (5, 6), e.g. 6036,2865")->delimiter(',');
+  table1->add_option("--catalog", o->catalog, "catalog.json of the parts to compose (default: the built-in profiles and their generator)")
+      ->check(CLI::ExistingFile);
+  table1->add_option("--parts", o->parts, "part counts (default 5,6)")->delimiter(',')->check(CLI::Range(1, 12));
+  table1->add_option("--counts", o->counts, "designs per part count, e.g. 6036,2865")->delimiter(',')->check(CLI::Range(2, 10000000));
   table1->add_option("--gaussian-layers", o->gaussian_layers, "layer counts to try with the Gaussian base")->delimiter(',');
   table1->add_option("--resampled-layers", o->resampled_layers, "layer counts to try with the resampled base")->delimiter(',');
   table1->add_option("--grace-epochs", o->grace_epochs, "most GRACE epochs")->check(CLI::PositiveNumber);
@@ -255,12 +258,17 @@ Command add_experiment_command(CLI::App& app) {
   table1->add_flag("!--unpaired", o->matched_pairs, "a data set of random designs, not matched pairs (generator version 1)");
   return {sub, [o] {
             analysis::Table1Options options = o->small ? analysis::Table1Options::small() : analysis::Table1Options();
+            if (!o->parts.empty()) {
+              if (o->counts.size() != o->parts.size()) throw common::InputError("--counts", "", "one count per part count of --parts");
+              options.dataset.part_counts = o->parts;
+            }
             if (!o->counts.empty()) {
               if (o->counts.size() != options.dataset.part_counts.size()) {
                 throw common::InputError("--counts", "", "one count per part count (5 and 6)");
               }
               options.dataset.counts = o->counts;
             }
+            if (!o->catalog.empty()) samples::use_catalog(options.dataset, common::read_part_catalog(o->catalog));
             if (!o->gaussian_layers.empty()) options.gaussian_layers = o->gaussian_layers;
             if (!o->resampled_layers.empty()) options.resampled_layers = o->resampled_layers;
             if (o->grace_epochs) options.grace.epochs = o->grace_epochs;

@@ -92,10 +92,7 @@ Command add_generate_command(CLI::App& app) {
             }
             o->dataset.counts = o->counts;
             if (!o->robot.empty()) o->dataset.robot = graph::read_robot_config(o->robot);
-            if (!o->catalog.empty()) {
-              o->dataset.catalog = common::read_part_catalog(o->catalog);
-              o->dataset.robot.bracket_types = o->dataset.catalog->fastening_names();
-            }
+            if (!o->catalog.empty()) samples::use_catalog(o->dataset, common::read_part_catalog(o->catalog));
             std::size_t total = 0;
             for (int c : o->counts) total += static_cast<std::size_t>(c);
             Progress progress("generating", total);

@@ -257,6 +257,11 @@ common::PartCatalog write_dataset_catalog(const DatasetOptions& options, const s
 
 }  // namespace
 
+void use_catalog(DatasetOptions& options, common::PartCatalog catalog) {
+  options.robot.bracket_types = catalog.fastening_names();
+  options.catalog = std::move(catalog);
+}
+
 DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesystem::path& out,
                                 const std::function<void(std::size_t, std::size_t)>& progress) {
   const auto start = std::chrono::steady_clock::now();

@@ -46,13 +46,16 @@ struct DatasetOptions {
   geometry::ContactOptions contact;      // what the planner counts as touching (dataset.json "contact" when not the default)
   GeneratorOptions generator;
   // Designs of this catalog, composed by the catalog generator (samples/generator/catalog_generator.h,
-  // version 3), its meshes copied into <out>/parts; none: the built-in catalog and generator. The
-  // robot's bracket_types should be its fastening types (the CLI sets them).
+  // version 3), its meshes copied into <out>/parts; none: the built-in catalog and generator. Set
+  // it with use_catalog, which makes its fastening types the robot's bracket_types.
   std::optional<common::PartCatalog> catalog;
   bool matched_pairs = true;
   std::vector<double> pair_moves_mm = {5, 10, 20};  // the moves a pair's second design may differ by
   int pair_attempts = 20;                           // random designs drawn per pair before giving up
 };
+
+// Makes options compose designs of catalog, the robot fastening with its connectors and fasteners.
+void use_catalog(DatasetOptions& options, common::PartCatalog catalog);
 
 struct DatasetSummary {
   struct PerPartCount {

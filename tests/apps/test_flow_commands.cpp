@@ -7,6 +7,7 @@
 
 #include "analysis/metrics/roc.h"
 #include "analysis/model/feasibility_model.h"
+#include "common/part_types.h"
 #include "graph/encoder/grace_model.h"
 #include "samples/dataset/dataset_reading.h"
 #include "tests/support/test_support.h"
@@ -106,6 +107,43 @@ TEST_F(FlowCommandsOnAGeneratedSet, AnalyseWritesAblationTsneAndSimilarity) {
   EXPECT_GT(tsne["input"]["trustworthiness_k10"].get<double>(), 0.9);
   EXPECT_EQ(similarity["latent"]["matrix"].size(), n);
   EXPECT_NEAR(similarity["input"]["matrix"][0][0].get<double>(), 1.0, 1e-9);
+}
+
+// A user's own catalog end to end: one command makes the data set, GRACE, both flows and Table 1;
+// the model scores that catalog's designs, refuses the paper's parts by name, and the paper's
+// encoder is refused for a flow on this catalog's data set.
+TEST(Pipeline, ACatalogOfOnesOwnPartsGivesADataSetAModelAndItsTable1) {
+  test::TemporaryFolder folder;
+  const std::string catalog = (folder.path() / "catalog").string(), out = (folder.path() / "run").string();
+  ASSERT_EQ(run_cli({"parts", "--catalog", "flat-pack", "--out", catalog, "--quiet"}).exit_code, 0);
+  const auto r = run_cli({"experiment", "table1", "--small", "--catalog", catalog + "/catalog.json", "--parts", "5", "--counts", "60",
+                          "--grace-epochs", "2", "--gaussian-layers", "2", "--resampled-layers", "1", "--flow-epochs", "3",
+                          "--out", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("GRACE + NF, Gaussian base, 2 layers"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out + "/table1.md"));
+  EXPECT_EQ(common::read_part_catalog(out + "/data/parts/catalog.json").name, "flat-pack");
+  const auto model = nlohmann::json::parse(test::read_text(out + "/nf_gaussian/model.json"));
+  EXPECT_EQ(model["catalog"]["name"], "flat-pack");
+  EXPECT_EQ(analysis::FeasibilityModel::load(out + "/nf_gaussian").encoder.part_types(),
+            (std::vector<std::string>{"side_panel_400", "side_panel_600", "shelf_board_400", "corner_block"}));
+
+  std::vector<std::string> args{"score", "--model", out + "/nf_gaussian", "--json", "--quiet"};
+  for (const auto& row : samples::read_manifest(out + "/data")) {
+    if (row.split == "test") args.push_back(out + "/data/" + row.id);
+  }
+  const auto scored = run_cli(args);
+  ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3) << scored.err;
+  for (const auto& s : nlohmann::json::parse(scored.out)) EXPECT_NE(s["status"], "out_of_domain") << s.dump();
+
+  const auto foreign = run_cli({"score", test::sample_design("l_joint"), "--model", out + "/nf_gaussian", "--json", "--quiet"});
+  EXPECT_EQ(foreign.exit_code, 5) << foreign.err;
+  EXPECT_NE(foreign.out.find("is of type profile_200"), std::string::npos) << foreign.out;
+
+  const auto mismatched = run_cli({"train-flow", "--data", out + "/data", "--encoder", test::shipped_model() + "/encoder",
+                                   "--layers", "1", "--epochs", "1", "--out", (folder.path() / "m").string()});
+  EXPECT_EQ(mismatched.exit_code, 2);
+  EXPECT_NE(mismatched.err.find("another catalog"), std::string::npos) << mismatched.err;
 }
 
 }  // namespace

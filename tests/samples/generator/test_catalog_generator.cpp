@@ -119,8 +119,7 @@ TEST(CatalogGenerator, ADataSetCarriesItsCatalog) {
   samples::DatasetOptions options;
   options.part_counts = {5};
   options.counts = {16};
-  options.catalog = written("flat-pack", folder.path() / "catalog");
-  options.robot.bracket_types = options.catalog->fastening_names();
+  samples::use_catalog(options, written("flat-pack", folder.path() / "catalog"));
   samples::generate_dataset(options, folder.path() / "data");
   const common::PartCatalog read = samples::dataset_catalog(folder.path() / "data");
   EXPECT_EQ(read.type_names(), options.catalog->type_names());
