@@ -156,13 +156,13 @@ int SweptCollisionChecker::add_solid(const TriangleMesh& mesh) {
 
 Eigen::AlignedBox3d SweptCollisionChecker::swept_bounds(int solid, const Eigen::Isometry3d& pose,
                                                         const Eigen::Vector3d& motion_mm) const {
+  // The box turned by R spans centre ± |R|·half-size: one product instead of eight corners (the
+  // planner asks this for every part, approach, grasp and obstacle).
   const Eigen::AlignedBox3d& local = impl_->solids[static_cast<std::size_t>(solid)].bounds;
-  Eigen::AlignedBox3d world;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d p = pose * local.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner));
-    world.extend(p);
-    world.extend(p + motion_mm);
-  }
+  const Eigen::Vector3d centre = pose * local.center();
+  const Eigen::Vector3d half = pose.linear().cwiseAbs() * (local.sizes() / 2.0);
+  Eigen::AlignedBox3d world(centre - half, centre + half);
+  world.extend(Eigen::AlignedBox3d(world.min() + motion_mm, world.max() + motion_mm));
   return world;
 }
 
