@@ -4,8 +4,12 @@ feasiflow_library(analysis
   SOURCES
     baselines/boosted_trees.cpp
     baselines/difficulty.cpp
+    baselines/isolation_forest.cpp
+    baselines/knn_distance.cpp
     baselines/logistic_regression.cpp
+    baselines/mahalanobis_distance.cpp
     baselines/one_class_svm.cpp
+    baselines/supervised_svm.cpp
     discussion/cosine_similarity.cpp
     discussion/likelihood_ablation.cpp
     discussion/tsne.cpp

@@ -51,6 +51,7 @@ feasiflow_test(test_samples
   LIBRARIES feasiflow::dataset feasiflow::catalog)
 feasiflow_test(test_analysis
   SOURCES
+    analysis/baselines/test_embedding_baselines.cpp
     analysis/baselines/test_one_class_svm.cpp
     analysis/baselines/test_statistics_baselines.cpp
     analysis/discussion/test_tsne_similarity.cpp

@@ -5,22 +5,19 @@
 
 #include <stdexcept>
 
+#include "analysis/baselines/internal/opencv_matrix.h"
+#include "analysis/baselines/standardiser.h"
 #include "analysis/metrics/roc.h"
 
 namespace feasiflow::analysis {
 
 struct OneClassSvm::Impl {
-  Eigen::RowVectorXd mean, inverse_std;
+  Standardiser standardiser;
   cv::Ptr<cv::ml::SVM> svm;
   double orientation = 1.0;  // makes higher mean "inside"
   OneClassSvmChoice choice;
 
-  cv::Mat standardised(const Eigen::MatrixXd& x) const {
-    cv::Mat m(static_cast<int>(x.rows()), static_cast<int>(x.cols()), CV_32F);
-    for (int r = 0; r < m.rows; ++r)
-      for (int c = 0; c < m.cols; ++c) m.at<float>(r, c) = static_cast<float>((x(r, c) - mean(c)) * inverse_std(c));
-    return m;
-  }
+  cv::Mat standardised(const Eigen::MatrixXd& x) const { return internal::to_cv_float(standardiser.apply(x)); }
 
   Eigen::VectorXd raw(const cv::Mat& x) const {
     cv::Mat out;
@@ -42,9 +39,7 @@ OneClassSvm OneClassSvm::fit(const Eigen::MatrixXd& train, double nu, double gam
   if (train.rows() < 2) throw std::invalid_argument("one-class SVM: needs at least two training vectors");
   OneClassSvm model;
   Impl& m = *model.impl_;
-  m.mean = train.colwise().mean();
-  const Eigen::RowVectorXd std_dev = ((train.rowwise() - m.mean).array().square().colwise().mean()).sqrt();
-  m.inverse_std = std_dev.unaryExpr([](double s) { return s > 1e-12 ? 1.0 / s : 1.0; });
+  m.standardiser = Standardiser::fit(train);
   m.svm = cv::ml::SVM::create();
   m.svm->setType(cv::ml::SVM::ONE_CLASS);
   m.svm->setKernel(cv::ml::SVM::RBF);
@@ -85,7 +80,7 @@ OneClassSvm OneClassSvm::fit_on_grid(const Eigen::MatrixXd& train, const Eigen::
 }
 
 Eigen::VectorXd OneClassSvm::score(const Eigen::MatrixXd& x) const {
-  if (x.cols() != impl_->mean.size()) throw std::invalid_argument("one-class SVM: input dimension differs from training");
+  if (x.cols() != impl_->standardiser.mean.size()) throw std::invalid_argument("one-class SVM: input dimension differs from training");
   if (x.rows() == 0) return {};
   return impl_->orientation * impl_->raw(impl_->standardised(x));
 }

@@ -2,12 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
 #include "analysis/baselines/boosted_trees.h"
 #include "analysis/baselines/difficulty.h"
+#include "analysis/baselines/isolation_forest.h"
+#include "analysis/baselines/knn_distance.h"
 #include "analysis/baselines/logistic_regression.h"
+#include "analysis/baselines/mahalanobis_distance.h"
+#include "analysis/baselines/supervised_svm.h"
 #include "common/input_error.h"
 #include "samples/dataset/design_statistics.h"
 
@@ -95,6 +100,26 @@ void add_statistic_baselines(const DatasetSplits& splits, Evaluation& e) {
                            {{"supervised", true}, {"trained_on", "val labels"}, {"features", names}}});
 }
 
+// The one-class scores users compare a density against, on the first model's embeddings (fitted on
+// the feasible train split; k and the shrinkage chosen on val like OC-SVM's ν and γ), and the
+// supervised RBF SVM trained on the val labels: the labelled ceiling, marked as such.
+void add_embedding_baselines(const Eigen::MatrixXd& train, const Eigen::MatrixXd& val, const std::vector<bool>& val_labels,
+                             const Eigen::MatrixXd& test, Evaluation& e) {
+  const KnnDistance knn = KnnDistance::fit_on_val(train, val, val_labels);
+  e.classifiers.push_back({"k-NN distance on GRACE embeddings", "knn_distance", as_vector(knn.score(test)), std::nullopt,
+                           {{"k", knn.k()}, {"val_auroc", knn.val_auroc()}, {"inputs", "standardised on the train split"}}});
+  const MahalanobisDistance mahalanobis = MahalanobisDistance::fit_on_val(train, val, val_labels);
+  e.classifiers.push_back({"Mahalanobis distance on GRACE embeddings", "mahalanobis", as_vector(mahalanobis.score(test)), std::nullopt,
+                           {{"shrinkage", mahalanobis.shrinkage()}, {"val_auroc", mahalanobis.val_auroc()}}});
+  const IsolationForest forest = IsolationForest::fit(train);
+  e.classifiers.push_back({"Isolation forest on GRACE embeddings", "isolation_forest", as_vector(forest.score(test)), std::nullopt,
+                           {{"trees", IsolationForestOptions().trees}, {"subsample", IsolationForestOptions().subsample}}});
+  if (std::count(val_labels.begin(), val_labels.end(), true) == 0 || std::count(val_labels.begin(), val_labels.end(), false) == 0) return;
+  e.classifiers.push_back({"RBF SVM on GRACE embeddings (uses labels)", "embedding_svm",
+                           as_vector(SupervisedSvm::fit(val, val_labels).score(test)), std::nullopt,
+                           {{"supervised", true}, {"trained_on", "val labels"}, {"C", 1.0}, {"gamma", "1/d"}}});
+}
+
 }  // namespace
 
 Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
@@ -114,11 +139,13 @@ Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& mode
     e.classifiers.push_back(std::move(c));
   }
   const graph::GraceModel& encoder = models.front()->encoder;
-  const OneClassSvm svm = OneClassSvm::fit_on_grid(encoder.embed(graphs_of(splits.train)), encoder.embed(graphs_of(splits.val)),
-                                                   val_labels, svm_grid);
-  e.classifiers.push_back({"OC-SVM on GRACE embeddings", "oc_svm", as_vector(svm.score(encoder.embed(test_graphs))), 0.0,
+  const Eigen::MatrixXd train_embeddings = encoder.embed(graphs_of(splits.train)), val_embeddings = encoder.embed(graphs_of(splits.val)),
+                        test_embeddings = encoder.embed(test_graphs);
+  const OneClassSvm svm = OneClassSvm::fit_on_grid(train_embeddings, val_embeddings, val_labels, svm_grid);
+  e.classifiers.push_back({"OC-SVM on GRACE embeddings", "oc_svm", as_vector(svm.score(test_embeddings)), 0.0,
                            {{"nu", svm.choice().nu}, {"gamma", svm.choice().gamma}, {"val_auroc", svm.choice().val_auroc},
                             {"kernel", "rbf"}, {"inputs", "standardised on the train split"}}});
+  add_embedding_baselines(train_embeddings, val_embeddings, val_labels, test_embeddings, e);
   ClassifierScores grace{"GRACE sequencing, feasible-only training", "grace_sequencing", {}, encoder.threshold(),
                          {{"confidence_threshold", encoder.threshold()},
                           {"score", "smallest step probability of the most probable complete sequence, 0 if none"}}};

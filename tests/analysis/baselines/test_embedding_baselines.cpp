@@ -1,0 +1,88 @@
+// The one-class baselines on embeddings and the supervised ceiling, against answers worked by hand.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "analysis/baselines/isolation_forest.h"
+#include "analysis/baselines/knn_distance.h"
+#include "analysis/baselines/mahalanobis_distance.h"
+#include "analysis/baselines/supervised_svm.h"
+#include "analysis/metrics/roc.h"
+
+namespace feasiflow {
+namespace {
+
+std::vector<double> values(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+// Train {0, 10} standardises to {−1, 1}: x = 5 is at 0, 1 from either (score −1); x = 20 is at 3,
+// 2 from the nearer; with k = 2 the mean of 1 and 1, and of 2 and 4.
+TEST(KnnDistance, MeanDistanceToTheNearestStandardisedTrainingVectors) {
+  Eigen::MatrixXd train(2, 1), x(2, 1);
+  train << 0, 10;
+  x << 5, 20;
+  const Eigen::VectorXd one = analysis::KnnDistance::fit(train, 1).score(x);
+  EXPECT_NEAR(one(0), -1.0, 1e-12);
+  EXPECT_NEAR(one(1), -2.0, 1e-12);
+  const Eigen::VectorXd two = analysis::KnnDistance::fit(train, 2).score(x);
+  EXPECT_NEAR(two(0), -1.0, 1e-12);
+  EXPECT_NEAR(two(1), -3.0, 1e-12);
+  EXPECT_EQ(analysis::KnnDistance::fit(train, 50).k(), 2);  // clamped to the training set
+}
+
+// Train {(±2, 0), (0, ±1)}: mean 0, covariance diag(8/3, 2/3) (n − 1 = 3), so (2, 0) and (0, 1)
+// are both at squared distance 1.5, and the mean at 0.
+TEST(MahalanobisDistance, SquaredDistanceUnderTheTrainingCovariance) {
+  Eigen::MatrixXd train(4, 2), x(3, 2);
+  train << 2, 0, -2, 0, 0, 1, 0, -1;
+  x << 2, 0, 0, 1, 0, 0;
+  const Eigen::VectorXd s = analysis::MahalanobisDistance::fit(train, 0.0).score(x);
+  EXPECT_NEAR(s(0), -1.5, 1e-9);
+  EXPECT_NEAR(s(1), -1.5, 1e-9);
+  EXPECT_NEAR(s(2), 0.0, 1e-12);
+  // Shrinkage λ adds λ·tr(Σ)/d = λ·5/3 to each variance.
+  const Eigen::VectorXd shrunk = analysis::MahalanobisDistance::fit(train, 0.3).score(x);
+  EXPECT_NEAR(shrunk(0), -4.0 / (8.0 / 3.0 + 0.5), 1e-9);
+}
+
+// A point far from a Gaussian cloud is isolated in fewer splits than the cloud's centre; the same
+// seed gives the same forest.
+TEST(IsolationForest, OutliersHaveShorterPaths) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  Eigen::MatrixXd train(500, 3);
+  for (Eigen::Index i = 0; i < train.rows(); ++i)
+    for (Eigen::Index j = 0; j < 3; ++j) train(i, j) = noise(rng);
+  Eigen::MatrixXd x(2, 3);
+  x << 0, 0, 0, 8, -8, 8;
+  const Eigen::VectorXd s = analysis::IsolationForest::fit(train).score(x);
+  EXPECT_GT(s(0), s(1) + 3.0);
+  EXPECT_EQ(analysis::IsolationForest::fit(train).score(x), s);
+  // The expected path of a point inside a 256-point sample is near c(256) ≈ 10.2.
+  EXPECT_GT(s(0), 7.0);
+  EXPECT_LT(s(1), 6.0);
+}
+
+// Two separated clusters: the classifier ranks held-out points perfectly, positives higher.
+TEST(SupervisedSvm, SeparatesLabelledClustersTheRightWayUp) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  const auto cloud = [&](int n, double centre, Eigen::MatrixXd& x, std::vector<bool>& labels, bool label) {
+    const auto r0 = x.rows();
+    x.conservativeResize(r0 + n, 4);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < 4; ++j) x(r0 + i, j) = centre + noise(rng);
+      labels.push_back(label);
+    }
+  };
+  Eigen::MatrixXd train(0, 4), test(0, 4);
+  std::vector<bool> train_labels, test_labels;
+  cloud(40, 2.0, train, train_labels, true);
+  cloud(40, -2.0, train, train_labels, false);
+  cloud(20, 2.0, test, test_labels, true);
+  cloud(20, -2.0, test, test_labels, false);
+  EXPECT_DOUBLE_EQ(analysis::auroc(values(analysis::SupervisedSvm::fit(train, train_labels).score(test)), test_labels), 1.0);
+  EXPECT_THROW(analysis::SupervisedSvm::fit(train.topRows(40), std::vector<bool>(40, true)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace feasiflow
