@@ -59,6 +59,7 @@ Command add_train_flow_command(CLI::App& app) {
     flow::FlowConfig config;
     flow::FlowTrainingOptions training = analysis::feasibility_flow_training();
     int threads = 0;
+    double delta_at_fpr = 0.0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("train-flow", "Train the normalizing flow on the GRACE embeddings of the feasible train assemblies; "
@@ -71,6 +72,9 @@ Command add_train_flow_command(CLI::App& app) {
       ->delimiter(',')->check(CLI::Range(1, 10000))->capture_default_str();
   sub->add_option("--embedding", o->embedding, "the flow's input, surface_messages or part_mean (default: the encoder's own)")
       ->check(CLI::IsMember(graph::grace_embedding_names()));
+  sub->add_option("--delta-at-fpr", o->delta_at_fpr,
+                  "δ for a target false-positive rate on val (e.g. 0.05: the highest val TPR at most 5 % val FPR) instead of Youden's J")
+      ->check(CLI::Range(1e-6, 0.999999));
   add_flow_training_options(sub, o->config, o->training, o->threads);
   return {sub, [o] {
             graph::set_torch_threads(o->threads);
@@ -97,9 +101,11 @@ Command add_train_flow_command(CLI::App& app) {
             }
             model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
                                                       model.flow.score(val_embeddings).log_q);
+            if (o->delta_at_fpr > 0.0) analysis::set_delta_at_false_positive_rate(model, val_embeddings, val_labels, o->delta_at_fpr);
             model.save(o->out);
-            spdlog::info("kept {} layers (val AUROC {:.4f}); δ = {:.3f} (Youden: val TPR {:.3f}, FPR {:.3f}); wrote {}",
+            spdlog::info("kept {} layers (val AUROC {:.4f}); δ = {:.3f} ({}: val TPR {:.3f}, FPR {:.3f}); wrote {}",
                          model.flow.config().blocks, model.report["val_auroc"].get<double>(), model.delta,
+                         o->delta_at_fpr > 0.0 ? fmt::format("at most {:g} val FPR", o->delta_at_fpr) : std::string("Youden"),
                          model.report["delta"]["val_tpr"].get<double>(), model.report["delta"]["val_fpr"].get<double>(), o->out);
             return 0;
           }};

@@ -120,7 +120,7 @@ ScoredDesigns score_designs(const analysis::FeasibilityModel& model, const std::
 // Labels without a data set to fit baselines on: the flow's own row of the table and its ROC.
 analysis::Evaluation own_evaluation(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& s) {
   analysis::Evaluation own;
-  analysis::ClassifierScores nf{analysis::classifier_name(model), analysis::classifier_column(model), {}, model.delta, {}};
+  analysis::ClassifierScores nf{analysis::classifier_name(model), analysis::classifier_column(model), {}, model.delta, {}, {}};
   for (std::size_t i = 0; i < designs.size(); ++i) {
     if (!s.labelled[i]) continue;
     own.rows.push_back({designs[i].id, static_cast<int>(designs[i].assembly.parts.size()), s.feasible[i]});

@@ -91,13 +91,14 @@ void add_statistic_baselines(const DatasetSplits& splits, Evaluation& e) {
   const std::string& name = names[static_cast<std::size_t>(chosen.column)];
   e.classifiers.push_back({"Best single design statistic (" + name + ", chosen on val)", "best_statistic",
                            as_vector(chosen.sign * test.col(chosen.column)), std::nullopt,
-                           {{"statistic", name}, {"higher_means_feasible", chosen.sign > 0}, {"val_auroc", chosen.val_auroc}}});
+                           {{"statistic", name}, {"higher_means_feasible", chosen.sign > 0}, {"val_auroc", chosen.val_auroc}},
+                           as_vector(chosen.sign * val.col(chosen.column))});
   e.classifiers.push_back({"Logistic regression on design statistics (uses labels)", "statistics_logistic",
                            as_vector(LogisticRegression::fit(val, val_labels).probability(test)), std::nullopt,
-                           {{"supervised", true}, {"trained_on", "val labels"}, {"features", names}}});
+                           {{"supervised", true}, {"trained_on", "val labels"}, {"features", names}}, {}});
   e.classifiers.push_back({"Boosted trees on design statistics (uses labels)", "statistics_boosted",
                            as_vector(BoostedTrees::fit(val, val_labels).log_odds(test)), std::nullopt,
-                           {{"supervised", true}, {"trained_on", "val labels"}, {"features", names}}});
+                           {{"supervised", true}, {"trained_on", "val labels"}, {"features", names}}, {}});
 }
 
 // The one-class scores users compare a density against, on the first model's embeddings (fitted on
@@ -107,17 +108,19 @@ void add_embedding_baselines(const Eigen::MatrixXd& train, const Eigen::MatrixXd
                              const Eigen::MatrixXd& test, Evaluation& e) {
   const KnnDistance knn = KnnDistance::fit_on_val(train, val, val_labels);
   e.classifiers.push_back({"k-NN distance on GRACE embeddings", "knn_distance", as_vector(knn.score(test)), std::nullopt,
-                           {{"k", knn.k()}, {"val_auroc", knn.val_auroc()}, {"inputs", "standardised on the train split"}}});
+                           {{"k", knn.k()}, {"val_auroc", knn.val_auroc()}, {"inputs", "standardised on the train split"}},
+                           as_vector(knn.score(val))});
   const MahalanobisDistance mahalanobis = MahalanobisDistance::fit_on_val(train, val, val_labels);
   e.classifiers.push_back({"Mahalanobis distance on GRACE embeddings", "mahalanobis", as_vector(mahalanobis.score(test)), std::nullopt,
-                           {{"shrinkage", mahalanobis.shrinkage()}, {"val_auroc", mahalanobis.val_auroc()}}});
+                           {{"shrinkage", mahalanobis.shrinkage()}, {"val_auroc", mahalanobis.val_auroc()}}, as_vector(mahalanobis.score(val))});
   const IsolationForest forest = IsolationForest::fit(train);
   e.classifiers.push_back({"Isolation forest on GRACE embeddings", "isolation_forest", as_vector(forest.score(test)), std::nullopt,
-                           {{"trees", IsolationForestOptions().trees}, {"subsample", IsolationForestOptions().subsample}}});
+                           {{"trees", IsolationForestOptions().trees}, {"subsample", IsolationForestOptions().subsample}},
+                           as_vector(forest.score(val))});
   if (std::count(val_labels.begin(), val_labels.end(), true) == 0 || std::count(val_labels.begin(), val_labels.end(), false) == 0) return;
   e.classifiers.push_back({"RBF SVM on GRACE embeddings (uses labels)", "embedding_svm",
                            as_vector(SupervisedSvm::fit(val, val_labels).score(test)), std::nullopt,
-                           {{"supervised", true}, {"trained_on", "val labels"}, {"C", 1.0}, {"gamma", "1/d"}}});
+                           {{"supervised", true}, {"trained_on", "val labels"}, {"C", 1.0}, {"gamma", "1/d"}}, {}});
 }
 
 }  // namespace
@@ -127,29 +130,35 @@ Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& mode
   if (models.empty()) throw std::invalid_argument("no models to evaluate");
   Evaluation e;
   const std::vector<bool> test_labels = feasible_labels(splits.test), val_labels = feasible_labels(splits.val);
+  e.val_labels = val_labels;
   for (std::size_t i = 0; i < splits.test.size(); ++i) {
     e.rows.push_back({splits.test[i].row.id, splits.test[i].row.n_parts, test_labels[i]});
   }
-  const std::vector<graph::GraceGraph> test_graphs = graphs_of(splits.test);
-  std::vector<std::string> ids;
+  const std::vector<graph::GraceGraph> test_graphs = graphs_of(splits.test), val_graphs = graphs_of(splits.val);
+  std::vector<std::string> ids, val_ids;
   for (const auto& r : e.rows) ids.push_back(r.id);
+  for (const auto& a : splits.val) val_ids.push_back(a.row.id);
   for (const FeasibilityModel* m : models) {
-    ClassifierScores c{classifier_name(*m), classifier_column(*m), {}, m->delta, m->report};
+    ClassifierScores c{classifier_name(*m), classifier_column(*m), {}, m->delta, m->report, {}};
     for (const FeasibilityScore& s : m->score(test_graphs, ids)) c.scores.push_back(s.log_q);
+    for (const FeasibilityScore& s : m->score(val_graphs, val_ids)) c.val_scores.push_back(s.log_q);
     e.classifiers.push_back(std::move(c));
   }
   const graph::GraceModel& encoder = models.front()->encoder;
-  const Eigen::MatrixXd train_embeddings = encoder.embed(graphs_of(splits.train)), val_embeddings = encoder.embed(graphs_of(splits.val)),
+  const Eigen::MatrixXd train_embeddings = encoder.embed(graphs_of(splits.train)), val_embeddings = encoder.embed(val_graphs),
                         test_embeddings = encoder.embed(test_graphs);
   const OneClassSvm svm = OneClassSvm::fit_on_grid(train_embeddings, val_embeddings, val_labels, svm_grid);
   e.classifiers.push_back({"OC-SVM on GRACE embeddings", "oc_svm", as_vector(svm.score(test_embeddings)), 0.0,
                            {{"nu", svm.choice().nu}, {"gamma", svm.choice().gamma}, {"val_auroc", svm.choice().val_auroc},
-                            {"kernel", "rbf"}, {"inputs", "standardised on the train split"}}});
+                            {"kernel", "rbf"}, {"inputs", "standardised on the train split"}},
+                           as_vector(svm.score(val_embeddings))});
   add_embedding_baselines(train_embeddings, val_embeddings, val_labels, test_embeddings, e);
   ClassifierScores grace{"GRACE sequencing, feasible-only training", "grace_sequencing", {}, encoder.threshold(),
                          {{"confidence_threshold", encoder.threshold()},
-                          {"score", "smallest step probability of the most probable complete sequence, 0 if none"}}};
+                          {"score", "smallest step probability of the most probable complete sequence, 0 if none"}},
+                         {}};
   for (const auto& g : test_graphs) grace.scores.push_back(encoder.sequence(g).feasibility_score);
+  for (const auto& g : val_graphs) grace.val_scores.push_back(encoder.sequence(g).feasibility_score);
   e.classifiers.push_back(std::move(grace));
   add_statistic_baselines(splits, e);
   return e;

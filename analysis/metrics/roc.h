@@ -20,4 +20,9 @@ struct RocPoint {
 // The ROC curve's vertices from (0, 0) to (1, 1), one per distinct score (ties form one step).
 std::vector<RocPoint> roc_curve(const std::vector<double>& scores, const std::vector<bool>& positive);
 
+// Average precision, the area under the precision–recall curve as a step function: Σ over the ROC
+// vertices (tie groups) of (recall gained) × (precision there). Same inputs and requirements as
+// auroc(); 1 for a perfect ranking, the positives' share for a random one.
+double average_precision(const std::vector<double>& scores, const std::vector<bool>& positive);
+
 }  // namespace feasiflow::analysis

@@ -230,4 +230,13 @@ FeasibilityModel train_feasibility_model(graph::GraceModel encoder, const Eigen:
   return best;
 }
 
+void set_delta_at_false_positive_rate(FeasibilityModel& model, const Eigen::MatrixXd& val, const std::vector<bool>& val_feasible,
+                                      double false_positive_rate) {
+  if (!(false_positive_rate > 0.0 && false_positive_rate < 1.0)) throw std::invalid_argument("the target FPR must lie in (0, 1)");
+  const ThresholdChoice t = threshold_at_false_positive_rate(as_vector(model.flow.score(val).log_q), val_feasible, false_positive_rate);
+  model.delta = t.threshold;
+  model.report["delta"] = {{"method", "val_fpr"}, {"target_fpr", false_positive_rate}, {"value", t.threshold},
+                           {"val_tpr", t.true_positive_rate}, {"val_fpr", t.false_positive_rate}};
+}
+
 }  // namespace feasiflow::analysis

@@ -95,4 +95,10 @@ FeasibilityModel train_feasibility_model(graph::GraceModel encoder, const Eigen:
                                          const std::vector<int>& layers, flow::FlowTrainingOptions options,
                                          const std::function<void(const LayerCandidate&)>& on_candidate = {});
 
+// Replaces δ (Youden's J by default) with the threshold of the highest validation TPR whose
+// validation FPR is at most false_positive_rate (0 < rate < 1), recorded in report["delta"]
+// ("method": "val_fpr"). val: the validation embeddings, val_feasible their labels.
+void set_delta_at_false_positive_rate(FeasibilityModel& model, const Eigen::MatrixXd& val, const std::vector<bool>& val_feasible,
+                                      double false_positive_rate);
+
 }  // namespace feasiflow::analysis

@@ -61,6 +61,21 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowKeepsTheBestLayerCount) {
   }
 }
 
+// δ for a target false-positive rate: the highest val TPR within 5 % val FPR, recorded as such.
+TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowSetsDeltaForATargetFalsePositiveRate) {
+  const std::string out = (folder_->path() / "model_fpr").string();
+  const auto r = run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--layers", "1", "--epochs", "2",
+                          "--lr", "1e-3", "--delta-at-fpr", "0.05", "--out", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(test::read_text(out + "/model.json"));
+  EXPECT_EQ(doc["report"]["delta"]["method"], "val_fpr");
+  EXPECT_EQ(doc["report"]["delta"]["target_fpr"].get<double>(), 0.05);
+  EXPECT_LE(doc["report"]["delta"]["val_fpr"].get<double>(), 0.05);
+  EXPECT_EQ(doc["delta"].get<double>(), doc["report"]["delta"]["value"].get<double>());
+  EXPECT_EQ(run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--delta-at-fpr", "1.5",
+                     "--out", out + "_bad"}).exit_code, 2);
+}
+
 TEST_F(FlowCommandsOnAGeneratedSet, EvaluateWritesRecomputableTables) {
   const std::string out = (folder_->path() / "eval").string();
   const auto r = run_cli({"evaluate", "--data", data(), "--model", test::shipped_model(), "--out", out, "--quiet"});
