@@ -9,6 +9,7 @@
 #include "analysis/baselines/difficulty.h"
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
+#include "apps/mpi_world.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
@@ -97,19 +98,32 @@ Command add_generate_command(CLI::App& app) {
             for (int c : o->counts) total += static_cast<std::size_t>(c);
             Progress progress("generating", total);
             std::mutex mutex;
-            const auto summary = samples::generate_dataset(o->dataset, o->out, [&](std::size_t, std::size_t) {
+            const auto step = [&](std::size_t, std::size_t) {
               std::lock_guard<std::mutex> lock(mutex);
               progress.step();
-            });
-            for (const auto& row : summary.per_part_count) {
-              spdlog::info("{} parts: {} designs, {} feasible ({:.0f}%), {} infeasible, {} undecided, {} reused{}",
-                           row.n_parts, row.designs, row.feasible, 100.0 * row.feasible / std::max(1, row.designs),
-                           row.infeasible, row.unknown, row.reused,
-                           row.unpaired ? fmt::format(", {} pair jobs without a pair", row.unpaired) : std::string());
-            }
-            spdlog::info("wrote {} in {:.1f} s", o->out, summary.seconds);
-            write_difficulty(o->out);
-            return 0;
+            };
+            const auto report = [&](const samples::DatasetSummary& summary) {
+              for (const auto& row : summary.per_part_count) {
+                spdlog::info("{} parts: {} designs, {} feasible ({:.0f}%), {} infeasible, {} undecided, {} reused{}",
+                             row.n_parts, row.designs, row.feasible, 100.0 * row.feasible / std::max(1, row.designs),
+                             row.infeasible, row.unknown, row.reused,
+                             row.unpaired ? fmt::format(", {} pair jobs without a pair", row.unpaired) : std::string());
+              }
+              spdlog::info("wrote {} in {:.1f} s", o->out, summary.seconds);
+              write_difficulty(o->out);
+              return 0;
+            };
+            if (MpiWorld::get().size() == 1) return report(samples::generate_dataset(o->dataset, o->out, step));
+            // Across ranks: each makes its share of the jobs into the folder, then rank 0 finds them all
+            // done and writes the manifest, as one process would (its "reused" counts every rank's).
+            const MpiWorld& world = MpiWorld::get();
+            return run_across_ranks(
+                static_cast<std::size_t>(world.size()), 1,
+                [&](RankShare) {
+                  samples::generate_dataset_share(o->dataset, o->out, world.rank(), world.size(), step);
+                  return std::string();
+                },
+                [&](const std::vector<std::string>&) { return report(samples::generate_dataset(o->dataset, o->out)); });
           }};
 }
 

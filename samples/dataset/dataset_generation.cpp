@@ -11,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <random>
 
@@ -262,9 +263,12 @@ void use_catalog(DatasetOptions& options, common::PartCatalog catalog) {
   options.catalog = std::move(catalog);
 }
 
-DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesystem::path& out,
-                                const std::function<void(std::size_t, std::size_t)>& progress) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+// The folder made ready for jobs: dataset.json written (or checked against the options), the
+// catalog in parts/; clean_partials removes what an interrupted run left half-written (not while
+// other ranks are writing).
+Composer prepare_folder(const DatasetOptions& options, const std::filesystem::path& out, bool clean_partials) {
   if (options.part_counts.size() != options.counts.size() || options.part_counts.empty()) {
     throw common::InputError(out.string(), "counts", "one count per part count is needed");
   }
@@ -281,11 +285,15 @@ DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesy
   }
   common::PartCatalog catalog = write_dataset_catalog(options, out / "parts");
   std::vector<CatalogPartShape> shapes = options.catalog ? catalog_part_shapes(catalog) : std::vector<CatalogPartShape>{};
-  const Composer compose{options, std::move(catalog), std::move(shapes)};
-  for (const auto& entry : std::filesystem::directory_iterator(out)) {
-    if (entry.path().filename().string().rfind(".partial-", 0) == 0) std::filesystem::remove_all(entry.path());
+  if (clean_partials) {
+    for (const auto& entry : std::filesystem::directory_iterator(out)) {
+      if (entry.path().filename().string().rfind(".partial-", 0) == 0) std::filesystem::remove_all(entry.path());
+    }
   }
+  return {options, std::move(catalog), std::move(shapes)};
+}
 
+std::vector<Job> make_jobs(const DatasetOptions& options) {
   std::vector<Job> jobs;
   for (std::size_t k = 0; k < options.part_counts.size(); ++k) {
     const int units = options.matched_pairs ? (options.counts[k] + 1) / 2 : options.counts[k];
@@ -300,31 +308,72 @@ DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesy
       }
     }
   }
+  return jobs;
+}
 
-  std::vector<std::vector<Outcome>> outcomes(jobs.size());
+// A pair job that found no pair leaves this mark, so that a resumed run or the last pass after
+// other ranks' shares knows it is done; generate_dataset removes the marks with the manifest written.
+constexpr const char* kUnpairedFolder = ".unpaired";
+std::filesystem::path unpaired_mark(const std::filesystem::path& out, const Job& job) { return out / kUnpairedFolder / job.ids[0]; }
+
+// Runs the jobs of the given indices on the options' threads: a job already complete (its designs
+// there, or its unpaired mark) is read back, the others made. Returns one outcome list per index.
+std::vector<std::vector<Outcome>> run_jobs(const Composer& compose, const std::vector<Job>& jobs, const std::vector<std::size_t>& which,
+                                           const std::filesystem::path& out,
+                                           const std::function<void(std::size_t, std::size_t)>& progress) {
+  const DatasetOptions& options = compose.options;
+  std::vector<std::vector<Outcome>> outcomes(which.size());
   std::size_t designs = 0;
-  for (const Job& job : jobs) designs += job.ids.size();
+  for (std::size_t j : which) designs += jobs[j].ids.size();
   std::atomic<std::size_t> done{0};
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   tbb::enumerable_thread_specific<std::unique_ptr<Worker>> workers;
   arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t j) {
+    tbb::parallel_for(std::size_t{0}, which.size(), [&](std::size_t k) {
+      const std::size_t j = which[k];
+      std::vector<Outcome>& mine = outcomes[k];
       const bool complete = std::all_of(jobs[j].ids.begin(), jobs[j].ids.end(),
                                         [&](const std::string& id) { return std::filesystem::exists(out / id / "assembly.json"); });
       if (complete) {
         for (const std::string& id : jobs[j].ids) {
-          outcomes[j].push_back(outcome_of(geometry::read_assembly(out / id / "assembly.json")));
-          outcomes[j].back().reused = true;
+          mine.push_back(outcome_of(geometry::read_assembly(out / id / "assembly.json")));
+          mine.back().reused = true;
         }
-      } else {
+      } else if (!std::filesystem::exists(unpaired_mark(out, jobs[j]))) {
         auto& worker = workers.local();
         if (!worker) worker = std::make_unique<Worker>(options.robot, options.contact);
-        outcomes[j] = options.matched_pairs ? make_pair(jobs[j], compose, out, *worker) : make_single(jobs[j], compose, out, *worker);
+        mine = options.matched_pairs ? make_pair(jobs[j], compose, out, *worker) : make_single(jobs[j], compose, out, *worker);
+        if (mine.empty()) {
+          std::filesystem::create_directories(out / kUnpairedFolder);
+          common::write_file_atomically(unpaired_mark(out, jobs[j]), "");
+        }
       }
       const std::size_t now = done += jobs[j].ids.size();
       if (progress) progress(now, designs);
     });
   });
+  return outcomes;
+}
+
+}  // namespace
+
+void generate_dataset_share(const DatasetOptions& options, const std::filesystem::path& out, int rank, int ranks,
+                            const std::function<void(std::size_t, std::size_t)>& progress) {
+  if (ranks < 1 || rank < 0 || rank >= ranks) throw std::invalid_argument("generate_dataset_share: rank outside [0, ranks)");
+  const std::vector<Job> jobs = make_jobs(options);
+  std::vector<std::size_t> mine;
+  for (std::size_t j = static_cast<std::size_t>(rank); j < jobs.size(); j += static_cast<std::size_t>(ranks)) mine.push_back(j);
+  run_jobs(prepare_folder(options, out, false), jobs, mine, out, progress);
+}
+
+DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesystem::path& out,
+                                const std::function<void(std::size_t, std::size_t)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const Composer compose = prepare_folder(options, out, true);
+  const std::vector<Job> jobs = make_jobs(options);
+  std::vector<std::size_t> all(jobs.size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  const std::vector<std::vector<Outcome>> outcomes = run_jobs(compose, jobs, all, out, progress);
 
   // Splits, per part count, from a generator seeded by the data set's seed alone. The units are
   // designs, or pairs (whole pairs go to val and test; train takes the feasible half of its pairs).
@@ -391,6 +440,7 @@ DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesy
     }
   }
   common::write_file_atomically(out / "manifest.csv", manifest);
+  std::filesystem::remove_all(out / kUnpairedFolder);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -71,4 +71,12 @@ struct DatasetSummary {
 DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesystem::path& out,
                                 const std::function<void(std::size_t, std::size_t)>& progress = {});
 
+// A data set made by several processes (MPI ranks) into one folder: the jobs (a design, or a pair)
+// are numbered in generate_dataset's order; rank r of `ranks` makes jobs r, r + ranks, … (the part
+// counts' jobs interleaved, so that every rank gets as many costly ones) with no manifest, keeping a
+// job already complete; then one process runs generate_dataset, which finds every job done and
+// writes the data set one process would have written.
+void generate_dataset_share(const DatasetOptions& options, const std::filesystem::path& out, int rank, int ranks,
+                            const std::function<void(std::size_t, std::size_t)>& progress = {});
+
 }  // namespace feasiflow::samples

@@ -2,6 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <map>
+
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
@@ -45,6 +48,38 @@ TEST(CliGenerate, RecordsContactOptionsThatAreNotTheDefaults) {
                                     (folder.path() / "plain").string(), "--quiet"});
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   EXPECT_FALSE(nlohmann::json::parse(test::read_text(folder.path() / "plain/dataset.json")).contains("contact"));
+}
+
+// Every file of a folder, by relative path, with its bytes.
+std::map<std::string, std::string> tree(const std::filesystem::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    if (entry.is_regular_file()) files[std::filesystem::relative(entry.path(), root).string()] = test::read_text(entry.path());
+  }
+  return files;
+}
+
+// Two ranks make interleaved shares of the jobs, then rank 0 writes the manifest: the data set,
+// its pairs without a pair included, is the one process's, byte for byte, with no marks left.
+TEST(CliGenerate, OnTwoRanksTheSameDataSetAsOneProcess) {
+#ifndef FEASIFLOW_WITH_MPI
+  GTEST_SKIP() << "built without MPI (FEASIFLOW_MPI=OFF)";
+#endif
+  test::TemporaryFolder folder;
+  const auto args = [&](const std::string& out) {
+    return std::vector<std::string>{"generate", "--parts", "5,6", "--count", "24,16", "--seed", "9", "--out", (folder.path() / out).string(),
+                                    "--quiet"};
+  };
+  const auto one = test::run_cli(args("one")), two = test::run_cli_on_ranks(2, args("two"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const auto a = tree(folder.path() / "one"), b = tree(folder.path() / "two");
+  EXPECT_GT(a.size(), 40u);
+  EXPECT_TRUE(a == b);
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "two" / ".unpaired"));
+  // A rerun on two ranks keeps everything (each job complete) and changes nothing.
+  ASSERT_EQ(test::run_cli_on_ranks(2, args("two")).exit_code, 0);
+  EXPECT_TRUE(tree(folder.path() / "two") == a);
 }
 
 }  // namespace

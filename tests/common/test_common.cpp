@@ -2,6 +2,7 @@
 
 #include <limits>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include "common/atomic_file.h"
@@ -106,8 +107,25 @@ TEST(AtomicFile, WritesTheWholeTextAndLeavesNoTemporary) {
   common::write_file_atomically(file, "first");
   common::write_file_atomically(file, "second, longer");
   EXPECT_EQ(test::read_text(file), "second, longer");
-  EXPECT_FALSE(std::filesystem::exists(file.string() + ".partial"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder.path()), std::filesystem::directory_iterator()), 1);
   EXPECT_THROW(common::write_file_atomically(folder.path() / "missing" / "b.txt", "x"), std::runtime_error);
+}
+
+// Threads writing one file at once (as MPI ranks do with a data set's dataset.json): each renames
+// a whole file of its own into place, none fails, and no temporary stays behind.
+TEST(AtomicFile, ConcurrentWritersOfOneFileEachLeaveAWholeFile) {
+  test::TemporaryFolder folder;
+  const auto file = folder.path() / "shared.json";
+  const std::string text(100000, 'x');
+  std::vector<std::thread> writers;
+  for (int t = 0; t < 4; ++t) {
+    writers.emplace_back([&] {
+      for (int i = 0; i < 20; ++i) common::write_file_atomically(file, text);
+    });
+  }
+  for (auto& w : writers) w.join();
+  EXPECT_EQ(test::read_text(file), text);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder.path()), std::filesystem::directory_iterator()), 1);
 }
 
 TEST(JsonFile, ErrorsNameTheFileAndTheField) {
