@@ -29,6 +29,8 @@ constexpr int kFormatVersion = 1;
 
 std::vector<double> as_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
+constexpr const char* kNoDensityReason = "log q is not finite: the flow gives the design no density";
+
 }  // namespace
 
 std::vector<FeasibilityScore> FeasibilityModel::score(const std::vector<graph::GraceGraph>& graphs,
@@ -44,7 +46,11 @@ std::vector<FeasibilityScore> FeasibilityModel::score(const std::vector<graph::G
 
 void FeasibilityModel::check_domain(FeasibilityScore& score, const graph::GraceGraph& graph, const Eigen::RowVectorXd& embedding) const {
   if (domain) {
-    score.out_of_domain = out_of_domain_reasons(*domain, graph, embedding, score.log_q);
+    for (std::string& reason : out_of_domain_reasons(*domain, graph, embedding, score.log_q)) {
+      if (std::find(score.out_of_domain.begin(), score.out_of_domain.end(), reason) == score.out_of_domain.end()) {
+        score.out_of_domain.push_back(std::move(reason));
+      }
+    }
     return;
   }
   // A model without a domain still knows its catalog: a type outside it has no input column.
@@ -58,13 +64,13 @@ void FeasibilityModel::check_domain(FeasibilityScore& score, const graph::GraceG
 }
 
 std::vector<FeasibilityScore> FeasibilityModel::verdicts(const flow::FlowScores& s, const std::vector<std::string>& ids) const {
+  if (ids.size() != static_cast<std::size_t>(s.log_q.size())) throw std::invalid_argument("verdicts: one id per scored design");
   std::vector<FeasibilityScore> out(static_cast<std::size_t>(s.log_q.size()));
   for (std::size_t i = 0; i < out.size(); ++i) {
     const auto r = static_cast<Eigen::Index>(i);
-    if (!std::isfinite(s.log_q(r))) {
-      throw std::runtime_error((i < ids.size() ? ids[i] : "assembly " + std::to_string(i)) + ": log q is not finite");
-    }
     out[i] = {s.log_q(r), s.base(r), s.log_det(r), s.log_q(r) >= delta, {}};
+    // A design so far from the training designs that the flow gives it no density has no verdict.
+    if (!std::isfinite(s.log_q(r))) out[i].out_of_domain.push_back(kNoDensityReason);
   }
   return out;
 }

@@ -43,11 +43,11 @@ struct FeasibilityModel {
   // its type names are the encoder's part_types().
   common::PartCatalog catalog = common::builtin_part_catalog();
 
-  // Scores graphs through embedding and flow, each checked against the domain. Throws
-  // std::runtime_error naming the id of the first graph whose log q is not finite (never a silent score).
+  // Scores graphs (ids: one per graph) through embedding and flow, each checked against the domain.
+  // A design whose log q is not finite is outside the domain, with that reason (never a silent score).
   std::vector<FeasibilityScore> score(const std::vector<graph::GraceGraph>& graphs, const std::vector<std::string>& ids) const;
-  // The same from the flow's scores of already embedded designs (ids name them in the error),
-  // without the domain check.
+  // The same from the flow's scores of already embedded designs, without the domain check (but a
+  // log q that is not finite still makes a design outside the domain).
   std::vector<FeasibilityScore> verdicts(const flow::FlowScores& scores, const std::vector<std::string>& ids) const;
   Eigen::MatrixXd embed(const std::vector<graph::GraceGraph>& graphs) const { return encoder.embed(graphs); }
   // Sets score.out_of_domain for the design of graph and embedding (nothing without a domain).

@@ -1,5 +1,5 @@
-// The flow commands end to end with the small model shipped in samples/data/model (made by
-// scripts/train-small-model: `feasiflow experiment table1 --small`).
+// The flow commands end to end with the model shipped in samples/data/model (made by
+// scripts/train-shipped-model: the paper-size `feasiflow experiment table1`).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -86,7 +86,7 @@ TEST_F(FlowCommandsOnAGeneratedSet, EvaluateWritesRecomputableTables) {
   std::istringstream csv(test::read_text(out + "/scores.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "id,n_parts,label,nf_gaussian,oc_svm,knn_distance,mahalanobis,isolation_forest,embedding_svm,grace_sequencing,"
+  EXPECT_EQ(line, "id,n_parts,label,nf_resampled,oc_svm,knn_distance,mahalanobis,isolation_forest,embedding_svm,grace_sequencing,"
                   "best_statistic,statistics_logistic,statistics_boosted");
   EXPECT_NE(r.out.find("uses labels"), std::string::npos) << r.out;
   constexpr int kClassifiers = 10;

@@ -71,15 +71,21 @@ void expect_verdict_with_reasons(const std::string& folder, std::size_t parts) {
   }
 }
 
-// The shipped model scores it (a finite log q) and says it is outside its domain: real parts have
-// no catalog type (exit 5).
+// The shipped model scores it and says it is outside its domain: real parts have no catalog type
+// (exit 5). Where the flow gives a design no density at all (log q not finite: null in the JSON),
+// that is one of the reasons, never an error.
 void expect_scored(const std::string& folder) {
   const auto r = test::run_cli({"score", folder, "--model", test::shipped_model(), "--json"});
   ASSERT_EQ(r.exit_code, 5) << r.err;
   const auto scores = nlohmann::json::parse(r.out);
   ASSERT_EQ(scores.size(), 1u);
-  EXPECT_TRUE(std::isfinite(scores[0].at("log_q").get<double>()));
   EXPECT_EQ(scores[0].at("status"), "out_of_domain");
+  const auto& log_q = scores[0].at("log_q");
+  if (log_q.is_null()) {
+    EXPECT_NE(scores[0].at("out_of_domain").dump().find("log q is not finite"), std::string::npos) << scores[0].dump();
+  } else {
+    EXPECT_TRUE(std::isfinite(log_q.get<double>()));
+  }
 }
 
 // Six two-brick stacks on a table (yijiangh/assembly_instances): the published contact list.

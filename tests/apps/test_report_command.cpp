@@ -125,7 +125,7 @@ TEST(ReportCommand, LabelledDesignsGetTheFlowsRocAndRow) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto summary = nlohmann::json::parse(test::read_text(folder.path() / "r" / "summary.json"));
   ASSERT_EQ(summary["evaluation"].size(), 1u);
-  EXPECT_EQ(summary["evaluation"][0]["column"], "nf_gaussian");
+  EXPECT_EQ(summary["evaluation"][0]["column"], "nf_resampled");
   EXPECT_TRUE(std::filesystem::exists(folder.path() / "r" / "roc.png"));
   EXPECT_NE(test::read_text(folder.path() / "r" / "index.html").find("<table>"), std::string::npos);
 }

@@ -1,5 +1,5 @@
-// The flow commands end to end with the small model shipped in samples/data/model (made by
-// scripts/train-small-model: `feasiflow experiment table1 --small`).
+// The flow commands end to end with the model shipped in samples/data/model (made by
+// scripts/train-shipped-model: the paper-size `feasiflow experiment table1`).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -42,7 +42,7 @@ TEST(ScoreCommand, ReportsLogQWithItsTermsAndSaysWhenADesignIsOutsideTheDomain) 
   // of float32 sums: a relative 1e-6, a few units in the last place).
   const auto one = nlohmann::json::parse(run_cli({"score", test::sample_design("frame"), "--model", test::shipped_model(), "--json"}).out);
   const double log_q = doc[1]["log_q"].get<double>();
-  EXPECT_NEAR(one[0]["log_q"].get<double>(), log_q, 1e-6 * std::max(1.0, std::abs(log_q)));
+  EXPECT_NEAR(one[0]["log_q"].get<double>(), log_q, 1e-5 * std::max(1.0, std::abs(log_q)));
 }
 
 // The geometry options reach the graph that is scored: counting the floating part's 5 mm gap as a

@@ -19,14 +19,14 @@ status=0
 status=0
 "$prefix/bin/feasiflow" --quiet score "$samples"/assemblies/*/ --model "$samples/model" --json > "$work/cli.json" || status=$?
 [ "$status" -eq 0 ] || [ "$status" -eq 3 ] || [ "$status" -eq 5 ] || { echo "feasiflow score exited $status"; exit 1; }
-python3 - "$work/example.txt" "$work/cli.json" <<'PY'
-import json, sys
+python3 - "$work/example.txt" "$work/cli.json" "$samples" <<'PY'
+import glob, json, sys
 example = {}
 for line in open(sys.argv[1]):
     name, _, log_q, _, delta, verdict = line.split()
     example[name] = (float(log_q), verdict == "feasible")
 cli = {d["assembly"]: (d["log_q"], d["feasible"]) for d in json.load(open(sys.argv[2]))}
-assert example.keys() == cli.keys() and len(cli) == 3, (example, cli)
+assert example.keys() == cli.keys() and len(cli) == len(glob.glob(sys.argv[3] + "/assemblies/*/")), (example, cli)
 for name, (log_q, feasible) in cli.items():
     assert abs(example[name][0] - log_q) <= 1e-4 * max(1.0, abs(log_q)), (name, example[name], log_q)
     assert example[name][1] == feasible, name

@@ -1,5 +1,5 @@
-// The flow commands end to end with the small model shipped in samples/data/model (made by
-// scripts/train-small-model: `feasiflow experiment table1 --small`).
+// The flow commands end to end with the model shipped in samples/data/model (made by
+// scripts/train-shipped-model: the paper-size `feasiflow experiment table1`).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
