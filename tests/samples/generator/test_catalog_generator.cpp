@@ -11,6 +11,7 @@
 #include "geometry/assembly_checks.h"
 #include "geometry/assembly_geometry.h"
 #include "geometry/swept_collision.h"
+#include "graph/planner/assembly_planner.h"
 #include "samples/catalog/part_catalog.h"
 #include "samples/dataset/dataset_generation.h"
 #include "samples/dataset/dataset_reading.h"
@@ -131,6 +132,22 @@ TEST(CatalogGenerator, ADataSetCarriesItsCatalog) {
   std::set<std::string> labels;
   for (const auto& row : samples::read_manifest(folder.path() / "data")) labels.insert(row.feasible);
   EXPECT_EQ(labels, (std::set<std::string>{"true", "false"}));
+}
+
+// The flat-pack catalog's sample designs (from its Table 1 run's test split) with its robot, which
+// fastens with corner blocks: the planner gives each the label it was generated with.
+TEST(CatalogGenerator, FlatPackSamplesKeepTheirLabels) {
+  const auto folder = test::source_path("samples/data/catalogs/flat-pack");
+  const graph::RobotConfig robot = graph::read_robot_config(folder / "robot.json");
+  EXPECT_EQ(robot.bracket_types, std::vector<std::string>{"corner_block"});
+  graph::AssemblyPlanner planner(robot);
+  for (const auto& [name, feasible] : std::vector<std::pair<std::string, bool>>{{"five_boards_buildable", true}, {"six_boards_blocked", false}}) {
+    const geometry::Assembly a = geometry::read_assembly(folder / "designs" / name);
+    ASSERT_TRUE(a.label.has_value()) << name;
+    EXPECT_EQ(a.label->feasible, feasible) << name;
+    EXPECT_EQ(planner.plan(geometry::derive_assembly_geometry(a)).status,
+              feasible ? graph::PlanStatus::feasible : graph::PlanStatus::infeasible) << name;
+  }
 }
 
 }  // namespace
