@@ -132,6 +132,20 @@ TEST(CatalogGenerator, ADataSetCarriesItsCatalog) {
   std::set<std::string> labels;
   for (const auto& row : samples::read_manifest(folder.path() / "data")) labels.insert(row.feasible);
   EXPECT_EQ(labels, (std::set<std::string>{"true", "false"}));
+  // The same data set on one thread and on two, byte for byte.
+  const auto files = [](const std::filesystem::path& root) {
+    std::map<std::string, std::string> out;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
+      if (e.is_regular_file()) out[std::filesystem::relative(e.path(), root).string()] = test::read_text(e.path());
+    }
+    return out;
+  };
+  for (const int threads : {1, 2}) {
+    options.threads = threads;
+    samples::generate_dataset(options, folder.path() / ("threads" + std::to_string(threads)));
+  }
+  EXPECT_TRUE(files(folder.path() / "threads1") == files(folder.path() / "threads2"));
+  EXPECT_TRUE(files(folder.path() / "threads1") == files(folder.path() / "data"));
 }
 
 // The flat-pack catalog's sample designs (from its Table 1 run's test split) with its robot, which
