@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <system_error>
 
 #include "common/input_error.h"
 #include "common/json_file.h"
@@ -141,7 +142,8 @@ PartCatalog part_catalog_from_json(const nlohmann::json& doc, const std::string&
       throw InputError(file, at + ".mesh", "must name the type's mesh file");
     }
     t.mesh = j["mesh"].get<std::string>();
-    if (!folder.empty() && !std::filesystem::is_regular_file(folder / t.mesh)) {
+    std::error_code error;  // a name the file system refuses (too long, say) is no file either
+    if (!folder.empty() && !std::filesystem::is_regular_file(folder / t.mesh, error)) {
       throw InputError(file, at + ".mesh", "no such file: " + (folder / t.mesh).string());
     }
     if (j.contains("colour")) {

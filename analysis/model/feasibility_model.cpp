@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <system_error>
 
 #include "analysis/metrics/roc.h"
 #include "analysis/metrics/threshold.h"
@@ -135,7 +136,8 @@ FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
     for (const auto& [name, sum] : doc["files"].items()) {
       const std::filesystem::path weights = folder / name;
       if (!sum.is_string()) throw common::InputError(file, "files." + name, "must be a checksum");
-      if (!std::filesystem::is_regular_file(weights)) throw common::InputError(weights.string(), "", "missing: model.json lists it");
+      std::error_code error;  // a name the file system refuses (too long, say) is missing too
+      if (!std::filesystem::is_regular_file(weights, error)) throw common::InputError(weights.string(), "", "missing: model.json lists it");
       if (common::file_checksum(weights) != sum.get<std::string>()) {
         throw common::InputError(weights.string(), "", "its bytes differ from the checksum in model.json: changed or damaged since the model was saved");
       }

@@ -73,6 +73,8 @@ TEST(PartCatalog, RefusesABadFileNamingTheField) {
   refused(R"([{"name": "beam", "role": "member", "mesh": "beam.stl"}, {"name": "beam", "role": "member", "mesh": "beam.stl"}])",
           "types[1].name");
   refused(R"([{"name": "beam", "role": "member", "mesh": "beam.stl", "colour": 9}])", "types[0].colour");
+  // A name the file system refuses to look up (over 255 bytes; found by fuzzing) is no file.
+  refused(R"([{"name": "beam", "role": "member", "mesh": ")" + std::string(300, 'e') + R"(.stl"}])", "types[0].mesh");
 }
 
 // Scores by epoch: the best is epoch 3 (0.9); with patience 2 epochs 4 and 5 do not improve, so
