@@ -7,15 +7,6 @@
 #include "geometry/assembly.h"
 #include "geometry/load_mesh.h"
 
-namespace {
-
-bool inside(const std::filesystem::path& file, const std::filesystem::path& folder) {
-  const std::filesystem::path relative = file.lexically_normal().lexically_relative(folder);
-  return !relative.empty() && *relative.begin() != "..";
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace feasiflow;
   const std::filesystem::path& scratch = fuzz::scratch_folder();
@@ -24,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::load_file("assemblies/design/assembly.json", fuzz::as_text(data, size), [&](const std::filesystem::path& file) {
     const geometry::Assembly assembly = geometry::read_assembly(file.parent_path());
     for (const geometry::AssemblyPart& part : assembly.parts) {
-      if (inside(part.mesh_file, scratch)) geometry::load_mesh(part.mesh_file, assembly.mesh_scale_to_mm);
+      if (fuzz::inside(part.mesh_file, scratch)) geometry::load_mesh(part.mesh_file, assembly.mesh_scale_to_mm);
     }
   });
   return 0;

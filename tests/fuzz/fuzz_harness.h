@@ -57,6 +57,13 @@ inline void copy_from_source_tree(const std::string& from, const std::string& to
                         std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing);
 }
 
+// Whether file lies inside folder (lexically): what a harness may read of the paths a mutated
+// input names, so that none reaches /dev or the user's files.
+inline bool inside(const std::filesystem::path& file, const std::filesystem::path& folder) {
+  const std::filesystem::path relative = file.lexically_normal().lexically_relative(folder);
+  return !relative.empty() && *relative.begin() != "..";
+}
+
 inline std::string_view as_text(const std::uint8_t* data, std::size_t size) {
   return {reinterpret_cast<const char*>(data), size};
 }

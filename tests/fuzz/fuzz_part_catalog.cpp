@@ -14,8 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::load_file("catalog/catalog.json", fuzz::as_text(data, size), [&](const std::filesystem::path& file) {
     const common::PartCatalog catalog = common::read_part_catalog(file);
     for (const common::PartType& t : catalog.types) {
-      const std::filesystem::path relative = catalog.mesh_file(t).lexically_normal().lexically_relative(scratch);
-      if (relative.empty() || *relative.begin() == "..") return;
+      if (!fuzz::inside(catalog.mesh_file(t), scratch)) return;
     }
     const auto shapes = samples::catalog_part_shapes(catalog);
     samples::generate_catalog_assembly(shapes, catalog.grid_mm, 3, 1, "fuzzed", "../parts");
