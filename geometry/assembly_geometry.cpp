@@ -100,15 +100,30 @@ AssemblyGeometry derive_without_distances(const Assembly& assembly, SegmentedMes
   // surfaces join their parts' surfaces and the contacts are found again on that list.
   std::vector<Surface> candidates = geometry.surfaces;
   std::vector<int> candidate_part = geometry.surface_part;
+  // Each surface's memo key: its mesh, its number there (interior ones after the exterior), the pose.
+  const auto key_of = [&](std::size_t part, std::size_t surface) {
+    SurfaceKey key;
+    key.source = segmented[part];
+    key.index = static_cast<int>(surface);
+    const Eigen::Matrix<double, 3, 4> pose = geometry.parts[part].pose.affine();
+    std::copy(pose.data(), pose.data() + 12, key.pose.begin());
+    return key;
+  };
+  std::vector<SurfaceKey> candidate_key;
   for (std::size_t i = 0; i < segmented.size(); ++i) {
-    for (const Surface& s : segmented[i]->interior_surfaces) {
-      candidates.push_back(transformed(s, geometry.parts[i].pose));
+    for (std::size_t s = 0; s < segmented[i]->surfaces.size(); ++s) candidate_key.push_back(key_of(i, s));
+  }
+  for (std::size_t i = 0; i < segmented.size(); ++i) {
+    const auto& interior = segmented[i]->interior_surfaces;
+    for (std::size_t s = 0; s < interior.size(); ++s) {
+      candidates.push_back(transformed(interior[s], geometry.parts[i].pose));
       candidate_part.push_back(static_cast<int>(i));
+      candidate_key.push_back(key_of(i, segmented[i]->surfaces.size() + s));
     }
   }
   {
     common::StageLog contact_stage(assembly.name + ": contacts", common::StageLog::kPerDesignMinimumMs);
-    geometry.contacts = find_surface_contacts(candidates, candidate_part, options.contact);
+    geometry.contacts = find_surface_contacts(candidates, candidate_part, options.contact, candidate_key, meshes.contact_memo());
     const int exterior_count = static_cast<int>(geometry.surfaces.size());
     std::vector<bool> touched(candidates.size(), false);
     bool any_interior = false;
@@ -121,6 +136,7 @@ AssemblyGeometry derive_without_distances(const Assembly& assembly, SegmentedMes
     if (any_interior) {
       geometry.surfaces.clear();
       geometry.surface_part.clear();
+      std::vector<SurfaceKey> surface_key;
       for (std::size_t i = 0; i < geometry.parts.size(); ++i) {
         PartGeometry& p = geometry.parts[i];
         std::vector<int> own = p.surfaces;
@@ -132,9 +148,10 @@ AssemblyGeometry derive_without_distances(const Assembly& assembly, SegmentedMes
           p.surfaces.push_back(static_cast<int>(geometry.surfaces.size()));
           geometry.surfaces.push_back(candidates[static_cast<std::size_t>(s)]);
           geometry.surface_part.push_back(static_cast<int>(i));
+          surface_key.push_back(candidate_key[static_cast<std::size_t>(s)]);
         }
       }
-      geometry.contacts = find_surface_contacts(geometry.surfaces, geometry.surface_part, options.contact);
+      geometry.contacts = find_surface_contacts(geometry.surfaces, geometry.surface_part, options.contact, surface_key, meshes.contact_memo());
     }
     contact_stage.set_result(std::to_string(geometry.contacts.size()) + " among " + std::to_string(geometry.surfaces.size()) + " surfaces");
   }

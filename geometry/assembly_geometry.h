@@ -62,18 +62,22 @@ struct SegmentedMesh {
   int boundary_edges = 0;               // 0 when closed
 };
 
-// Segmented meshes by (file, unit scale), and the geometry options every derivation through the
-// cache uses: batch work over many assemblies that share catalog meshes keeps one cache, so that
+// Segmented meshes by (file, unit scale), the contacts found between their surfaces, and the
+// geometry options every derivation through the cache uses: batch work over many assemblies that share catalog meshes keeps one cache, so that
 // each file is read and segmented once and every design gets the same geometry. Not thread-safe.
 class SegmentedMeshCache {
  public:
   explicit SegmentedMeshCache(GeometryOptions options = {}) : options_(std::move(options)) {}
   const GeometryOptions& options() const { return options_; }
   const SegmentedMesh& get(const std::filesystem::path& file, double scale_to_mm);
+  // Contacts between the cached meshes' surfaces at poses seen before (derivations of designs
+  // that share parts at the same poses measure only the pairs that changed).
+  SurfaceContactMemo& contact_memo() { return contact_memo_; }
 
  private:
   GeometryOptions options_;
   std::map<std::pair<std::filesystem::path, double>, SegmentedMesh> meshes_;
+  SurfaceContactMemo contact_memo_;
 };
 
 // Loads every mesh (once per distinct file, through the cache, with its options), segments it in its part

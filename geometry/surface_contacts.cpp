@@ -6,40 +6,55 @@
 #include <CGAL/Simple_cartesian.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <memory>
+#include <stdexcept>
+#include <unordered_map>
 
 namespace feasiflow::geometry {
 
 namespace {
 
-using Polygon2 = std::vector<Eigen::Vector2d>;
+// A polygon in fixed storage, as clipping runs for every pair of facing triangles: a triangle cut
+// by the 3 half-planes of another keeps at most twice its corners per cut (each corner, plus one
+// crossing per edge, even where rounding flips the inside test), so at most 3·2³.
+struct Polygon2 {
+  std::array<Eigen::Vector2d, 24> corner;
+  std::size_t size = 0;
+  void push_back(const Eigen::Vector2d& p) { corner[size++] = p; }
+  const Eigen::Vector2d& operator[](std::size_t i) const { return corner[i]; }
+};
 
 double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 double signed_area(const Polygon2& polygon) {
   double twice = 0.0;
-  for (std::size_t i = 0; i < polygon.size(); ++i) twice += cross2(polygon[i], polygon[(i + 1) % polygon.size()]);
+  for (std::size_t i = 0; i < polygon.size; ++i) twice += cross2(polygon[i], polygon[(i + 1) % polygon.size]);
   return 0.5 * twice;
 }
 
 // Sutherland–Hodgman: subject clipped by a counter-clockwise convex polygon.
 Polygon2 clip_convex(Polygon2 subject, const Polygon2& clip) {
-  for (std::size_t e = 0; e < clip.size() && !subject.empty(); ++e) {
-    const Eigen::Vector2d p = clip[e], q = clip[(e + 1) % clip.size()];
-    auto inside = [&](const Eigen::Vector2d& x) { return cross2(q - p, x - p) >= 0.0; };
+  for (std::size_t e = 0; e < clip.size && subject.size > 0; ++e) {
+    const Eigen::Vector2d p = clip[e], q = clip[(e + 1) % clip.size];
+    auto side = [&](const Eigen::Vector2d& x) { return cross2(q - p, x - p); };  // ≥ 0: inside
     Polygon2 output;
-    for (std::size_t i = 0; i < subject.size(); ++i) {
-      const Eigen::Vector2d cur = subject[i], prev = subject[(i + subject.size() - 1) % subject.size()];
-      const bool cur_in = inside(cur), prev_in = inside(prev);
+    for (std::size_t i = 0; i < subject.size; ++i) {
+      const Eigen::Vector2d cur = subject[i], prev = subject[(i + subject.size - 1) % subject.size];
+      const double side_cur = side(cur), side_prev = side(prev);
+      const bool cur_in = side_cur >= 0.0, prev_in = side_prev >= 0.0;
       if (cur_in != prev_in) {
-        const double t = cross2(q - p, p - prev) / cross2(q - p, cur - prev);
+        // From the two sides' values themselves: one is negative and the other not, so the
+        // denominator is never 0 and t lies in [0, 1] (the crossing of nearly collinear edges).
+        const double t = side_prev / (side_prev - side_cur);
         output.push_back(prev + t * (cur - prev));
       }
       if (cur_in) output.push_back(cur);
     }
-    subject = std::move(output);
+    subject = output;
   }
   return subject;
 }
@@ -52,17 +67,18 @@ struct Triangle2 {
 std::vector<Triangle2> project(const Surface& s, const Eigen::Vector3d& origin,
                                const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
   std::vector<Triangle2> out;
+  out.reserve(static_cast<std::size_t>(s.triangles_mm.rows() / 3));
   for (Eigen::Index t = 0; t < s.triangles_mm.rows() / 3; ++t) {
     Triangle2 tri;
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d d = s.triangles_mm.row(3 * t + k).transpose() - origin;
-      tri.corners.emplace_back(d.dot(u), d.dot(v));
+      tri.corners.push_back(Eigen::Vector2d(d.dot(u), d.dot(v)));
     }
-    if (signed_area(tri.corners) < 0) std::swap(tri.corners[1], tri.corners[2]);
+    if (signed_area(tri.corners) < 0) std::swap(tri.corners.corner[1], tri.corners.corner[2]);
     if (std::abs(signed_area(tri.corners)) < 1e-12) continue;
     tri.lo = tri.corners[0].cwiseMin(tri.corners[1]).cwiseMin(tri.corners[2]);
     tri.hi = tri.corners[0].cwiseMax(tri.corners[1]).cwiseMax(tri.corners[2]);
-    out.push_back(std::move(tri));
+    out.push_back(tri);
   }
   return out;
 }
@@ -84,9 +100,15 @@ class TriangleGrid {
     cols_ = std::clamp(static_cast<int>(size.x() / cell_) + 1, 1, 2048);
     rows_ = std::clamp(static_cast<int>(size.y() / cell_) + 1, 1, 2048);
     cell_ = std::max(size.x() / (cols_ - 0.5), size.y() / (rows_ - 0.5));
-    cells_.resize(static_cast<std::size_t>(cols_) * rows_);
+    // Cells as one array of triangle indices with offsets (two passes: count, then fill), each
+    // cell's triangles in input order.
+    first_.assign(static_cast<std::size_t>(cols_) * rows_ + 1, 0);
+    for (const Triangle2& t : triangles) visit(t.lo, t.hi, [&](std::size_t cell) { ++first_[cell + 1]; });
+    for (std::size_t c = 1; c < first_.size(); ++c) first_[c] += first_[c - 1];
+    std::vector<int> next(first_.begin(), first_.end() - 1);
+    members_.resize(static_cast<std::size_t>(first_.back()));
     for (std::size_t i = 0; i < triangles.size(); ++i) {
-      visit(triangles[i].lo, triangles[i].hi, [&](std::vector<int>& cell) { cell.push_back(static_cast<int>(i)); });
+      visit(triangles[i].lo, triangles[i].hi, [&](std::size_t cell) { members_[static_cast<std::size_t>(next[cell]++)] = static_cast<int>(i); });
     }
   }
 
@@ -94,8 +116,9 @@ class TriangleGrid {
   template <typename Found>
   void candidates(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, Found found) {
     ++query_;
-    visit(lo, hi, [&](std::vector<int>& cell) {
-      for (int i : cell) {
+    visit(lo, hi, [&](std::size_t cell) {
+      for (int k = first_[cell]; k < first_[cell + 1]; ++k) {
+        const int i = members_[static_cast<std::size_t>(k)];
         if (stamp_[i] == query_) continue;
         stamp_[i] = query_;
         found(i);
@@ -106,18 +129,19 @@ class TriangleGrid {
  private:
   template <typename Visit>
   void visit(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, Visit visit_cell) {
-    if (cells_.empty()) return;
+    if (first_.empty()) return;
     auto column = [&](double x) { return std::clamp(static_cast<int>((x - lo_.x()) / cell_), 0, cols_ - 1); };
     auto row = [&](double y) { return std::clamp(static_cast<int>((y - lo_.y()) / cell_), 0, rows_ - 1); };
     for (int c = column(lo.x()); c <= column(hi.x()); ++c) {
-      for (int r = row(lo.y()); r <= row(hi.y()); ++r) visit_cell(cells_[static_cast<std::size_t>(r) * cols_ + c]);
+      for (int r = row(lo.y()); r <= row(hi.y()); ++r) visit_cell(static_cast<std::size_t>(r) * cols_ + c);
     }
   }
 
   Eigen::Vector2d lo_ = Eigen::Vector2d::Zero();
   double cell_ = 1.0;
   int cols_ = 0, rows_ = 0;
-  std::vector<std::vector<int>> cells_;
+  std::vector<int> first_;    // cell c holds members_[first_[c] .. first_[c + 1])
+  std::vector<int> members_;
   std::vector<unsigned> stamp_;
   unsigned query_ = 0;
 };
@@ -160,6 +184,11 @@ struct TouchingFacets {
 struct Box {
   Eigen::Vector3d lo, hi;
 };
+
+// The farthest any triangle corner of s lies from the plane (normal n, offset d), mm.
+double farthest_from_plane(const Surface& s, const Eigen::Vector3d& n, double d) {
+  return (s.triangles_mm * n - Eigen::VectorXd::Constant(s.triangles_mm.rows(), d)).cwiseAbs().maxCoeff();
+}
 
 Box bounding_box(const Surface& s) {
   return {s.triangles_mm.colwise().minCoeff().transpose(), s.triangles_mm.colwise().maxCoeff().transpose()};
@@ -214,15 +243,93 @@ double projected_overlap_area(const Surface& a, const Surface& b) {
       const Triangle2& y = tb[j];
       if ((x.hi.array() < y.lo.array()).any() || (y.hi.array() < x.lo.array()).any()) return;
       const Polygon2 overlap = clip_convex(x.corners, y.corners);
-      if (overlap.size() >= 3) area += std::abs(signed_area(overlap));
+      if (overlap.size >= 3) area += std::abs(signed_area(overlap));
     });
   }
   return area;
 }
 
-std::vector<SurfaceContact> find_surface_contacts(const std::vector<Surface>& surfaces,
-                                                  const std::vector<int>& part_of_surface,
-                                                  const ContactOptions& options) {
+bool SurfaceKey::operator==(const SurfaceKey& o) const {
+  return source == o.source && index == o.index && std::memcmp(pose.data(), o.pose.data(), sizeof pose) == 0;
+}
+
+namespace {
+
+std::uint64_t hash_key(const SurfaceKey& k, std::uint64_t h) {
+  auto mix = [&h](std::uint64_t bits) {
+    h = (h ^ bits) * 1099511628211ULL;
+    h ^= h >> 29;
+  };
+  mix(reinterpret_cast<std::uintptr_t>(k.source));
+  mix(static_cast<std::uint64_t>(k.index));
+  for (double v : k.pose) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    mix(bits);
+  }
+  return h;
+}
+
+constexpr std::uint64_t kHashSeed = 1469598103934665603ULL;
+
+struct PairKey {
+  SurfaceKey a, b;
+  bool operator==(const PairKey& o) const { return a == o.a && b == o.b; }
+};
+struct PairKeyHash {
+  std::size_t operator()(const PairKey& k) const { return static_cast<std::size_t>(hash_key(k.b, hash_key(k.a, kHashSeed))); }
+};
+
+// A curved surface with its candidates, in the order find_surface_contacts lists them.
+struct CurvedKey {
+  SurfaceKey from;
+  std::vector<SurfaceKey> candidates;
+  bool operator==(const CurvedKey& o) const { return from == o.from && candidates == o.candidates; }
+};
+struct CurvedKeyHash {
+  std::size_t operator()(const CurvedKey& k) const {
+    std::uint64_t h = hash_key(k.from, kHashSeed);
+    for (const SurfaceKey& c : k.candidates) h = hash_key(c, h);
+    return static_cast<std::size_t>(h);
+  }
+};
+
+struct PlanarAnswer {
+  bool contact = false;
+  double gap_mm = 0.0, area_mm2 = 0.0;
+};
+
+}  // namespace
+
+struct SurfaceContactMemo::Impl {
+  std::size_t max_entries;
+  ContactOptions options;
+  std::unordered_map<PairKey, PlanarAnswer, PairKeyHash> planar;
+  // By candidate position: what the curved surface's facets touch.
+  std::unordered_map<CurvedKey, std::vector<std::pair<std::size_t, TouchingFacets>>, CurvedKeyHash> curved;
+
+  // Ready for answers under these options: cleared when they differ or when it is full.
+  void prepare(const ContactOptions& o) {
+    const bool same = o.max_gap_mm == options.max_gap_mm && o.max_angle_deg == options.max_angle_deg &&
+                      o.max_curved_angle_deg == options.max_curved_angle_deg && o.min_area_mm2 == options.min_area_mm2;
+    if (!same || planar.size() + curved.size() >= max_entries) {
+      planar.clear();
+      curved.clear();
+      options = o;
+    }
+  }
+};
+
+SurfaceContactMemo::SurfaceContactMemo(std::size_t max_entries) : impl_(std::make_unique<Impl>()) { impl_->max_entries = max_entries; }
+SurfaceContactMemo::~SurfaceContactMemo() = default;
+
+namespace {
+
+// find_surface_contacts, with answers taken from and kept in memo when there is one.
+std::vector<SurfaceContact> contacts_of(const std::vector<Surface>& surfaces, const std::vector<int>& part_of_surface,
+                                        const ContactOptions& options, const std::vector<SurfaceKey>* keys,
+                                        SurfaceContactMemo::Impl* memo) {
+  if (memo) memo->prepare(options);
   const double cos_tolerance = std::cos(options.max_angle_deg * M_PI / 180.0);
   std::vector<Box> boxes;
   for (const Surface& s : surfaces) boxes.push_back(bounding_box(s));
@@ -234,11 +341,30 @@ std::vector<SurfaceContact> find_surface_contacts(const std::vector<Surface>& su
   std::vector<std::map<std::size_t, TouchingFacets>> touching(surfaces.size());
   for (std::size_t a = 0; a < surfaces.size(); ++a) {
     if (!surfaces[a].curved) continue;
-    std::vector<std::pair<std::size_t, const Facets*>> candidates;
+    std::vector<std::size_t> near;
     for (std::size_t b = 0; b < surfaces.size(); ++b) {
-      if (part_of_surface[a] != part_of_surface[b] && box_gap(boxes[a], boxes[b]) <= options.max_gap_mm) candidates.emplace_back(b, facets_of(b));
+      if (part_of_surface[a] != part_of_surface[b] && box_gap(boxes[a], boxes[b]) <= options.max_gap_mm) near.push_back(b);
     }
-    if (!candidates.empty()) touching[a] = touching_facets(*facets_of(a), candidates, options);
+    if (near.empty()) continue;
+    CurvedKey key;
+    if (memo) {
+      key.from = (*keys)[a];
+      for (std::size_t b : near) key.candidates.push_back((*keys)[b]);
+      if (const auto known = memo->curved.find(key); known != memo->curved.end()) {
+        for (const auto& [k, t] : known->second) touching[a][near[k]] = t;
+        continue;
+      }
+    }
+    std::vector<std::pair<std::size_t, const Facets*>> candidates;
+    for (std::size_t b : near) candidates.emplace_back(b, facets_of(b));
+    touching[a] = touching_facets(*facets_of(a), candidates, options);
+    if (memo) {
+      std::vector<std::pair<std::size_t, TouchingFacets>> answer;
+      for (std::size_t k = 0; k < near.size(); ++k) {
+        if (const auto t = touching[a].find(near[k]); t != touching[a].end()) answer.emplace_back(k, t->second);
+      }
+      memo->curved.emplace(std::move(key), std::move(answer));
+    }
   }
   auto touching_area = [&](std::size_t from, std::size_t to) {
     const auto it = touching[from].find(to);
@@ -262,12 +388,43 @@ std::vector<SurfaceContact> find_surface_contacts(const std::vector<Surface>& su
       if (sa.normal.dot(sb.normal) > -cos_tolerance) continue;
       const double gap = sa.normal.dot(sb.centroid_mm) - sa.offset_mm;
       if (std::abs(gap) > options.max_gap_mm) continue;
-      const double area = projected_overlap_area(sa, sb);
-      if (area < options.min_area_mm2) continue;
-      contacts.push_back({static_cast<int>(a), static_cast<int>(b), gap, area});
+      // Points of a and b that project onto one point of a's plane lie within their distances from
+      // that plane of each other: boxes farther apart than both distances cannot overlap there.
+      if (box_gap(boxes[a], boxes[b]) > farthest_from_plane(sa, sa.normal, sa.offset_mm) + farthest_from_plane(sb, sa.normal, sa.offset_mm) + 1e-9) continue;
+      const auto measure = [&] {
+        PlanarAnswer answer;
+        answer.area_mm2 = projected_overlap_area(sa, sb);
+        answer.gap_mm = gap;
+        answer.contact = answer.area_mm2 >= options.min_area_mm2;
+        return answer;
+      };
+      PlanarAnswer answer;
+      if (memo) {
+        const PairKey key{(*keys)[a], (*keys)[b]};
+        const auto known = memo->planar.find(key);
+        answer = known != memo->planar.end() ? known->second : memo->planar.emplace(key, measure()).first->second;
+      } else {
+        answer = measure();
+      }
+      if (answer.contact) contacts.push_back({static_cast<int>(a), static_cast<int>(b), answer.gap_mm, answer.area_mm2});
     }
   }
   return contacts;
+}
+
+}  // namespace
+
+std::vector<SurfaceContact> find_surface_contacts(const std::vector<Surface>& surfaces,
+                                                  const std::vector<int>& part_of_surface,
+                                                  const ContactOptions& options) {
+  return contacts_of(surfaces, part_of_surface, options, nullptr, nullptr);
+}
+
+std::vector<SurfaceContact> find_surface_contacts(const std::vector<Surface>& surfaces, const std::vector<int>& part_of_surface,
+                                                  const ContactOptions& options, const std::vector<SurfaceKey>& keys,
+                                                  SurfaceContactMemo& memo) {
+  if (keys.size() != surfaces.size()) throw std::invalid_argument("find_surface_contacts: one key per surface is needed");
+  return contacts_of(surfaces, part_of_surface, options, &keys, &memo.impl());
 }
 
 }  // namespace feasiflow::geometry

@@ -3,6 +3,9 @@
 // dowel in its hole).
 #pragma once
 
+#include <array>
+#include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "geometry/surface.h"
@@ -40,6 +43,40 @@ struct ContactOptions {
 std::vector<SurfaceContact> find_surface_contacts(const std::vector<Surface>& surfaces,
                                                   const std::vector<int>& part_of_surface,
                                                   const ContactOptions& options = {});
+
+// Identifies a surface's triangles exactly, for SurfaceContactMemo: where they come from (a
+// segmented mesh, the surface's number in it) and the pose (3×4, bit for bit) that placed them.
+// The caller guarantees that equal keys mean equal surfaces.
+struct SurfaceKey {
+  const void* source = nullptr;
+  int index = 0;
+  std::array<double, 12> pose{};
+  bool operator==(const SurfaceKey& o) const;
+};
+
+// find_surface_contacts' answers per pair of planar surfaces and per curved surface with its list
+// of candidate surfaces, by key, for calls on designs that share surfaces at the same poses (the
+// one-part moves of a design, the probes of a counterfactual search): a pair of surfaces that did
+// not move is not measured again. Answers never depend on what the memo holds; it is cleared past
+// max_entries and when the contact options change. Not thread-safe.
+class SurfaceContactMemo {
+ public:
+  explicit SurfaceContactMemo(std::size_t max_entries = 200000);
+  ~SurfaceContactMemo();
+  SurfaceContactMemo(const SurfaceContactMemo&) = delete;
+  SurfaceContactMemo& operator=(const SurfaceContactMemo&) = delete;
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// The same as find_surface_contacts above, equal to it, with keys[i] the key of surfaces[i].
+std::vector<SurfaceContact> find_surface_contacts(const std::vector<Surface>& surfaces,
+                                                  const std::vector<int>& part_of_surface,
+                                                  const ContactOptions& options, const std::vector<SurfaceKey>& keys,
+                                                  SurfaceContactMemo& memo);
 
 // Area (mm²) of the overlap of surfaces a and b, both projected onto the plane of a.
 double projected_overlap_area(const Surface& a, const Surface& b);

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "geometry/segment_surfaces.h"
 #include "geometry/surface_contacts.h"
 #include "geometry/surface_distances.h"
+#include "samples/catalog/part_catalog.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
@@ -97,6 +100,62 @@ TEST(SurfaceContacts, SurfacesOfOnePartNeverTouch) {
   const std::vector<int> one_part(parts.surfaces.size(), 0);
   EXPECT_TRUE(geometry::find_surface_contacts(parts.surfaces, one_part).empty());
   EXPECT_TRUE(geometry::surface_distances(parts.surfaces, one_part).empty());
+}
+
+// Two 300 mm slot profiles end to end, as a generated design places them (the second turned half
+// a turn): their end faces, a triangulated 40 × 40 mm slot section, coincide. Clipping coincident
+// triangles meets nearly collinear edges, where the crossing once came out 0/0 and the contact's
+// area NaN.
+TEST(SurfaceContacts, ProfilesEndToEndTouchOnTheirWholeEndFaces) {
+  const geometry::TriangleMesh profile = samples::make_profile_mesh(300);
+  Eigen::Isometry3d first = Eigen::Isometry3d::Identity(), second = Eigen::Isometry3d::Identity();
+  first.linear() << 0, 1, 0, -1, 0, 0, 0, 0, 1;
+  second.linear() << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  second.translation() = Eigen::Vector3d(0, 300, 0);
+  TwoParts parts;
+  for (const auto& [pose, part] : {std::make_pair(first, 0), std::make_pair(second, 1)}) {
+    for (const Surface& s : exterior_surfaces(profile)) {
+      parts.surfaces.push_back(geometry::transformed(s, pose));
+      parts.part.push_back(part);
+    }
+  }
+  const auto contacts = geometry::find_surface_contacts(parts.surfaces, parts.part);
+  ASSERT_EQ(contacts.size(), 1u);
+  const Surface& end_face = parts.surfaces[static_cast<std::size_t>(contacts[0].surface_a)];
+  EXPECT_NEAR(end_face.centroid_mm.y(), 150.0, 1e-9);
+  EXPECT_TRUE(std::isfinite(contacts[0].area_mm2));
+  EXPECT_NEAR(contacts[0].area_mm2, end_face.area_mm2, 1e-6 * end_face.area_mm2);
+}
+
+// With a memo, across designs where one cube moves about the other, the contacts are those found
+// without one, also when the memo is cleared on the way.
+TEST(SurfaceContacts, TheMemoGivesTheContactsOfAFreshSearch) {
+  geometry::SurfaceContactMemo memo(40);
+  const std::vector<Eigen::Isometry3d> poses{translation(40, 0, 0), translation(40, 10, 0), translation(0, 0, 40),
+                                             translation(40, 0, 0), translation(20, 20, 40), translation(0, 0, 40)};
+  for (int round = 0; round < 2; ++round) {
+    for (const Eigen::Isometry3d& pose : poses) {
+      const TwoParts parts = two_cubes(pose);
+      std::vector<geometry::SurfaceKey> keys;
+      for (std::size_t i = 0; i < parts.surfaces.size(); ++i) {
+        geometry::SurfaceKey key;
+        key.index = static_cast<int>(i % 6);
+        const Eigen::Isometry3d placed = parts.part[i] == 0 ? Eigen::Isometry3d::Identity() : pose;
+        const Eigen::Matrix<double, 3, 4> m = placed.affine();
+        std::copy(m.data(), m.data() + 12, key.pose.begin());
+        keys.push_back(key);
+      }
+      const auto fresh = geometry::find_surface_contacts(parts.surfaces, parts.part);
+      const auto memoised = geometry::find_surface_contacts(parts.surfaces, parts.part, {}, keys, memo);
+      ASSERT_EQ(memoised.size(), fresh.size());
+      for (std::size_t c = 0; c < fresh.size(); ++c) {
+        EXPECT_EQ(memoised[c].surface_a, fresh[c].surface_a);
+        EXPECT_EQ(memoised[c].surface_b, fresh[c].surface_b);
+        EXPECT_EQ(memoised[c].area_mm2, fresh[c].area_mm2);
+        EXPECT_EQ(memoised[c].gap_mm, fresh[c].gap_mm);
+      }
+    }
+  }
 }
 
 TEST(SurfaceDistances, RadiusLimitsThePairs) {
