@@ -6,7 +6,9 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <map>
+#include <unordered_map>
 #include <vector>
 
 namespace feasiflow::geometry {
@@ -46,6 +48,40 @@ struct Swept {
   std::vector<Prism> prisms;
 };
 
+// A sweep_hits query, exactly: both solids, both poses (3×4 each) and the motion.
+struct Query {
+  int moving = 0, obstacle = 0;
+  std::array<double, 27> values{};
+  bool operator==(const Query& o) const {
+    return moving == o.moving && obstacle == o.obstacle && std::memcmp(values.data(), o.values.data(), sizeof values) == 0;
+  }
+};
+
+struct QueryHash {
+  std::size_t operator()(const Query& q) const {
+    std::uint64_t h = 1469598103934665603ULL ^ (static_cast<std::uint64_t>(q.moving) << 32 | static_cast<std::uint32_t>(q.obstacle));
+    for (double v : q.values) {
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &v, sizeof bits);
+      h = (h ^ bits) * 1099511628211ULL;
+      h ^= h >> 29;
+    }
+    return static_cast<std::size_t>(h);
+  }
+};
+
+Query query_of(int moving, const Eigen::Isometry3d& moving_pose, const Eigen::Vector3d& motion_mm, int obstacle,
+               const Eigen::Isometry3d& obstacle_pose) {
+  Query q;
+  q.moving = moving;
+  q.obstacle = obstacle;
+  const Eigen::Matrix<double, 3, 4> a = moving_pose.affine(), b = obstacle_pose.affine();
+  std::memcpy(q.values.data(), a.data(), 12 * sizeof(double));
+  std::memcpy(q.values.data() + 12, b.data(), 12 * sizeof(double));
+  std::memcpy(q.values.data() + 24, motion_mm.data(), 3 * sizeof(double));
+  return q;
+}
+
 }  // namespace
 
 TriangleMesh shrunk(const TriangleMesh& mesh, double distance_mm) {
@@ -80,6 +116,7 @@ struct SweptCollisionChecker::Impl {
   double tolerance_mm;
   std::vector<Solid> solids;
   std::map<std::tuple<int, long, long, long>, Swept> swept;
+  std::unordered_map<Query, bool, QueryHash> answers;
 
   const Swept& sweep(int id, const Eigen::Vector3d& motion_local) {
     // Motions are keyed at 1 µm resolution.
@@ -130,6 +167,33 @@ struct SweptCollisionChecker::Impl {
     result.bvh = make_bvh(points, triangles);
     return swept.emplace(key, std::move(result)).first->second;
   }
+
+  // sweep_hits past its bounds test: a corner of the obstacle inside a prism, or the prisms'
+  // boundary crossing its surface (FCL). The corners go first, being cheap: when the obstacle lies
+  // wholly inside the swept volume no surfaces cross, and a corner inside means a hit either way
+  // (the obstacle inside, or its surface leaving the prism). Of a large obstacle against many
+  // prisms, only the first corner is tried (the "wholly inside" case needs no more).
+  bool overlaps(int moving, const Eigen::Isometry3d& moving_pose, const Eigen::Vector3d& motion_mm, int obstacle,
+                const Eigen::Isometry3d& obstacle_pose) {
+    const Eigen::Vector3d motion_local = moving_pose.linear().transpose() * motion_mm;
+    const Swept& s = sweep(moving, motion_local);
+    const Solid& other = solids[static_cast<std::size_t>(obstacle)];
+    const Eigen::Isometry3d obstacle_in_moving = moving_pose.inverse() * obstacle_pose;
+    constexpr std::size_t kCornerPrismTests = 20000;
+    const Eigen::Index corners = static_cast<std::size_t>(other.mesh.vertices_mm.rows()) * s.prisms.size() <= kCornerPrismTests
+                                     ? other.mesh.vertices_mm.rows()
+                                     : 1;
+    for (Eigen::Index v = 0; v < corners; ++v) {
+      const Eigen::Vector3d corner = obstacle_in_moving * Eigen::Vector3d(other.mesh.vertices_mm.row(v).transpose());
+      for (const Prism& prism : s.prisms) {
+        if (prism.contains(corner)) return true;
+      }
+    }
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    const fcl::Transform3d tf_moving(moving_pose.matrix()), tf_other(obstacle_pose.matrix());
+    return fcl::collide(s.bvh.get(), tf_moving, other.bvh.get(), tf_other, request, result) > 0;
+  }
 };
 
 SweptCollisionChecker::SweptCollisionChecker(double touch_tolerance_mm) : impl_(std::make_unique<Impl>()) {
@@ -176,19 +240,10 @@ bool SweptCollisionChecker::sweep_hits(int moving, const Eigen::Isometry3d& movi
   b = Eigen::AlignedBox3d(b.min() + margin, b.max() - margin);
   if (!a.intersects(b)) return false;
 
-  const Eigen::Vector3d motion_local = moving_pose.linear().transpose() * motion_mm;
-  const Swept& swept = impl_->sweep(moving, motion_local);
-  const Solid& other = impl_->solids[static_cast<std::size_t>(obstacle)];
-  fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  const fcl::Transform3d tf_moving(moving_pose.matrix()), tf_other(obstacle_pose.matrix());
-  if (fcl::collide(swept.bvh.get(), tf_moving, other.bvh.get(), tf_other, request, result) > 0) return true;
-  // No boundary crossing: the obstacle may still lie wholly inside the swept volume.
-  const Eigen::Vector3d probe = moving_pose.inverse() * (obstacle_pose * Eigen::Vector3d(other.mesh.vertices_mm.row(0).transpose()));
-  for (const Prism& prism : swept.prisms) {
-    if (prism.contains(probe)) return true;
-  }
-  return false;
+  const Query query = query_of(moving, moving_pose, motion_mm, obstacle, obstacle_pose);
+  if (const auto known = impl_->answers.find(query); known != impl_->answers.end()) return known->second;
+  if (impl_->answers.size() >= kMaxMemoisedAnswers) impl_->answers.clear();
+  return impl_->answers[query] = impl_->overlaps(moving, moving_pose, motion_mm, obstacle, obstacle_pose);
 }
 
 }  // namespace feasiflow::geometry

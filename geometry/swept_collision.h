@@ -29,7 +29,11 @@ class SweptCollisionChecker {
 
   // Does solid `moving` at moving_pose, translated by s·motion_mm (world frame) for s ∈ [0, 1],
   // overlap solid `obstacle` at obstacle_pose by more than the tolerance? motion_mm may be zero
-  // (a static overlap test). Swept volumes are cached per (solid, motion in the solid's frame).
+  // (a static overlap test). Swept volumes are cached per (solid, motion in the solid's frame), and
+  // answers per exact query (solids, poses and motion, bit for bit): designs that differ in one
+  // part's pose re-test only that part's pairs. The answer memo is cleared past
+  // kMaxMemoisedAnswers, so memory stays bounded; answers never depend on what it holds.
+  static constexpr std::size_t kMaxMemoisedAnswers = 200000;
   bool sweep_hits(int moving, const Eigen::Isometry3d& moving_pose, const Eigen::Vector3d& motion_mm,
                   int obstacle, const Eigen::Isometry3d& obstacle_pose);
 

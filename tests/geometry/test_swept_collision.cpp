@@ -48,6 +48,35 @@ TEST_F(SweptCollision, ObstacleInsideTheSweptVolumeIsAHit) {
   EXPECT_FALSE(checker.sweep_hits(slab, at(0, 0, 20), Eigen::Vector3d(0, 0, 100), pebble, at(50, 50, 0)));
 }
 
+// Two bars crossing like a plus sign: no corner of either lies inside the other, only their
+// surfaces cross.
+TEST_F(SweptCollision, BarsCrossingWithNoCornerInsideAreAHit) {
+  const int along_x = checker.add_solid(test::box_mesh({0, 95, 0}, {200, 105, 10}));
+  const int along_y = checker.add_solid(test::box_mesh({95, 0, 0}, {105, 200, 10}));
+  EXPECT_TRUE(checker.sweep_hits(along_y, at(0, 0, 20), Eigen::Vector3d(0, 0, -20), along_x, at(0, 0, 0)));
+  EXPECT_FALSE(checker.sweep_hits(along_y, at(0, 0, 20), Eigen::Vector3d(0, 0, 80), along_x, at(0, 0, 0)));
+}
+
+// Answers are memoised per exact query: asked again after other queries, each is what a fresh
+// checker answers.
+TEST(SweptCollisionMemo, RepeatedQueriesGetTheFreshAnswers) {
+  SweptCollisionChecker reused{0.2};
+  const int cube = reused.add_solid(test::box_mesh({0, 0, 0}, {40, 40, 40}));
+  std::vector<std::pair<Eigen::Isometry3d, Eigen::Vector3d>> queries;
+  for (double x : {-60.0, -39.0, 0.0, 20.0, 39.9, 40.0}) {
+    for (const Eigen::Vector3d& motion : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 100), Eigen::Vector3d(150, 0, 0)}) {
+      queries.emplace_back(at(x, 0, 0), motion);
+    }
+  }
+  for (int round = 0; round < 2; ++round) {
+    for (const auto& [pose, motion] : queries) {
+      SweptCollisionChecker fresh{0.2};
+      const int fresh_cube = fresh.add_solid(test::box_mesh({0, 0, 0}, {40, 40, 40}));
+      EXPECT_EQ(reused.sweep_hits(cube, pose, motion, cube, at(0, 0, 0)), fresh.sweep_hits(fresh_cube, pose, motion, fresh_cube, at(0, 0, 0)));
+    }
+  }
+}
+
 TEST_F(SweptCollision, PosesAreRespected) {
   const Eigen::Isometry3d turned = at(100, 0, 0) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
   // The cube turned about z occupies x ∈ [60, 100]: touching a cube at [20, 60], hit by one at [30, 70].
