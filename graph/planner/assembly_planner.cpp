@@ -178,8 +178,9 @@ Mask bracket_parts(const geometry::AssemblyGeometry& g, const RobotConfig& robot
 }
 
 // Phase 1, computed once per assembly: what blocks what. For part p along its approach a, the
-// parts its swept volume hits; for each grasp k the parts its fingers hit on the way; and whether
-// grasp k puts a finger below the table.
+// parts its swept volume hits; for each grasp k the parts its fingers hit on the way, among those
+// the part itself does not hit (every use of the fingers' masks is on an approach clear of the
+// placed parts); and whether grasp k puts a finger below the table.
 struct BlockingTables {
   std::vector<std::vector<ApproachMotion>> approaches;             // [p][a]
   std::vector<std::vector<Mask>> part_blockers;                    // [p][a]
@@ -314,7 +315,10 @@ BlockingTables AssemblyPlanner::Impl::blocking_tables(const geometry::AssemblyGe
       std::vector<Mask> fingers(model[p]->grasps.size(), 0);
       for (int q = 0; q < n; ++q) {
         if (q == p) continue;
-        if (checker.sweep_hits(model[p]->solid, part.pose, a.from_mm, model[q]->solid, g.parts[q].pose)) blockers |= bit(q);
+        if (checker.sweep_hits(model[p]->solid, part.pose, a.from_mm, model[q]->solid, g.parts[q].pose)) {
+          blockers |= bit(q);
+          continue;  // with q placed this approach is closed, whatever the fingers do
+        }
         for (std::size_t k = 0; k < fingers.size(); ++k) {
           if (fingers_hit(*model[p], k, part, a, *model[q], g.parts[q])) fingers[k] |= bit(q);
         }

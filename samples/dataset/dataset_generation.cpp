@@ -182,13 +182,18 @@ double statistics_distance(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd
 std::vector<Outcome> make_pair(const Job& job, const Composer& compose, const std::filesystem::path& out, Worker& worker) {
   const DatasetOptions& options = compose.options;
   const std::vector<bool> is_count = design_statistic_is_count(compose.catalog);
+  // A labelled variant: the move that makes it (the design itself is made again for the chosen
+  // pair only) and its plan, which labels it once chosen (an infeasible label's reasons cost).
   struct Variant {
-    geometry::Assembly design;
+    int part;
+    Eigen::Vector2d translation_mm;
+    graph::PlanResult plan;
     Eigen::RowVectorXd statistics;
   };
   for (int attempt = 0; attempt < options.pair_attempts; ++attempt) {
     const std::uint64_t seed = mix(job.seed ^ mix(static_cast<std::uint64_t>(attempt)));
     const geometry::Assembly base = compose(job.n_parts, seed, job.ids[0]);
+    const geometry::Assembly base_with_meshes = with_catalog_meshes(base, out);
     std::vector<std::pair<int, Eigen::Vector2d>> moves{{-1, Eigen::Vector2d::Zero()}};  // -1: the design as drawn
     for (int p = 0; p < static_cast<int>(base.parts.size()); ++p) {
       for (double step : options.pair_moves_mm) {
@@ -201,15 +206,13 @@ std::vector<Outcome> make_pair(const Job& job, const Composer& compose, const st
     std::shuffle(moves.begin(), moves.end(), rng);
     std::vector<Variant> variants[2];  // [feasible], in the shuffled order
     for (const auto& [part, translation] : moves) {
-      geometry::Assembly design = part < 0 ? base : geometry::moved(base, part, translation);
-      const auto geometry = geometry::derive_assembly_geometry(with_catalog_meshes(design, out), worker.meshes);
+      const auto geometry = geometry::derive_assembly_geometry(
+          part < 0 ? base_with_meshes : geometry::moved(base_with_meshes, part, translation), worker.meshes);
       if (geometry::contact_components(geometry) != 1 || worker.overlaps.parts_interpenetrate(geometry)) continue;
-      const graph::PlanResult plan = worker.planner.plan(geometry);
-      std::optional<geometry::AssemblyLabel> label = label_of(plan);
-      if (!label) continue;
-      const bool feasible = label->feasible;
-      design.label = std::move(*label);
-      variants[feasible ? 1 : 0].push_back({std::move(design), design_statistics(geometry, plan.blocking, options.robot.touch_tolerance_mm, compose.catalog)});
+      graph::PlanResult plan = worker.planner.plan(geometry);
+      if (plan.status == graph::PlanStatus::unknown) continue;
+      Eigen::RowVectorXd statistics = design_statistics(geometry, plan.blocking, options.robot.touch_tolerance_mm, compose.catalog);
+      variants[plan.status == graph::PlanStatus::feasible ? 1 : 0].push_back({part, translation, std::move(plan), std::move(statistics)});
     }
     double best = std::numeric_limits<double>::infinity();
     std::size_t best_f = 0, best_i = 0;
@@ -221,7 +224,11 @@ std::vector<Outcome> make_pair(const Job& job, const Composer& compose, const st
     }
     if (!std::isfinite(best)) continue;
     // Which half is -0 is drawn, so that an id says nothing of the label.
-    std::vector<geometry::Assembly> pair{variants[1][best_f].design, variants[0][best_i].design};
+    std::vector<geometry::Assembly> pair;
+    for (const Variant* chosen : {&variants[1][best_f], &variants[0][best_i]}) {
+      pair.push_back(chosen->part < 0 ? base : geometry::moved(base, chosen->part, chosen->translation_mm));
+      pair.back().label = label_of(chosen->plan);
+    }
     if (rng() % 2) std::swap(pair[0], pair[1]);
     pair[0].name = job.ids[0];
     pair[1].name = job.ids[1];
