@@ -5,6 +5,8 @@
 #include <numeric>
 #include <random>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace feasiflow::analysis {
 
@@ -43,20 +45,20 @@ IsolationForest IsolationForest::fit(const Eigen::MatrixXd& train, const Isolati
     while (!stack.empty()) {
       Pending p = std::move(stack.back());
       stack.pop_back();
-      std::vector<int> spread;  // features along which the points differ
+      std::vector<int> spread;  // features along which the points differ, and their ranges
+      std::vector<std::pair<double, double>> range;
       for (int f = 0; f < d && p.depth < height_limit && p.points.size() > 1; ++f) {
         double lo = train(p.points[0], f), hi = lo;
         for (int i : p.points) lo = std::min(lo, train(i, f)), hi = std::max(hi, train(i, f));
-        if (hi > lo) spread.push_back(f);
+        if (hi > lo) spread.push_back(f), range.emplace_back(lo, hi);
       }
       if (spread.empty()) {
         tree[static_cast<std::size_t>(p.node)].size = static_cast<int>(p.points.size());
         continue;
       }
-      const int f = spread[std::uniform_int_distribution<std::size_t>(0, spread.size() - 1)(rng)];
-      double lo = train(p.points[0], f), hi = lo;
-      for (int i : p.points) lo = std::min(lo, train(i, f)), hi = std::max(hi, train(i, f));
-      const double split = std::uniform_real_distribution<double>(lo, hi)(rng);
+      const std::size_t chosen = std::uniform_int_distribution<std::size_t>(0, spread.size() - 1)(rng);
+      const int f = spread[chosen];
+      const double split = std::uniform_real_distribution<double>(range[chosen].first, range[chosen].second)(rng);
       std::vector<int> left, right;
       for (int i : p.points) (train(i, f) < split ? left : right).push_back(i);
       const int l = static_cast<int>(tree.size()), r = l + 1;
