@@ -178,11 +178,15 @@ Image histogram_plot(const std::vector<Series>& series, const PlotText& text_, i
   return from_bgr(a.img);
 }
 
-Image roc_plot(const std::vector<Series>& curves, const PlotText& text_) {
+namespace {
+
+// Curves on a square unit plot with a grey reference line from (0, y_start) to (1, y_end), and a
+// legend to the right of it.
+Image unit_curves_plot(const std::vector<Series>& curves, const PlotText& text_, double y_start, double y_end) {
   Axes a;
   a.area = {78, 44, kHeight - 44 - 62, kHeight - 44 - 62};  // square
   a.frame(text_);
-  cv::line(a.img, a.at(0, 0), a.at(1, 1), cv::Scalar(160, 160, 160), 1, cv::LINE_AA);
+  cv::line(a.img, a.at(0, y_start), a.at(1, y_end), cv::Scalar(160, 160, 160), 1, cv::LINE_AA);
   std::vector<std::pair<std::string, int>> legend;
   for (const auto& c : curves) {
     std::vector<cv::Point> points;
@@ -198,6 +202,14 @@ Image roc_plot(const std::vector<Series>& curves, const PlotText& text_) {
     y += 22;
   }
   return from_bgr(a.img);
+}
+
+}  // namespace
+
+Image roc_plot(const std::vector<Series>& curves, const PlotText& text_) { return unit_curves_plot(curves, text_, 0.0, 1.0); }
+
+Image precision_recall_plot(const std::vector<Series>& curves, const PlotText& text_, double positive_fraction) {
+  return unit_curves_plot(curves, text_, positive_fraction, positive_fraction);
 }
 
 Image scatter_plot(const std::vector<Series>& groups, const PlotText& text_) {

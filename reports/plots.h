@@ -1,5 +1,5 @@
 // Plots drawn with OpenCV, text with FreeType (DejaVu Sans from Debian's fonts-dejavu-core):
-// histograms by class, ROC curves, 2-D scatter maps, heat maps with a colour bar, and a colour bar
+// histograms by class, ROC and precision–recall curves, 2-D scatter maps, heat maps with a colour bar, and a colour bar
 // for renders. Class colours from the Okabe–Ito palette.
 #pragma once
 
@@ -30,6 +30,10 @@ Image histogram_plot(const std::vector<Series>& series, const PlotText& text, in
 
 // ROC curves (x: false positive rate, values: true positive rate), the chance diagonal, a legend.
 Image roc_plot(const std::vector<Series>& curves, const PlotText& text);
+
+// Precision–recall curves (x: recall, values: precision), a random ranking's level
+// (positive_fraction, the positives' share) as a horizontal line, a legend.
+Image precision_recall_plot(const std::vector<Series>& curves, const PlotText& text, double positive_fraction);
 
 // Points (x, y) in groups, one colour and legend entry per group.
 Image scatter_plot(const std::vector<Series>& groups, const PlotText& text);

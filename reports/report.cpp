@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -269,16 +270,23 @@ std::string summary_figures(const analysis::FeasibilityModel& model, const Score
   if (evaluation) {
     std::vector<bool> positive;
     for (const auto& r : evaluation->rows) positive.push_back(r.feasible);
-    std::vector<Series> curves;
+    std::vector<Series> curves, precision_recall;
     int colour = 0;
     for (const auto& classifier : evaluation->classifiers) {
-      const auto curve = analysis::roc_curve(classifier.scores, positive);
-      Series c{fmt::format("{} ({:.3f})", classifier.column, analysis::auroc(classifier.scores, positive)), {}, {}, colour++};
-      for (const auto& p : curve) c.x.push_back(p.false_positive_rate), c.values.push_back(p.true_positive_rate);
+      Series c{fmt::format("{} ({:.3f})", classifier.column, analysis::auroc(classifier.scores, positive)), {}, {}, colour};
+      for (const auto& p : analysis::roc_curve(classifier.scores, positive)) c.x.push_back(p.false_positive_rate), c.values.push_back(p.true_positive_rate);
       curves.push_back(c);
+      Series pr{fmt::format("{} ({:.3f})", classifier.column, analysis::average_precision(classifier.scores, positive)), {}, {}, colour++};
+      for (const auto& p : analysis::precision_recall_curve(classifier.scores, positive)) pr.x.push_back(p.recall), pr.values.push_back(p.precision);
+      precision_recall.push_back(pr);
     }
     write_png(roc_plot(curves, {"ROC (legend: AUROC)", "false positive rate", "true positive rate"}), folder / "roc.png");
     figures += img("roc.png", "ROC curves");
+    const double feasible_share = static_cast<double>(std::count(positive.begin(), positive.end(), true)) / static_cast<double>(positive.size());
+    write_png(precision_recall_plot(precision_recall, {"precision–recall, feasible = positive (legend: average precision)", "recall", "precision"},
+                                    feasible_share),
+              folder / "precision_recall.png");
+    figures += img("precision_recall.png", "precision-recall curves");
   }
   if (n >= 8) {
     analysis::TsneOptions t;

@@ -52,16 +52,23 @@ double auroc(const std::vector<double>& scores, const std::vector<bool>& positiv
   return area;
 }
 
-double average_precision(const std::vector<double>& scores, const std::vector<bool>& positive) {
-  const std::vector<RocPoint> curve = roc_curve(scores, positive);
+std::vector<PrecisionRecallPoint> precision_recall_curve(const std::vector<double>& scores, const std::vector<bool>& positive) {
+  const std::vector<RocPoint> roc = roc_curve(scores, positive);
   const auto n_pos = static_cast<double>(std::count(positive.begin(), positive.end(), true));
   const double n_neg = static_cast<double>(positive.size()) - n_pos;
-  double ap = 0.0;
-  for (std::size_t i = 1; i < curve.size(); ++i) {
-    const double recall_gain = curve[i].true_positive_rate - curve[i - 1].true_positive_rate;
-    if (recall_gain <= 0.0) continue;
-    const double tp = curve[i].true_positive_rate * n_pos, fp = curve[i].false_positive_rate * n_neg;
-    ap += recall_gain * tp / (tp + fp);
+  std::vector<PrecisionRecallPoint> curve;
+  for (std::size_t i = 1; i < roc.size(); ++i) {
+    const double tp = roc[i].true_positive_rate * n_pos, fp = roc[i].false_positive_rate * n_neg;
+    curve.push_back({roc[i].true_positive_rate, tp / (tp + fp), roc[i].threshold});
+  }
+  return curve;
+}
+
+double average_precision(const std::vector<double>& scores, const std::vector<bool>& positive) {
+  double ap = 0.0, recall = 0.0;
+  for (const PrecisionRecallPoint& p : precision_recall_curve(scores, positive)) {
+    ap += (p.recall - recall) * p.precision;
+    recall = p.recall;
   }
   return ap;
 }

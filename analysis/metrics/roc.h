@@ -1,4 +1,5 @@
-// ROC analysis of a binary classifier's scores: the ROC curve and its area, computed exactly.
+// ROC analysis of a binary classifier's scores: the ROC and precision–recall curves and their
+// areas, computed exactly.
 #pragma once
 
 #include <vector>
@@ -20,9 +21,19 @@ struct RocPoint {
 // The ROC curve's vertices from (0, 0) to (1, 1), one per distinct score (ties form one step).
 std::vector<RocPoint> roc_curve(const std::vector<double>& scores, const std::vector<bool>& positive);
 
-// Average precision, the area under the precision–recall curve as a step function: Σ over the ROC
-// vertices (tie groups) of (recall gained) × (precision there). Same inputs and requirements as
-// auroc(); 1 for a perfect ranking, the positives' share for a random one.
+struct PrecisionRecallPoint {
+  double recall;
+  double precision;
+  double threshold;  // classify positive when score ≥ threshold
+};
+
+// The precision–recall curve: one point per distinct score, highest first (ties form one step),
+// recall rising to 1. Same inputs and requirements as auroc().
+std::vector<PrecisionRecallPoint> precision_recall_curve(const std::vector<double>& scores, const std::vector<bool>& positive);
+
+// Average precision, the area under the precision–recall curve as a step function: Σ over its
+// points of (recall gained) × (precision there). Same inputs and requirements as auroc(); 1 for a
+// perfect ranking, the positives' share for a random one.
 double average_precision(const std::vector<double>& scores, const std::vector<bool>& positive);
 
 }  // namespace feasiflow::analysis

@@ -127,6 +127,7 @@ TEST(ReportCommand, LabelledDesignsGetTheFlowsRocAndRow) {
   ASSERT_EQ(summary["evaluation"].size(), 1u);
   EXPECT_EQ(summary["evaluation"][0]["column"], "nf_resampled");
   EXPECT_TRUE(std::filesystem::exists(folder.path() / "r" / "roc.png"));
+  EXPECT_TRUE(std::filesystem::exists(folder.path() / "r" / "precision_recall.png"));
   EXPECT_NE(test::read_text(folder.path() / "r" / "index.html").find("<table>"), std::string::npos);
 }
 

@@ -55,5 +55,23 @@ TEST(RocCurve, RunsFromOriginToOneOne) {
   EXPECT_DOUBLE_EQ(curve[1].threshold, 0.9);
 }
 
+// Ranked P, N, P, N: precision 1, 1/2, 2/3, 1/2 at recall 1/2, 1/2, 1, 1; a tie group is one
+// point; the average precision is the steps' area, 1/2 · 1 + 1/2 · 2/3.
+TEST(PrecisionRecallCurve, WorkedRankingWithATie) {
+  const auto curve = analysis::precision_recall_curve({0.9, 0.8, 0.7, 0.6}, {true, false, true, false});
+  ASSERT_EQ(curve.size(), 4u);
+  const double recall[] = {0.5, 0.5, 1.0, 1.0}, precision[] = {1.0, 0.5, 2.0 / 3.0, 0.5};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_DOUBLE_EQ(curve[i].recall, recall[i]) << i;
+    EXPECT_DOUBLE_EQ(curve[i].precision, precision[i]) << i;
+  }
+  EXPECT_DOUBLE_EQ(curve[2].threshold, 0.7);
+  EXPECT_DOUBLE_EQ(analysis::average_precision({0.9, 0.8, 0.7, 0.6}, {true, false, true, false}), 0.5 + 0.5 * 2.0 / 3.0);
+  const auto tied = analysis::precision_recall_curve({0.9, 0.5, 0.5, 0.1}, {true, true, false, false});
+  ASSERT_EQ(tied.size(), 3u);
+  EXPECT_DOUBLE_EQ(tied[1].recall, 1.0);
+  EXPECT_DOUBLE_EQ(tied[1].precision, 2.0 / 3.0);
+}
+
 }  // namespace
 }  // namespace feasiflow
