@@ -86,8 +86,17 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
     std::string head(1 << 16, '\0');
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(in.gcount()));
-    const std::size_t end = head.find("end_header");
-    if (head.rfind("ply", 0) != 0 || end == std::string::npos) refuse("", "PLY header without 'ply' … 'end_header'");
+    // The header ends at a line that is exactly "end_header": assimp's reader, given "end_header"
+    // inside another line (or a misspelt one), seeks back and forth without end.
+    std::size_t end = std::string::npos;
+    for (std::size_t at = head.find("\nend_header"); at != std::string::npos; at = head.find("\nend_header", at + 1)) {
+      const std::size_t after = at + 11;
+      if (after < head.size() && (head[after] == '\n' || (head[after] == '\r' && after + 1 < head.size() && head[after + 1] == '\n'))) {
+        end = at + 1;
+        break;
+      }
+    }
+    if (head.rfind("ply", 0) != 0 || end == std::string::npos) refuse("", "PLY header without 'ply' … an 'end_header' line");
     std::istringstream lines(head.substr(0, end));
     std::string line;
     double announced = 0;
@@ -124,7 +133,7 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
       bool in_data = false;
       while (std::getline(text, line)) {
         if (in_data && line.find_first_not_of(" \t\r") != std::string::npos) ++data_lines;
-        in_data = in_data || line.rfind("end_header", 0) == 0;
+        in_data = in_data || line == "end_header" || line == "end_header\r";
       }
       if (static_cast<double>(data_lines) < announced) {
         refuse("header", "it announces " + std::to_string(static_cast<long long>(announced)) + " elements, the file holds " +

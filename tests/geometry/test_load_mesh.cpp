@@ -109,7 +109,10 @@ TEST(LoadMesh, HeadersClaimingMoreThanTheFileHoldsAreRefused) {
       {"huge_count.ply", "ply\nformat ascii 1.0\nelement vertex 400000000\nproperty float x\nproperty float y\nproperty float z\n"
                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
       {"short.ply", "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
-                    "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"}};
+                    "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
+      // "end_header" only inside other lines: assimp's reader never returns on this one.
+      {"no_end_header_line.ply", "ply\nformat ascii 1.0end_header\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                 "property float z\nend_heade3\n0 0 0\n1 0 0\n0 1 0\n"}};
   for (const auto& [name, text] : hostile) {
     test::write_text(folder.path() / name, text);
     try {
@@ -122,6 +125,11 @@ TEST(LoadMesh, HeadersClaimingMoreThanTheFileHoldsAreRefused) {
   }
   test::write_text(folder.path() / "tetra.off", "OFF\n4 4 6\n" + tetra_vertices + tetra_faces);
   EXPECT_EQ(load_mesh(folder.path() / "tetra.off").faces.rows(), 4);
+  // Windows line ends after end_header are a whole line too.
+  test::write_text(folder.path() / "tetra.ply", "ply\r\nformat ascii 1.0\r\nelement vertex 4\r\nproperty float x\r\nproperty float y\r\n"
+                                               "property float z\r\nelement face 4\r\nproperty list uchar int vertex_indices\r\nend_header\r\n" +
+                                                   tetra_vertices + tetra_faces);
+  EXPECT_EQ(load_mesh(folder.path() / "tetra.ply").faces.rows(), 4);
 }
 
 }  // namespace
