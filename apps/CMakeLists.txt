@@ -8,7 +8,8 @@ add_library(feasiflow_model_commands MODULE
   command_grace.cpp
   command_report.cpp
   geometry_options.cpp
-  mpi_world.cpp)
+  mpi_world.cpp
+  output_folder.cpp)
 target_link_libraries(feasiflow_model_commands PRIVATE feasiflow::reports feasiflow::catalog CLI11::CLI11 spdlog::spdlog)
 if(FEASIFLOW_MPI)
   target_link_libraries(feasiflow_model_commands PRIVATE MPI::MPI_CXX)

@@ -15,6 +15,7 @@
 #include "analysis/explanations/explain_design.h"
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
+#include "apps/output_folder.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
@@ -86,6 +87,7 @@ Command add_explain_command(CLI::App& app) {
   sub->add_option("--robot", o->robot, "robot config JSON for the planner (default: the built-in robot)");
   add_geometry_options(sub, o->geometry, true);
   return {sub, [o] {
+            const std::filesystem::path out = created_output_folder(o->out);
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
             const geometry::Assembly design = geometry::read_assembly(o->assembly);
             analysis::ExplainOptions options;
@@ -96,7 +98,6 @@ Command add_explain_command(CLI::App& app) {
             geometry::SegmentedMeshCache cache(o->geometry);
             const analysis::DesignExplanation e = analysis::explain_design(model, design, cache, options);
             print_explanation(e);
-            const std::filesystem::path out(o->out);
             nlohmann::json doc = analysis::to_json(e);
             if (e.counterfactual && !e.counterfactual->moves.empty()) {
               const std::filesystem::path folder = out / "counterfactual";
@@ -105,7 +106,6 @@ Command add_explain_command(CLI::App& app) {
                                             geometry::assembly_to_json(relocated(e.counterfactual->design, folder)).dump(2) + "\n");
               doc["counterfactual"]["assembly"] = "counterfactual/assembly.json";
             }
-            std::filesystem::create_directories(out);
             common::write_file_atomically(out / "gradient_map.json", doc.dump(2) + "\n");
             spdlog::info("wrote {}", (out / "gradient_map.json").string());
             return 0;
@@ -128,6 +128,7 @@ Command add_analyse_command(CLI::App& app) {
   sub->add_option("--iterations", o->tsne.iterations, "t-SNE iterations")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--seed", o->tsne.seed, "t-SNE seed")->check(CLI::NonNegativeNumber)->capture_default_str();
   return {sub, [o] {
+            const std::filesystem::path out = created_output_folder(o->out);
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
             std::vector<samples::LoadedAssembly> loaded;
             for (auto& a : load_split(o->data, o->split == "all" ? "" : o->split, false)) {
@@ -154,8 +155,6 @@ Command add_analyse_command(CLI::App& app) {
                                          {"input", {{"points", points(map_input)}, {"trustworthiness_k10", k >= 1 ? analysis::trustworthiness(x, map_input, k) : 0.0}}},
                                          {"latent", {{"points", points(map_latent)}, {"trustworthiness_k10", k >= 1 ? analysis::trustworthiness(s.latent, map_latent, k) : 0.0}}}};
             const auto sim_input = analysis::cosine_similarity(x, feasible), sim_latent = analysis::cosine_similarity(s.latent, feasible);
-            const std::filesystem::path out(o->out);
-            std::filesystem::create_directories(out);
             common::write_file_atomically(out / "ablation.json", nlohmann::json{{"assemblies", ids}, {"log_q", v(s.log_q)}, {"base", v(s.base)},
                                                                                   {"log_det", v(s.log_det)}, {"delta", model.delta},
                                                                                   {"terms", analysis::to_json(ablation)}}.dump(2) + "\n");

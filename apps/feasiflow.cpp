@@ -48,10 +48,12 @@ void add_model_commands(CLI::App& app, std::vector<Command>& commands) {
 
 // CLI11's range checks compare, and NaN compares false: a NaN or infinite number is refused for
 // every option at once, before any command sees it. Throws InputError naming the option.
-void refuse_non_finite_numbers(const CLI::App& app) {
+// An empty value (--out "") is refused the same way: no option of the CLI means anything by it.
+void refuse_empty_and_non_finite_values(const CLI::App& app) {
   for (const CLI::App* sub : app.get_subcommands()) {
     for (const CLI::Option* option : sub->get_options()) {
       for (const std::string& value : option->results()) {
+        if (value.empty() && option->get_expected_min() > 0) throw feasiflow::common::InputError(option->get_name(), "", "is empty");
         char* end = nullptr;
         const double x = std::strtod(value.c_str(), &end);
         if (end != value.c_str() && *end == '\0' && !std::isfinite(x)) {
@@ -59,7 +61,7 @@ void refuse_non_finite_numbers(const CLI::App& app) {
         }
       }
     }
-    refuse_non_finite_numbers(*sub);
+    refuse_empty_and_non_finite_values(*sub);
   }
 }
 
@@ -88,8 +90,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    // One line, like every other bad input: CLI11's message names the option.
+    std::cerr << "feasiflow: error: " << e.what() << " (--help lists the options)\n";
+    return 2;
   }
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("feasiflow"));
@@ -98,7 +102,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(quiet || launch_rank() > 0 ? spdlog::level::err : verbose ? spdlog::level::debug : spdlog::level::info);
 
   try {
-    refuse_non_finite_numbers(app);
+    refuse_empty_and_non_finite_values(app);
     for (const Command& command : commands) {
       if (!command.app->parsed()) continue;
       const auto& split = rank_split_command_names();
@@ -112,6 +116,10 @@ int main(int argc, char** argv) {
   } catch (const feasiflow::common::InputError& e) {
     // Under mpirun every rank meets the same bad input: rank 0 reports it.
     if (launch_rank() == 0) std::cerr << "feasiflow: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // The file system refused a path (unwritable, too long, no space): the environment, not a fault.
+    if (launch_rank() == 0) std::cerr << "feasiflow: error: " << (e.path1().empty() ? std::string(e.what()) : e.path1().string() + ": " + e.code().message()) << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "feasiflow: internal error: " << e.what() << "\n";

@@ -1,11 +1,18 @@
 #include "common/staged_folder.h"
 
+#include <fcntl.h>
+#include <stdio.h>
+
+#include <cerrno>
+#include <system_error>
+
 #include "common/input_error.h"
 
 namespace feasiflow::common {
 
 std::filesystem::path checked_folder_target(const std::filesystem::path& target, const std::string& marker, const std::string& field,
                                             const std::string& kind) {
+  if (target.empty()) throw InputError("", field, "is empty: name a folder");
   std::filesystem::path absolute = std::filesystem::absolute(target).lexically_normal();
   if (absolute.filename().empty()) absolute = absolute.parent_path();
   if (std::filesystem::exists(absolute)) {
@@ -26,8 +33,16 @@ StagedFolder::StagedFolder(const std::filesystem::path& target, const std::strin
 }
 
 void StagedFolder::commit() {
-  std::filesystem::remove_all(target_);
-  std::filesystem::rename(staging_, target_);
+  if (!std::filesystem::exists(target_)) {
+    std::filesystem::rename(staging_, target_);
+    return;
+  }
+  // One atomic exchange of the two folders (Linux renameat2): at every instant the target is the
+  // old folder or the new one. The old one then lies in the staging path and is removed.
+  if (renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) != 0) {
+    throw std::filesystem::filesystem_error("cannot replace the folder", target_, std::error_code(errno, std::generic_category()));
+  }
+  std::filesystem::remove_all(staging_);
 }
 
 }  // namespace feasiflow::common

@@ -1,6 +1,7 @@
 // StagedFolder: a folder of outputs (a report, a model) written whole or not at all. The files go
-// into a sibling ".<name>.partial" and commit() moves it over the target, replacing an earlier
-// folder of the same kind: a run killed mid-way leaves the previous folder, never a mix of two.
+// into a sibling ".<name>.partial" and commit() swaps it with the target in one atomic rename,
+// replacing an earlier folder of the same kind: a run killed at any instant leaves the previous
+// folder or the new one, never a mix of two (and perhaps the staging folder, removed by the next run).
 #pragma once
 
 #include <filesystem>
@@ -19,7 +20,7 @@ class StagedFolder {
   // Checks target (checked_folder_target) and empties the staging folder beside it.
   StagedFolder(const std::filesystem::path& target, const std::string& marker, const std::string& field, const std::string& kind);
   const std::filesystem::path& path() const { return staging_; }  // where to write
-  void commit();                                                   // moves path() over the target
+  void commit();                                                   // puts path() in the target's place
 
  private:
   std::filesystem::path target_, staging_;

@@ -32,8 +32,28 @@ TEST(Cli, BadInputIsOneLineAndExitCodeTwo) {
   expect_one_line_error(run_cli({"graph", (folder.path() / "a").string()}), "missing.obj: mesh of part 'p0'");
   test::write_text(folder.path() / "b/assembly.json", "{\"name\": \"x\", \"parts\": 3}");
   expect_one_line_error(run_cli({"graph", (folder.path() / "b").string()}), "parts: expected array");
-  const auto usage = run_cli({"graph", test::sample_design("l_joint"), "--format", "svg"});
-  EXPECT_EQ(usage.exit_code, 2);
+  // CLI11's own refusals are one line too, naming the option.
+  expect_one_line_error(run_cli({"graph", test::sample_design("l_joint"), "--format", "svg"}), "--format");
+  expect_one_line_error(run_cli({"generate", "--count", "-5", "--out", "unused"}), "--count: Value -5 not in range");
+}
+
+// An --out that is empty, a file, or a place the file system refuses: exit 2 naming it, for a
+// command writing a folder (report) and one writing a file in it (explain).
+TEST(Cli, UnusableOutIsBadInput) {
+  test::TemporaryFolder folder;
+  test::write_text(folder.path() / "a_file", "x");
+  const std::string design = test::sample_design("l_joint"), model = test::shipped_model();
+  for (const std::vector<std::string>& command : {std::vector<std::string>{"report", design, "--model", model, "--no-counterfactuals"},
+                                                 std::vector<std::string>{"explain", design, "--model", model}}) {
+    auto with_out = [&](const std::string& out) {
+      auto args = command;
+      args.insert(args.end(), {"--out", out});
+      return run_cli(args);
+    };
+    expect_one_line_error(with_out(""), "--out: is empty");
+    expect_one_line_error(with_out((folder.path() / "a_file").string()), "a_file");
+    expect_one_line_error(with_out("/proc/no_such_folder/out"), "/proc/no_such_folder");
+  }
 }
 
 // A range check lets NaN through (it compares false): every option refuses a non-finite number.

@@ -10,6 +10,7 @@
 #include "common/input_error.h"
 #include "common/json_file.h"
 #include "common/part_types.h"
+#include "common/staged_folder.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
@@ -128,6 +129,30 @@ TEST(AtomicFile, ConcurrentWritersOfOneFileEachLeaveAWholeFile) {
   for (auto& w : writers) w.join();
   EXPECT_EQ(test::read_text(file), text);
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder.path()), std::filesystem::directory_iterator()), 1);
+}
+
+// A staged folder replaces an earlier one of its kind whole (none of the old files stay), leaves no
+// staging folder, and refuses a target that is empty, a file or a folder of other files.
+TEST(StagedFolder, ReplacesAnEarlierFolderWholeAndRefusesOthers) {
+  test::TemporaryFolder folder;
+  const auto target = folder.path() / "report";
+  for (const std::string file : {"old.png", "new.png"}) {
+    common::StagedFolder staged(target, "summary.json", "--out", "report");
+    test::write_text(staged.path() / "summary.json", file);
+    test::write_text(staged.path() / file, file);
+    EXPECT_EQ(test::read_text(target / "summary.json"), file == "new.png" ? "old.png" : "") << "visible before commit";
+    staged.commit();
+  }
+  EXPECT_EQ(test::read_text(target / "summary.json"), "new.png");
+  EXPECT_FALSE(std::filesystem::exists(target / "old.png"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder.path()), {}), 1) << "a staging folder stayed";
+  test::write_text(folder.path() / "a_file", "x");
+  test::write_text(folder.path() / "other/notes.txt", "x");
+  for (const std::string bad : {"", "a_file", "other"}) {
+    EXPECT_THROW(common::StagedFolder(bad.empty() ? std::filesystem::path() : folder.path() / bad, "summary.json", "--out", "report"),
+                 common::InputError)
+        << bad;
+  }
 }
 
 TEST(JsonFile, ErrorsNameTheFileAndTheField) {
