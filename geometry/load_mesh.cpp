@@ -97,6 +97,14 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
       }
     }
     if (head.rfind("ply", 0) != 0 || end == std::string::npos) refuse("", "PLY header without 'ply' … an 'end_header' line");
+    // A header is ASCII text: a NUL or other byte inside a name makes assimp read another name
+    // than the one checked here, and then misread the data.
+    const auto odd = std::find_if(head.begin(), head.begin() + static_cast<std::ptrdiff_t>(end), [](unsigned char c) {
+      return (c < 0x20 || c > 0x7e) && c != '\n' && c != '\r' && c != '\t';
+    });
+    if (odd != head.begin() + static_cast<std::ptrdiff_t>(end)) {
+      refuse("header line " + std::to_string(1 + std::count(head.begin(), odd, '\n')), "a byte that is no printable ASCII");
+    }
     std::istringstream lines(head.substr(0, end));
     std::string line;
     double announced = 0;
