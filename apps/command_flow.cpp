@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include "analysis/experiment/table1_experiment.h"
@@ -13,6 +14,7 @@
 #include "apps/mpi_world.h"
 #include "apps/progress.h"
 #include "common/input_error.h"
+#include "common/limits.h"
 
 namespace feasiflow::apps {
 
@@ -69,7 +71,7 @@ Command add_train_flow_command(CLI::App& app) {
   sub->add_option("--out", o->out, "feasibility model folder to write (model.json, encoder/, flow/)")->required();
   sub->add_option("--base", o->base, "base distribution")->check(CLI::IsMember({"gaussian", "resampled"}))->capture_default_str();
   sub->add_option("--layers", o->layers, "coupling-block counts to try; the best val AUROC wins")
-      ->delimiter(',')->check(CLI::Range(1, 10000))->capture_default_str();
+      ->delimiter(',')->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--embedding", o->embedding, "the flow's input, surface_messages or part_mean (default: the encoder's own)")
       ->check(CLI::IsMember(graph::grace_embedding_names()));
   sub->add_option("--delta-at-fpr", o->delta_at_fpr,
@@ -78,6 +80,7 @@ Command add_train_flow_command(CLI::App& app) {
   add_flow_training_options(sub, o->config, o->training, o->threads);
   return {sub, [o] {
             graph::set_torch_threads(o->threads);
+            for (int blocks : o->layers) common::check_limit("flow_blocks", blocks, "--layers", "", "the flow's block count");
             const auto train = load_split(o->data, "train", true), val = load_split(o->data, "val", false);
             if (train.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
             if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
@@ -244,7 +247,7 @@ Command add_experiment_command(CLI::App& app) {
   table1->add_option("--catalog", o->catalog, "catalog.json of the parts to compose (default: the built-in profiles and their generator)")
       ->check(CLI::ExistingFile);
   table1->add_option("--parts", o->parts, "part counts (default 5,6)")->delimiter(',')->check(CLI::Range(1, 12));
-  table1->add_option("--counts", o->counts, "designs per part count, e.g. 6036,2865")->delimiter(',')->check(CLI::Range(2, 10000000));
+  table1->add_option("--counts", o->counts, "designs per part count, e.g. 6036,2865")->delimiter(',')->check(CLI::Range(2, std::numeric_limits<int>::max()));
   table1->add_option("--gaussian-layers", o->gaussian_layers, "layer counts to try with the Gaussian base")->delimiter(',');
   table1->add_option("--resampled-layers", o->resampled_layers, "layer counts to try with the resampled base")->delimiter(',');
   table1->add_option("--grace-epochs", o->grace_epochs, "most GRACE epochs")->check(CLI::PositiveNumber);
@@ -274,6 +277,11 @@ Command add_experiment_command(CLI::App& app) {
               }
               options.dataset.counts = o->counts;
             }
+            std::int64_t designs = 0;
+            for (int c : options.dataset.counts) designs += c;
+            common::check_limit("designs", designs, "--counts", "", "the designs asked for");
+            for (int blocks : o->gaussian_layers) common::check_limit("flow_blocks", blocks, "--gaussian-layers", "", "the flow's block count");
+            for (int blocks : o->resampled_layers) common::check_limit("flow_blocks", blocks, "--resampled-layers", "", "the flow's block count");
             if (!o->catalog.empty()) samples::use_catalog(options.dataset, common::read_part_catalog(o->catalog));
             if (!o->gaussian_layers.empty()) options.gaussian_layers = o->gaussian_layers;
             if (!o->resampled_layers.empty()) options.resampled_layers = o->resampled_layers;

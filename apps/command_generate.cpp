@@ -13,6 +13,7 @@
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
+#include "common/limits.h"
 #include "samples/dataset/dataset_generation.h"
 
 namespace feasiflow::apps {
@@ -57,7 +58,7 @@ Command add_generate_command(CLI::App& app) {
   sub->add_option("--parts", o->dataset.part_counts, "part counts, e.g. 5,6")->delimiter(',')->capture_default_str();
   sub->add_option("--count", o->counts, "designs per part count: one number for all, or one per part count (6036,2865); "
                                          "matched pairs round it up to even")
-      ->delimiter(',')->check(CLI::Range(1, 10000000))->required();
+      ->delimiter(',')->check(CLI::PositiveNumber)->required();
   add_contact_options(sub, o->dataset.contact);
   sub->add_option("--seed", o->dataset.seed, "random seed (the same seed gives the same data set)")
       ->check(CLI::NonNegativeNumber)
@@ -96,6 +97,7 @@ Command add_generate_command(CLI::App& app) {
             if (!o->catalog.empty()) samples::use_catalog(o->dataset, common::read_part_catalog(o->catalog));
             std::size_t total = 0;
             for (int c : o->counts) total += static_cast<std::size_t>(c);
+            common::check_limit("designs", static_cast<std::int64_t>(total), "--count", "", "the designs asked for");
             Progress progress("generating", total);
             std::mutex mutex;
             const auto step = [&](std::size_t, std::size_t) {

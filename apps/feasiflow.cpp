@@ -15,6 +15,7 @@
 #include "apps/commands.h"
 #include "apps/mpi_world.h"
 #include "common/input_error.h"
+#include "common/limits.h"
 
 namespace {
 
@@ -77,6 +78,14 @@ int main(int argc, char** argv) {
   bool verbose = false, quiet = false;
   app.add_flag("-v,--verbose", verbose, "log each stage of work with what it found and its time (debug level) to stderr");
   app.add_flag("-q,--quiet", quiet, "log only errors; no progress display");
+  std::vector<std::string> raised_limits;
+  app.add_option("--limit", raised_limits,
+                 "NAME=N: raise (or lower) one of the sizes a file or option may make, for this run; repeatable. The limits: " +
+                     [] {
+                       std::string names;
+                       for (const std::string& n : feasiflow::common::limit_names()) names += (names.empty() ? "" : ", ") + n;
+                       return names;
+                     }() + " (docs/hardening.md)");
 
   using namespace feasiflow::apps;
   std::vector<Command> commands{add_parts_command(app), add_graph_command(app), add_import_grace_command(app), add_import_scene_command(app),
@@ -103,6 +112,7 @@ int main(int argc, char** argv) {
 
   try {
     refuse_empty_and_non_finite_values(app);
+    for (const std::string& assignment : raised_limits) feasiflow::common::set_limit(assignment);
     for (const Command& command : commands) {
       if (!command.app->parsed()) continue;
       const auto& split = rank_split_command_names();

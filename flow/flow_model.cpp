@@ -14,6 +14,7 @@
 #include "common/input_error.h"
 #include "common/internal/scoped_torch_seed.h"
 #include "common/json_file.h"
+#include "common/limits.h"
 #include "flow/fused_flow.h"
 #include "flow/normalizing_flow.h"
 
@@ -64,10 +65,12 @@ FlowConfig config_from_json(const nlohmann::json& j) {
 }
 
 // Bounds far above any flow worth training (the paper's largest has 749 blocks of 94 values), so
-// that a config asking for 10^9 blocks is refused instead of allocating until the machine dies.
+// that a config asking for 10^9 blocks is refused instead of allocating until the machine dies
+// (the block count's bound is the flow_blocks limit).
 void check_config(const FlowConfig& c) {
   if (c.dim < 2 || c.dim > 4096) throw std::invalid_argument("flow: dim must be in [2, 4096]");
-  if (c.blocks < 1 || c.blocks > 10000) throw std::invalid_argument("flow: blocks must be in [1, 10000]");
+  if (c.blocks < 1) throw std::invalid_argument("flow: blocks must be at least 1");
+  common::check_limit("flow_blocks", c.blocks, "flow config", "blocks", "the flow's block count");
   if (c.hidden < 1 || c.hidden > 4096) throw std::invalid_argument("flow: hidden must be in [1, 4096]");
   if (c.truncation < 1 || c.truncation > 1000000) throw std::invalid_argument("flow: truncation must be in [1, 1000000]");
 }

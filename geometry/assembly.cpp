@@ -7,6 +7,7 @@
 
 #include "common/input_error.h"
 #include "common/json_file.h"
+#include "common/limits.h"
 
 namespace feasiflow::geometry {
 
@@ -110,6 +111,7 @@ Assembly parse_assembly(const json& doc, const std::filesystem::path& path) {
   }
   const json& parts = require(doc, "parts", json::value_t::array, file, "");
   if (parts.empty()) throw InputError(file, "parts", "assembly has no parts");
+  common::check_limit("design_parts", static_cast<std::int64_t>(parts.size()), file, "parts", "the design's part count");
   const std::filesystem::path folder = path.parent_path();
   std::set<std::string> ids;
   for (std::size_t i = 0; i < parts.size(); ++i) {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "common/input_error.h"
+#include "common/limits.h"
 #include "common/stage_log.h"
 #include "geometry/load_mesh.h"
 
@@ -21,6 +22,8 @@ const SegmentedMesh& SegmentedMeshCache::get(const std::filesystem::path& file, 
   SegmentedMesh loaded;
   loaded.mesh = load_mesh(file, scale_to_mm);
   SegmentedSurfaces regions = segment_surfaces(loaded.mesh, options_.segmentation);
+  common::check_limit("part_surfaces", static_cast<std::int64_t>(regions.exterior.size() + regions.interior.size()), file.string(), "",
+                      "the mesh's surface count");
   loaded.surfaces = std::move(regions.exterior);
   loaded.interior_surfaces = std::move(regions.interior);
   loaded.volume_mm3 = std::abs(enclosed_volume(loaded.mesh));
@@ -60,6 +63,9 @@ AssemblyGeometry derive_without_distances(const Assembly& assembly, SegmentedMes
                        e.message());
     }
   }
+  std::int64_t surfaces = 0;
+  for (const SegmentedMesh* mesh : segmented) surfaces += static_cast<std::int64_t>(mesh->surfaces.size() + mesh->interior_surfaces.size());
+  common::check_limit("design_surfaces", surfaces, assembly.name, "parts", "the design's surface count");
   if (assembly.table_z_mm) {
     geometry.table_z_mm = *assembly.table_z_mm;
   } else {

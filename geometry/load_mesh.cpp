@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "common/input_error.h"
+#include "common/limits.h"
 #include "geometry/assembly.h"
 #include "geometry/internal/assimp_scene.h"
 #include "geometry/internal/cgal_surface_mesh.h"
@@ -133,6 +134,7 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
       if (!(words >> element >> count) || count < 0 || count > size) {
         refuse("element " + element, "the header's count exceeds what the file's " + std::to_string(static_cast<long long>(size)) + " bytes can hold");
       }
+      if (element == "face") common::check_limit("mesh_triangles", static_cast<std::int64_t>(count), file.string(), "element face", "the header's face count");
       announced += count;
     }
     if (head.find("format ascii") != std::string::npos) {
@@ -178,6 +180,7 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
       if (counts.size() < 2 || counts[0] < 0 || counts[1] < 0 || 6.0 * counts[0] + 8.0 * counts[1] > size) {
         refuse("header", "its counts exceed what the file's " + std::to_string(static_cast<long long>(size)) + " bytes can hold");
       }
+      common::check_limit("mesh_triangles", static_cast<std::int64_t>(counts[1]), file.string(), "header", "the header's face count");
       continue;
     }
     ++data_lines;
@@ -295,6 +298,8 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
   if (!std::filesystem::is_regular_file(file, ec)) {
     throw InputError(name, "", "mesh file not found");
   }
+  const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(file, ec));
+  common::check_limit("mesh_file_mb", (bytes + (1 << 20) - 1) >> 20, name, "", "the file's size in MiB");
   const std::string extension = lower_case_extension(file);
   check_header_counts(file, extension);
   check_zip_entries(file, extension);
@@ -316,6 +321,7 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
 TriangleMesh mesh_from_soup(std::vector<std::array<double, 3>> xyz, std::vector<std::array<std::size_t, 3>> triangles,
                             const std::filesystem::path& file, const std::string& field) {
   if (triangles.empty()) throw InputError(file.string(), field, "mesh has no triangles");
+  common::check_limit("mesh_triangles", static_cast<std::int64_t>(triangles.size()), file.string(), field, "the mesh's triangle count");
   const std::string where = field.empty() ? "" : field + ", ";
   for (std::size_t t = 0; t < triangles.size(); ++t) {
     for (const std::size_t v : triangles[t]) {

@@ -71,5 +71,27 @@ TEST(Cli, RefusesNonFiniteNumbersForEveryOption) {
   EXPECT_EQ(run_cli({"sequence", test::sample_design("l_joint"), "--model", test::shipped_model() + "/encoder", "--threshold", "5"}).exit_code, 2);
 }
 
+// The limits refuse with exit 2 before the work starts, and --limit raises one for a run: a PLY
+// header claiming more faces than mesh_triangles is refused before assimp reads it.
+TEST(Cli, LimitsRefuseAndLimitRaises) {
+  test::TemporaryFolder folder;
+  expect_one_line_error(run_cli({"generate", "--count", "2000000000", "--out", (folder.path() / "g").string()}),
+                        "--count: the designs asked for 4000000000 is over the limit of 10000000 (raise it with --limit designs=4000000000)");
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "g"));
+  const std::string design = test::sample_design("l_joint");
+  expect_one_line_error(run_cli({"--limit", "mesh_triangles=10", "graph", design}), "the mesh's triangle count");
+  expect_one_line_error(run_cli({"--limit", "design_parts=1", "graph", design}), "--limit design_parts=3");
+  EXPECT_EQ(run_cli({"--limit", "design_parts=3", "graph", design}).exit_code, 0);
+  expect_one_line_error(run_cli({"--limit", "parts=2", "graph", design}), "--limit: parts: no such limit");
+  test::write_text(folder.path() / "claims.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                                 "element face 50\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n" +
+                                                     std::string(50 * 8, ' ') + "\n");
+  test::write_text(folder.path() / "d/assembly.json",
+                   "{\"name\": \"d\", \"parts\": [{\"id\": \"p0\", \"mesh\": \"../claims.ply\", \"pose\": "
+                   "[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}]}");
+  expect_one_line_error(run_cli({"--limit", "mesh_triangles=20", "graph", (folder.path() / "d").string()}),
+                        "element face: the header's face count 50 is over the limit of 20");
+}
+
 }  // namespace
 }  // namespace feasiflow

@@ -9,6 +9,7 @@
 #include "common/early_stopping.h"
 #include "common/input_error.h"
 #include "common/json_file.h"
+#include "common/limits.h"
 #include "common/part_types.h"
 #include "common/staged_folder.h"
 #include "tests/support/test_support.h"
@@ -153,6 +154,31 @@ TEST(StagedFolder, ReplacesAnEarlierFolderWholeAndRefusesOthers) {
                  common::InputError)
         << bad;
   }
+}
+
+// A limit refuses what is over it with a message saying how to raise it, and --limit's NAME=N
+// raises it; unknown names and bad numbers are refused naming --limit.
+TEST(Limits, RefuseWhatIsOverThemAndRaiseByName) {
+  const std::int64_t before = common::limits().design_parts;
+  EXPECT_NO_THROW(common::check_limit("design_parts", before, "a.json", "parts", "the design's part count"));
+  try {
+    common::check_limit("design_parts", before + 1, "a.json", "parts", "the design's part count");
+    ADD_FAILURE() << "over the limit was accepted";
+  } catch (const common::InputError& e) {
+    EXPECT_EQ(e.file(), "a.json");
+    EXPECT_EQ(e.field(), "parts");
+    EXPECT_NE(std::string(e.what()).find("--limit design_parts=" + std::to_string(before + 1)), std::string::npos) << e.what();
+  }
+  common::set_limit("design_parts=" + std::to_string(before + 1));
+  EXPECT_NO_THROW(common::check_limit("design_parts", before + 1, "a.json", "parts", "the design's part count"));
+  common::set_limit("design_parts=" + std::to_string(before));
+  EXPECT_EQ(common::limits().design_parts, before);
+  for (const std::string bad : {"no_such=3", "design_parts", "design_parts=", "design_parts=0", "design_parts=-4", "design_parts=2x",
+                                "design_parts=99999999999999999999"}) {
+    EXPECT_THROW(common::set_limit(bad), common::InputError) << bad;
+  }
+  EXPECT_EQ(common::limits().design_parts, before);
+  EXPECT_EQ(common::limit_names().size(), 7u);
 }
 
 TEST(JsonFile, ErrorsNameTheFileAndTheField) {
