@@ -345,6 +345,12 @@ TriangleMesh mesh_from_soup(std::vector<std::array<double, 3>> xyz, std::vector<
     }
     points.emplace_back(p[0], p[1], p[2]);
   }
+  // A triangle of three collinear corners has no area and no normal: a mesh of only such gives a
+  // part without surfaces (exact predicate, so that thin slivers stay).
+  triangles.erase(std::remove_if(triangles.begin(), triangles.end(),
+                                 [&](const std::array<std::size_t, 3>& t) { return CGAL::collinear(points[t[0]], points[t[1]], points[t[2]]); }),
+                  triangles.end());
+  if (triangles.empty()) throw InputError(file.string(), field, "mesh has only degenerate triangles (no area)");
   PMP::repair_polygon_soup(points, triangles);
   if (triangles.empty()) throw InputError(file.string(), field, "mesh has only degenerate triangles");
   PMP::orient_polygon_soup(points, triangles);

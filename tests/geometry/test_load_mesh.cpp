@@ -97,6 +97,19 @@ TEST(LoadMesh, AMeshFarFromItsOriginIsRefused) {
   }
 }
 
+// Triangles of collinear corners have no area: a mesh of only such is refused rather than read as
+// a part without surfaces.
+TEST(LoadMesh, OnlyCollinearTrianglesAreRefused) {
+  test::TemporaryFolder folder;
+  test::write_text(folder.path() / "line.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nf 1 2 3\nf 2 3 4\n");
+  try {
+    load_mesh(folder.path() / "line.obj");
+    FAIL() << "a mesh without area was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no area"), std::string::npos) << e.what();
+  }
+}
+
 // Headers whose counts the file does not hold: assimp would abort (OFF) or allocate gigabytes and
 // hang (PLY); each is refused in milliseconds, naming the file and the header.
 TEST(LoadMesh, HeadersClaimingMoreThanTheFileHoldsAreRefused) {
