@@ -9,6 +9,9 @@
 #include "analysis/model/feasibility_model.h"
 #include "common/input_error.h"
 #include "graph/encoder/grace_model.h"
+#include "graph/grace_features.h"
+#include "samples/catalog/part_catalog.h"
+#include "samples/generator/assembly_generator.h"
 #include "samples/dataset/dataset_reading.h"
 #include "tests/support/test_support.h"
 
@@ -33,6 +36,37 @@ TEST(FeasibilityModel, SaveAndLoadGiveIdenticalScores) {
   }
   EXPECT_EQ(copy.delta, model.delta);
   EXPECT_EQ(copy.domain.has_value(), model.domain.has_value());
+}
+
+// A design's embedding and log q are properties of the design, not of how its file lists or names
+// the parts: on generated designs of every part count the generator makes (1 to 12), the parts
+// reversed and rotated and renamed give the same 94 values and log q within 1e-5 relative.
+TEST(FeasibilityModel, ScoresDoNotDependOnThePartsOrderOrNames) {
+  test::TemporaryFolder folder;
+  samples::write_part_catalog(folder.path() / "parts");
+  const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(test::shipped_model());
+  geometry::SegmentedMeshCache cache;
+  std::vector<graph::GraceGraph> as_written, reordered;
+  for (int n = 1; n <= 12; ++n) {
+    for (std::uint64_t seed : {1u, 2u}) {
+      geometry::Assembly a = samples::generate_assembly(n, seed, "g", "../parts");
+      for (auto& p : a.parts) p.mesh_file = folder.path() / "parts" / samples::catalog_mesh_file_name(p.type);
+      geometry::Assembly b = a;
+      std::reverse(b.parts.begin(), b.parts.end());
+      std::rotate(b.parts.begin(), b.parts.begin() + n / 2, b.parts.end());
+      for (std::size_t i = 0; i < b.parts.size(); ++i) b.parts[i].id = "renamed_" + std::to_string(b.parts.size() - i);
+      as_written.push_back(graph::grace_graph_of_assembly(a, cache));
+      reordered.push_back(graph::grace_graph_of_assembly(b, cache));
+    }
+  }
+  const Eigen::MatrixXd ea = model.embed(as_written), eb = model.embed(reordered);
+  const std::vector<std::string> ids(as_written.size(), "g");
+  const auto sa = model.score(as_written, ids), sb = model.score(reordered, ids);
+  for (Eigen::Index r = 0; r < ea.rows(); ++r) {
+    const int n = 1 + static_cast<int>(r) / 2;
+    EXPECT_LE((ea.row(r) - eb.row(r)).cwiseAbs().maxCoeff(), 1e-5 * std::max(1.0, ea.row(r).cwiseAbs().maxCoeff())) << n << " parts";
+    EXPECT_LE(std::abs(sa[r].log_q - sb[r].log_q), 1e-5 * std::max(1.0, std::abs(sa[r].log_q))) << n << " parts";
+  }
 }
 
 // A save replaces an earlier model whole (no file of it survives) and refuses a folder of other
