@@ -2,15 +2,19 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/explanations/explain_design.h"
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
+#include "apps/mpi_world.h"
 #include "apps/progress.h"
 #include "common/input_error.h"
+#include "common/staged_folder.h"
 #include "graph/planner/robot_config.h"
 #include "reports/report.h"
 
@@ -37,58 +41,80 @@ Command add_report_command(CLI::App& app) {
   sub->add_option("--robot", o->robot, "robot config JSON for the planner (counterfactuals)");
   add_geometry_options(sub, o->report.geometry, true);
   return {sub, [o] {
+            const auto start = std::chrono::steady_clock::now();
+            const MpiWorld& world = MpiWorld::get();
             const geometry::GeometryOptions& geometry = o->report.geometry;
-            reports::check_report_folder(o->out);  // before minutes of work
+            const std::filesystem::path target = reports::check_report_folder(o->out);  // before minutes of work
             if (o->assemblies.empty() == o->data.empty()) {
               throw common::InputError("report", "", "give either assembly folders or --data DIR");
             }
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
             std::vector<reports::ReportDesign> designs;
-            std::optional<analysis::Evaluation> evaluation;
+            std::vector<samples::LoadedAssembly> chosen;
+            bool evaluate = false;  // Table 1 and the ROC of the data set's classifiers, in the report's last step
             if (!o->data.empty()) {
               const auto manifest = samples::read_manifest(o->data);
               const bool has_train_val = std::any_of(manifest.begin(), manifest.end(), [](const auto& r) { return r.split == "train"; }) &&
                                          std::any_of(manifest.begin(), manifest.end(), [](const auto& r) { return r.split == "val"; });
-              auto chosen = load_split(o->data, o->split, false, geometry);
+              chosen = load_split(o->data, o->split, false, geometry);
               if (chosen.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
-              if (has_train_val && o->split == "test") {
-                analysis::DatasetSplits splits{load_split(o->data, "train", true, geometry), load_split(o->data, "val", false, geometry), chosen,
-                                               samples::dataset_robot(o->data), samples::dataset_catalog(o->data)};
-                evaluation = analysis::evaluate_classifiers({&model}, splits);
-              }
-              for (auto& a : chosen) designs.push_back({a.row.id, std::move(a.assembly), {}});
+              evaluate = has_train_val && o->split == "test";
+              for (const auto& a : chosen) designs.push_back({a.row.id, a.assembly, {}});
             } else {
               for (const auto& path : o->assemblies) {
                 geometry::Assembly a = geometry::read_assembly(path);
                 designs.push_back({a.name, std::move(a), {}});
               }
             }
-            // The explanations first (the report presents them): the labels' reasons, and a
+            const reports::ScoredDesigns scored = reports::score_designs(model, designs, o->report);
+            // The explanations (the report presents them): the labels' reasons, and a
             // counterfactual for each design the flow scores infeasible.
             analysis::ExplainOptions explain;
             explain.counterfactual = o->no_counterfactuals ? analysis::CounterfactualSearch::none
                                                            : analysis::CounterfactualSearch::if_predicted_infeasible;
             if (!o->robot.empty()) explain.search.robot = graph::read_robot_config(o->robot);
-            {
-              geometry::SegmentedMeshCache cache(geometry);
-              Progress progress("explaining", designs.size());
-              for (auto& d : designs) {
-                d.explanation = analysis::explain_design(model, d.assembly, cache, explain);
-                progress.step();
+            // Rank 0 makes the staging folder; every rank writes its designs' images into it.
+            std::optional<common::StagedFolder> staged;
+            if (world.is_root()) {
+              try {
+                staged.emplace(o->out, "summary.json", "--out", "feasiflow report");
+              } catch (...) {
+                world.broadcast(0);
+                throw;
               }
             }
-            std::unique_ptr<Progress> progress;
-            const reports::ReportSummary s = reports::write_report(model, designs, evaluation, o->report, o->out, [&](std::size_t, std::size_t total) {
-              if (!progress) progress = std::make_unique<Progress>("reporting", total);
-              progress->step();
-            });
-            progress.reset();
-            std::cout << fmt::format("{} designs: {} predicted feasible, {} predicted infeasible; {:.2f} s per design\n", s.designs,
-                                     s.predicted_feasible, s.predicted_infeasible, s.seconds_per_design);
-            if (s.outside_domain > 0) std::cout << fmt::format("{} designs outside the model's domain: no verdict\n", s.outside_domain);
-            std::cout << "report: " << (std::filesystem::path(o->out) / "index.html").string() << "\n";
-            if (!o->fail_on_infeasible) return 0;
-            return s.predicted_infeasible > 0 ? 3 : s.outside_domain > 0 ? 5 : 0;
+            if (world.broadcast(1) == 0) throw common::InputError(o->out, "--out", "rank 0 could not make the report's staging folder");
+            const std::filesystem::path folder = common::staging_folder_of(target);
+            const auto work = [&](RankShare share) {
+              {
+                geometry::SegmentedMeshCache cache(geometry);
+                Progress progress("explaining", share.end - share.begin);
+                for (std::size_t i = share.begin; i < share.end; ++i) {
+                  designs[i].explanation = analysis::explain_design(model, designs[i].assembly, cache, explain);
+                  progress.step();
+                }
+              }
+              Progress progress("reporting", share.end - share.begin);
+              return reports::write_report_sections(model, designs, scored, o->report, folder, share.begin, share.end, [&] { progress.step(); });
+            };
+            const auto finish = [&](const std::vector<std::string>& sections) {
+              std::optional<analysis::Evaluation> evaluation;
+              if (evaluate) {
+                analysis::DatasetSplits splits{load_split(o->data, "train", true, geometry), load_split(o->data, "val", false, geometry),
+                                               std::move(chosen), samples::dataset_robot(o->data), samples::dataset_catalog(o->data)};
+                evaluation = analysis::evaluate_classifiers({&model}, splits);
+              }
+              const reports::ReportSummary s = reports::finish_report(model, designs, scored, evaluation, o->report, folder, sections);
+              staged->commit();
+              const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+              std::cout << fmt::format("{} designs: {} predicted feasible, {} predicted infeasible; {:.2f} s per design\n", s.designs,
+                                       s.predicted_feasible, s.predicted_infeasible, seconds / static_cast<double>(s.designs));
+              if (s.outside_domain > 0) std::cout << fmt::format("{} designs outside the model's domain: no verdict\n", s.outside_domain);
+              std::cout << "report: " << (std::filesystem::path(o->out) / "index.html").string() << "\n";
+              if (!o->fail_on_infeasible) return 0;
+              return s.predicted_infeasible > 0 ? 3 : s.outside_domain > 0 ? 5 : 0;
+            };
+            return run_across_ranks(designs.size(), 1, work, finish);
           }};
 }
 

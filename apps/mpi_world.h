@@ -59,7 +59,7 @@ int run_across_ranks(std::size_t count, std::size_t granule, const std::function
 
 // The commands that split their designs across ranks under mpirun; the others refuse to run there.
 inline const std::vector<std::string>& rank_split_command_names() {
-  static const std::vector<std::string> names{"score", "embed", "generate"};
+  static const std::vector<std::string> names{"score", "embed", "generate", "report"};
   return names;
 }
 

@@ -24,17 +24,27 @@ std::filesystem::path checked_folder_target(const std::filesystem::path& target,
   return absolute;
 }
 
+std::filesystem::path staging_folder_of(const std::filesystem::path& target) {
+  return target.parent_path() / ("." + target.filename().string() + ".partial");
+}
+
 StagedFolder::StagedFolder(const std::filesystem::path& target, const std::string& marker, const std::string& field,
                            const std::string& kind)
     : target_(checked_folder_target(target, marker, field, kind)),
-      staging_(target_.parent_path() / ("." + target_.filename().string() + ".partial")) {
+      staging_(staging_folder_of(target_)) {
   std::filesystem::remove_all(staging_);
   std::filesystem::create_directories(staging_);
+}
+
+StagedFolder::~StagedFolder() {
+  std::error_code ignored;
+  if (!committed_) std::filesystem::remove_all(staging_, ignored);
 }
 
 void StagedFolder::commit() {
   if (!std::filesystem::exists(target_)) {
     std::filesystem::rename(staging_, target_);
+    committed_ = true;
     return;
   }
   // One atomic exchange of the two folders (Linux renameat2): at every instant the target is the
@@ -42,7 +52,9 @@ void StagedFolder::commit() {
   if (renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) != 0) {
     throw std::filesystem::filesystem_error("cannot replace the folder", target_, std::error_code(errno, std::generic_category()));
   }
-  std::filesystem::remove_all(staging_);
+  committed_ = true;
+  std::error_code ignored;  // the old folder, now in the staging path: a leftover, not a failure
+  std::filesystem::remove_all(staging_, ignored);
 }
 
 }  // namespace feasiflow::common

@@ -15,15 +15,23 @@ namespace feasiflow::common {
 std::filesystem::path checked_folder_target(const std::filesystem::path& target, const std::string& marker, const std::string& field,
                                             const std::string& kind);
 
+// The sibling ".<name>.partial" that a StagedFolder for target (as checked_folder_target returns
+// it) writes into: where other processes of one run (MPI ranks) write their share of the files.
+std::filesystem::path staging_folder_of(const std::filesystem::path& target);
+
 class StagedFolder {
  public:
   // Checks target (checked_folder_target) and empties the staging folder beside it.
   StagedFolder(const std::filesystem::path& target, const std::string& marker, const std::string& field, const std::string& kind);
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+  ~StagedFolder();                                                 // removes path() unless committed: a failed run leaves nothing
   const std::filesystem::path& path() const { return staging_; }  // where to write
   void commit();                                                   // puts path() in the target's place
 
  private:
   std::filesystem::path target_, staging_;
+  bool committed_ = false;
 };
 
 }  // namespace feasiflow::common

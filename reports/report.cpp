@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -84,39 +83,6 @@ window.addEventListener('load', function () {
 });
 </script>)";
 
-// Scores, embeddings and latents of all designs at once, and their classes.
-struct ScoredDesigns {
-  std::vector<geometry::AssemblyGeometry> geometries;
-  Eigen::MatrixXd embeddings;
-  flow::FlowScores flow_scores;
-  std::vector<analysis::FeasibilityScore> scores;
-  std::vector<bool> labelled, feasible;
-  bool both_classes = false;  // labelled designs of both classes
-};
-
-ScoredDesigns score_designs(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs,
-                            geometry::SegmentedMeshCache& cache) {
-  ScoredDesigns s;
-  std::vector<graph::GraceGraph> graphs;
-  std::vector<std::string> ids;
-  for (const auto& d : designs) {
-    s.geometries.push_back(geometry::derive_assembly_geometry(d.assembly, cache));
-    graphs.push_back(graph::make_grace_graph(graph::build_assembly_graph(s.geometries.back())));
-    ids.push_back(d.id);
-  }
-  s.embeddings = model.embed(graphs);
-  s.flow_scores = model.flow.score(s.embeddings);
-  s.scores = model.verdicts(s.flow_scores, ids);
-  for (std::size_t i = 0; i < s.scores.size(); ++i) model.check_domain(s.scores[i], graphs[i], s.embeddings.row(static_cast<Eigen::Index>(i)));
-  bool seen[2] = {false, false};
-  for (const auto& d : designs) {
-    s.labelled.push_back(d.assembly.label.has_value());
-    s.feasible.push_back(d.assembly.label && d.assembly.label->feasible);
-    if (s.labelled.back()) seen[s.feasible.back() ? 1 : 0] = true;
-  }
-  s.both_classes = seen[0] && seen[1];
-  return s;
-}
 
 // Labels without a data set to fit baselines on: the flow's own row of the table and its ROC.
 analysis::Evaluation own_evaluation(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& s) {
@@ -315,57 +281,91 @@ std::filesystem::path check_report_folder(const std::filesystem::path& out) {
   return common::checked_folder_target(out, "summary.json", "--out", "feasiflow report");
 }
 
-ReportSummary write_report(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs,
-                           std::optional<analysis::Evaluation> evaluation, const ReportOptions& options,
-                           const std::filesystem::path& out, const std::function<void(std::size_t, std::size_t)>& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  if (designs.empty()) throw std::invalid_argument("report: no designs");
+ScoredDesigns score_designs(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ReportOptions& options) {
+  geometry::SegmentedMeshCache cache(options.geometry);
+  ScoredDesigns s;
+  std::vector<graph::GraceGraph> graphs;
+  std::vector<std::string> ids;
   for (const auto& d : designs) {
+    s.geometries.push_back(geometry::derive_assembly_geometry(d.assembly, cache));
+    graphs.push_back(graph::make_grace_graph(graph::build_assembly_graph(s.geometries.back())));
+    ids.push_back(d.id);
+  }
+  s.embeddings = model.embed(graphs);
+  s.flow_scores = model.flow.score(s.embeddings);
+  s.scores = model.verdicts(s.flow_scores, ids);
+  for (std::size_t i = 0; i < s.scores.size(); ++i) model.check_domain(s.scores[i], graphs[i], s.embeddings.row(static_cast<Eigen::Index>(i)));
+  bool seen[2] = {false, false};
+  for (const auto& d : designs) {
+    s.labelled.push_back(d.assembly.label.has_value());
+    s.feasible.push_back(d.assembly.label && d.assembly.label->feasible);
+    if (s.labelled.back()) seen[s.feasible.back() ? 1 : 0] = true;
+  }
+  s.both_classes = seen[0] && seen[1];
+  return s;
+}
+
+std::string write_report_sections(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& scored,
+                                  const ReportOptions& options, const std::filesystem::path& folder, std::size_t begin, std::size_t end,
+                                  const std::function<void()>& progress) {
+  if (begin > end || end > designs.size() || scored.scores.size() != designs.size()) throw std::invalid_argument("report: sections out of range");
+  for (std::size_t i = begin; i < end; ++i) {
+    const ReportDesign& d = designs[i];
     if (d.explanation.design != d.assembly.name || d.explanation.map.parts.size() != d.assembly.parts.size()) {
       throw std::invalid_argument("report: the explanation of " + d.id + " is not of its design");
     }
   }
-  common::StagedFolder staged(out, "summary.json", "--out", "feasiflow report");
-  const std::filesystem::path& folder = staged.path();
-  std::filesystem::create_directories(folder / "designs");
+  // Every block's writer may make designs/ at once: an error is only an error if it is not there.
+  std::error_code ec;
+  std::filesystem::create_directories(folder / "designs", ec);
+  if (!std::filesystem::is_directory(folder / "designs")) throw std::filesystem::filesystem_error("cannot make the folder", folder / "designs", ec);
   geometry::SegmentedMeshCache cache(options.geometry);
-  const ScoredDesigns scored = score_designs(model, designs, cache);
-  if (!evaluation && scored.both_classes) evaluation = own_evaluation(model, designs, scored);
-
-  nlohmann::json summary_designs = nlohmann::json::array();
   const std::vector<std::string> stems = image_stems(designs);
-  std::string sections;
+  nlohmann::json sections = nlohmann::json::array();
+  for (std::size_t i = begin; i < end; ++i) {
+    auto [html, entry] = design_section(model, designs[i], scored, i, stems[i], cache, folder);
+    sections.push_back({{"html", std::move(html)}, {"entry", std::move(entry)}});
+    if (progress) progress();
+  }
+  return sections.dump();
+}
+
+ReportSummary finish_report(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& scored,
+                            std::optional<analysis::Evaluation> evaluation, const ReportOptions& options, const std::filesystem::path& folder,
+                            const std::vector<std::string>& sections) {
+  if (designs.empty()) throw std::invalid_argument("report: no designs");
+  std::string html_sections;
+  nlohmann::json summary_designs = nlohmann::json::array();
+  for (const std::string& block : sections) {
+    for (auto& section : nlohmann::json::parse(block)) {
+      html_sections += section.at("html").get<std::string>();
+      summary_designs.push_back(std::move(section.at("entry")));
+    }
+  }
+  if (summary_designs.size() != designs.size()) throw std::invalid_argument("report: the sections do not cover the designs");
   ReportSummary summary;
   summary.designs = designs.size();
-  for (std::size_t i = 0; i < designs.size(); ++i) {
-    const analysis::FeasibilityScore& s = scored.scores[i];
+  for (const analysis::FeasibilityScore& s : scored.scores) {
     (!s.out_of_domain.empty() ? summary.outside_domain : s.feasible ? summary.predicted_feasible : summary.predicted_infeasible)++;
-    auto [html, entry] = design_section(model, designs[i], scored, i, stems[i], cache, folder);
-    sections += html;
-    summary_designs.push_back(std::move(entry));
-    if (progress) progress(i + 1, designs.size());
   }
+  if (!evaluation && scored.both_classes) evaluation = own_evaluation(model, designs, scored);
   const std::string figures = summary_figures(model, scored, evaluation, options, folder);
   const std::string table = evaluation ? table_html(analysis::evaluation_metrics(*evaluation)) : "";
-
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  summary.seconds_per_design = summary.seconds / static_cast<double>(designs.size());
   const std::string html = fmt::format(
       "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>feasiflow report</title><style>{}</style></head><body>"
       "<h1>feasiflow feasibility report</h1><p>{} designs: {} predicted feasible, {} predicted infeasible, {} outside the model's domain "
       "(δ = {:.2f} on log q).</p>"
       "<p id=\"image-status\">images not checked</p>{}<div class=\"grid\">{}</div>{}{}</body></html>\n",
-      kStyle, designs.size(), summary.predicted_feasible, summary.predicted_infeasible, summary.outside_domain, model.delta, table, figures, sections, kImageCheck);
+      kStyle, designs.size(), summary.predicted_feasible, summary.predicted_infeasible, summary.outside_domain, model.delta, table, figures,
+      html_sections, kImageCheck);
   common::write_file_atomically(folder / "index.html", html);
   common::write_file_atomically(folder / "summary.json",
                                 nlohmann::json{{"designs", summary_designs}, {"delta", model.delta},
                                                {"predicted_feasible", summary.predicted_feasible},
                                                {"predicted_infeasible", summary.predicted_infeasible},
                                                {"outside_domain", summary.outside_domain},
-                                               {"evaluation", evaluation ? analysis::evaluation_metrics(*evaluation) : nlohmann::json()},
-                                               {"seconds", summary.seconds}, {"seconds_per_design", summary.seconds_per_design}}
+                                               {"evaluation", evaluation ? analysis::evaluation_metrics(*evaluation) : nlohmann::json()}}
                                     .dump(2) + "\n");
-  staged.commit();
   return summary;
 }
 

@@ -128,8 +128,17 @@ void add_embedding_baselines(const Eigen::MatrixXd& train, const Eigen::MatrixXd
 Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
                                 const OneClassSvmGrid& svm_grid) {
   if (models.empty()) throw std::invalid_argument("no models to evaluate");
+  // The baselines fit on train and choose their settings by val AUROC: too small a data set is bad
+  // input, not a fault of theirs.
+  if (splits.train.size() < 2) {
+    throw common::InputError("train split", "", std::to_string(splits.train.size()) + " feasible designs: the baselines need at least 2");
+  }
   Evaluation e;
   const std::vector<bool> test_labels = feasible_labels(splits.test), val_labels = feasible_labels(splits.val);
+  if (std::count(val_labels.begin(), val_labels.end(), true) == 0 || std::count(val_labels.begin(), val_labels.end(), false) == 0) {
+    throw common::InputError("val split", "", "needs feasible and infeasible designs (the baselines choose their settings by val AUROC)");
+  }
+  if (splits.test.empty()) throw common::InputError("test split", "", "no designs to evaluate");
   e.val_labels = val_labels;
   for (std::size_t i = 0; i < splits.test.size(); ++i) {
     e.rows.push_back({splits.test[i].row.id, splits.test[i].row.n_parts, test_labels[i]});

@@ -297,8 +297,7 @@ nlohmann::json to_json(const Counterfactual& c) {
   return {{"method", c.method},         {"reached_delta", c.reached_delta}, {"verified", c.verified},
           {"planner", planner_status_name(c)}, {"moves", moves},                  {"total_mm", c.total_mm},
           {"log_q_before", c.log_q_before}, {"log_q_after", c.log_q_after}, {"delta", c.delta},
-          {"designs_scored", c.designs_scored}, {"planner_runs", c.planner_runs}, {"planner_runs_dropping", c.planner_runs_dropping},
-          {"seconds", c.seconds}};
+          {"designs_scored", c.designs_scored}, {"planner_runs", c.planner_runs}, {"planner_runs_dropping", c.planner_runs_dropping}};
 }
 
 }  // namespace feasiflow::analysis

@@ -77,6 +77,8 @@ std::optional<double> candidate_log_q(const FeasibilityModel& model, const geome
 // The planner's verdict as written in the JSON form: "feasible", "infeasible", "unknown", "not run".
 std::string planner_status_name(const Counterfactual& c);
 
+// Every field but the design and seconds: the JSON of one search is the same from run to run (and
+// across the ranks of a report), so that outputs can be compared byte for byte.
 nlohmann::json to_json(const Counterfactual& c);
 
 }  // namespace feasiflow::analysis

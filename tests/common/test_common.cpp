@@ -147,6 +147,12 @@ TEST(StagedFolder, ReplacesAnEarlierFolderWholeAndRefusesOthers) {
   EXPECT_EQ(test::read_text(target / "summary.json"), "new.png");
   EXPECT_FALSE(std::filesystem::exists(target / "old.png"));
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder.path()), {}), 1) << "a staging folder stayed";
+  {
+    common::StagedFolder failed(target, "summary.json", "--out", "report");  // a run that fails before it commits
+    test::write_text(failed.path() / "summary.json", "half");
+  }
+  EXPECT_EQ(test::read_text(target / "summary.json"), "new.png");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder.path()), {}), 1) << "a failed run left its staging folder";
   test::write_text(folder.path() / "a_file", "x");
   test::write_text(folder.path() / "other/notes.txt", "x");
   for (const std::string bad : {"", "a_file", "other"}) {
