@@ -3,7 +3,6 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
-#include <map>
 
 #include "tests/support/test_support.h"
 
@@ -50,15 +49,6 @@ TEST(CliGenerate, RecordsContactOptionsThatAreNotTheDefaults) {
   EXPECT_FALSE(nlohmann::json::parse(test::read_text(folder.path() / "plain/dataset.json")).contains("contact"));
 }
 
-// Every file of a folder, by relative path, with its bytes.
-std::map<std::string, std::string> tree(const std::filesystem::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file()) files[std::filesystem::relative(entry.path(), root).string()] = test::read_text(entry.path());
-  }
-  return files;
-}
-
 // Two ranks make interleaved shares of the jobs, then rank 0 writes the manifest: the data set,
 // its pairs without a pair included, is the one process's, byte for byte, with no marks left.
 TEST(CliGenerate, OnTwoRanksTheSameDataSetAsOneProcess) {
@@ -73,13 +63,13 @@ TEST(CliGenerate, OnTwoRanksTheSameDataSetAsOneProcess) {
   const auto one = test::run_cli(args("one")), two = test::run_cli_on_ranks(2, args("two"));
   ASSERT_EQ(one.exit_code, 0) << one.err;
   ASSERT_EQ(two.exit_code, 0) << two.err;
-  const auto a = tree(folder.path() / "one"), b = tree(folder.path() / "two");
+  const auto a = test::files_of(folder.path() / "one"), b = test::files_of(folder.path() / "two");
   EXPECT_GT(a.size(), 40u);
   EXPECT_TRUE(a == b);
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "two" / ".unpaired"));
   // A rerun on two ranks keeps everything (each job complete) and changes nothing.
   ASSERT_EQ(test::run_cli_on_ranks(2, args("two")).exit_code, 0);
-  EXPECT_TRUE(tree(folder.path() / "two") == a);
+  EXPECT_TRUE(test::files_of(folder.path() / "two") == a);
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <map>
 #include <regex>
 #include <set>
 
@@ -134,15 +133,6 @@ TEST(ReportCommand, LabelledDesignsGetTheFlowsRocAndRow) {
 
 // The report in a real browser: headless Chromium loads index.html from disk; the page's own check
 // finds every image loaded, and a screenshot of it is not blank.
-// The files of a folder, by path relative to it, with their bytes.
-std::map<std::string, std::string> files_of(const std::filesystem::path& folder) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
-    if (entry.is_regular_file()) files[std::filesystem::relative(entry.path(), folder).string()] = test::read_text(entry.path());
-  }
-  return files;
-}
-
 // Under mpirun the ranks explain and draw their blocks of the designs into one staging folder and
 // rank 0 finishes the report: every file, the counterfactuals of the two blocked designs (found
 // on different ranks) included, is byte for byte that of one process, and a run twice is the same.
@@ -163,7 +153,7 @@ TEST(ReportCommand, OnTwoRanksWritesTheReportOfOneProcess) {
   const auto one = test::run_cli(with_out("one")), two = test::run_cli_on_ranks(2, with_out("two"));
   ASSERT_EQ(one.exit_code, 0) << one.err;
   ASSERT_EQ(two.exit_code, 0) << two.err;
-  const auto a = files_of(folder.path() / "one"), b = files_of(folder.path() / "two");
+  const auto a = test::files_of(folder.path() / "one"), b = test::files_of(folder.path() / "two");
   EXPECT_TRUE(a.count("designs/six_parts_blocked-counterfactual.png")) << "no counterfactual drawn";
   EXPECT_EQ(a.size(), b.size());
   for (const auto& [file, bytes] : a) EXPECT_TRUE(b.count(file) && b.at(file) == bytes) << file << " differs on two ranks";

@@ -137,6 +137,14 @@ std::string read_text(const std::filesystem::path& file) {
   return s.str();
 }
 
+std::map<std::string, std::string> files_of(const std::filesystem::path& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
+    if (entry.is_regular_file()) files[std::filesystem::relative(entry.path(), folder).string()] = read_text(entry.path());
+  }
+  return files;
+}
+
 std::string pose_json(double angle_deg, double x, double y, double z) {
   const double c = std::cos(angle_deg * M_PI / 180.0), s = std::sin(angle_deg * M_PI / 180.0);
   std::ostringstream out;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,8 @@ void convert_scene(const std::filesystem::path& from, const std::filesystem::pat
 
 void write_text(const std::filesystem::path& file, const std::string& text);
 std::string read_text(const std::filesystem::path& file);
+// Every file under folder, by path relative to it, with its bytes (to compare two outputs whole).
+std::map<std::string, std::string> files_of(const std::filesystem::path& folder);
 
 // A row-major 4×4 pose as JSON text: rotation about z by angle_deg, then translation (mm).
 std::string pose_json(double angle_deg, double x, double y, double z);
