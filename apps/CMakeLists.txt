@@ -10,7 +10,7 @@ add_library(feasiflow_model_commands MODULE
   geometry_options.cpp
   mpi_world.cpp
   output_folder.cpp)
-target_link_libraries(feasiflow_model_commands PRIVATE feasiflow::reports feasiflow::catalog CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(feasiflow_model_commands PRIVATE feasiflow::reports feasiflow::catalog feasiflow::distributed CLI11::CLI11 spdlog::spdlog)
 if(FEASIFLOW_MPI)
   target_link_libraries(feasiflow_model_commands PRIVATE MPI::MPI_CXX)
   target_compile_definitions(feasiflow_model_commands PRIVATE FEASIFLOW_WITH_MPI)

@@ -13,6 +13,7 @@
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
 #include "apps/mpi_world.h"
+#include "common/distributed/training_group.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
@@ -87,9 +88,14 @@ Command add_train_grace_command(CLI::App& app) {
               spdlog::info("epoch {:3d}: train loss {:.4f}, val step accuracy {:.4f}, {:.1f} s{}", r.epoch, r.train_loss,
                            r.val_step_accuracy, r.seconds, r.best ? " (best)" : "");
             };
+            // Under mpirun the ranks train data-parallel (each its share of every batch) and rank 0 writes the model.
+            const common::TrainingGroup group = launch_training_group();
+            o->training.group = &group;
             const graph::GraceModel model = graph::GraceModel::train(train, val, o->training);
-            model.save(o->out);
-            spdlog::info("wrote {}", o->out);
+            if (group.rank() == 0) {
+              model.save(o->out);
+              spdlog::info("wrote {}", o->out);
+            }
             return 0;
           }};
 }

@@ -1,5 +1,6 @@
 #include "apps/mpi_world.h"
 
+#include "common/distributed/training_group.h"
 #include "common/input_error.h"
 
 #include <algorithm>
@@ -95,6 +96,27 @@ int MpiWorld::broadcast(int value) const {
   if (size_ > 1) MPI_Bcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD);
 #endif
   return value;
+}
+
+std::string MpiWorld::broadcast(const std::string& value) const {
+  if (size_ == 1) return value;
+#ifdef FEASIFLOW_WITH_MPI
+  int length = broadcast(static_cast<int>(value.size()));
+  std::string out = rank_ == 0 ? value : std::string(static_cast<std::size_t>(length), '\0');
+  MPI_Bcast(out.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD);
+  return out;
+#else
+  return value;
+#endif
+}
+
+common::TrainingGroup launch_training_group() {
+  const MpiWorld& world = MpiWorld::get();
+  if (world.size() == 1) return common::TrainingGroup();
+  return common::TrainingGroup(world.rank(), world.size(), [&](const common::RendezvousAddress& mine) {
+    const std::string host = world.broadcast(mine.host);
+    return common::RendezvousAddress{host, world.broadcast(mine.port)};
+  });
 }
 
 namespace {

@@ -11,6 +11,10 @@
 #include <string>
 #include <vector>
 
+namespace feasiflow::common {
+class TrainingGroup;  // common/distributed/training_group.h (LibTorch), for the model commands only
+}  // namespace feasiflow::common
+
 namespace feasiflow::apps {
 
 // Items [begin, end) of a batch.
@@ -38,6 +42,7 @@ class MpiWorld {
 
   // Every rank gets rank 0's value.
   int broadcast(int value) const;
+  std::string broadcast(const std::string& value) const;
 
  private:
   MpiWorld();
@@ -57,9 +62,13 @@ bool built_with_mpi();
 int run_across_ranks(std::size_t count, std::size_t granule, const std::function<std::string(RankShare)>& work,
                      const std::function<int(const std::vector<std::string>&)>& finish);
 
-// The commands that split their designs across ranks under mpirun; the others refuse to run there.
+// The group of this launch's ranks for data-parallel training (one process alone without an MPI
+// launch): rank 0's rendezvous address reaches the others by MPI broadcast.
+common::TrainingGroup launch_training_group();
+
+// The commands that split their work across ranks under mpirun; the others refuse to run there.
 inline const std::vector<std::string>& rank_split_command_names() {
-  static const std::vector<std::string> names{"score", "embed", "generate", "report"};
+  static const std::vector<std::string> names{"score", "embed", "generate", "report", "train-grace"};
   return names;
 }
 

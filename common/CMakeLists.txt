@@ -3,3 +3,4 @@ feasiflow_library(common
   HEADERS .
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE spdlog::spdlog)
+add_subdirectory(distributed)

@@ -381,6 +381,8 @@ FlowModel FlowModel::load(const std::filesystem::path& folder) {
   try {
     m.config = config_from_json(doc.at("config"));
     check_config(m.config);
+  } catch (const common::InputError& e) {
+    throw common::InputError(file, "config." + e.field(), e.message());
   } catch (const std::exception& e) {
     throw common::InputError(file, "config", e.what());
   }

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "common/atomic_file.h"
+#include "common/distributed/training_group.h"
 #include "common/early_stopping.h"
 #include "common/input_error.h"
 #include "common/internal/scoped_torch_seed.h"
@@ -78,12 +79,15 @@ struct GraceModel::Impl {
     return encoder->forward(make_batch(members, placed, config.part_types)).next_part_logit;
   }
 
-  double accuracy(const std::vector<GraceGraph>& graphs, const std::vector<State>& states) const {
+  // The share of states whose most probable unplaced part is a right next part; with a group,
+  // each process judges its share of the states and the counts are summed.
+  double accuracy(const std::vector<GraceGraph>& graphs, const std::vector<State>& states, const common::TrainingGroup& group) const {
     if (states.empty()) return 0.0;
     torch::NoGradGuard no_grad;
     std::size_t right = 0;
-    for (std::size_t begin = 0; begin < states.size(); begin += 512) {
-      const std::size_t end = std::min(states.size(), begin + 512);
+    const auto [first, last] = group.share(states.size());
+    for (std::size_t begin = first; begin < last; begin += 512) {
+      const std::size_t end = std::min(last, begin + 512);
       const torch::Tensor l = logits(graphs, states, begin, end);
       auto a = l.accessor<float, 1>();
       int64_t offset = 0;
@@ -97,7 +101,7 @@ struct GraceModel::Impl {
         offset += n;
       }
     }
-    return static_cast<double>(right) / static_cast<double>(states.size());
+    return group.sum({static_cast<double>(right)})[0] / static_cast<double>(states.size());
   }
 
   std::vector<GraceGraph> normalise(const std::vector<GraceTrainingAssembly>& assemblies) const {
@@ -157,6 +161,9 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
   const std::vector<State> val_states = states_of(val);
   if (train_states.empty()) throw common::InputError("train split", "label.sequences", "no sequences to learn from");
 
+  const common::TrainingGroup alone;
+  const common::TrainingGroup& group = options.group != nullptr ? *options.group : alone;
+  group.broadcast_parameters(m.encoder->parameters());  // one start for all (the seed gives it too)
   torch::optim::Adam optimiser(m.encoder->parameters(), torch::optim::AdamOptions(options.learning_rate));
   std::mt19937_64 rng(options.seed);
   std::stringstream best_weights;
@@ -171,29 +178,43 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
     std::size_t batches = 0;
     for (std::size_t begin = 0; begin < train_states.size(); begin += static_cast<std::size_t>(options.batch_size)) {
       const std::size_t end = std::min(train_states.size(), begin + static_cast<std::size_t>(options.batch_size));
-      std::vector<float> target, placed;
+      // The batch's loss is a mean over all of its parts (BCE) and its placed parts (penalty):
+      // each process sums its share's terms over the whole batch's counts, so that the group's
+      // summed gradients are the gradient of the whole batch's loss.
+      double parts = 0.0, placed_parts = 0.0;
       for (std::size_t i = begin; i < end; ++i) {
+        parts += static_cast<double>(train_states[i].placed.size());
+        placed_parts += static_cast<double>(std::count(train_states[i].placed.begin(), train_states[i].placed.end(), true));
+      }
+      const auto [share_begin, share_end] = group.share(end - begin);
+      const std::size_t mine_begin = begin + share_begin, mine_end = begin + share_end;
+      std::vector<float> target, placed;
+      for (std::size_t i = mine_begin; i < mine_end; ++i) {
         for (std::size_t p = 0; p < train_states[i].next.size(); ++p) {
           target.push_back(train_states[i].next[p] ? 1.0F : 0.0F);
           placed.push_back(train_states[i].placed[p] ? 1.0F : 0.0F);
         }
       }
-      const torch::Tensor logit = m.logits(train_graphs, train_states, begin, end);
-      const torch::Tensor t = torch::tensor(target), is_placed = torch::tensor(placed);
-      const torch::Tensor bce = torch::binary_cross_entropy_with_logits(logit, t);
-      const torch::Tensor penalty = (torch::sigmoid(logit) * is_placed).sum() / is_placed.sum().clamp_min(1.0);
-      const torch::Tensor loss = (1.0 - options.placed_penalty) * bce + options.placed_penalty * penalty;
       optimiser.zero_grad();
-      loss.backward();
+      if (mine_end > mine_begin) {
+        const torch::Tensor logit = m.logits(train_graphs, train_states, mine_begin, mine_end);
+        const torch::Tensor t = torch::tensor(target), is_placed = torch::tensor(placed);
+        const torch::Tensor bce = torch::binary_cross_entropy_with_logits(logit, t, {}, {}, at::Reduction::Sum) / parts;
+        const torch::Tensor penalty = (torch::sigmoid(logit) * is_placed).sum() / std::max(1.0, placed_parts);
+        const torch::Tensor loss = (1.0 - options.placed_penalty) * bce + options.placed_penalty * penalty;
+        loss.backward();
+        loss_sum += loss.item<double>();
+      }
+      group.sum_gradients(m.encoder->parameters());
       optimiser.step();
-      loss_sum += loss.item<double>();
       ++batches;
     }
+    loss_sum = group.sum({loss_sum})[0];
     m.encoder->eval();
     report = GraceEpochReport{};
     report.epoch = epoch;
     report.train_loss = loss_sum / static_cast<double>(batches);
-    report.val_step_accuracy = val_states.empty() ? m.accuracy(train_graphs, train_states) : m.accuracy(val_graphs, val_states);
+    report.val_step_accuracy = val_states.empty() ? m.accuracy(train_graphs, train_states, group) : m.accuracy(val_graphs, val_states, group);
     if (!std::isfinite(report.train_loss)) throw std::runtime_error("training diverged: non-finite loss at epoch " + std::to_string(epoch));
     return report.val_step_accuracy;
   };
@@ -304,7 +325,7 @@ std::vector<std::vector<double>> GraceModel::next_part_probabilities(const Grace
 }
 
 double GraceModel::step_accuracy(const std::vector<GraceTrainingAssembly>& assemblies) const {
-  return impl_->accuracy(impl_->normalise(assemblies), states_of(assemblies));
+  return impl_->accuracy(impl_->normalise(assemblies), states_of(assemblies), common::TrainingGroup());
 }
 
 SequencingResult GraceModel::sequence(const GraceGraph& graph, double threshold, std::size_t max_sequences) const {

@@ -16,6 +16,10 @@
 #include "graph/encoder/grace_embedding.h"
 #include "graph/grace_features.h"
 
+namespace feasiflow::common {
+class TrainingGroup;  // common/distributed/training_group.h
+}  // namespace feasiflow::common
+
 namespace feasiflow::graph {
 
 // A feasible assembly for training: its graph and its valid sequences (part ids).
@@ -55,6 +59,10 @@ struct GraceTrainingOptions {
   // of the training designs, sorted.
   std::vector<std::string> part_types;
   std::function<void(const GraceEpochReport&)> on_epoch;
+  // Data-parallel training: every process of the group passes the same data and options, each
+  // computes its share of every batch and of the validation, and all end with the same model
+  // (equal to one process's up to the order of floating-point sums). Nothing: one process.
+  const common::TrainingGroup* group = nullptr;
 };
 
 // ∂(objective)/∂(raw input features) of one graph, shaped like GraceGraph's matrices (units: per

@@ -84,7 +84,7 @@ TEST(ScoreCommand, BadInputIsOneLineAndExitTwo) {
   auto flow = nlohmann::json::parse(test::read_text(copy / "flow" / "flow.json"));
   flow["config"]["blocks"] = 1000000000;
   test::write_text(copy / "flow" / "flow.json", flow.dump());
-  expect_one_line_error(run_cli({"score", test::sample_design("l_joint"), "--model", copy.string()}), "blocks must be in [1, 10000]");
+  expect_one_line_error(run_cli({"score", test::sample_design("l_joint"), "--model", copy.string()}), "flow.json: config.blocks: the flow's block count 1000000000 is over the limit of 10000 (raise it with --limit flow_blocks=1000000000)");
   // An encoder whose normalisation is one value short.
   std::filesystem::copy(test::shipped_model() + "/flow/flow.json", copy / "flow" / "flow.json", std::filesystem::copy_options::overwrite_existing);
   auto encoder = nlohmann::json::parse(test::read_text(copy / "encoder" / "model.json"));
