@@ -27,3 +27,8 @@ target_link_libraries(study_difficulty PRIVATE feasiflow::analysis)
 
 add_executable(bench_cad_geometry speed/bench_cad_geometry.cpp)
 target_link_libraries(bench_cad_geometry PRIVATE feasiflow::graph feasiflow::planner)
+
+if(FEASIFLOW_MPI)
+  add_executable(bench_training_group speed/bench_training_group.cpp)
+  target_link_libraries(bench_training_group PRIVATE feasiflow::distributed feasiflow::encoder MPI::MPI_CXX)
+endif()
