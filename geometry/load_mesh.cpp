@@ -204,6 +204,8 @@ void check_zip_entries(const std::filesystem::path& file, const std::string& ext
   const std::unique_ptr<void, int (*)(unzFile)> zip(unzOpen(file.string().c_str()), unzClose);
   if (!zip) refuse("not a zip archive");
   std::vector<char> buffer(1 << 16);
+  std::set<std::string> entries;
+  std::string relationships;  // _rels/.rels, the package's root relationships (3MF)
   int status = unzGoToFirstFile(zip.get());
   for (; status == UNZ_OK; status = unzGoToNextFile(zip.get())) {
     unz_file_info info{};
@@ -212,13 +214,32 @@ void check_zip_entries(const std::filesystem::path& file, const std::string& ext
         unzOpenCurrentFile(zip.get()) != UNZ_OK) {
       refuse("an entry cannot be opened");
     }
+    const std::string entry = name.data();
+    entries.insert(entry);
     uLong total = 0;
     int read = 0;
-    while ((read = unzReadCurrentFile(zip.get(), buffer.data(), static_cast<unsigned>(buffer.size()))) > 0) total += static_cast<uLong>(read);
+    while ((read = unzReadCurrentFile(zip.get(), buffer.data(), static_cast<unsigned>(buffer.size()))) > 0) {
+      if (entry == "_rels/.rels" && relationships.size() < (1u << 20)) relationships.append(buffer.data(), static_cast<std::size_t>(read));
+      total += static_cast<uLong>(read);
+    }
     const int closed = unzCloseCurrentFile(zip.get());
-    if (read < 0 || closed != UNZ_OK || total != info.uncompressed_size) refuse("entry '" + std::string(name.data()) + "' does not decompress");
+    if (read < 0 || closed != UNZ_OK || total != info.uncompressed_size) refuse("entry '" + entry + "' does not decompress");
   }
   if (status != UNZ_END_OF_LIST_OF_FILE) refuse("its directory is damaged");
+  // assimp's 3MF reader opens the parts that _rels/.rels names and asserts (aborting the process)
+  // when one is missing: each must be an entry of the archive.
+  if (extension != ".3mf" && entries.count("_rels/.rels") == 0) return;
+  if (entries.count("_rels/.rels") == 0) refuse("a 3MF package without _rels/.rels");
+  std::size_t targets = 0;
+  for (std::size_t at = relationships.find("Target=\""); at != std::string::npos; at = relationships.find("Target=\"", at + 1)) {
+    const std::size_t begin = at + 8, end = relationships.find('"', begin);
+    if (end == std::string::npos) refuse("_rels/.rels is cut short");
+    std::string target = relationships.substr(begin, end - begin);
+    if (!target.empty() && target[0] == '/') target.erase(0, 1);
+    if (entries.count(target) == 0) refuse("_rels/.rels names '" + target + "', which the archive does not hold");
+    ++targets;
+  }
+  if (targets == 0) refuse("_rels/.rels names no part");
 }
 
 std::string file_bytes(const std::filesystem::path& file) {
