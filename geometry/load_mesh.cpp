@@ -193,16 +193,21 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
 }
 
 // assimp 5.2, built with its assertions on as Debian's is, aborts the process on a 3MF archive
-// whose model part does not decompress. Refused first: a zip archive (a 3MF or a zipped COLLADA
-// file, whatever its name, since assimp also picks its reader by the first bytes) with an entry that
-// does not read back whole, at its recorded size and checksum, through minizip (assimp's own zip reader).
+// whose model part does not decompress, or whose _rels/.rels names a part it lacks. Refused first:
+// a zip archive (a 3MF, a zipped COLLADA file, any file minizip opens as one, whatever its name:
+// assimp also picks its readers by content) with an entry that does not read back whole, at its
+// recorded size and checksum, through minizip (assimp's own zip reader).
 void check_zip_entries(const std::filesystem::path& file, const std::string& extension) {
   std::array<char, 4> signature{};
   std::ifstream(file, std::ios::binary).read(signature.data(), signature.size());
-  if (extension != ".3mf" && std::string(signature.data(), signature.size()) != std::string("PK\x03\x04", 4)) return;
   const auto refuse = [&](const std::string& what) { throw InputError(file.string(), "", "cannot read mesh: damaged zip archive: " + what); };
+  // Minizip finds an archive by its directory at the end of the file, so a GLB or OBJ with a zip
+  // behind it is one too, and assimp's 3MF reader, tried when the file's own reader fails, opens it.
   const std::unique_ptr<void, int (*)(unzFile)> zip(unzOpen(file.string().c_str()), unzClose);
-  if (!zip) refuse("not a zip archive");
+  if (!zip) {
+    if (extension == ".3mf" || std::string(signature.data(), signature.size()) == std::string("PK\x03\x04", 4)) refuse("not a zip archive");
+    return;
+  }
   std::vector<char> buffer(1 << 16);
   std::set<std::string> entries;
   std::string relationships;  // _rels/.rels, the package's root relationships (3MF)
