@@ -3,6 +3,7 @@
 feasiflow_library(analysis
   SOURCES
     baselines/boosted_trees.cpp
+    baselines/deep_svdd.cpp
     baselines/difficulty.cpp
     baselines/isolation_forest.cpp
     baselines/knn_distance.cpp

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "analysis/baselines/boosted_trees.h"
+#include "analysis/baselines/deep_svdd.h"
 #include "analysis/baselines/difficulty.h"
 #include "analysis/baselines/isolation_forest.h"
 #include "analysis/baselines/knn_distance.h"
@@ -117,7 +118,11 @@ void add_embedding_baselines(const Eigen::MatrixXd& train, const Eigen::MatrixXd
   e.classifiers.push_back({"Isolation forest on GRACE embeddings", "isolation_forest", as_vector(forest.score(test)), std::nullopt,
                            {{"trees", IsolationForestOptions().trees}, {"subsample", IsolationForestOptions().subsample}},
                            as_vector(forest.score(val))});
-  if (std::count(val_labels.begin(), val_labels.end(), true) == 0 || std::count(val_labels.begin(), val_labels.end(), false) == 0) return;
+  const DeepSvdd svdd = DeepSvdd::fit(train);
+  e.classifiers.push_back({"Deep SVDD on GRACE embeddings", "deep_svdd", as_vector(svdd.score(test)), std::nullopt,
+                           {{"hidden", DeepSvddOptions().hidden}, {"output", DeepSvddOptions().output}, {"epochs", DeepSvddOptions().epochs},
+                            {"train_objective", svdd.train_objective()}, {"inputs", "standardised on the train split"}},
+                           as_vector(svdd.score(val))});
   e.classifiers.push_back({"RBF SVM on GRACE embeddings (uses labels)", "embedding_svm",
                            as_vector(SupervisedSvm::fit(val, val_labels).score(test)), std::nullopt,
                            {{"supervised", true}, {"trained_on", "val labels"}, {"C", 1.0}, {"gamma", "1/d"}}, {}});

@@ -3,6 +3,7 @@
 
 #include <random>
 
+#include "analysis/baselines/deep_svdd.h"
 #include "analysis/baselines/isolation_forest.h"
 #include "analysis/baselines/knn_distance.h"
 #include "analysis/baselines/mahalanobis_distance.h"
@@ -42,6 +43,35 @@ TEST(MahalanobisDistance, SquaredDistanceUnderTheTrainingCovariance) {
   // Shrinkage λ adds λ·tr(Σ)/d = λ·5/3 to each variance.
   const Eigen::VectorXd shrunk = analysis::MahalanobisDistance::fit(train, 0.3).score(x);
   EXPECT_NEAR(shrunk(0), -4.0 / (8.0 / 3.0 + 0.5), 1e-9);
+}
+
+// Trained on a Gaussian cloud in 10 dimensions, Deep SVDD maps points of the cloud nearer its centre
+// than points of a cloud shifted by 1.5 σ in every coordinate (AUROC near 1; a shift this size
+// leaves the two clouds overlapping in each coordinate alone), training pulls the cloud in, and the
+// same seed gives the same network.
+TEST(DeepSvdd, FeasibleCloudScoresAboveAShiftedOne) {
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  auto cloud = [&](Eigen::Index n, double shift) {
+    Eigen::MatrixXd x(n, 10);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < 10; ++j) x(i, j) = noise(rng) + shift;
+    return x;
+  };
+  const Eigen::MatrixXd train = cloud(400, 0.0), inliers = cloud(100, 0.0), outliers = cloud(100, 1.5);
+  analysis::DeepSvddOptions options;
+  options.epochs = 40;
+  const analysis::DeepSvdd svdd = analysis::DeepSvdd::fit(train, options);
+  Eigen::MatrixXd test(200, 10);
+  test << inliers, outliers;
+  std::vector<bool> positive(200, false);
+  std::fill(positive.begin(), positive.begin() + 100, true);
+  EXPECT_GT(analysis::auroc(values(svdd.score(test)), positive), 0.95);
+  options.epochs = 1;
+  EXPECT_LT(svdd.train_objective(), analysis::DeepSvdd::fit(train, options).train_objective());
+  options.epochs = 40;
+  EXPECT_EQ(analysis::DeepSvdd::fit(train, options).score(test), svdd.score(test));
+  EXPECT_THROW(analysis::DeepSvdd::fit(train.topRows(1)), std::invalid_argument);
 }
 
 // A point far from a Gaussian cloud is isolated in fewer splits than the cloud's centre; the same
