@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "geometry/internal/bit_hash.h"
+
 namespace feasiflow::geometry {
 
 namespace {
@@ -255,29 +257,23 @@ bool SurfaceKey::operator==(const SurfaceKey& o) const {
 
 namespace {
 
-std::uint64_t hash_key(const SurfaceKey& k, std::uint64_t h) {
-  auto mix = [&h](std::uint64_t bits) {
-    h = (h ^ bits) * 1099511628211ULL;
-    h ^= h >> 29;
-  };
-  mix(reinterpret_cast<std::uintptr_t>(k.source));
-  mix(static_cast<std::uint64_t>(k.index));
-  for (double v : k.pose) {
-    std::uint64_t bits = 0;
-    std::memcpy(&bits, &v, sizeof bits);
-    mix(bits);
-  }
-  return h;
+void hash_key(const SurfaceKey& k, internal::BitHash& h) {
+  h.add(static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(k.source)));
+  h.add(static_cast<std::uint64_t>(k.index));
+  for (double v : k.pose) h.add(v);
 }
-
-constexpr std::uint64_t kHashSeed = 1469598103934665603ULL;
 
 struct PairKey {
   SurfaceKey a, b;
   bool operator==(const PairKey& o) const { return a == o.a && b == o.b; }
 };
 struct PairKeyHash {
-  std::size_t operator()(const PairKey& k) const { return static_cast<std::size_t>(hash_key(k.b, hash_key(k.a, kHashSeed))); }
+  std::size_t operator()(const PairKey& k) const {
+    internal::BitHash h;
+    hash_key(k.a, h);
+    hash_key(k.b, h);
+    return static_cast<std::size_t>(h.value);
+  }
 };
 
 // A curved surface with its candidates, in the order find_surface_contacts lists them.
@@ -288,9 +284,10 @@ struct CurvedKey {
 };
 struct CurvedKeyHash {
   std::size_t operator()(const CurvedKey& k) const {
-    std::uint64_t h = hash_key(k.from, kHashSeed);
-    for (const SurfaceKey& c : k.candidates) h = hash_key(c, h);
-    return static_cast<std::size_t>(h);
+    internal::BitHash h;
+    hash_key(k.from, h);
+    for (const SurfaceKey& c : k.candidates) hash_key(c, h);
+    return static_cast<std::size_t>(h.value);
   }
 };
 

@@ -11,6 +11,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "geometry/internal/bit_hash.h"
+
 namespace feasiflow::geometry {
 
 namespace {
@@ -59,14 +61,10 @@ struct Query {
 
 struct QueryHash {
   std::size_t operator()(const Query& q) const {
-    std::uint64_t h = 1469598103934665603ULL ^ (static_cast<std::uint64_t>(q.moving) << 32 | static_cast<std::uint32_t>(q.obstacle));
-    for (double v : q.values) {
-      std::uint64_t bits = 0;
-      std::memcpy(&bits, &v, sizeof bits);
-      h = (h ^ bits) * 1099511628211ULL;
-      h ^= h >> 29;
-    }
-    return static_cast<std::size_t>(h);
+    internal::BitHash h;
+    h.add(static_cast<std::uint64_t>(q.moving) << 32 | static_cast<std::uint32_t>(q.obstacle));
+    for (double v : q.values) h.add(v);
+    return static_cast<std::size_t>(h.value);
   }
 };
 
