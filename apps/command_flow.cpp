@@ -22,7 +22,7 @@ namespace {
 
 // Options shared by train-flow and experiment: the flow's shape and its training.
 void add_flow_training_options(CLI::App* sub, flow::FlowConfig& config, flow::FlowTrainingOptions& training, int& threads) {
-  sub->add_option("--hidden", config.hidden, "coupling MLP hidden channels")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--hidden", config.hidden, "coupling MLP hidden channels")->check(CLI::Range(1, 4096))->capture_default_str();
   sub->add_flag("--act-norm", config.act_norm, "ActNorm before each coupling");
   sub->add_flag("--standardise,!--no-standardise", config.standardise_input,
                 "standardise the flow's input with the training set's mean and std, a fixed first layer (on by default)");

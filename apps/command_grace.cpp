@@ -66,7 +66,7 @@ Command add_train_grace_command(CLI::App& app) {
   sub->add_option("--patience", o->training.patience, "epochs without a better val accuracy before stopping")->capture_default_str();
   sub->add_option("--batch-size", o->training.batch_size, "states per step")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--lr", o->training.learning_rate, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--hidden", o->training.hidden, "hidden channels (part embedding size)")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--hidden", o->training.hidden, "hidden channels (part embedding size)")->check(CLI::Range(1, 4096))->capture_default_str();
   sub->add_flag("--edge-messages,!--no-edge-messages", o->training.edge_messages,
                 "edge features (distances, contact areas) in the surface layers' messages, not only in their attention; "
                 "on by default; --no-edge-messages: the reference network");

@@ -68,11 +68,11 @@ FlowConfig config_from_json(const nlohmann::json& j) {
 // that a config asking for 10^9 blocks is refused instead of allocating until the machine dies
 // (the block count's bound is the flow_blocks limit).
 void check_config(const FlowConfig& c) {
-  if (c.dim < 2 || c.dim > 4096) throw std::invalid_argument("flow: dim must be in [2, 4096]");
-  if (c.blocks < 1) throw std::invalid_argument("flow: blocks must be at least 1");
+  if (c.dim < 2 || c.dim > 4096) throw common::InputError("flow config", "dim", "must be in [2, 4096]");
+  if (c.blocks < 1) throw common::InputError("flow config", "blocks", "must be at least 1");
   common::check_limit("flow_blocks", c.blocks, "flow config", "blocks", "the flow's block count");
-  if (c.hidden < 1 || c.hidden > 4096) throw std::invalid_argument("flow: hidden must be in [1, 4096]");
-  if (c.truncation < 1 || c.truncation > 1000000) throw std::invalid_argument("flow: truncation must be in [1, 1000000]");
+  if (c.hidden < 1 || c.hidden > 4096) throw common::InputError("flow config", "hidden", "must be in [1, 4096]");
+  if (c.truncation < 1 || c.truncation > 1000000) throw common::InputError("flow config", "truncation", "must be in [1, 1000000]");
 }
 
 // The flow of config c; with c.standardise_input its last layer standardises by mean and std

@@ -69,6 +69,9 @@ TEST(Cli, RefusesNonFiniteNumbersForEveryOption) {
   // Out-of-range numbers that a type would wrap or accept: a negative seed, a probability of 5.
   EXPECT_EQ(run_cli({"generate", "--parts", "5", "--count", "2", "--seed", "-1", "--out", "unused"}).exit_code, 2);
   EXPECT_EQ(run_cli({"sequence", test::sample_design("l_joint"), "--model", test::shipped_model() + "/encoder", "--threshold", "5"}).exit_code, 2);
+  // Widths that would allocate without bound, refused as a saved model's are (at most 4096).
+  expect_one_line_error(run_cli({"train-grace", "--data", ".", "--out", "unused", "--hidden", "1000000"}), "--hidden");
+  expect_one_line_error(run_cli({"train-flow", "--data", ".", "--encoder", ".", "--out", "unused", "--hidden", "5000"}), "--hidden");
 }
 
 // The limits refuse with exit 2 before the work starts, and --limit raises one for a run: a PLY
