@@ -9,6 +9,8 @@
 #include <minizip/unzip.h>
 
 #include <algorithm>
+#include <cstring>
+#include <functional>
 #include <array>
 #include <cctype>
 #include <assimp/Importer.hpp>
@@ -72,6 +74,150 @@ TriangleMesh to_triangle_mesh(const SurfaceMesh& mesh) {
 
 namespace {
 
+std::string file_bytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+struct PlyProperty {
+  bool list = false;
+  std::string count_type;  // a list's
+  std::string type;        // the value's (a list's items')
+  std::string name;
+};
+struct PlyElement {
+  std::string name;
+  std::int64_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+std::size_t ply_type_size(const std::string& type) {
+  if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
+  if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+  if (type == "double" || type == "float64") return 8;
+  return 4;
+}
+
+// One binary value of type at bytes[at] (the caller checked that it lies inside bytes).
+double ply_binary_value(const std::string& bytes, std::size_t at, const std::string& type, bool big_endian) {
+  const std::size_t n = ply_type_size(type);
+  std::array<unsigned char, 8> raw{};
+  for (std::size_t i = 0; i < n; ++i) raw[i] = static_cast<unsigned char>(bytes[at + (big_endian ? n - 1 - i : i)]);
+  std::uint64_t u = 0;
+  for (std::size_t i = 0; i < n; ++i) u |= static_cast<std::uint64_t>(raw[i]) << (8 * i);
+  const bool is_signed = type == "char" || type == "int8" || type == "short" || type == "int16" || type == "int" || type == "int32";
+  if (type == "float" || type == "float32") {
+    float f = 0;
+    const auto bits = static_cast<std::uint32_t>(u);
+    std::memcpy(&f, &bits, sizeof f);
+    return f;
+  }
+  if (type == "double" || type == "float64") {
+    double d = 0;
+    std::memcpy(&d, &u, sizeof d);
+    return d;
+  }
+  if (is_signed && n < 8 && (u >> (8 * n - 1)) != 0) return static_cast<double>(static_cast<std::int64_t>(u) - (std::int64_t{1} << (8 * n)));
+  return static_cast<double>(u);
+}
+
+// assimp reads a PLY body by its header and trusts what it reads: a face list of 0 or 255 indices,
+// a word that is no number, a body shorter or longer than the header says make it misread the
+// faces and abort in its triangulation. Walked here first, element by element: every value a
+// number, every face a list of at least 3 indices below the vertex count, and the body exactly as
+// long as the header says (binary) or holding one line per element (ASCII). The vertex element
+// must have x, y and z.
+void check_ply_body(const std::filesystem::path& file, const std::string& bytes, std::size_t body, const std::string& format,
+                    const std::vector<PlyElement>& elements) {
+  const auto refuse = [&](const std::string& field, const std::string& what) { throw InputError(file.string(), field, "cannot read mesh: " + what); };
+  std::int64_t vertices = 0;
+  for (const PlyElement& e : elements) {
+    if (e.name != "vertex") continue;
+    vertices = e.count;
+    for (const char* axis : {"x", "y", "z"}) {
+      if (std::none_of(e.properties.begin(), e.properties.end(), [&](const PlyProperty& p) { return !p.list && p.name == axis; })) {
+        refuse("element vertex", std::string("no property ") + axis);
+      }
+    }
+  }
+  const auto is_index_list = [](const PlyElement& e, const PlyProperty& p) {
+    return e.name == "face" && p.list && (p.name == "vertex_indices" || p.name == "vertex_index");
+  };
+  const auto check_face = [&](const PlyElement& e, std::int64_t item, double length, const std::function<double(double)>& index_at) {
+    if (length < 3 || length > 1000) refuse("element face " + std::to_string(item), "a face of " + std::to_string(static_cast<long long>(length)) + " corners");
+    for (double k = 0; k < length; ++k) {
+      const double index = index_at(k);
+      if (!(index >= 0) || index >= static_cast<double>(vertices) || index != std::floor(index)) {
+        refuse("element " + e.name + " " + std::to_string(item), "a corner index that names no vertex");
+      }
+    }
+  };
+  if (format == "ascii") {
+    std::istringstream text(bytes.substr(body));
+    std::string line;
+    for (const PlyElement& e : elements) {
+      for (std::int64_t item = 0; item < e.count; ++item) {
+        do {
+          if (!std::getline(text, line)) refuse("element " + e.name, "the file ends before its " + std::to_string(e.count) + " lines");
+        } while (line.find_first_not_of(" \t\r") == std::string::npos);
+        std::vector<double> values;
+        std::istringstream words(line);
+        std::string word;
+        while (words >> word) {
+          char* stop = nullptr;
+          const double v = std::strtod(word.c_str(), &stop);
+          if (stop == word.c_str() || *stop != '\0') refuse("element " + e.name + " " + std::to_string(item), "'" + word + "' is no number");
+          values.push_back(v);
+        }
+        std::size_t at = 0;
+        for (const PlyProperty& p : e.properties) {
+          if (at >= values.size()) refuse("element " + e.name + " " + std::to_string(item), "fewer values than its properties");
+          if (!p.list) {
+            ++at;
+            continue;
+          }
+          const double length = values[at++];
+          if (!(length >= 0) || length != std::floor(length) || length > static_cast<double>(values.size() - at)) {
+            refuse("element " + e.name + " " + std::to_string(item), "a list longer than its line");
+          }
+          if (is_index_list(e, p)) check_face(e, item, length, [&](double k) { return values[at + static_cast<std::size_t>(k)]; });
+          at += static_cast<std::size_t>(length);
+        }
+        if (at != values.size()) refuse("element " + e.name + " " + std::to_string(item), "more values than its properties");
+      }
+    }
+    return;
+  }
+  const bool big_endian = format == "binary_big_endian";
+  std::size_t at = body;
+  const auto need = [&](std::size_t n, const PlyElement& e) {
+    if (n > bytes.size() - at) refuse("element " + e.name, "the file ends inside it");
+  };
+  for (const PlyElement& e : elements) {
+    for (std::int64_t item = 0; item < e.count; ++item) {
+      for (const PlyProperty& p : e.properties) {
+        if (!p.list) {
+          need(ply_type_size(p.type), e);
+          at += ply_type_size(p.type);
+          continue;
+        }
+        need(ply_type_size(p.count_type), e);
+        const double length = ply_binary_value(bytes, at, p.count_type, big_endian);
+        at += ply_type_size(p.count_type);
+        if (!(length >= 0)) refuse("element " + e.name + " " + std::to_string(item), "a list of negative length");
+        const std::size_t item_size = ply_type_size(p.type);
+        if (length > static_cast<double>((bytes.size() - at) / item_size)) refuse("element " + e.name, "the file ends inside it");
+        const auto n = static_cast<std::size_t>(length);
+        if (is_index_list(e, p)) {
+          check_face(e, item, length, [&](double k) { return ply_binary_value(bytes, at + static_cast<std::size_t>(k) * item_size, p.type, big_endian); });
+        }
+        at += n * item_size;
+      }
+    }
+  }
+  if (at != bytes.size()) refuse("", std::to_string(bytes.size() - at) + " bytes after the last element the header announces");
+}
+
 // assimp 5.2 trusts the element counts of a PLY or OFF header: a PLY header without "end_header"
 // never returns, a count far beyond the file's size allocates gigabytes or hangs, and an OFF file
 // holding fewer faces than its header says aborts the process. Refused first: counts that the
@@ -107,8 +253,8 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
       refuse("header line " + std::to_string(1 + std::count(head.begin(), odd, '\n')), "a byte that is no printable ASCII");
     }
     std::istringstream lines(head.substr(0, end));
-    std::string line;
-    double announced = 0;
+    std::string line, format;
+    std::vector<PlyElement> elements;
     // Every header line well formed too: assimp passes over a line it does not know (a misspelt
     // property) and then misreads the data, crashing or never returning.
     static const std::set<std::string> types{"char",  "uchar",  "short",  "ushort", "int",    "uint",    "float",   "double",
@@ -122,11 +268,18 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
         if (!(words >> a >> b) || (a != "ascii" && a != "binary_little_endian" && a != "binary_big_endian") || b != "1.0" || (words >> extra)) {
           refuse("header line " + std::to_string(number), "format must be ascii, binary_little_endian or binary_big_endian 1.0");
         }
+        format = a;
       } else if (keyword == "property") {
         const bool list = (words >> a) && a == "list";
-        if ((list && !(words >> a)) || types.count(a) == 0 || !(words >> b) || (list && (types.count(b) == 0 || !(words >> b))) || (words >> extra)) {
-          refuse("header line " + std::to_string(number), "expected 'property <type> <name>' or 'property list <type> <type> <name>'");
+        PlyProperty property{list, "", "", ""};
+        if (list && (words >> a)) property.count_type = a;
+        if ((list && property.count_type.empty()) || types.count(a) == 0 || !(words >> b) || (list && (types.count(b) == 0 || !(words >> property.name))) ||
+            (words >> extra) || elements.empty()) {
+          refuse("header line " + std::to_string(number), "expected 'property <type> <name>' or 'property list <type> <type> <name>' after an element");
         }
+        property.type = list ? b : a;
+        if (!list) property.name = b;
+        elements.back().properties.push_back(property);
       } else if (!keyword.empty() && keyword != "element" && keyword != "comment" && keyword != "obj_info" && !(keyword == "ply" && number == 1)) {
         refuse("header line " + std::to_string(number), "'" + keyword + "' is no PLY header keyword");
       }
@@ -135,21 +288,10 @@ void check_header_counts(const std::filesystem::path& file, const std::string& e
         refuse("element " + element, "the header's count exceeds what the file's " + std::to_string(static_cast<long long>(size)) + " bytes can hold");
       }
       if (element == "face") common::check_limit("mesh_triangles", static_cast<std::int64_t>(count), file.string(), "element face", "the header's face count");
-      announced += count;
+      elements.push_back({element, static_cast<std::int64_t>(count), {}});
     }
-    if (head.find("format ascii") != std::string::npos) {
-      std::ifstream text(file);
-      std::size_t data_lines = 0;
-      bool in_data = false;
-      while (std::getline(text, line)) {
-        if (in_data && line.find_first_not_of(" \t\r") != std::string::npos) ++data_lines;
-        in_data = in_data || line == "end_header" || line == "end_header\r";
-      }
-      if (static_cast<double>(data_lines) < announced) {
-        refuse("header", "it announces " + std::to_string(static_cast<long long>(announced)) + " elements, the file holds " +
-                             std::to_string(data_lines) + " lines");
-      }
-    }
+    const std::size_t body = head.find('\n', end) + 1;
+    check_ply_body(file, file_bytes(file), body, format, elements);
     return;
   }
   // OFF: "OFF" (its counts on the same line or the next), then a vertex line per vertex and a face
@@ -247,10 +389,6 @@ void check_zip_entries(const std::filesystem::path& file, const std::string& ext
   if (targets == 0) refuse("_rels/.rels names no part");
 }
 
-std::string file_bytes(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 std::uint32_t little_endian_u32(const std::string& bytes, std::size_t at) {
   std::uint32_t v = 0;

@@ -123,6 +123,14 @@ TEST(LoadMesh, HeadersClaimingMoreThanTheFileHoldsAreRefused) {
                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
       {"short.ply", "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
                     "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
+      // Bodies that do not fit their headers, which assimp misreads and aborts on: a face of 255
+      // corners, a word that is no number, a face naming a vertex past the last.
+      {"face_of_255_corners.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                  "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n255 0 1 2\n"},
+      {"no_number.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n\xcd 0 1 2\n"},
+      {"corner_past_the_last_vertex.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"},
       // "end_header" only inside other lines: assimp's reader never returns on this one.
       {"no_end_header_line.ply", "ply\nformat ascii 1.0end_header\nelement vertex 3\nproperty float x\nproperty float y\n"
                                  "property float z\nend_heade3\n0 0 0\n1 0 0\n0 1 0\n"}};
@@ -133,7 +141,8 @@ TEST(LoadMesh, HeadersClaimingMoreThanTheFileHoldsAreRefused) {
       ADD_FAILURE() << name << " was accepted";
     } catch (const InputError& e) {
       EXPECT_EQ(e.file(), (folder.path() / name).string());
-      EXPECT_NE(std::string(e.what()).find("header"), std::string::npos) << e.what();
+      const std::string what = e.what();  // the header, or the element whose data does not fit it
+      EXPECT_TRUE(what.find("header") != std::string::npos || what.find("element") != std::string::npos) << what;
     }
   }
   test::write_text(folder.path() / "tetra.off", "OFF\n4 4 6\n" + tetra_vertices + tetra_faces);
