@@ -14,6 +14,7 @@ feasiflow_library(analysis
     discussion/cosine_similarity.cpp
     discussion/likelihood_ablation.cpp
     discussion/tsne.cpp
+    experiment/design_measurements.cpp
     experiment/table1_experiment.cpp
     explanations/counterfactual.cpp
     explanations/diagnosis.cpp

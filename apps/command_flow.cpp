@@ -2,7 +2,10 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -13,6 +16,7 @@
 #include "apps/geometry_options.h"
 #include "apps/mpi_world.h"
 #include "apps/progress.h"
+#include "common/distributed/training_group.h"
 #include "common/input_error.h"
 #include "common/limits.h"
 
@@ -93,6 +97,10 @@ Command add_train_flow_command(CLI::App& app) {
                          graph::to_string(encoder.embedding()), val.size());
             o->config.base = flow::flow_base_from_string(o->base);
             log_flow_epochs(o->training);
+            // Under mpirun the ranks train every flow data-parallel (each its share of every batch)
+            // and rank 0 writes the model.
+            const common::TrainingGroup group = launch_training_group();
+            o->training.group = &group;
             analysis::FeasibilityModel model = analysis::train_feasibility_model(
                 std::move(encoder), train_embeddings, val_embeddings, val_labels, o->config, o->layers, o->training,
                 [](const analysis::LayerCandidate& c) { spdlog::info("{}", analysis::to_string(c)); });
@@ -105,6 +113,7 @@ Command add_train_flow_command(CLI::App& app) {
             model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
                                                       model.flow.score(val_embeddings).log_q);
             if (o->delta_at_fpr > 0.0) analysis::set_delta_at_false_positive_rate(model, val_embeddings, val_labels, o->delta_at_fpr);
+            if (group.rank() != 0) return 0;
             model.save(o->out);
             spdlog::info("kept {} layers (val AUROC {:.4f}); δ = {:.3f} ({}: val TPR {:.3f}, FPR {:.3f}); wrote {}",
                          model.flow.config().blocks, model.report["val_auroc"].get<double>(), model.delta,
@@ -211,21 +220,59 @@ Command add_evaluate_command(CLI::App& app) {
   sub->add_option("--model", o->models, "feasibility model folder (repeat for several)")->required();
   sub->add_option("--out", o->out, "folder for table1.md, results.json, scores.csv")->required();
   return {sub, [o] {
+            // Under mpirun each rank loads and measures its block of every split (whole encoder
+            // batches, so the numbers are those of one process); rank 0 joins the blocks, fits and
+            // scores the classifiers and writes the files.
+            const std::vector<std::pair<std::string, bool>> splits{{"train", true}, {"val", false}, {"test", false}};
+            std::vector<std::vector<samples::ManifestRow>> rows;
+            for (const auto& [split, feasible_only] : splits) {
+              rows.push_back(samples::manifest_rows(o->data, split, feasible_only));
+              if (rows.back().empty()) throw common::InputError(o->data + "/manifest.csv", "split", "a train, val and test split are needed");
+            }
             std::vector<analysis::FeasibilityModel> models;
             for (const auto& m : o->models) models.push_back(analysis::FeasibilityModel::load(m));
-            analysis::DatasetSplits splits{load_split(o->data, "train", true), load_split(o->data, "val", false),
-                                           load_split(o->data, "test", false), samples::dataset_robot(o->data),
-                                           samples::dataset_catalog(o->data)};
-            for (const auto* split : {&splits.train, &splits.val, &splits.test}) {
-              if (split->empty()) throw common::InputError(o->data + "/manifest.csv", "split", "a train, val and test split are needed");
-            }
             std::vector<const analysis::FeasibilityModel*> pointers;
             for (const auto& m : models) pointers.push_back(&m);
-            const analysis::Evaluation e = analysis::evaluate_classifiers(pointers, splits);
-            analysis::write_evaluation(e, {{"data", o->data}, {"models", o->models}}, o->out);
-            std::cout << analysis::table1_markdown(e, analysis::evaluation_metrics(e));
-            spdlog::info("wrote {}/table1.md, results.json, scores.csv", o->out);
-            return 0;
+            const graph::RobotConfig robot = samples::dataset_robot(o->data);
+            const common::PartCatalog catalog = samples::dataset_catalog(o->data);
+            const MpiWorld& world = MpiWorld::get();
+            const auto work = [&](RankShare) {
+              nlohmann::json blocks = nlohmann::json::array();
+              for (std::size_t s = 0; s < splits.size(); ++s) {
+                const RankShare share = world.share(rows[s].size(), graph::kEmbeddingBatchDesigns);
+                const std::vector<samples::ManifestRow> mine(rows[s].begin() + static_cast<std::ptrdiff_t>(share.begin),
+                                                             rows[s].begin() + static_cast<std::ptrdiff_t>(share.end));
+                std::unique_ptr<Progress> progress;
+                const auto loaded = samples::load_rows(o->data, mine, [&](std::size_t, std::size_t total) {
+                  if (!progress) progress = std::make_unique<Progress>("loading " + splits[s].first, total);
+                  progress->step();
+                });
+                progress.reset();
+                const std::string bytes = analysis::measurements_to_bytes(analysis::measure_designs(pointers, loaded, robot, catalog, s > 0));
+                blocks.push_back(nlohmann::json::binary(std::vector<std::uint8_t>(bytes.begin(), bytes.end())));
+              }
+              const std::vector<std::uint8_t> cbor = nlohmann::json::to_cbor(blocks);
+              return std::string(cbor.begin(), cbor.end());
+            };
+            const auto finish = [&](const std::vector<std::string>& ranks) {
+              std::vector<std::vector<analysis::DesignMeasurements>> per_split(splits.size());
+              for (const std::string& bytes : ranks) {
+                const nlohmann::json blocks = nlohmann::json::from_cbor(bytes);
+                for (std::size_t s = 0; s < splits.size(); ++s) {
+                  const auto& binary = blocks.at(s).get_binary();
+                  per_split[s].push_back(analysis::measurements_from_bytes(std::string(binary.begin(), binary.end())));
+                }
+              }
+              const analysis::Evaluation e =
+                  analysis::evaluate_measurements(pointers, analysis::join_measurements(per_split[0]), analysis::join_measurements(per_split[1]),
+                                                  analysis::join_measurements(per_split[2]), catalog);
+              analysis::write_evaluation(e, {{"data", o->data}, {"models", o->models}}, o->out);
+              std::cout << analysis::table1_markdown(e, analysis::evaluation_metrics(e));
+              spdlog::info("wrote {}/table1.md, results.json, scores.csv", o->out);
+              return 0;
+            };
+            // One item per rank: each takes its shares of the splits itself.
+            return run_across_ranks(static_cast<std::size_t>(world.size()), 1, work, finish);
           }};
 }
 

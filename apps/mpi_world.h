@@ -68,7 +68,7 @@ common::TrainingGroup launch_training_group();
 
 // The commands that split their work across ranks under mpirun; the others refuse to run there.
 inline const std::vector<std::string>& rank_split_command_names() {
-  static const std::vector<std::string> names{"score", "embed", "generate", "report", "train-grace"};
+  static const std::vector<std::string> names{"score", "embed", "generate", "report", "train-grace", "train-flow", "evaluate"};
   return names;
 }
 

@@ -2,7 +2,7 @@ feasiflow_library(flow
   SOURCES flow_model.cpp fused_flow.cpp fused_training.cpp normalizing_flow.cpp
   HEADERS .
   PUBLIC feasiflow::common Eigen3::Eigen ${TORCH_LIBRARIES}
-  PRIVATE TBB::tbb)
+  PRIVATE TBB::tbb feasiflow::distributed)
 target_precompile_headers(feasiflow_flow PRIVATE <torch/torch.h>)
 # The fused paths are plain loops that include no Eigen or LibTorch header (their inline code
 # depends on the vector width it is compiled for). With FEASIFLOW_NATIVE they are vectorised for

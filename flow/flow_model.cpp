@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "common/atomic_file.h"
+#include "common/distributed/training_group.h"
 #include "common/early_stopping.h"
 #include "common/input_error.h"
 #include "common/internal/scoped_torch_seed.h"
@@ -199,6 +200,9 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
     m.set_identity_standardisation();
   }
   m.flow = build(config, m.input_mean, m.input_std);
+  const common::TrainingGroup alone;
+  const common::TrainingGroup& group = options.group != nullptr ? *options.group : alone;
+  group.broadcast_parameters(m.flow->parameters());  // one start for all (the seed gives it too)
   const torch::Tensor x_train = to_tensor(train), x_val = val.rows() > 0 ? to_tensor(val) : x_train;
   const int64_t n = x_train.size(0), batch = options.batch_size;
   const torch::Tensor train_std = x_train.std(0, /*unbiased=*/false);
@@ -212,13 +216,13 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
   if (options.fused_training) fused_trainer = std::make_unique<FusedFlowTrainer>(fuse(m.flow), options.learning_rate);
   torch::optim::Adam optimiser(options.fused_training ? m.flow->base->parameters() : m.flow->parameters(),
                                torch::optim::AdamOptions(options.learning_rate));
-  // The base term of a fused step: log p(z) and ∂(−mean log q)/∂z by autograd, the base's own
-  // gradients left for the optimiser.
-  const FusedFlowTrainer::BaseTerm base_term = [&](const float* z, int rows, float* log_prob, float* dloss_dz) {
+  // The base term of a fused step: log p(z) and ∂(−Σ log q / loss_rows)/∂z by autograd, the
+  // base's own gradients left for the optimiser.
+  const FusedFlowTrainer::BaseTerm base_term = [&](const float* z, int rows, int loss_rows, float* log_prob, float* dloss_dz) {
     optimiser.zero_grad();
     const torch::Tensor zt = torch::from_blob(const_cast<float*>(z), {rows, config.dim}, torch::kFloat32).clone().requires_grad_(true);
     const torch::Tensor lp = m.flow->base->log_prob(zt);
-    (-lp.mean()).backward();
+    (-lp.sum() / loss_rows).backward();
     const torch::Tensor lp_values = lp.detach().contiguous(), grad = zt.grad().contiguous();
     std::copy_n(lp_values.data_ptr<float>(), rows, log_prob);
     std::copy_n(grad.data_ptr<float>(), static_cast<int64_t>(rows) * config.dim, dloss_dz);
@@ -243,21 +247,30 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
     for (int64_t begin = 0; begin < n; begin += batch) {
       torch::Tensor x = x_train.index_select(0, order.slice(0, begin, std::min(n, begin + batch)));
       if (options.input_noise > 0) x = x + options.input_noise * train_std * torch::randn_like(x);
-      x = x.contiguous();
+      // In a group each process takes its share of the batch (the whole batch drawn alike by all,
+      // noise included, so that every random stream stays in step).
+      const int64_t rows = x.size(0);
+      const auto [share_begin, share_end] = group.share(static_cast<std::size_t>(rows));
+      x = x.slice(0, static_cast<int64_t>(share_begin), static_cast<int64_t>(share_end)).contiguous();
       double value = 0.0;
       torch::Tensor loss;
       if (fused_trainer) {
-        value = fused_trainer->compute_gradients(x.data_ptr<float>(), static_cast<int>(x.size(0)), base_term);
+        value = fused_trainer->compute_gradients(x.data_ptr<float>(), static_cast<int>(x.size(0)), base_term, static_cast<int>(rows));
       } else {
         optimiser.zero_grad();
-        loss = -m.flow->log_likelihood(x).log_q.mean();
+        loss = -m.flow->log_likelihood(x).log_q.sum() / rows;
         value = loss.item<double>();
       }
+      value = group.sum({value})[0];  // the whole batch's loss: every process skips or steps alike
       if (!std::isfinite(value)) {
         ++report.skipped_steps;
         continue;
       }
       if (!fused_trainer) loss.backward();
+      if (group.size() > 1) {
+        if (fused_trainer) fused_trainer->all_reduce_gradients([&](float* v, std::size_t count) { group.sum_in_place(v, count); });
+        group.sum_gradients(fused_trainer ? m.flow->base->parameters() : m.flow->parameters());
+      }
       // A finite loss whose backward pass overflowed: no update, as for a non-finite loss.
       if ((fused_trainer && !fused_trainer->gradients_are_finite()) || !gradients_are_finite(optimiser)) {
         ++report.skipped_steps;

@@ -15,6 +15,10 @@
 
 #include <nlohmann/json.hpp>
 
+namespace feasiflow::common {
+class TrainingGroup;  // common/distributed/training_group.h
+}  // namespace feasiflow::common
+
 namespace feasiflow::flow {
 
 // The base distribution: a trainable diagonal Gaussian, or the resampled Gaussian of Stimper et
@@ -69,6 +73,10 @@ struct FlowTrainingOptions {
   // is better). Unset: the mean validation log-likelihood.
   std::function<double(const Eigen::VectorXd& val_log_q)> validation_score;
   std::function<void(const FlowEpochReport&)> on_epoch;
+  // Data-parallel training: every process of the group passes the same data and options, each
+  // computes the loss and gradients of its share of every batch, and the summed gradients make
+  // every process take the same steps (the same model on all). Null: this process alone.
+  const common::TrainingGroup* group = nullptr;
 };
 
 struct FlowScores {

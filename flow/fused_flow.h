@@ -76,16 +76,23 @@ class FusedFlow {
 class FusedFlowTrainer {
  public:
   // For latent rows z (row-major [n, dim]): each row's base log-density into log_prob, and
-  // ∂loss/∂z (row-major) of loss = −mean over the n rows of log q into dloss_dz. The caller keeps
-  // (and steps) the gradients of the base's own parameters.
-  using BaseTerm = std::function<void(const float* z, int n, float* log_prob, float* dloss_dz)>;
+  // ∂loss/∂z (row-major) of loss = −(sum over the n rows of log q) / loss_rows into dloss_dz. The
+  // caller keeps (and steps) the gradients of the base's own parameters. n may be 0 (an empty share
+  // of a data-parallel batch): a base that draws random numbers must draw them all the same.
+  using BaseTerm = std::function<void(const float* z, int n, int loss_rows, float* log_prob, float* dloss_dz)>;
 
   FusedFlowTrainer(FusedFlowWeights weights, double learning_rate, double beta1 = 0.9, double beta2 = 0.999, double epsilon = 1e-8);
   ~FusedFlowTrainer();
 
-  // Loss −mean(log q) of the rows of x ([n, dim] row-major), and its gradients, kept for
-  // apply_adam(). The loss is returned as computed; the caller checks that it is finite.
-  double compute_gradients(const float* x, int n, const BaseTerm& base);
+  // Loss −(sum of log q over the rows of x) / loss_rows (x: [n, dim] row-major; loss_rows 0: n,
+  // the mean) and its gradients, kept for apply_adam(). In data-parallel training each process
+  // passes its share of a batch of loss_rows rows (possibly none), so that the processes' summed
+  // losses and gradients are those of the whole batch. The loss is returned as computed; the
+  // caller checks that it is finite.
+  double compute_gradients(const float* x, int n, const BaseTerm& base, int loss_rows = 0);
+  // Replaces the kept gradients by their sum over the processes of a data-parallel group:
+  // all_reduce gets them as one buffer of count floats and sums it in place, on every process.
+  void all_reduce_gradients(const std::function<void(float* values, std::size_t count)>& all_reduce);
   // Whether every kept gradient is finite: a finite loss can still overflow in the backward pass,
   // and one Adam step with a non-finite gradient ruins every weight it touches.
   bool gradients_are_finite() const;

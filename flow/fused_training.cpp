@@ -64,8 +64,19 @@ FusedFlowTrainer::FusedFlowTrainer(FusedFlowWeights weights, double learning_rat
 
 FusedFlowTrainer::~FusedFlowTrainer() = default;
 
-double FusedFlowTrainer::compute_gradients(const float* x_rows, int n, const BaseTerm& base) {
+double FusedFlowTrainer::compute_gradients(const float* x_rows, int n, const BaseTerm& base, int loss_rows) {
   const int d = weights_.dim;
+  if (loss_rows <= 0) loss_rows = n;
+  if (n == 0) {
+    float none = 0.0f;
+    base(&none, 0, loss_rows, &none, &none);
+    if (chunks_.empty()) chunks_.push_back(std::make_unique<Chunk>());
+    for (const auto& chunk : chunks_) {
+      if (chunk->gradient.layers.size() != weights_.layers.size()) chunk->gradient = zeros_like(weights_);
+      for (std::vector<float>* g : parameter_vectors(chunk->gradient)) std::fill(g->begin(), g->end(), 0.0f);
+    }
+    return 0.0;
+  }
   const float slope = weights_.negative_slope;
   // Two chunks (one per core) once each has a full lane block.
   const int n_chunks = n >= 2 * kLanes ? 2 : 1;
@@ -145,13 +156,13 @@ double FusedFlowTrainer::compute_gradients(const float* x_rows, int n, const Bas
     for (int s = 0; s < k.n; ++s)
       for (int i = 0; i < d; ++i) z[static_cast<std::size_t>(k.begin + s) * d + i] = k.x[static_cast<std::size_t>(i) * k.B + s];
   }
-  base(z.data(), n, log_prob.data(), dloss_dz.data());
+  base(z.data(), n, loss_rows, log_prob.data(), dloss_dz.data());
   double loss = 0.0;
   for (int c = 0; c < n_chunks; ++c) {
     const Chunk& k = *chunks_[static_cast<std::size_t>(c)];
     for (int s = 0; s < k.n; ++s) loss -= static_cast<double>(log_prob[static_cast<std::size_t>(k.begin + s)]) + k.ld[s];
   }
-  loss /= n;
+  loss /= loss_rows;
 
   tbb::parallel_for(0, n_chunks, [&](int c) {
     Chunk& k = *chunks_[static_cast<std::size_t>(c)];
@@ -160,10 +171,10 @@ double FusedFlowTrainer::compute_gradients(const float* x_rows, int n, const Bas
     if (k.gradient.layers.size() != weights_.layers.size()) k.gradient = zeros_like(weights_);
     for (std::vector<float>* g : parameter_vectors(k.gradient)) std::fill(g->begin(), g->end(), 0.0f);
     k.g.assign(size(d), 0.0f);
-    // ∂loss/∂log-det: −1/n per real sample, 0 for padding.
+    // ∂loss/∂log-det: −1/loss_rows per real sample, 0 for padding.
     std::vector<float> g_ld(B, 0.0f);
     for (int s = 0; s < k.n; ++s) {
-      g_ld[s] = -1.0f / static_cast<float>(n);
+      g_ld[s] = -1.0f / static_cast<float>(loss_rows);
       for (int i = 0; i < d; ++i) k.g[size(i) + s] = dloss_dz[static_cast<std::size_t>(k.begin + s) * d + i];
     }
     k.gp.resize(size(widest));
@@ -244,6 +255,34 @@ FusedFlowWeights FusedFlowTrainer::gradients() const {
       for (std::size_t i = 0; i < out[p]->size(); ++i) (*out[p])[i] += (*in[p])[i];
   }
   return sum;
+}
+
+void FusedFlowTrainer::all_reduce_gradients(const std::function<void(float* values, std::size_t count)>& all_reduce) {
+  std::vector<std::vector<std::vector<float>*>> grads;
+  for (const auto& chunk : chunks_) {
+    if (chunk->gradient.layers.size() == weights_.layers.size()) grads.push_back(parameter_vectors(chunk->gradient));
+  }
+  if (grads.empty()) return;
+  std::size_t count = 0;
+  for (const std::vector<float>* p : grads.front()) count += p->size();
+  std::vector<float> flat(count, 0.0f);
+  for (const auto& chunk_grads : grads) {
+    std::size_t at = 0;
+    for (const std::vector<float>* p : chunk_grads) {
+      for (std::size_t i = 0; i < p->size(); ++i) flat[at + i] += (*p)[i];
+      at += p->size();
+    }
+  }
+  all_reduce(flat.data(), flat.size());
+  // The sum goes to the first chunk; the others hold zeros, so that apply_adam's sum over chunks is it.
+  std::size_t at = 0;
+  for (std::vector<float>* p : grads.front()) {
+    std::copy_n(flat.begin() + static_cast<std::ptrdiff_t>(at), p->size(), p->begin());
+    at += p->size();
+  }
+  for (std::size_t c = 1; c < grads.size(); ++c) {
+    for (std::vector<float>* p : grads[c]) std::fill(p->begin(), p->end(), 0.0f);
+  }
 }
 
 bool FusedFlowTrainer::gradients_are_finite() const {

@@ -53,15 +53,21 @@ std::vector<graph::GraceGraph> graphs_of(const std::vector<samples::LoadedAssemb
   return out;
 }
 
-std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& assemblies) {
+std::vector<bool> feasible_labels(const std::vector<samples::ManifestRow>& rows) {
   std::vector<bool> out;
-  for (const auto& a : assemblies) {
-    if (a.row.feasible != "true" && a.row.feasible != "false") {
-      throw common::InputError(a.row.id, "feasible", "the evaluation needs a label (true or false), got '" + a.row.feasible + "'");
+  for (const auto& r : rows) {
+    if (r.feasible != "true" && r.feasible != "false") {
+      throw common::InputError(r.id, "feasible", "the evaluation needs a label (true or false), got '" + r.feasible + "'");
     }
-    out.push_back(a.row.feasible == "true");
+    out.push_back(r.feasible == "true");
   }
   return out;
+}
+
+std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& assemblies) {
+  std::vector<samples::ManifestRow> rows;
+  for (const auto& a : assemblies) rows.push_back(a.row);
+  return feasible_labels(rows);
 }
 
 std::string classifier_name(const FeasibilityModel& model) {
@@ -73,21 +79,12 @@ std::string classifier_column(const FeasibilityModel& model) { return "nf_" + fl
 
 namespace {
 
-std::vector<const geometry::Assembly*> designs_of(const std::vector<samples::LoadedAssembly>& assemblies) {
-  std::vector<const geometry::Assembly*> out;
-  for (const auto& a : assemblies) out.push_back(&a.assembly);
-  return out;
-}
-
 // The rows a learned model must beat: the best single design statistic (chosen on val, no
 // learning beyond that choice) and two supervised models on all statistics, which use the val
 // labels and are marked as such.
-void add_statistic_baselines(const DatasetSplits& splits, Evaluation& e) {
-  const std::vector<bool> val_labels = feasible_labels(splits.val);
-  if (std::count(val_labels.begin(), val_labels.end(), true) == 0 || std::count(val_labels.begin(), val_labels.end(), false) == 0) return;
-  const Eigen::MatrixXd val = samples::design_statistics(designs_of(splits.val), splits.robot, splits.catalog),
-                        test = samples::design_statistics(designs_of(splits.test), splits.robot, splits.catalog);
-  const std::vector<std::string> names = samples::design_statistic_names(splits.catalog);
+void add_statistic_baselines(const Eigen::MatrixXd& val, const std::vector<bool>& val_labels, const Eigen::MatrixXd& test,
+                             const common::PartCatalog& catalog, Evaluation& e) {
+  const std::vector<std::string> names = samples::design_statistic_names(catalog);
   const ChosenStatistic chosen = choose_statistic(val, val_labels);
   const std::string& name = names[static_cast<std::size_t>(chosen.column)];
   e.classifiers.push_back({"Best single design statistic (" + name + ", chosen on val)", "best_statistic",
@@ -130,52 +127,51 @@ void add_embedding_baselines(const Eigen::MatrixXd& train, const Eigen::MatrixXd
 
 }  // namespace
 
-Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
-                                const OneClassSvmGrid& svm_grid) {
+Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& models, const DesignMeasurements& train,
+                                 const DesignMeasurements& val, const DesignMeasurements& test, const common::PartCatalog& catalog,
+                                 const OneClassSvmGrid& svm_grid) {
   if (models.empty()) throw std::invalid_argument("no models to evaluate");
   // The baselines fit on train and choose their settings by val AUROC: too small a data set is bad
   // input, not a fault of theirs.
-  if (splits.train.size() < 2) {
-    throw common::InputError("train split", "", std::to_string(splits.train.size()) + " feasible designs: the baselines need at least 2");
+  if (train.rows.size() < 2) {
+    throw common::InputError("train split", "", std::to_string(train.rows.size()) + " feasible designs: the baselines need at least 2");
   }
   Evaluation e;
-  const std::vector<bool> test_labels = feasible_labels(splits.test), val_labels = feasible_labels(splits.val);
+  const std::vector<bool> test_labels = feasible_labels(test.rows), val_labels = feasible_labels(val.rows);
   if (std::count(val_labels.begin(), val_labels.end(), true) == 0 || std::count(val_labels.begin(), val_labels.end(), false) == 0) {
     throw common::InputError("val split", "", "needs feasible and infeasible designs (the baselines choose their settings by val AUROC)");
   }
-  if (splits.test.empty()) throw common::InputError("test split", "", "no designs to evaluate");
+  if (test.rows.empty()) throw common::InputError("test split", "", "no designs to evaluate");
+  if (val.log_q.size() != models.size() || test.log_q.size() != models.size()) {
+    throw std::invalid_argument("evaluate_measurements: val and test must be measured in full with the models");
+  }
   e.val_labels = val_labels;
-  for (std::size_t i = 0; i < splits.test.size(); ++i) {
-    e.rows.push_back({splits.test[i].row.id, splits.test[i].row.n_parts, test_labels[i]});
+  for (std::size_t i = 0; i < test.rows.size(); ++i) e.rows.push_back({test.rows[i].id, test.rows[i].n_parts, test_labels[i]});
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    e.classifiers.push_back({classifier_name(*models[k]), classifier_column(*models[k]), test.log_q[k], models[k]->delta, models[k]->report,
+                             val.log_q[k]});
   }
-  const std::vector<graph::GraceGraph> test_graphs = graphs_of(splits.test), val_graphs = graphs_of(splits.val);
-  std::vector<std::string> ids, val_ids;
-  for (const auto& r : e.rows) ids.push_back(r.id);
-  for (const auto& a : splits.val) val_ids.push_back(a.row.id);
-  for (const FeasibilityModel* m : models) {
-    ClassifierScores c{classifier_name(*m), classifier_column(*m), {}, m->delta, m->report, {}};
-    for (const FeasibilityScore& s : m->score(test_graphs, ids)) c.scores.push_back(s.log_q);
-    for (const FeasibilityScore& s : m->score(val_graphs, val_ids)) c.val_scores.push_back(s.log_q);
-    e.classifiers.push_back(std::move(c));
-  }
-  const graph::GraceModel& encoder = models.front()->encoder;
-  const Eigen::MatrixXd train_embeddings = encoder.embed(graphs_of(splits.train)), val_embeddings = encoder.embed(val_graphs),
-                        test_embeddings = encoder.embed(test_graphs);
-  const OneClassSvm svm = OneClassSvm::fit_on_grid(train_embeddings, val_embeddings, val_labels, svm_grid);
-  e.classifiers.push_back({"OC-SVM on GRACE embeddings", "oc_svm", as_vector(svm.score(test_embeddings)), 0.0,
+  const OneClassSvm svm = OneClassSvm::fit_on_grid(train.embeddings, val.embeddings, val_labels, svm_grid);
+  e.classifiers.push_back({"OC-SVM on GRACE embeddings", "oc_svm", as_vector(svm.score(test.embeddings)), 0.0,
                            {{"nu", svm.choice().nu}, {"gamma", svm.choice().gamma}, {"val_auroc", svm.choice().val_auroc},
                             {"kernel", "rbf"}, {"inputs", "standardised on the train split"}},
-                           as_vector(svm.score(val_embeddings))});
-  add_embedding_baselines(train_embeddings, val_embeddings, val_labels, test_embeddings, e);
-  ClassifierScores grace{"GRACE sequencing, feasible-only training", "grace_sequencing", {}, encoder.threshold(),
-                         {{"confidence_threshold", encoder.threshold()},
-                          {"score", "smallest step probability of the most probable complete sequence, 0 if none"}},
-                         {}};
-  for (const auto& g : test_graphs) grace.scores.push_back(encoder.sequence(g).feasibility_score);
-  for (const auto& g : val_graphs) grace.val_scores.push_back(encoder.sequence(g).feasibility_score);
-  e.classifiers.push_back(std::move(grace));
-  add_statistic_baselines(splits, e);
+                           as_vector(svm.score(val.embeddings))});
+  add_embedding_baselines(train.embeddings, val.embeddings, val_labels, test.embeddings, e);
+  const graph::GraceModel& encoder = models.front()->encoder;
+  e.classifiers.push_back({"GRACE sequencing, feasible-only training", "grace_sequencing", test.sequencing, encoder.threshold(),
+                           {{"confidence_threshold", encoder.threshold()},
+                            {"score", "smallest step probability of the most probable complete sequence, 0 if none"}},
+                           val.sequencing});
+  add_statistic_baselines(val.statistics, val_labels, test.statistics, catalog, e);
   return e;
+}
+
+Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
+                                const OneClassSvmGrid& svm_grid) {
+  if (models.empty()) throw std::invalid_argument("no models to evaluate");
+  return evaluate_measurements(models, measure_designs(models, splits.train, splits.robot, splits.catalog, false),
+                               measure_designs(models, splits.val, splits.robot, splits.catalog, true),
+                               measure_designs(models, splits.test, splits.robot, splits.catalog, true), splits.catalog, svm_grid);
 }
 
 Table1Options::Table1Options() : flow_training(feasibility_flow_training()) { dataset.counts = {6036, 2865}; }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/baselines/one_class_svm.h"
+#include "analysis/experiment/design_measurements.h"
 #include "analysis/metrics/evaluation.h"
 #include "analysis/model/feasibility_model.h"
 #include "graph/encoder/grace_model.h"
@@ -32,6 +33,7 @@ DatasetSplits load_splits(const std::filesystem::path& data,
 
 std::vector<graph::GraceGraph> graphs_of(const std::vector<samples::LoadedAssembly>& assemblies);
 std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& assemblies);
+std::vector<bool> feasible_labels(const std::vector<samples::ManifestRow>& rows);
 
 // Scores the test split with each model (each through its own encoder), OC-SVM on the first
 // model's embeddings (ν, γ chosen on val), GRACE sequencing with the first model's encoder
@@ -41,6 +43,11 @@ std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& as
 // the val labels; rows left out when val lacks a class).
 Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
                                 const OneClassSvmGrid& svm_grid = {});
+// The same from the splits' measurements (train: the embeddings; val and test: in full), which
+// may have been measured in blocks by several processes and joined.
+Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& models, const DesignMeasurements& train,
+                                 const DesignMeasurements& val, const DesignMeasurements& test, const common::PartCatalog& catalog,
+                                 const OneClassSvmGrid& svm_grid = {});
 
 // The display name and scores.csv column of a feasibility model ("GRACE + NF, Gaussian base, 749
 // layers", "nf_gaussian").

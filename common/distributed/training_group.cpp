@@ -109,4 +109,10 @@ std::vector<double> TrainingGroup::sum(std::vector<double> values) const {
   return values;
 }
 
+void TrainingGroup::sum_in_place(float* values, std::size_t count) const {
+  if (size_ == 1 || count == 0) return;
+  std::vector<torch::Tensor> buffer{torch::from_blob(values, {static_cast<std::int64_t>(count)}, torch::kFloat32)};
+  impl_->group->allreduce(buffer)->wait();
+}
+
 }  // namespace feasiflow::common

@@ -52,6 +52,8 @@ class TrainingGroup {
   void broadcast_parameters(const std::vector<torch::Tensor>& parameters) const;
   // The sum of values over the group, element by element (double precision).
   std::vector<double> sum(std::vector<double> values) const;
+  // The same in place for count floats (a gradient kept outside LibTorch's tensors).
+  void sum_in_place(float* values, std::size_t count) const;
 
  private:
   struct Impl;

@@ -76,6 +76,54 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowSetsDeltaForATargetFalsePositiveRat
                      "--out", out + "_bad"}).exit_code, 2);
 }
 
+// Two ranks train the flows data-parallel (each its share of every batch, gradients summed over
+// c10d/Gloo; the 20 training vectors in batches of 19 and 1, the second a row one rank lacks): the model is the
+// one process's up to the order of floating-point sums — the training NLL of every epoch within
+// 1e-5 relative, the same kept layer count, and log q of the test designs within 1e-3 — and only
+// rank 0 writes it. The resampled base draws random proposals every step: they stay in step too.
+TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowOnTwoRanksTrainsTheModelOfOneProcess) {
+#ifndef FEASIFLOW_WITH_MPI
+  GTEST_SKIP() << "built without MPI (FEASIFLOW_MPI=OFF)";
+#endif
+  auto train = [&](const std::string& name) {
+    return std::vector<std::string>{"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--base", "resampled",
+                                    "--layers", "1,2", "--epochs", "3", "--lr", "1e-3", "--batch-size", "19", "--threads", "1",
+                                    "--out", (folder_->path() / name).string(), "--quiet"};
+  };
+  const auto one = run_cli(train("flow_one")), two = test::run_cli_on_ranks(2, train("flow_two"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const auto flow_one = nlohmann::json::parse(test::read_text(folder_->path() / "flow_one/flow/flow.json"));
+  const auto flow_two = nlohmann::json::parse(test::read_text(folder_->path() / "flow_two/flow/flow.json"));
+  EXPECT_EQ(flow_two["config"], flow_one["config"]);
+  EXPECT_EQ(flow_one["training"]["train_vectors"].get<int>() % 19, 1);
+  const auto& h1 = flow_one["training"]["history"];
+  const auto& h2 = flow_two["training"]["history"];
+  ASSERT_EQ(h1.size(), 3u);
+  ASSERT_EQ(h2.size(), 3u);
+  for (std::size_t e = 0; e < 3; ++e) {
+    const double a = h1[e]["train_nll"], b = h2[e]["train_nll"];
+    EXPECT_NEAR(b, a, 1e-5 * std::abs(a)) << "epoch " << e + 1;
+  }
+  std::vector<std::string> designs;
+  for (const auto& row : samples::read_manifest(data())) {
+    if (row.split == "test") designs.push_back(data() + "/" + row.id);
+  }
+  std::vector<nlohmann::json> scored;
+  for (const std::string name : {"flow_one", "flow_two"}) {
+    std::vector<std::string> args{"score", "--model", (folder_->path() / name).string(), "--json", "--quiet"};
+    args.insert(args.end(), designs.begin(), designs.end());
+    const auto r = run_cli(args);
+    ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
+    scored.push_back(nlohmann::json::parse(r.out));
+  }
+  ASSERT_EQ(scored[0].size(), designs.size());
+  ASSERT_EQ(scored[1].size(), designs.size());
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    EXPECT_NEAR(scored[1][i]["log_q"].get<double>(), scored[0][i]["log_q"].get<double>(), 1e-3) << designs[i];
+  }
+}
+
 TEST_F(FlowCommandsOnAGeneratedSet, EvaluateWritesRecomputableTables) {
   const std::string out = (folder_->path() / "eval").string();
   const auto r = run_cli({"evaluate", "--data", data(), "--model", test::shipped_model(), "--out", out, "--quiet"});
@@ -103,6 +151,27 @@ TEST_F(FlowCommandsOnAGeneratedSet, EvaluateWritesRecomputableTables) {
   for (int c = 0; c < kClassifiers; ++c) {
     EXPECT_NEAR(analysis::auroc(columns[c], positive), results["classifiers"][c]["by_part_count"]["all"]["auroc"].get<double>(), 1e-12);
   }
+}
+
+// On two ranks each loads and measures its blocks of the splits (train and val cut after 16
+// designs) and rank 0 fits and scores the classifiers: table1.md, results.json and scores.csv, and
+// the table printed, byte for byte those of one process.
+TEST_F(FlowCommandsOnAGeneratedSet, EvaluateOnTwoRanksWritesTheFilesOfOneProcess) {
+#ifndef FEASIFLOW_WITH_MPI
+  GTEST_SKIP() << "built without MPI (FEASIFLOW_MPI=OFF)";
+#endif
+  const auto evaluate = [&](const std::string& name) {
+    return std::vector<std::string>{"evaluate", "--data", data(), "--model", test::shipped_model(), "--out", (folder_->path() / name).string(),
+                                    "--quiet"};
+  };
+  ASSERT_GT(samples::manifest_rows(data(), "val", false).size(), 16u);
+  const auto one = run_cli(evaluate("eval_one")), two = test::run_cli_on_ranks(2, evaluate("eval_two"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(two.out, one.out);
+  const auto files = test::files_of(folder_->path() / "eval_one");
+  EXPECT_EQ(files.size(), 3u);
+  EXPECT_EQ(test::files_of(folder_->path() / "eval_two"), files);
 }
 
 TEST_F(FlowCommandsOnAGeneratedSet, AnalyseWritesAblationTsneAndSimilarity) {

@@ -32,10 +32,10 @@ TEST(FusedTraining, GradientsEqualAutograd) {
     loss.backward();
 
     flow::FusedFlowTrainer trainer(flow::fuse(f), 1e-3);
-    const auto base = [&](const float* z, int n, float* log_prob, float* dloss_dz) {
+    const auto base = [&](const float* z, int n, int loss_rows, float* log_prob, float* dloss_dz) {
       const torch::Tensor zt = torch::from_blob(const_cast<float*>(z), {n, 7}, torch::kFloat32).clone().requires_grad_(true);
       const torch::Tensor lp = f->base->log_prob(zt);
-      const torch::Tensor g = torch::autograd::grad({-lp.mean()}, {zt})[0].contiguous();
+      const torch::Tensor g = torch::autograd::grad({-lp.sum() / loss_rows}, {zt})[0].contiguous();
       std::copy_n(lp.detach().contiguous().data_ptr<float>(), n, log_prob);
       std::copy_n(g.data_ptr<float>(), n * 7, dloss_dz);
     };
@@ -90,6 +90,61 @@ TEST(FusedTraining, UnfuseRestoresTheModules) {
   torch::NoGradGuard no_grad;
   const torch::Tensor x = torch::randn({9, 7});
   EXPECT_LT((a->inverse(x).first - b->inverse(x).first).abs().max().item<double>(), 1e-6);
+}
+
+// Data-parallel shares: the losses and gradients of the shares of a batch (an empty one among
+// them), each taken over the whole batch's row count, sum to the whole batch's; and
+// all_reduce_gradients hands the kept gradients to the group's sum and keeps what it returns.
+TEST(FusedTraining, SharesOfABatchSumToTheWholeBatch) {
+  torch::manual_seed(5);
+  NormalizingFlow f = random_flow(false, false);
+  f->eval();
+  const torch::Tensor x = torch::randn({40, 7}).contiguous();
+  const auto base = [&](const float* z, int n, int loss_rows, float* log_prob, float* dloss_dz) {
+    const torch::Tensor zt = torch::from_blob(const_cast<float*>(z), {n, 7}, torch::kFloat32).clone().requires_grad_(true);
+    const torch::Tensor lp = f->base->log_prob(zt);
+    const torch::Tensor g = torch::autograd::grad({-lp.sum() / loss_rows}, {zt}, {}, {}, false, /*allow_unused=*/true)[0];
+    if (n == 0) return;
+    std::copy_n(lp.detach().contiguous().data_ptr<float>(), n, log_prob);
+    std::copy_n(g.contiguous().data_ptr<float>(), n * 7, dloss_dz);
+  };
+  const float* rows = x.data_ptr<float>();
+  flow::FusedFlowTrainer whole(flow::fuse(f), 1e-3), none(flow::fuse(f), 1e-3), first(flow::fuse(f), 1e-3), rest(flow::fuse(f), 1e-3);
+  const double loss = whole.compute_gradients(rows, 40, base);
+  EXPECT_EQ(none.compute_gradients(rows, 0, base, 40), 0.0);
+  const double shares = first.compute_gradients(rows, 17, base, 40) + rest.compute_gradients(rows + 17 * 7, 23, base, 40);
+  EXPECT_NEAR(shares, loss, 1e-5 * std::abs(loss));
+
+  const auto flat = [](const flow::FusedFlowWeights& w) {
+    std::vector<float> out;
+    for (const auto& layer : w.layers) {
+      for (const auto& l : layer.mlp) {
+        out.insert(out.end(), l.weight_t.begin(), l.weight_t.end());
+        out.insert(out.end(), l.bias.begin(), l.bias.end());
+      }
+    }
+    return out;
+  };
+  const std::vector<float> expected = flat(whole.gradients()), a = flat(first.gradients()), b = flat(rest.gradients()),
+                           zero = flat(none.gradients());
+  ASSERT_EQ(a.size(), expected.size());
+  float scale = 1.0f, worst = 0.0f;
+  for (float g : expected) scale = std::max(scale, std::abs(g));
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    worst = std::max(worst, std::abs(a[i] + b[i] - expected[i]) / scale);
+    ASSERT_EQ(zero[i], 0.0f);
+  }
+  EXPECT_LT(worst, 1e-5);
+
+  // A group of two processes holding the same gradient: the sum is twice it.
+  std::size_t handed = 0;
+  whole.all_reduce_gradients([&](float* values, std::size_t count) {
+    handed = count;
+    for (std::size_t i = 0; i < count; ++i) values[i] *= 2.0f;
+  });
+  EXPECT_EQ(handed, expected.size());
+  const std::vector<float> doubled = flat(whole.gradients());
+  for (std::size_t i = 0; i < expected.size(); ++i) ASSERT_NEAR(doubled[i], 2.0f * expected[i], 1e-6f * scale);
 }
 
 }  // namespace
