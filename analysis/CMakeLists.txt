@@ -5,6 +5,7 @@ feasiflow_library(analysis
     baselines/boosted_trees.cpp
     baselines/deep_svdd.cpp
     baselines/difficulty.cpp
+    baselines/gaussian_likelihood_ratio.cpp
     baselines/isolation_forest.cpp
     baselines/knn_distance.cpp
     baselines/logistic_regression.cpp

@@ -212,6 +212,7 @@ Command add_evaluate_command(CLI::App& app) {
   struct Options {
     std::string data, out;
     std::vector<std::string> models;
+    int near_misses = analysis::kNearMissVariants;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("evaluate", "Score the test split with every classifier (each --model, OC-SVM and GRACE "
@@ -219,6 +220,10 @@ Command add_evaluate_command(CLI::App& app) {
   sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--model", o->models, "feasibility model folder (repeat for several)")->required();
   sub->add_option("--out", o->out, "folder for table1.md, results.json, scores.csv")->required();
+  sub->add_option("--near-misses", o->near_misses,
+                  "near-miss designs per feasible train design (one part moved 5–20 mm) for the likelihood-ratio row; 0: no such row")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
   return {sub, [o] {
             // Under mpirun each rank loads and measures its block of every split (whole encoder
             // batches, so the numbers are those of one process); rank 0 joins the blocks, fits and
@@ -248,7 +253,7 @@ Command add_evaluate_command(CLI::App& app) {
                   progress->step();
                 });
                 progress.reset();
-                const std::string bytes = analysis::measurements_to_bytes(analysis::measure_designs(pointers, loaded, robot, catalog, s > 0));
+                const std::string bytes = analysis::measurements_to_bytes(analysis::measure_designs(pointers, loaded, robot, catalog, s > 0, s == 0 ? o->near_misses : 0));
                 blocks.push_back(nlohmann::json::binary(std::vector<std::uint8_t>(bytes.begin(), bytes.end())));
               }
               const std::vector<std::uint8_t> cbor = nlohmann::json::to_cbor(blocks);

@@ -32,3 +32,6 @@ if(FEASIFLOW_MPI)
   add_executable(bench_training_group speed/bench_training_group.cpp)
   target_link_libraries(bench_training_group PRIVATE feasiflow::distributed feasiflow::encoder MPI::MPI_CXX)
 endif()
+
+add_executable(study_background_ratio studies/study_background_ratio.cpp)
+target_link_libraries(study_background_ratio PRIVATE feasiflow::analysis fmt::fmt)

@@ -47,6 +47,7 @@ feasiflow_test(test_samples
     samples/generator/test_catalog_generator.cpp
     samples/dataset/test_dataset_generation.cpp
     samples/dataset/test_dataset_reading.cpp
+    samples/dataset/test_perturbed_designs.cpp
     samples/dataset/test_grace_import.cpp
   LIBRARIES feasiflow::dataset feasiflow::catalog)
 feasiflow_test(test_analysis

@@ -2,11 +2,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
 
 #include "samples/dataset/design_statistics.h"
+#include "samples/dataset/perturbed_designs.h"
 
 namespace feasiflow::analysis {
 
@@ -60,7 +62,7 @@ Eigen::MatrixXd stack(const std::vector<const Eigen::MatrixXd*>& blocks) {
 }  // namespace
 
 DesignMeasurements measure_designs(const std::vector<const FeasibilityModel*>& models, const std::vector<samples::LoadedAssembly>& designs,
-                                   const graph::RobotConfig& robot, const common::PartCatalog& catalog, bool full) {
+                                   const graph::RobotConfig& robot, const common::PartCatalog& catalog, bool full, int background_variants) {
   if (models.empty()) throw std::invalid_argument("measure_designs: no models");
   DesignMeasurements m;
   std::vector<graph::GraceGraph> graphs;
@@ -74,6 +76,12 @@ DesignMeasurements measure_designs(const std::vector<const FeasibilityModel*>& m
   }
   const graph::GraceModel& encoder = models.front()->encoder;
   m.embeddings = encoder.embed(graphs);
+  if (background_variants > 0) {
+    samples::PerturbationOptions perturbation;
+    perturbation.variants = background_variants;
+    perturbation.touch_tolerance_mm = robot.touch_tolerance_mm;
+    m.background = encoder.embed(samples::perturbed_designs(assemblies, perturbation));
+  }
   if (!full) {
     m.statistics.resize(static_cast<Eigen::Index>(designs.size()), 0);
     return m;
@@ -90,16 +98,18 @@ DesignMeasurements measure_designs(const std::vector<const FeasibilityModel*>& m
 
 DesignMeasurements join_measurements(const std::vector<DesignMeasurements>& blocks) {
   DesignMeasurements out;
-  std::vector<const Eigen::MatrixXd*> embeddings, statistics;
+  std::vector<const Eigen::MatrixXd*> embeddings, background, statistics;
   for (const DesignMeasurements& b : blocks) {
     out.rows.insert(out.rows.end(), b.rows.begin(), b.rows.end());
     embeddings.push_back(&b.embeddings);
+    background.push_back(&b.background);
     statistics.push_back(&b.statistics);
     if (out.log_q.size() < b.log_q.size()) out.log_q.resize(b.log_q.size());
     for (std::size_t k = 0; k < b.log_q.size(); ++k) out.log_q[k].insert(out.log_q[k].end(), b.log_q[k].begin(), b.log_q[k].end());
     out.sequencing.insert(out.sequencing.end(), b.sequencing.begin(), b.sequencing.end());
   }
   out.embeddings = stack(embeddings);
+  out.background = stack(background);
   out.statistics = stack(statistics);
   return out;
 }
@@ -110,6 +120,7 @@ std::string measurements_to_bytes(const DesignMeasurements& m) {
   for (const auto& q : m.log_q) log_q.push_back(doubles_to_json(q.data(), q.size()));
   const nlohmann::json doc = {{"rows", rows},
                               {"embeddings", matrix_to_json(m.embeddings)},
+                              {"background", matrix_to_json(m.background)},
                               {"log_q", log_q},
                               {"sequencing", doubles_to_json(m.sequencing.data(), m.sequencing.size())},
                               {"statistics", matrix_to_json(m.statistics)}};
@@ -125,6 +136,9 @@ DesignMeasurements measurements_from_bytes(const std::string& bytes) {
       m.rows.push_back({r.at(0).get<std::string>(), r.at(1).get<int>(), r.at(2).get<std::string>(), r.at(3).get<int>(), r.at(4).get<std::string>()});
     }
     m.embeddings = matrix_from_json(doc.at("embeddings"), m.rows.size());
+    const auto& background = doc.at("background");
+    const std::size_t background_rows = doubles_from_json(background.at("values")).size() / std::max<std::size_t>(1, background.at("cols").get<std::size_t>());
+    m.background = matrix_from_json(background, background_rows);
     for (const auto& q : doc.at("log_q")) m.log_q.push_back(doubles_from_json(q));
     m.sequencing = doubles_from_json(doc.at("sequencing"));
     m.statistics = matrix_from_json(doc.at("statistics"), m.rows.size());

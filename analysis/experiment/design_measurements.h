@@ -1,6 +1,6 @@
 // What the Table 1 evaluation needs of each design of a split, measured design by design: each
-// model's log q, the first model's embedding and GRACE sequencing score, and the design
-// statistics. Any block of a split that starts at a multiple of graph::kEmbeddingBatchDesigns (an
+// model's log q, the first model's embedding and GRACE sequencing score, the design statistics,
+// and for the train split the embeddings of the designs' near-misses (samples::perturbed_designs). Any block of a split that starts at a multiple of graph::kEmbeddingBatchDesigns (an
 // MPI rank's) can be measured apart, and the blocks joined in order are bit for bit the split
 // measured at once; the classifiers are then fitted and scored on the joined numbers
 // (evaluate_measurements in table1_experiment.h).
@@ -20,15 +20,17 @@ namespace feasiflow::analysis {
 struct DesignMeasurements {
   std::vector<samples::ManifestRow> rows;  // the designs, in order
   Eigen::MatrixXd embeddings;              // [designs, d] by the first model's encoder
+  Eigen::MatrixXd background;              // [near-misses, d] of the designs, by that encoder ([0, 0] if not asked for)
   // The rest only when measured in full (val and test; the train split needs the embeddings alone):
   std::vector<std::vector<double>> log_q;  // [models][designs] each model's log q
   std::vector<double> sequencing;          // [designs] GRACE sequencing score, the first model's encoder
   Eigen::MatrixXd statistics;              // [designs, statistics] samples::design_statistics ([designs, 0] if not)
 };
 
-// The measurements of designs by models (at least one); full: everything, else the embeddings.
+// The measurements of designs by models (at least one); full: everything, else the embeddings;
+// with background_variants > 0 also the embeddings of up to that many near-misses of each design.
 DesignMeasurements measure_designs(const std::vector<const FeasibilityModel*>& models, const std::vector<samples::LoadedAssembly>& designs,
-                                   const graph::RobotConfig& robot, const common::PartCatalog& catalog, bool full);
+                                   const graph::RobotConfig& robot, const common::PartCatalog& catalog, bool full, int background_variants = 0);
 
 // Blocks of one split, in order, as one.
 DesignMeasurements join_measurements(const std::vector<DesignMeasurements>& blocks);

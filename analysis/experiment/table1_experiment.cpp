@@ -9,6 +9,7 @@
 #include "analysis/baselines/boosted_trees.h"
 #include "analysis/baselines/deep_svdd.h"
 #include "analysis/baselines/difficulty.h"
+#include "analysis/baselines/gaussian_likelihood_ratio.h"
 #include "analysis/baselines/isolation_forest.h"
 #include "analysis/baselines/knn_distance.h"
 #include "analysis/baselines/logistic_regression.h"
@@ -100,10 +101,11 @@ void add_statistic_baselines(const Eigen::MatrixXd& val, const std::vector<bool>
 }
 
 // The one-class scores users compare a density against, on the first model's embeddings (fitted on
-// the feasible train split; k and the shrinkage chosen on val like OC-SVM's ν and γ), and the
-// supervised RBF SVM trained on the val labels: the labelled ceiling, marked as such.
-void add_embedding_baselines(const Eigen::MatrixXd& train, const Eigen::MatrixXd& val, const std::vector<bool>& val_labels,
-                             const Eigen::MatrixXd& test, Evaluation& e) {
+// the feasible train split and, for the likelihood ratio, its near-misses when measured; k and the
+// shrinkage chosen on val like OC-SVM's ν and γ), and the supervised RBF SVM trained on the val
+// labels: the labelled ceiling, marked as such.
+void add_embedding_baselines(const Eigen::MatrixXd& train, const Eigen::MatrixXd& background, const Eigen::MatrixXd& val,
+                             const std::vector<bool>& val_labels, const Eigen::MatrixXd& test, Evaluation& e) {
   const KnnDistance knn = KnnDistance::fit_on_val(train, val, val_labels);
   e.classifiers.push_back({"k-NN distance on GRACE embeddings", "knn_distance", as_vector(knn.score(test)), std::nullopt,
                            {{"k", knn.k()}, {"val_auroc", knn.val_auroc()}, {"inputs", "standardised on the train split"}},
@@ -120,6 +122,15 @@ void add_embedding_baselines(const Eigen::MatrixXd& train, const Eigen::MatrixXd
                            {{"hidden", DeepSvddOptions().hidden}, {"output", DeepSvddOptions().output}, {"epochs", DeepSvddOptions().epochs},
                             {"train_objective", svdd.train_objective()}, {"inputs", "standardised on the train split"}},
                            as_vector(svdd.score(val))});
+  if (background.rows() >= 2) {
+    const GaussianLikelihoodRatio ratio = GaussianLikelihoodRatio::fit_on_val(train, background, val, val_labels);
+    e.classifiers.push_back({"Likelihood ratio, feasible vs near-miss designs (Gaussians on GRACE embeddings)", "near_miss_ratio",
+                             as_vector(ratio.score(test)), std::nullopt,
+                             {{"shrinkage", ratio.shrinkage()}, {"val_auroc", ratio.val_auroc()}, {"background_designs", background.rows()},
+                              {"background", "each feasible train design with one part moved 5, 10 or 20 mm along x or y, kept where it "
+                                             "holds together and no parts overlap; no planner label"}},
+                             as_vector(ratio.score(val))});
+  }
   e.classifiers.push_back({"RBF SVM on GRACE embeddings (uses labels)", "embedding_svm",
                            as_vector(SupervisedSvm::fit(val, val_labels).score(test)), std::nullopt,
                            {{"supervised", true}, {"trained_on", "val labels"}, {"C", 1.0}, {"gamma", "1/d"}}, {}});
@@ -156,7 +167,7 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
                            {{"nu", svm.choice().nu}, {"gamma", svm.choice().gamma}, {"val_auroc", svm.choice().val_auroc},
                             {"kernel", "rbf"}, {"inputs", "standardised on the train split"}},
                            as_vector(svm.score(val.embeddings))});
-  add_embedding_baselines(train.embeddings, val.embeddings, val_labels, test.embeddings, e);
+  add_embedding_baselines(train.embeddings, train.background, val.embeddings, val_labels, test.embeddings, e);
   const graph::GraceModel& encoder = models.front()->encoder;
   e.classifiers.push_back({"GRACE sequencing, feasible-only training", "grace_sequencing", test.sequencing, encoder.threshold(),
                            {{"confidence_threshold", encoder.threshold()},
@@ -167,9 +178,9 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
 }
 
 Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
-                                const OneClassSvmGrid& svm_grid) {
+                                const OneClassSvmGrid& svm_grid, int background_variants) {
   if (models.empty()) throw std::invalid_argument("no models to evaluate");
-  return evaluate_measurements(models, measure_designs(models, splits.train, splits.robot, splits.catalog, false),
+  return evaluate_measurements(models, measure_designs(models, splits.train, splits.robot, splits.catalog, false, background_variants),
                                measure_designs(models, splits.val, splits.robot, splits.catalog, true),
                                measure_designs(models, splits.test, splits.robot, splits.catalog, true), splits.catalog, svm_grid);
 }

@@ -19,6 +19,9 @@
 
 namespace feasiflow::analysis {
 
+// Near-misses per feasible train design in the likelihood-ratio baseline (evaluate's default).
+constexpr int kNearMissVariants = 4;
+
 // A data set's splits as the experiment needs them: graphs, labels, ids.
 struct DatasetSplits {
   std::vector<samples::LoadedAssembly> train, val, test;  // train: feasible only
@@ -35,15 +38,18 @@ std::vector<graph::GraceGraph> graphs_of(const std::vector<samples::LoadedAssemb
 std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& assemblies);
 std::vector<bool> feasible_labels(const std::vector<samples::ManifestRow>& rows);
 
-// Scores the test split with each model (each through its own encoder), OC-SVM on the first
-// model's embeddings (ν, γ chosen on val), GRACE sequencing with the first model's encoder
+// Scores the test split with each model (each through its own encoder), OC-SVM and the other
+// one-class baselines on the first model's embeddings (ν, γ, k, λ chosen on val; with
+// background_variants > 0 also the likelihood ratio against that many near-misses of each feasible
+// train design), GRACE sequencing with the first model's encoder
 // (score: the smallest step probability of its most probable complete sequence, threshold the
 // encoder's confidence threshold), and the simple-statistic baselines: the best single design
 // statistic (chosen on val) and logistic regression and boosted trees on all of them (trained on
 // the val labels; rows left out when val lacks a class).
 Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
-                                const OneClassSvmGrid& svm_grid = {});
-// The same from the splits' measurements (train: the embeddings; val and test: in full), which
+                                const OneClassSvmGrid& svm_grid = {}, int background_variants = kNearMissVariants);
+// The same from the splits' measurements (train: the embeddings and, for the likelihood ratio, its
+// near-misses' embeddings; val and test: in full), which
 // may have been measured in blocks by several processes and joined.
 Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& models, const DesignMeasurements& train,
                                  const DesignMeasurements& val, const DesignMeasurements& test, const common::PartCatalog& catalog,

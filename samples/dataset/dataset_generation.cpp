@@ -1,3 +1,4 @@
+#include "samples/generator/part_moves.h"
 #include "samples/dataset/dataset_generation.h"
 
 #include <tbb/enumerable_thread_specific.h>
@@ -195,13 +196,7 @@ std::vector<Outcome> make_pair(const Job& job, const Composer& compose, const st
     const geometry::Assembly base = compose(job.n_parts, seed, job.ids[0]);
     const geometry::Assembly base_with_meshes = with_catalog_meshes(base, out);
     std::vector<std::pair<int, Eigen::Vector2d>> moves{{-1, Eigen::Vector2d::Zero()}};  // -1: the design as drawn
-    for (int p = 0; p < static_cast<int>(base.parts.size()); ++p) {
-      for (double step : options.pair_moves_mm) {
-        for (const Eigen::Vector2d& direction : {Eigen::Vector2d(1, 0), Eigen::Vector2d(-1, 0), Eigen::Vector2d(0, 1), Eigen::Vector2d(0, -1)}) {
-          moves.emplace_back(p, step * direction);
-        }
-      }
-    }
+    for (const auto& move : single_part_moves(static_cast<int>(base.parts.size()), options.pair_moves_mm)) moves.push_back(move);
     std::mt19937_64 rng(seed);
     std::shuffle(moves.begin(), moves.end(), rng);
     std::vector<Variant> variants[2];  // [feasible], in the shuffled order

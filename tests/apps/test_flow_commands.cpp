@@ -134,10 +134,11 @@ TEST_F(FlowCommandsOnAGeneratedSet, EvaluateWritesRecomputableTables) {
   std::istringstream csv(test::read_text(out + "/scores.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "id,n_parts,label,nf_resampled,oc_svm,knn_distance,mahalanobis,isolation_forest,deep_svdd,embedding_svm,grace_sequencing,"
+  EXPECT_EQ(line, "id,n_parts,label,nf_resampled,oc_svm,knn_distance,mahalanobis,isolation_forest,deep_svdd,near_miss_ratio,embedding_svm,"
+                  "grace_sequencing,"
                   "best_statistic,statistics_logistic,statistics_boosted");
   EXPECT_NE(r.out.find("uses labels"), std::string::npos) << r.out;
-  constexpr int kClassifiers = 11;
+  constexpr int kClassifiers = 12;
   std::vector<std::vector<double>> columns(kClassifiers);
   std::vector<bool> positive;
   while (std::getline(csv, line)) {

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "analysis/baselines/deep_svdd.h"
+#include "analysis/baselines/gaussian_likelihood_ratio.h"
 #include "analysis/baselines/isolation_forest.h"
 #include "analysis/baselines/knn_distance.h"
 #include "analysis/baselines/mahalanobis_distance.h"
@@ -14,6 +15,26 @@ namespace feasiflow {
 namespace {
 
 std::vector<double> values(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+// Feasible {(±2, 0), (0, ±1)} (mean 0, covariance diag(8/3, 2/3), precision P = diag(3/8, 3/2)) and
+// its near-misses the same shifted by μ = (1, 0): with equal covariances the log ratio is linear,
+// 0.5 (−xᵀPx + (x − μ)ᵀP(x − μ)) = −μᵀPx + μᵀPμ / 2 = −3/8 x₁ + 3/16, whatever x₂.
+TEST(GaussianLikelihoodRatio, LogRatioOfTheTwoGaussians) {
+  Eigen::MatrixXd feasible(4, 2), x(3, 2);
+  feasible << 2, 0, -2, 0, 0, 1, 0, -1;
+  const Eigen::MatrixXd background = feasible.rowwise() + Eigen::RowVector2d(1, 0);
+  x << 0, 0, 1, 0, 0, 5;
+  const Eigen::VectorXd s = analysis::GaussianLikelihoodRatio::fit(feasible, background, 0.0).score(x);
+  EXPECT_NEAR(s(0), 3.0 / 16.0, 1e-9);
+  EXPECT_NEAR(s(1), -3.0 / 16.0, 1e-9);
+  EXPECT_NEAR(s(2), 3.0 / 16.0, 1e-9);
+  // On val, feasible designs towards −x₁ and near-misses towards +x₁: ranked perfectly, λ from the grid.
+  Eigen::MatrixXd val(4, 2);
+  val << -1, 0, -0.5, 2, 1.5, 0, 2, -1;
+  const auto chosen = analysis::GaussianLikelihoodRatio::fit_on_val(feasible, background, val, {true, true, false, false}, {0.1, 1.0});
+  EXPECT_DOUBLE_EQ(chosen.val_auroc(), 1.0);
+  EXPECT_TRUE(chosen.shrinkage() == 0.1 || chosen.shrinkage() == 1.0);
+}
 
 // Train {0, 10} standardises to {−1, 1}: x = 5 is at 0, 1 from either (score −1); x = 20 is at 3,
 // 2 from the nearer; with k = 2 the mean of 1 and 1, and of 2 and 4.

@@ -13,6 +13,7 @@ analysis::DesignMeasurements block(const std::string& prefix, int designs, bool 
   analysis::DesignMeasurements m;
   for (int i = 0; i < designs; ++i) m.rows.push_back({prefix + std::to_string(i), 5 + i % 2, i % 2 ? "true" : "false", i, "val"});
   m.embeddings = Eigen::MatrixXd::Random(designs, 3);
+  m.background = Eigen::MatrixXd::Random(2 * designs, 3);
   m.statistics.resize(designs, 0);
   if (full) {
     m.log_q = {std::vector<double>(static_cast<std::size_t>(designs), -1.0 / 3.0), std::vector<double>(static_cast<std::size_t>(designs), 1e300)};
@@ -33,6 +34,7 @@ void expect_same(const analysis::DesignMeasurements& a, const analysis::DesignMe
     EXPECT_EQ(a.rows[i].split, b.rows[i].split);
   }
   EXPECT_EQ(a.embeddings, b.embeddings);  // bit for bit
+  EXPECT_EQ(a.background, b.background);
   EXPECT_EQ(a.log_q, b.log_q);
   EXPECT_EQ(a.sequencing, b.sequencing);
   EXPECT_EQ(a.statistics.rows(), b.statistics.rows());
@@ -59,6 +61,8 @@ TEST(DesignMeasurements, JoinedBlocksAreTheWholeSplit) {
   ASSERT_EQ(joined.embeddings.rows(), 5);
   EXPECT_EQ(joined.embeddings.topRows(3), a.embeddings);
   EXPECT_EQ(joined.embeddings.bottomRows(2), b.embeddings);
+  ASSERT_EQ(joined.background.rows(), 10);
+  EXPECT_EQ(joined.background.bottomRows(4), b.background);
   EXPECT_EQ(joined.statistics.bottomRows(2), b.statistics);
   ASSERT_EQ(joined.log_q.size(), 2u);
   EXPECT_EQ(joined.log_q[1].size(), 5u);
