@@ -110,7 +110,20 @@ std::string MpiWorld::broadcast(const std::string& value) const {
 #endif
 }
 
+namespace {
+
+// A launch of several processes that this build cannot join up: each would do all of the work and
+// write the same files.
+void refuse_launch_without_mpi() {
+  if (launch_size() > 1 && !built_with_mpi()) {
+    throw common::InputError("mpirun", "", "this feasiflow was built without MPI (FEASIFLOW_MPI=OFF): run the command as one process");
+  }
+}
+
+}  // namespace
+
 common::TrainingGroup launch_training_group() {
+  refuse_launch_without_mpi();
   const MpiWorld& world = MpiWorld::get();
   if (world.size() == 1) return common::TrainingGroup();
   return common::TrainingGroup(world.rank(), world.size(), [&](const common::RendezvousAddress& mine) {
@@ -139,10 +152,8 @@ std::string encode_error(char tag, const std::string& file, const std::string& f
 
 int run_across_ranks(std::size_t count, std::size_t granule, const std::function<std::string(RankShare)>& work,
                      const std::function<int(const std::vector<std::string>&)>& finish) {
+  refuse_launch_without_mpi();
   const MpiWorld& world = MpiWorld::get();
-  if (launch_size() > 1 && !built_with_mpi()) {
-    throw common::InputError("mpirun", "", "this feasiflow was built without MPI (FEASIFLOW_MPI=OFF): run the command as one process");
-  }
   std::string mine;
   try {
     mine = "r" + work(world.share(count, granule));
