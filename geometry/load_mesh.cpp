@@ -400,6 +400,28 @@ void put_little_endian_u32(std::string& bytes, std::size_t at, std::uint32_t v) 
   for (int i = 0; i < 4; ++i) bytes[at + static_cast<std::size_t>(i)] = static_cast<char>((v >> (8 * i)) & 0xff);
 }
 
+// A binary glTF (any file that starts with its magic "glTF", whatever its name): its header's
+// length and every chunk's must fit the file. Assimp allocates a chunk's claimed length before it
+// reads it (a 575-byte file claiming a 2 GB JSON chunk ran it out of memory).
+void check_glb_chunks(const std::filesystem::path& file) {
+  std::array<char, 4> magic{};
+  std::ifstream(file, std::ios::binary).read(magic.data(), magic.size());
+  if (std::string(magic.data(), magic.size()) != "glTF") return;
+  const std::string bytes = file_bytes(file);
+  const auto refuse = [&](const std::string& field, const std::string& what) { throw InputError(file.string(), field, "cannot read mesh: " + what); };
+  if (bytes.size() < 12) refuse("header", "a GLB header has 12 bytes, the file " + std::to_string(bytes.size()));
+  const std::uint32_t length = little_endian_u32(bytes, 8);
+  if (length > bytes.size()) refuse("header", "the GLB header claims " + std::to_string(length) + " bytes, the file holds " + std::to_string(bytes.size()));
+  for (std::size_t at = 12; at < length;) {
+    if (at + 8 > length) refuse("chunk at byte " + std::to_string(at), "a chunk header has 8 bytes, " + std::to_string(length - at) + " are left");
+    const std::uint64_t chunk = little_endian_u32(bytes, at);
+    if (at + 8 + chunk > length) {
+      refuse("chunk at byte " + std::to_string(at), "the chunk claims " + std::to_string(chunk) + " bytes, " + std::to_string(length - at - 8) + " are left");
+    }
+    at += 8 + static_cast<std::size_t>(chunk);
+  }
+}
+
 // Exporters in the wild write files that assimp 5.2 refuses although their content is plain; the
 // bytes repaired, or nothing when the file needs no repair:
 //  - a GLB whose JSON chunk is not padded to 4 bytes (trimesh writes such files): padded with
@@ -467,6 +489,7 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
   const std::string extension = lower_case_extension(file);
   check_header_counts(file, extension);
   check_zip_entries(file, extension);
+  check_glb_chunks(file);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // Validation first: assimp's readers pass on what they misread (faces without indices, indices
   // past the vertices), and its later steps crash on that instead of refusing the file.
