@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <tuple>
 
 #include "common/input_error.h"
@@ -11,6 +12,17 @@ namespace {
 
 using common::InputError;
 using geometry::load_mesh;
+
+// The error load_mesh refuses file with; a failure, and none, when it loads it instead.
+std::optional<InputError> refusal(const std::filesystem::path& file, double scale = 1.0) {
+  try {
+    load_mesh(file, scale);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << file << " was accepted";
+  return std::nullopt;
+}
 
 class LoadMeshFormat : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
 
@@ -54,13 +66,10 @@ TEST(LoadMesh, HandWrittenAsciiStlIsOrientedOutwardAndScaled) {
 }
 
 TEST(LoadMesh, MissingFileNamesTheFile) {
-  try {
-    load_mesh("/nonexistent/part.obj");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "/nonexistent/part.obj");
-    EXPECT_NE(std::string(e.what()).find("not found"), std::string::npos);
-  }
+  const auto e = refusal("/nonexistent/part.obj");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->file(), "/nonexistent/part.obj");
+  EXPECT_NE(std::string(e->what()).find("not found"), std::string::npos);
 }
 
 TEST(LoadMesh, MeshWithoutTrianglesIsRejected) {
@@ -78,12 +87,9 @@ TEST(LoadMesh, CorruptFileIsRejected) {
 TEST(LoadMesh, NanCoordinateIsRejected) {
   test::TemporaryFolder folder;
   test::write_text(folder.path() / "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
-  try {
-    load_mesh(folder.path() / "nan.obj");
-    FAIL() << "a NaN vertex was accepted";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), (folder.path() / "nan.obj").string());
-  }
+  const auto e = refusal(folder.path() / "nan.obj");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->file(), (folder.path() / "nan.obj").string());
 }
 
 // A mesh 100 km from its origin (in metres, as a survey-placed export would be) is refused: read in
@@ -91,12 +97,9 @@ TEST(LoadMesh, NanCoordinateIsRejected) {
 TEST(LoadMesh, AMeshFarFromItsOriginIsRefused) {
   test::TemporaryFolder folder;
   test::write_text(folder.path() / "far.obj", "v 100000 0 0\nv 100000.04 0 0\nv 100000 0.04 0\nv 100000 0 0.04\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
-  try {
-    load_mesh(folder.path() / "far.obj", 1000.0);
-    FAIL() << "a mesh 100 km out was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("farther than 1 km"), std::string::npos) << e.what();
-  }
+  const auto e = refusal(folder.path() / "far.obj", 1000.0);
+  ASSERT_TRUE(e);
+  EXPECT_NE(std::string(e->what()).find("farther than 1 km"), std::string::npos) << e->what();
 }
 
 // Triangles of collinear corners have no area: a mesh of only such is refused rather than read as
@@ -104,12 +107,9 @@ TEST(LoadMesh, AMeshFarFromItsOriginIsRefused) {
 TEST(LoadMesh, OnlyCollinearTrianglesAreRefused) {
   test::TemporaryFolder folder;
   test::write_text(folder.path() / "line.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nf 1 2 3\nf 2 3 4\n");
-  try {
-    load_mesh(folder.path() / "line.obj");
-    FAIL() << "a mesh without area was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("no area"), std::string::npos) << e.what();
-  }
+  const auto e = refusal(folder.path() / "line.obj");
+  ASSERT_TRUE(e);
+  EXPECT_NE(std::string(e->what()).find("no area"), std::string::npos) << e->what();
 }
 
 // Headers whose counts the file does not hold: assimp would abort (OFF) or allocate gigabytes and
@@ -134,12 +134,9 @@ TEST(LoadMesh, GlbChunksClaimingMoreThanTheFileHoldsAreRefused) {
       {"header_cut_short.gltf", "glTF" + u32(2), "header"}};
   for (const auto& [name, bytes, field] : hostile) {
     test::write_text(folder.path() / name, bytes);
-    try {
-      load_mesh(folder.path() / name);
-      ADD_FAILURE() << name << " was accepted";
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), (folder.path() / name).string());
-      EXPECT_EQ(e.field(), field) << name << ": " << e.what();
+    if (const auto e = refusal(folder.path() / name)) {
+      EXPECT_EQ(e->file(), (folder.path() / name).string());
+      EXPECT_EQ(e->field(), field) << name << ": " << e->what();
     }
   }
 }
@@ -168,12 +165,9 @@ TEST(LoadMesh, HeadersClaimingMoreThanTheFileHoldsAreRefused) {
                                  "property float z\nend_heade3\n0 0 0\n1 0 0\n0 1 0\n"}};
   for (const auto& [name, text] : hostile) {
     test::write_text(folder.path() / name, text);
-    try {
-      load_mesh(folder.path() / name);
-      ADD_FAILURE() << name << " was accepted";
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), (folder.path() / name).string());
-      const std::string what = e.what();  // the header, or the element whose data does not fit it
+    if (const auto e = refusal(folder.path() / name)) {
+      EXPECT_EQ(e->file(), (folder.path() / name).string());
+      const std::string what = e->what();  // the header, or the element whose data does not fit it
       EXPECT_TRUE(what.find("header") != std::string::npos || what.find("element") != std::string::npos) << what;
     }
   }
