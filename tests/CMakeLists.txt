@@ -1,5 +1,12 @@
 include(GoogleTest)
 
+# Seconds a test may take: the sanitisers make LibTorch's tests ten and more times slower.
+if(FEASIFLOW_SANITIZE)
+  set(test_timeout_s 3600)
+else()
+  set(test_timeout_s 300)
+endif()
+
 # One test executable per module; the folders mirror the source tree (tests/graph/planner tests
 # graph/planner, tests/apps the CLI's commands).
 function(feasiflow_test name)
@@ -10,7 +17,7 @@ function(feasiflow_test name)
   # The tests drive the libraries, built at full optimisation; their own code needs little, and -O1
   # halves its compile time.
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 600 PROPERTIES TIMEOUT ${test_timeout_s})
 endfunction()
 
 add_library(feasiflow_test_support support/test_support.cpp)

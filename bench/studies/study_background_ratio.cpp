@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "analysis/baselines/gaussian_likelihood_ratio.h"
@@ -84,6 +85,18 @@ int main(int argc, char** argv) {
     // The flow's log q against the Gaussian background (MahalanobisDistance's score is twice its log-density up to a constant).
     print_row(fmt::format("flow − Gaussian background, λ {:g}", shrinkage), flow_test - 0.5 * b.score(test), flow_val - 0.5 * b.score(val),
               splits.test, test_labels, val_labels);
+  }
+  // The ratio and the flow's log q together: each standardised by its spread on val, the flow's
+  // weighted by α.
+  {
+    const auto ratio = analysis::GaussianLikelihoodRatio::fit(train, background, 1e-3);
+    const Eigen::VectorXd r_val = ratio.score(val), r_test = ratio.score(test);
+    const auto spread = [](const Eigen::VectorXd& v) { return std::sqrt((v.array() - v.mean()).square().mean()); };
+    const double r_scale = spread(r_val), q_scale = spread(flow_val);
+    for (double alpha : {0.25, 0.5, 1.0}) {
+      print_row(fmt::format("ratio (λ 0.001) + {:g} · log q, each over its val spread", alpha), r_test / r_scale + alpha * flow_test / q_scale,
+                r_val / r_scale + alpha * flow_val / q_scale, splits.test, test_labels, val_labels);
+    }
   }
   // One ratio per part count: the feasible and near-miss Gaussians of the designs of n parts score
   // the designs of n parts.
