@@ -85,6 +85,9 @@ Command add_train_flow_command(CLI::App& app) {
   return {sub, [o] {
             graph::set_torch_threads(o->threads);
             for (int blocks : o->layers) common::check_limit("flow_blocks", blocks, "--layers", "", "the flow's block count");
+            // Under mpirun the ranks train every flow data-parallel (each its share of every batch)
+            // and rank 0 writes the model.
+            const common::TrainingGroup group = launch_training_group();
             const auto train = load_split(o->data, "train", true), val = load_split(o->data, "val", false);
             if (train.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
             if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
@@ -97,9 +100,6 @@ Command add_train_flow_command(CLI::App& app) {
                          graph::to_string(encoder.embedding()), val.size());
             o->config.base = flow::flow_base_from_string(o->base);
             log_flow_epochs(o->training);
-            // Under mpirun the ranks train every flow data-parallel (each its share of every batch)
-            // and rank 0 writes the model.
-            const common::TrainingGroup group = launch_training_group();
             o->training.group = &group;
             analysis::FeasibilityModel model = analysis::train_feasibility_model(
                 std::move(encoder), train_embeddings, val_embeddings, val_labels, o->config, o->layers, o->training,
@@ -234,6 +234,8 @@ Command add_evaluate_command(CLI::App& app) {
               rows.push_back(samples::manifest_rows(o->data, split, feasible_only));
               if (rows.back().empty()) throw common::InputError(o->data + "/manifest.csv", "split", "a train, val and test split are needed");
             }
+            analysis::feasible_labels(rows[1]);  // a design without a label: refused before any work
+            analysis::feasible_labels(rows[2]);
             std::vector<analysis::FeasibilityModel> models;
             for (const auto& m : o->models) models.push_back(analysis::FeasibilityModel::load(m));
             std::vector<const analysis::FeasibilityModel*> pointers;

@@ -79,6 +79,8 @@ Command add_train_grace_command(CLI::App& app) {
   sub->add_option("--threads", o->threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
   return {sub, [o] {
             graph::set_torch_threads(o->threads);
+            // Under mpirun the ranks train data-parallel (each its share of every batch) and rank 0 writes the model.
+            const common::TrainingGroup group = launch_training_group();
             o->training.embedding = graph::grace_embedding_from_string(o->embedding);
             o->training.part_types = samples::dataset_catalog(o->data).type_names();
             const auto train = training_set(load_split(o->data, "train", true));
@@ -88,8 +90,6 @@ Command add_train_grace_command(CLI::App& app) {
               spdlog::info("epoch {:3d}: train loss {:.4f}, val step accuracy {:.4f}, {:.1f} s{}", r.epoch, r.train_loss,
                            r.val_step_accuracy, r.seconds, r.best ? " (best)" : "");
             };
-            // Under mpirun the ranks train data-parallel (each its share of every batch) and rank 0 writes the model.
-            const common::TrainingGroup group = launch_training_group();
             o->training.group = &group;
             const graph::GraceModel model = graph::GraceModel::train(train, val, o->training);
             if (group.rank() == 0) {

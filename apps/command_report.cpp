@@ -101,7 +101,7 @@ Command add_report_command(CLI::App& app) {
               std::optional<analysis::Evaluation> evaluation;
               if (evaluate) {
                 analysis::DatasetSplits splits{load_split(o->data, "train", true, geometry), load_split(o->data, "val", false, geometry),
-                                               std::move(chosen), samples::dataset_robot(o->data), samples::dataset_catalog(o->data)};
+                                               std::move(chosen), samples::dataset_robot(o->data), samples::dataset_catalog(o->data), geometry};
                 evaluation = analysis::evaluate_classifiers({&model}, splits);
               }
               const reports::ReportSummary s = reports::finish_report(model, designs, scored, evaluation, o->report, folder, sections);

@@ -112,11 +112,16 @@ std::string MpiWorld::broadcast(const std::string& value) const {
 
 namespace {
 
-// A launch of several processes that this build cannot join up: each would do all of the work and
-// write the same files.
+// A launch of several processes that this build cannot join up (a build without MPI, or another
+// launcher than its MPI's): each would do all of the work and write the same files.
 void refuse_launch_without_mpi() {
-  if (launch_size() > 1 && !built_with_mpi()) {
+  if (launch_size() <= 1) return;
+  if (!built_with_mpi()) {
     throw common::InputError("mpirun", "", "this feasiflow was built without MPI (FEASIFLOW_MPI=OFF): run the command as one process");
+  }
+  if (MpiWorld::get().size() != launch_size()) {
+    throw common::InputError("mpirun", "", "the launcher started " + std::to_string(launch_size()) + " processes but MPI joined " +
+                                               std::to_string(MpiWorld::get().size()) + " (a launcher of another MPI, or srun without --mpi=pmix?)");
   }
 }
 

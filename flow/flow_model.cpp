@@ -250,6 +250,11 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
       // In a group each process takes its share of the batch (the whole batch drawn alike by all,
       // noise included, so that every random stream stays in step).
       const int64_t rows = x.size(0);
+      if (!fused_trainer && config.act_norm && begin == 0 && epoch == 1) {
+        // ActNorm initialises itself from the first batch it sees: the whole batch, on every process.
+        torch::NoGradGuard no_grad;
+        m.flow->inverse(x);
+      }
       const auto [share_begin, share_end] = group.share(static_cast<std::size_t>(rows));
       x = x.slice(0, static_cast<int64_t>(share_begin), static_cast<int64_t>(share_end)).contiguous();
       double value = 0.0;
@@ -305,6 +310,9 @@ FlowModel FlowModel::train(const Eigen::MatrixXd& train, const Eigen::MatrixXd& 
     } else {
       report.val_score = val_log_q.mean();
     }
+    // Rank 0's score for all, so that early stopping stops every process alike (with other
+    // thread counts their validation passes may round differently).
+    if (group.size() > 1) report.val_score = group.sum({group.rank() == 0 ? report.val_score : 0.0})[0];
     return report.val_score;
   };
   auto epoch_done = [&](int epoch, double, bool best) {

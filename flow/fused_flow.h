@@ -105,8 +105,12 @@ class FusedFlowTrainer {
 
  private:
   struct Chunk;
+  // The parameter vectors of each chunk's gradient of the last compute_gradients() (its chunks
+  // only: a smaller batch than the one before uses fewer).
+  std::vector<std::vector<std::vector<float>*>> kept_gradients() const;
   FusedFlowWeights weights_, first_moment_, second_moment_;
   std::vector<std::unique_ptr<Chunk>> chunks_;
+  std::size_t active_chunks_ = 0;  // the chunks of the last compute_gradients()
   double learning_rate_, beta1_, beta2_, epsilon_;
   long step_ = 0;
 };

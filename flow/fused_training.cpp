@@ -71,16 +71,17 @@ double FusedFlowTrainer::compute_gradients(const float* x_rows, int n, const Bas
     float none = 0.0f;
     base(&none, 0, loss_rows, &none, &none);
     if (chunks_.empty()) chunks_.push_back(std::make_unique<Chunk>());
-    for (const auto& chunk : chunks_) {
-      if (chunk->gradient.layers.size() != weights_.layers.size()) chunk->gradient = zeros_like(weights_);
-      for (std::vector<float>* g : parameter_vectors(chunk->gradient)) std::fill(g->begin(), g->end(), 0.0f);
-    }
+    Chunk& k = *chunks_.front();
+    if (k.gradient.layers.size() != weights_.layers.size()) k.gradient = zeros_like(weights_);
+    for (std::vector<float>* g : parameter_vectors(k.gradient)) std::fill(g->begin(), g->end(), 0.0f);
+    active_chunks_ = 1;
     return 0.0;
   }
   const float slope = weights_.negative_slope;
   // Two chunks (one per core) once each has a full lane block.
   const int n_chunks = n >= 2 * kLanes ? 2 : 1;
   while (static_cast<int>(chunks_.size()) < n_chunks) chunks_.push_back(std::make_unique<Chunk>());
+  active_chunks_ = static_cast<std::size_t>(n_chunks);
   int widest = d;
   for (const FusedLayer& layer : weights_.layers) {
     for (const FusedLinear& l : layer.mlp) widest = std::max(widest, l.out);
@@ -244,13 +245,16 @@ double FusedFlowTrainer::compute_gradients(const float* x_rows, int n, const Bas
   return loss;
 }
 
+std::vector<std::vector<std::vector<float>*>> FusedFlowTrainer::kept_gradients() const {
+  std::vector<std::vector<std::vector<float>*>> out;
+  for (std::size_t c = 0; c < active_chunks_; ++c) out.push_back(parameter_vectors(chunks_[c]->gradient));
+  return out;
+}
+
 FusedFlowWeights FusedFlowTrainer::gradients() const {
   FusedFlowWeights sum = zeros_like(weights_);
   const std::vector<std::vector<float>*> out = parameter_vectors(sum);
-  for (const auto& chunk : chunks_) {
-    if (chunk->gradient.layers.size() != weights_.layers.size()) continue;
-    FusedFlowWeights& g = chunk->gradient;
-    const std::vector<std::vector<float>*> in = parameter_vectors(g);
+  for (const auto& in : kept_gradients()) {
     for (std::size_t p = 0; p < out.size(); ++p)
       for (std::size_t i = 0; i < out[p]->size(); ++i) (*out[p])[i] += (*in[p])[i];
   }
@@ -258,10 +262,7 @@ FusedFlowWeights FusedFlowTrainer::gradients() const {
 }
 
 void FusedFlowTrainer::all_reduce_gradients(const std::function<void(float* values, std::size_t count)>& all_reduce) {
-  std::vector<std::vector<std::vector<float>*>> grads;
-  for (const auto& chunk : chunks_) {
-    if (chunk->gradient.layers.size() == weights_.layers.size()) grads.push_back(parameter_vectors(chunk->gradient));
-  }
+  const std::vector<std::vector<std::vector<float>*>> grads = kept_gradients();
   if (grads.empty()) return;
   std::size_t count = 0;
   for (const std::vector<float>* p : grads.front()) count += p->size();
@@ -290,9 +291,7 @@ bool FusedFlowTrainer::gradients_are_finite() const {
   // no value is infinite or NaN and drop such checks.
   constexpr std::uint32_t kExponent = 0x7f800000u;
   std::atomic<bool> finite{true};
-  for (const auto& chunk : chunks_) {
-    if (chunk->gradient.layers.size() != weights_.layers.size()) continue;
-    const std::vector<std::vector<float>*> grads = parameter_vectors(chunk->gradient);
+  for (const auto& grads : kept_gradients()) {
     tbb::parallel_for(std::size_t{0}, grads.size(), [&](std::size_t p) {
       std::uint32_t non_finite = 0;
       for (const float g : *grads[p]) {
@@ -313,10 +312,7 @@ void FusedFlowTrainer::apply_adam() {
   const float b1 = static_cast<float>(beta1_), b2 = static_cast<float>(beta2_), eps = static_cast<float>(epsilon_);
   const std::vector<std::vector<float>*> params = parameter_vectors(weights_), m = parameter_vectors(first_moment_),
                                          v = parameter_vectors(second_moment_);
-  std::vector<std::vector<std::vector<float>*>> grads;
-  for (const auto& chunk : chunks_) {
-    if (chunk->gradient.layers.size() == weights_.layers.size()) grads.push_back(parameter_vectors(chunk->gradient));
-  }
+  const std::vector<std::vector<std::vector<float>*>> grads = kept_gradients();
   tbb::parallel_for(std::size_t{0}, params.size(), [&](std::size_t p) {
     float* w = params[p]->data();
     float* mp = m[p]->data();

@@ -400,9 +400,11 @@ void put_little_endian_u32(std::string& bytes, std::size_t at, std::uint32_t v) 
   for (int i = 0; i < 4; ++i) bytes[at + static_cast<std::size_t>(i)] = static_cast<char>((v >> (8 * i)) & 0xff);
 }
 
-// A binary glTF (any file that starts with its magic "glTF", whatever its name): its header's
-// length and every chunk's must fit the file. Assimp allocates a chunk's claimed length before it
-// reads it (a 575-byte file claiming a 2 GB JSON chunk ran it out of memory).
+// A binary glTF 2 (any file that starts with its magic "glTF" and version 2, whatever its name:
+// assimp tries its glTF reader on any file it cannot read otherwise): its header's length and
+// every chunk's must fit the file, and the JSON chunk must be there. Assimp allocates a chunk's
+// claimed length before it reads it (a 575-byte file claiming a 2 GB JSON chunk ran it out of
+// memory), and reads the first chunk whatever the header's length says.
 void check_glb_chunks(const std::filesystem::path& file) {
   std::array<char, 4> magic{};
   std::ifstream(file, std::ios::binary).read(magic.data(), magic.size());
@@ -410,8 +412,10 @@ void check_glb_chunks(const std::filesystem::path& file) {
   const std::string bytes = file_bytes(file);
   const auto refuse = [&](const std::string& field, const std::string& what) { throw InputError(file.string(), field, "cannot read mesh: " + what); };
   if (bytes.size() < 12) refuse("header", "a GLB header has 12 bytes, the file " + std::to_string(bytes.size()));
+  if (little_endian_u32(bytes, 4) != 2) return;  // not glTF 2's container (a binary STL's free header may start so)
   const std::uint32_t length = little_endian_u32(bytes, 8);
   if (length > bytes.size()) refuse("header", "the GLB header claims " + std::to_string(length) + " bytes, the file holds " + std::to_string(bytes.size()));
+  if (length < 20) refuse("header", "the GLB header claims " + std::to_string(length) + " bytes: no room for its JSON chunk");
   for (std::size_t at = 12; at < length;) {
     if (at + 8 > length) refuse("chunk at byte " + std::to_string(at), "a chunk header has 8 bytes, " + std::to_string(length - at) + " are left");
     const std::uint64_t chunk = little_endian_u32(bytes, at);

@@ -23,7 +23,7 @@ std::vector<double> doubles_from_json(const nlohmann::json& j) {
   const auto& binary = j.get_binary();
   if (binary.size() % sizeof(double) != 0) throw std::runtime_error("design measurements: a value block of " + std::to_string(binary.size()) + " bytes");
   std::vector<double> out(binary.size() / sizeof(double));
-  std::memcpy(out.data(), binary.data(), binary.size());
+  if (!binary.empty()) std::memcpy(out.data(), binary.data(), binary.size());
   return out;
 }
 
@@ -62,7 +62,8 @@ Eigen::MatrixXd stack(const std::vector<const Eigen::MatrixXd*>& blocks) {
 }  // namespace
 
 DesignMeasurements measure_designs(const std::vector<const FeasibilityModel*>& models, const std::vector<samples::LoadedAssembly>& designs,
-                                   const graph::RobotConfig& robot, const common::PartCatalog& catalog, bool full, int background_variants) {
+                                   const graph::RobotConfig& robot, const common::PartCatalog& catalog, bool full, int background_variants,
+                                   const geometry::GeometryOptions& geometry) {
   if (models.empty()) throw std::invalid_argument("measure_designs: no models");
   DesignMeasurements m;
   std::vector<graph::GraceGraph> graphs;
@@ -80,7 +81,19 @@ DesignMeasurements measure_designs(const std::vector<const FeasibilityModel*>& m
     samples::PerturbationOptions perturbation;
     perturbation.variants = background_variants;
     perturbation.touch_tolerance_mm = robot.touch_tolerance_mm;
-    m.background = encoder.embed(samples::perturbed_designs(assemblies, perturbation));
+    perturbation.geometry = geometry;
+    // The near-misses of each group of kEmbeddingBatchDesigns designs embedded apart: the
+    // encoder's batches are then the same whichever block of the split this is.
+    std::vector<Eigen::MatrixXd> groups;
+    for (std::size_t begin = 0; begin < assemblies.size(); begin += graph::kEmbeddingBatchDesigns) {
+      const std::size_t end = std::min(assemblies.size(), begin + graph::kEmbeddingBatchDesigns);
+      const std::vector<const geometry::Assembly*> group(assemblies.begin() + static_cast<std::ptrdiff_t>(begin),
+                                                         assemblies.begin() + static_cast<std::ptrdiff_t>(end));
+      groups.push_back(encoder.embed(samples::perturbed_designs(group, perturbation)));
+    }
+    std::vector<const Eigen::MatrixXd*> pointers;
+    for (const auto& g : groups) pointers.push_back(&g);
+    m.background = stack(pointers);
   }
   if (!full) {
     m.statistics.resize(static_cast<Eigen::Index>(designs.size()), 0);

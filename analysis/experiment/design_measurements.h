@@ -28,9 +28,11 @@ struct DesignMeasurements {
 };
 
 // The measurements of designs by models (at least one); full: everything, else the embeddings;
-// with background_variants > 0 also the embeddings of up to that many near-misses of each design.
+// with background_variants > 0 also the embeddings of up to that many near-misses of each design,
+// their geometry derived with geometry (the designs' own options).
 DesignMeasurements measure_designs(const std::vector<const FeasibilityModel*>& models, const std::vector<samples::LoadedAssembly>& designs,
-                                   const graph::RobotConfig& robot, const common::PartCatalog& catalog, bool full, int background_variants = 0);
+                                   const graph::RobotConfig& robot, const common::PartCatalog& catalog, bool full, int background_variants = 0,
+                                   const geometry::GeometryOptions& geometry = {});
 
 // Blocks of one split, in order, as one.
 DesignMeasurements join_measurements(const std::vector<DesignMeasurements>& blocks);

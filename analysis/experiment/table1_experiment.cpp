@@ -180,7 +180,7 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
 Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
                                 const OneClassSvmGrid& svm_grid, int background_variants) {
   if (models.empty()) throw std::invalid_argument("no models to evaluate");
-  return evaluate_measurements(models, measure_designs(models, splits.train, splits.robot, splits.catalog, false, background_variants),
+  return evaluate_measurements(models, measure_designs(models, splits.train, splits.robot, splits.catalog, false, background_variants, splits.geometry),
                                measure_designs(models, splits.val, splits.robot, splits.catalog, true),
                                measure_designs(models, splits.test, splits.robot, splits.catalog, true), splits.catalog, svm_grid);
 }

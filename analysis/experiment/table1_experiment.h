@@ -27,6 +27,7 @@ struct DatasetSplits {
   std::vector<samples::LoadedAssembly> train, val, test;  // train: feasible only
   graph::RobotConfig robot;                               // the data set's (its blocking counts)
   common::PartCatalog catalog;                            // the data set's (samples::dataset_catalog)
+  geometry::GeometryOptions geometry;                     // how their geometry was derived (the near-misses' too)
 };
 
 // Reads the train (feasible), val and test splits and the data set's robot; progress(stage, done,

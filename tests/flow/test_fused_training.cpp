@@ -136,6 +136,12 @@ TEST(FusedTraining, SharesOfABatchSumToTheWholeBatch) {
   }
   EXPECT_LT(worst, 1e-5);
 
+  // A smaller batch after a larger one (one chunk after two): its own gradient, nothing of the last.
+  flow::FusedFlowTrainer fresh(flow::fuse(f), 1e-3);
+  fresh.compute_gradients(rows, 10, base);
+  first.compute_gradients(rows, 10, base);
+  EXPECT_EQ(flat(first.gradients()), flat(fresh.gradients()));
+
   // A group of two processes holding the same gradient: the sum is twice it.
   std::size_t handed = 0;
   whole.all_reduce_gradients([&](float* values, std::size_t count) {

@@ -116,7 +116,8 @@ TEST(LoadMesh, OnlyCollinearTrianglesAreRefused) {
 // hang (PLY); each is refused in milliseconds, naming the file and the header.
 // A GLB's header and chunk lengths are checked against the file before assimp, which allocates a
 // chunk's claimed length first: a JSON chunk claiming 2 GB (the fuzzer's 575-byte file, kept in
-// tests/fuzz/regressions/load_mesh), a header claiming more than the file, a chunk header cut short.
+// tests/fuzz/regressions/load_mesh), a header claiming more than the file or too little for a
+// chunk, a chunk header cut short.
 TEST(LoadMesh, GlbChunksClaimingMoreThanTheFileHoldsAreRefused) {
   test::TemporaryFolder folder;
   const auto u32 = [](std::uint32_t v) {
@@ -124,13 +125,15 @@ TEST(LoadMesh, GlbChunksClaimingMoreThanTheFileHoldsAreRefused) {
     for (int i = 0; i < 4; ++i) b[static_cast<std::size_t>(i)] = static_cast<char>((v >> (8 * i)) & 0xff);
     return b;
   };
-  const std::string json = R"({"asset":{"version":"2.0"}})";  // 28 bytes: padded already
+  const std::string json = R"({"asset":{"version":"2.0"}} )";  // 28 bytes: padded to 4 already
   const auto glb = [&](std::uint32_t length, std::uint32_t chunk) { return "glTF" + u32(2) + u32(length) + u32(chunk) + "JSON" + json; };
   const std::uint32_t whole = 12 + 8 + static_cast<std::uint32_t>(json.size());
   const std::vector<std::tuple<std::string, std::string, std::string>> hostile{
       {"json_chunk_of_2_gb.glb", glb(whole, 0x800001dbu), "chunk at byte 12"},
       {"longer_than_the_file.glb", glb(whole + 100, static_cast<std::uint32_t>(json.size())), "header"},
-      {"chunk_header_cut_short.glb", "glTF" + u32(2) + u32(16) + u32(0), "chunk at byte 12"},
+      {"second_chunk_header_cut_short.glb", glb(whole + 4, static_cast<std::uint32_t>(json.size())) + u32(0), "chunk at byte 48"},
+      // A header length of 12 would skip the walk, and assimp reads the first chunk anyway.
+      {"header_length_without_chunks.glb", glb(12, 0x800001dbu), "header"},
       {"header_cut_short.gltf", "glTF" + u32(2), "header"}};
   for (const auto& [name, bytes, field] : hostile) {
     test::write_text(folder.path() / name, bytes);
