@@ -63,6 +63,11 @@ if(FEASIFLOW_SANITIZE OR FEASIFLOW_FUZZ)
   # Undefined behaviour stops the program like a memory error does, so that a test fails on it.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Under AddressSanitizer Eigen stops trusting malloc's alignment and stores its own offset before
+  # each block, while PCL, built without it, exports Eigen's allocation functions that use plain
+  # malloc: a block from one freed or resized by the other reads before its start (AddressSanitizer
+  # reported it in LogisticRegression::fit). glibc's malloc is 16-byte aligned, all this build needs.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 include(cmake/feasiflow_library.cmake)

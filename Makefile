@@ -28,6 +28,7 @@ bench: build
 # The test suite built with AddressSanitizer and UndefinedBehaviorSanitizer, in its own build folder.
 # Not the install test: its example is built unsanitised against the sanitised libraries.
 sanitize: export UBSAN_OPTIONS ?= print_stacktrace=1
+sanitize: export LSAN_OPTIONS ?= suppressions=$(CURDIR)/tests/sanitize/lsan_suppressions.txt
 sanitize: setup
 	@cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Release -DFEASIFLOW_SANITIZE=ON -DFEASIFLOW_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-sanitize -j $(JOBS)

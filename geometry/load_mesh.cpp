@@ -30,6 +30,7 @@
 #include "geometry/assembly.h"
 #include "geometry/internal/assimp_scene.h"
 #include "geometry/internal/cgal_surface_mesh.h"
+#include "geometry/internal/gltf_file.h"
 
 namespace feasiflow::geometry {
 
@@ -390,59 +391,13 @@ void check_zip_entries(const std::filesystem::path& file, const std::string& ext
 }
 
 
-std::uint32_t little_endian_u32(const std::string& bytes, std::size_t at) {
-  std::uint32_t v = 0;
-  for (int i = 3; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(i)]);
-  return v;
-}
-
-void put_little_endian_u32(std::string& bytes, std::size_t at, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) bytes[at + static_cast<std::size_t>(i)] = static_cast<char>((v >> (8 * i)) & 0xff);
-}
-
-// A binary glTF 2 (any file that starts with its magic "glTF" and version 2, whatever its name:
-// assimp tries its glTF reader on any file it cannot read otherwise): its header's length and
-// every chunk's must fit the file, and the JSON chunk must be there. Assimp allocates a chunk's
-// claimed length before it reads it (a 575-byte file claiming a 2 GB JSON chunk ran it out of
-// memory), and reads the first chunk whatever the header's length says.
-void check_glb_chunks(const std::filesystem::path& file) {
-  std::array<char, 4> magic{};
-  std::ifstream(file, std::ios::binary).read(magic.data(), magic.size());
-  if (std::string(magic.data(), magic.size()) != "glTF") return;
-  const std::string bytes = file_bytes(file);
-  const auto refuse = [&](const std::string& field, const std::string& what) { throw InputError(file.string(), field, "cannot read mesh: " + what); };
-  if (bytes.size() < 12) refuse("header", "a GLB header has 12 bytes, the file " + std::to_string(bytes.size()));
-  if (little_endian_u32(bytes, 4) != 2) return;  // not glTF 2's container (a binary STL's free header may start so)
-  const std::uint32_t length = little_endian_u32(bytes, 8);
-  if (length > bytes.size()) refuse("header", "the GLB header claims " + std::to_string(length) + " bytes, the file holds " + std::to_string(bytes.size()));
-  if (length < 20) refuse("header", "the GLB header claims " + std::to_string(length) + " bytes: no room for its JSON chunk");
-  for (std::size_t at = 12; at < length;) {
-    if (at + 8 > length) refuse("chunk at byte " + std::to_string(at), "a chunk header has 8 bytes, " + std::to_string(length - at) + " are left");
-    const std::uint64_t chunk = little_endian_u32(bytes, at);
-    if (at + 8 + chunk > length) {
-      refuse("chunk at byte " + std::to_string(at), "the chunk claims " + std::to_string(chunk) + " bytes, " + std::to_string(length - at - 8) + " are left");
-    }
-    at += 8 + static_cast<std::size_t>(chunk);
-  }
-}
-
 // Exporters in the wild write files that assimp 5.2 refuses although their content is plain; the
 // bytes repaired, or nothing when the file needs no repair:
 //  - a GLB whose JSON chunk is not padded to 4 bytes (trimesh writes such files): padded with
 //    spaces, as the glTF specification asks;
 //  - an OBJ with lines that are no OBJ statement ("face count = 30" reads as a face): dropped.
 std::optional<std::string> repaired_bytes(const std::filesystem::path& file, const std::string& extension) {
-  if (extension == ".glb") {
-    std::string bytes = file_bytes(file);
-    if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0) return std::nullopt;
-    const std::uint32_t json_length = little_endian_u32(bytes, 12);
-    if (json_length % 4 == 0 || 20 + static_cast<std::size_t>(json_length) > bytes.size()) return std::nullopt;
-    const std::uint32_t padding = 4 - json_length % 4;
-    bytes.insert(20 + json_length, padding, ' ');
-    put_little_endian_u32(bytes, 12, json_length + padding);
-    put_little_endian_u32(bytes, 8, static_cast<std::uint32_t>(bytes.size()));
-    return bytes;
-  }
+  if (extension == ".glb") return internal::glb_with_padded_json(file_bytes(file));
   if (extension == ".obj") {
     static const std::set<std::string> statements{"v", "vt", "vn", "vp", "f", "l", "p", "o", "g", "s", "usemtl", "mtllib", "cstype",
                                                   "deg", "curv", "curv2", "surf", "parm", "trim", "hole", "end", "mg", "bevel",
@@ -493,7 +448,7 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
   const std::string extension = lower_case_extension(file);
   check_header_counts(file, extension);
   check_zip_entries(file, extension);
-  check_glb_chunks(file);
+  internal::check_gltf_extents(file);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // Validation first: assimp's readers pass on what they misread (faces without indices, indices
   // past the vertices), and its later steps crash on that instead of refusing the file.

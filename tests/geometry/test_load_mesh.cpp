@@ -128,13 +128,33 @@ TEST(LoadMesh, GlbChunksClaimingMoreThanTheFileHoldsAreRefused) {
   const std::string json = R"({"asset":{"version":"2.0"}} )";  // 28 bytes: padded to 4 already
   const auto glb = [&](std::uint32_t length, std::uint32_t chunk) { return "glTF" + u32(2) + u32(length) + u32(chunk) + "JSON" + json; };
   const std::uint32_t whole = 12 + 8 + static_cast<std::uint32_t>(json.size());
-  const std::vector<std::tuple<std::string, std::string, std::string>> hostile{
+  std::vector<std::tuple<std::string, std::string, std::string>> hostile{
       {"json_chunk_of_2_gb.glb", glb(whole, 0x800001dbu), "chunk at byte 12"},
       {"longer_than_the_file.glb", glb(whole + 100, static_cast<std::uint32_t>(json.size())), "header"},
       {"second_chunk_header_cut_short.glb", glb(whole + 4, static_cast<std::uint32_t>(json.size())) + u32(0), "chunk at byte 48"},
       // A header length of 12 would skip the walk, and assimp reads the first chunk anyway.
       {"header_length_without_chunks.glb", glb(12, 0x800001dbu), "header"},
       {"header_cut_short.gltf", "glTF" + u32(2), "header"}};
+  // Extents inside the JSON, which assimp copies without checking: an accessor of 3 floats from
+  // byte 4 of a view of 12 bytes (the fuzzer's GLB did so by 5 bytes), a view past its buffer, a
+  // buffer longer than the BIN chunk.
+  const auto with_bin = [&](const std::string& document) {
+    std::string j = document;
+    while (j.size() % 4) j += ' ';
+    const std::string bin(12, '\0');
+    return "glTF" + u32(2) + u32(static_cast<std::uint32_t>(12 + 8 + j.size() + 8 + bin.size())) + u32(static_cast<std::uint32_t>(j.size())) +
+           "JSON" + j + u32(12) + std::string("BIN\0", 4) + bin;
+  };
+  const std::string asset = R"("asset":{"version":"2.0"},)";
+  const std::vector<std::tuple<std::string, std::string, std::string>> extents{
+      {"accessor_past_its_view.glb",
+       with_bin("{" + asset + R"("buffers":[{"byteLength":12}],"bufferViews":[{"buffer":0,"byteLength":12}],)" +
+                R"("accessors":[{"bufferView":0,"byteOffset":4,"count":1,"type":"VEC3","componentType":5126}]})"),
+       "accessors[0]"},
+      {"view_past_its_buffer.glb",
+       with_bin("{" + asset + R"("buffers":[{"byteLength":12}],"bufferViews":[{"buffer":0,"byteOffset":8,"byteLength":8}]})"), "bufferViews[0]"},
+      {"buffer_longer_than_the_bin_chunk.glb", with_bin("{" + asset + R"("buffers":[{"byteLength":4096}]})"), "buffers[0].byteLength"}};
+  hostile.insert(hostile.end(), extents.begin(), extents.end());
   for (const auto& [name, bytes, field] : hostile) {
     test::write_text(folder.path() / name, bytes);
     if (const auto e = refusal(folder.path() / name)) {
