@@ -5,6 +5,7 @@ feasiflow_library(geometry
     assembly_geometry.cpp
     import_scene.cpp
     internal/face_adjacency.cpp
+    internal/file_bytes.cpp
     internal/gltf_file.cpp
     internal/planar_regions.cpp
     load_mesh.cpp

@@ -10,12 +10,14 @@
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "geometry/internal/assimp_scene.h"
+#include "geometry/internal/file_bytes.h"
 #include "geometry/load_mesh.h"
 #include "geometry/write_obj.h"
 
 namespace feasiflow::geometry {
 
 using common::InputError;
+using internal::lower_case_extension;
 
 namespace {
 

@@ -12,12 +12,10 @@
 #include <cstring>
 #include <functional>
 #include <array>
-#include <cctype>
 #include <assimp/Importer.hpp>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
-#include <iterator>
 #include <memory>
 #include <optional>
 #include <set>
@@ -29,12 +27,15 @@
 #include "common/limits.h"
 #include "geometry/assembly.h"
 #include "geometry/internal/assimp_scene.h"
+#include "geometry/internal/file_bytes.h"
 #include "geometry/internal/cgal_surface_mesh.h"
 #include "geometry/internal/gltf_file.h"
 
 namespace feasiflow::geometry {
 
 using common::InputError;
+using internal::file_bytes;
+using internal::lower_case_extension;
 
 namespace PMP = CGAL::Polygon_mesh_processing;
 
@@ -74,11 +75,6 @@ TriangleMesh to_triangle_mesh(const SurfaceMesh& mesh) {
 }
 
 namespace {
-
-std::string file_bytes(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 struct PlyProperty {
   bool list = false;
@@ -430,12 +426,6 @@ std::optional<std::string> repaired_bytes(const std::filesystem::path& file, con
 }
 
 }  // namespace
-
-std::string lower_case_extension(const std::filesystem::path& file) {
-  std::string extension = file.extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return extension;
-}
 
 const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesystem::path& file, bool pretransform) {
   const std::string name = file.string();

@@ -14,9 +14,6 @@
 
 namespace feasiflow::geometry {
 
-// A file's extension in lower case (".glb").
-std::string lower_case_extension(const std::filesystem::path& file);
-
 // The file's scene: triangles only (points and lines dropped, polygons triangulated), identical
 // vertices joined, node transforms baked into the vertices when pretransform. The scene lives as
 // long as importer. Throws InputError naming the file when it is missing or unreadable, or holds no

@@ -4,15 +4,14 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cstdint>
 #include <fstream>
-#include <iterator>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "common/input_error.h"
+#include "geometry/internal/file_bytes.h"
 
 namespace feasiflow::geometry::internal {
 
@@ -122,20 +121,13 @@ void check_document(const std::filesystem::path& file, const nlohmann::json& doc
   }
 }
 
-std::string file_bytes(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 }  // namespace
 
 void check_gltf_extents(const std::filesystem::path& file) {
   std::array<char, 4> magic{};
   std::ifstream(file, std::ios::binary).read(magic.data(), magic.size());
-  std::string extension = file.extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (std::string(magic.data(), magic.size()) != "glTF") {
-    if (extension != ".gltf") return;
+    if (lower_case_extension(file) != ".gltf") return;
     const nlohmann::json doc = nlohmann::json::parse(file_bytes(file), nullptr, false);
     if (!doc.is_discarded()) check_document(file, doc, std::nullopt);
     return;
