@@ -128,6 +128,7 @@ Command add_score_command(CLI::App& app) {
     std::vector<std::string> assemblies;
     std::string model;
     bool json = false;
+    std::string flow_weights = "float32";
     geometry::GeometryOptions geometry;
   };
   auto o = std::make_shared<Options>();
@@ -137,12 +138,24 @@ Command add_score_command(CLI::App& app) {
   sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files")->required();
   sub->add_option("--model", o->model, "feasibility model folder (from train-flow or experiment)")->required();
   sub->add_flag("--json", o->json, "print JSON: per assembly log q, its terms, δ and the verdict");
+  sub->add_option("--flow-weights", o->flow_weights,
+                  "the flow's coupling weights as scored: float32 as trained, or fp16/bf16 (half the bytes: about 2.5x faster for one design "
+                  "of a deep flow, log q changed in its last digits)")
+      ->check(CLI::IsMember({"float32", "fp16", "bf16"}))
+      ->capture_default_str();
   add_geometry_options(sub, o->geometry, true);
   return {sub, [o] {
             // Under mpirun each rank scores its block of designs (whole encoder batches, so the
             // numbers are those of one process) and rank 0 prints them all in input order.
             const auto work = [&](const RankShare share) {
-              const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+              analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+              if (o->flow_weights != "float32") {
+                try {
+                  model.flow.set_inference_precision(o->flow_weights == "fp16" ? flow::WeightPrecision::float16 : flow::WeightPrecision::bfloat16);
+                } catch (const std::invalid_argument&) {
+                  throw common::InputError(o->model, "--flow-weights", "a weight of the flow does not fit " + o->flow_weights + " (use bf16)");
+                }
+              }
               const std::vector<std::string> mine(o->assemblies.begin() + static_cast<std::ptrdiff_t>(share.begin),
                                                   o->assemblies.begin() + static_cast<std::ptrdiff_t>(share.end));
               const auto loaded = samples::load_assembly_paths(mine, o->geometry);

@@ -35,3 +35,6 @@ endif()
 
 add_executable(study_background_ratio studies/study_background_ratio.cpp)
 target_link_libraries(study_background_ratio PRIVATE feasiflow::analysis fmt::fmt)
+
+add_executable(study_weight_precision studies/study_weight_precision.cpp)
+target_link_libraries(study_weight_precision PRIVATE feasiflow::analysis fmt::fmt)

@@ -358,6 +358,12 @@ FlowScores FlowModel::score(const Eigen::MatrixXd& x) const {
   return {log_q.cast<double>(), base.cast<double>(), log_det.cast<double>(), latent.cast<double>()};
 }
 
+void FlowModel::set_inference_precision(WeightPrecision precision) {
+  impl_->fused = std::make_unique<FusedFlow>(fuse(impl_->flow), precision);
+}
+
+WeightPrecision FlowModel::inference_precision() const { return impl_->fused->precision(); }
+
 FlowScores FlowModel::score_with_torch(const Eigen::MatrixXd& x) const {
   check_input(x, impl_->config.dim, "the input");
   const LogLikelihood l = impl_->torch_log_likelihood(to_tensor(x));

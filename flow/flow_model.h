@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "flow/fused_flow.h"
+
 namespace feasiflow::common {
 class TrainingGroup;  // common/distributed/training_group.h
 }  // namespace feasiflow::common
@@ -107,6 +109,12 @@ class FlowModel {
   // the same weights, float32 as trained, the standardisation included). Rows are scored in
   // parallel.
   FlowScores score(const Eigen::MatrixXd& x) const;
+  // How score() keeps the coupling weights (float32 unless set; the model's files are unchanged).
+  // The 16-bit forms halve the bytes that a single design's log q streams; they change log q in
+  // its last digits (docs/results/flow-speed.md). Throws std::invalid_argument when a weight does
+  // not fit the form (float16: |w| ≥ 65504).
+  void set_inference_precision(WeightPrecision precision);
+  WeightPrecision inference_precision() const;
   // The same through LibTorch's modules, for checking the fused path.
   FlowScores score_with_torch(const Eigen::MatrixXd& x) const;
   // ∂log q/∂x for each row ([n, d]), by LibTorch's autograd.

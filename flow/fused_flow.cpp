@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 namespace feasiflow::flow {
 
@@ -19,30 +20,75 @@ using kernels::leaky_relu;
 using kernels::linear;
 
 
-FusedFlow::FusedFlow(FusedFlowWeights weights) : weights_(std::move(weights)) {
+FusedFlow::FusedFlow(FusedFlowWeights weights, WeightPrecision precision) : weights_(std::move(weights)), precision_(precision) {
   if (weights_.dim <= 0) throw std::invalid_argument("fused flow: dimension must be positive");
   max_width_ = weights_.dim;
   for (const FusedLayer& layer : weights_.layers) {
     for (const FusedLinear& l : layer.mlp) max_width_ = std::max(max_width_, l.out);
   }
   for (const FusedLinear& l : weights_.acceptance) max_width_ = std::max(max_width_, l.out);
-  std::size_t size = 0;
+  std::size_t weight_count = 0, bias_count = 0;
   for (const FusedLayer& layer : weights_.layers) {
-    for (const FusedLinear& l : layer.mlp) size += l.weight_t.size() + l.bias.size();
+    for (const FusedLinear& l : layer.mlp) weight_count += kernels::tiled_size(l.in, l.out), bias_count += l.bias.size();
   }
-  packed_.reserve(size);
+  const bool compact = precision_ != WeightPrecision::float32;
+  packed_.reserve(compact ? bias_count : weight_count + bias_count);
+  compact_.reserve(compact ? weight_count : 0);
   packed_mlp_.resize(weights_.layers.size());
   for (std::size_t i = weights_.layers.size(); i-- > 0;) {
     for (int m = 0; m < 3; ++m) {
       FusedLinear& l = weights_.layers[i].mlp[m];
       PackedLinear& p = packed_mlp_[i][static_cast<std::size_t>(m)];
-      p = {l.in, l.out, packed_.size(), packed_.size() + l.weight_t.size()};
-      packed_.insert(packed_.end(), l.weight_t.begin(), l.weight_t.end());
+      p.in = l.in;
+      p.out = l.out;
+      // The weights in tiles of kTile outputs (kernels::LinearView), the last tile's padding 0.
+      std::vector<float> tiled(kernels::tiled_size(l.in, l.out), 0.0f);
+      for (int o = 0; o < l.out; ++o)
+        for (int k = 0; k < l.in; ++k) {
+          tiled[static_cast<std::size_t>(o / kernels::kTile) * l.in * kernels::kTile + static_cast<std::size_t>(k) * kernels::kTile +
+                o % kernels::kTile] = l.weight_t[static_cast<std::size_t>(k) * l.out + o];
+        }
+      if (compact) {
+        p.weight_t = compact_.size();
+        for (const float w : tiled) {
+          if (precision_ == WeightPrecision::bfloat16) {
+            compact_.push_back(kernels::narrow_to_bfloat16(w));
+          } else {
+            if (!(std::fabs(w) < 65504.0f)) throw std::invalid_argument("fused flow: a weight outside float16's range");
+            compact_.push_back(kernels::narrow_to_float16(w));
+          }
+        }
+      } else {
+        p.weight_t = packed_.size();
+        packed_.insert(packed_.end(), tiled.begin(), tiled.end());
+      }
+      p.bias = packed_.size();
       packed_.insert(packed_.end(), l.bias.begin(), l.bias.end());
       l.weight_t = {};
       l.bias = {};
     }
   }
+}
+
+template <class Format>
+void FusedFlow::coupling_mlp(std::size_t index, const float* x, int B, float* h1, float* h2, float* p) const {
+  const typename Format::Stored* weights;
+  if constexpr (std::is_same_v<Format, kernels::Float32>) {
+    weights = packed_.data();
+  } else {
+    weights = compact_.data();
+  }
+  const auto mlp = [&](int m) {
+    const PackedLinear& l = packed_mlp_[index][static_cast<std::size_t>(m)];
+    return kernels::LinearView<Format>{l.in, l.out, weights + l.weight_t, packed_.data() + l.bias, true};
+  };
+  const FusedLayer& layer = weights_.layers[index];
+  const float slope = weights_.negative_slope;
+  linear(mlp(0), x, B, h1);
+  leaky_relu(h1, static_cast<std::size_t>(layer.mlp[0].out) * B, slope);
+  linear(mlp(1), h1, B, h2);
+  leaky_relu(h2, static_cast<std::size_t>(layer.mlp[1].out) * B, slope);
+  linear(mlp(2), h2, B, p);
 }
 
 void FusedFlow::block(const float* x_rows, int n, float* log_q, float* base, float* log_det, float* latent) const {
@@ -76,15 +122,17 @@ void FusedFlow::block(const float* x_rows, int n, float* log_q, float* base, flo
         break;
       case FusedLayer::Kind::affine_coupling: {
         const int d1 = layer.passive, d2 = d - d1;
-        const auto mlp = [&](int m) {
-          const PackedLinear& l = packed_mlp_[index][static_cast<std::size_t>(m)];
-          return kernels::LinearView{l.in, l.out, packed_.data() + l.weight_t, packed_.data() + l.bias};
-        };
-        linear(mlp(0), x.data(), B, h1.data());
-        leaky_relu(h1.data(), static_cast<std::size_t>(layer.mlp[0].out) * B, slope);
-        linear(mlp(1), h1.data(), B, h2.data());
-        leaky_relu(h2.data(), static_cast<std::size_t>(layer.mlp[1].out) * B, slope);
-        linear(mlp(2), h2.data(), B, p.data());
+        switch (precision_) {
+          case WeightPrecision::float32:
+            coupling_mlp<kernels::Float32>(index, x.data(), B, h1.data(), h2.data(), p.data());
+            break;
+          case WeightPrecision::bfloat16:
+            coupling_mlp<kernels::BFloat16>(index, x.data(), B, h1.data(), h2.data(), p.data());
+            break;
+          case WeightPrecision::float16:
+            coupling_mlp<kernels::Float16>(index, x.data(), B, h1.data(), h2.data(), p.data());
+            break;
+        }
         // Rows i of shift, raw log-scale and the active half are contiguous over (i, b): one flat
         // loop each, so that even a single sample vectorises (exp included).
         const float c = layer.scale_clamp, inv_c = c > 0.0f ? 1.0f / c : 0.0f;

@@ -42,19 +42,31 @@ struct FusedFlowWeights {
   int truncation = 100;                         // resampled: T
 };
 
+// How the fused inference path keeps the coupling MLPs' weights: float32 as trained, or a 16-bit
+// form widened to float32 as each weight is read (every sum and everything else stays float32).
+// A deep flow's single-sample log q reads every weight once, so its time is bound by the bytes it
+// streams: 16-bit weights halve them (docs/results/flow-speed.md has the time and the error).
+enum class WeightPrecision { float32, bfloat16, float16 };
+
 class FusedFlow {
  public:
-  explicit FusedFlow(FusedFlowWeights weights);
+  // Throws std::invalid_argument for a float16 flow with a weight outside float16's range.
+  explicit FusedFlow(FusedFlowWeights weights, WeightPrecision precision = WeightPrecision::float32);
 
   // For n samples x (row-major [n, dim]): log q, base term and log-det ([n] each) and, when
   // latent is not null, z (row-major [n, dim]). Rows are split over threads in blocks.
   void log_likelihood(const float* x, std::int64_t n, float* log_q, float* base, float* log_det, float* latent) const;
 
   int dim() const { return weights_.dim; }
+  WeightPrecision precision() const { return precision_; }
 
  private:
   void block(const float* x, int n, float* log_q, float* base, float* log_det, float* latent) const;
-  FusedFlowWeights weights_;  // the coupling MLPs' weights moved into packed_
+  // The coupling MLP of layer index on the feature-major batch x ([d][B]) into p, through h1, h2.
+  template <class Format>
+  void coupling_mlp(std::size_t index, const float* x, int B, float* h1, float* h2, float* p) const;
+  FusedFlowWeights weights_;  // the coupling MLPs' weights moved into packed_ and compact_
+  WeightPrecision precision_;
   int max_width_ = 0;  // widest layer, for the scratch buffers
   // The coupling MLPs' weights in one buffer, in the order block() reads them (the inverse runs
   // the layers last to first). A deep flow streams tens of MB of weights per sample; one
@@ -62,9 +74,10 @@ class FusedFlow {
   // restart it at each one (docs/results/flow-speed.md).
   struct PackedLinear {
     int in = 0, out = 0;
-    std::size_t weight_t = 0, bias = 0;  // offsets into packed_
+    std::size_t weight_t = 0, bias = 0;  // offsets into compact_ (compact weights) or packed_
   };
-  std::vector<float> packed_;
+  std::vector<float> packed_;           // float32: weights and biases; compact: the biases
+  std::vector<std::uint16_t> compact_;  // compact: the weights (bf16 or fp16 bits)
   std::vector<std::array<PackedLinear, 3>> packed_mlp_;  // one per layer of weights_.layers
 };
 

@@ -45,6 +45,29 @@ TEST(ScoreCommand, ReportsLogQWithItsTermsAndSaysWhenADesignIsOutsideTheDomain) 
   EXPECT_NEAR(one[0]["log_q"].get<double>(), log_q, 1e-5 * std::max(1.0, std::abs(log_q)));
 }
 
+// 16-bit flow weights give the float32 verdicts and log q within 0.05 (fp16) or 0.3 (bf16): on 452
+// generated designs the shipped 20-block flow's log q changes by 0.016 and 0.11 at most
+// (docs/results/flow-speed.md). An unknown form is refused.
+TEST(ScoreCommand, SixteenBitFlowWeightsKeepTheVerdicts) {
+  const auto score = [](const std::string& weights) {
+    const auto r = run_cli({"score", test::sample_design("l_joint"), test::sample_design("frame"), "--model", test::shipped_model(), "--json",
+                            "--flow-weights", weights});
+    EXPECT_EQ(r.exit_code, 5) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto exact = score("float32");
+  for (const auto& [weights, tolerance] : {std::pair{"fp16", 0.05}, std::pair{"bf16", 0.3}}) {
+    SCOPED_TRACE(weights);
+    const auto compact = score(weights);
+    ASSERT_EQ(compact.size(), exact.size());
+    for (std::size_t i = 0; i < exact.size(); ++i) {
+      EXPECT_NEAR(compact[i]["log_q"].get<double>(), exact[i]["log_q"].get<double>(), tolerance);
+      EXPECT_EQ(compact[i]["feasible"], exact[i]["feasible"]);
+    }
+  }
+  EXPECT_EQ(run_cli({"score", test::sample_design("l_joint"), "--model", test::shipped_model(), "--flow-weights", "int8"}).exit_code, 2);
+}
+
 // The geometry options reach the graph that is scored: counting the floating part's 5 mm gap as a
 // contact changes the design's graph, hence its log q; --verbose logs the stages.
 TEST(ScoreCommand, TakesTheGeometryOptionsAndLogsItsStagesOnVerbose) {

@@ -66,6 +66,35 @@ TEST(FlowModel, FusedPathEqualsTheModules) {
   }
 }
 
+// 16-bit weights change log q by the rounding of each weight (relative 2⁻⁹ for bf16, 2⁻¹² for
+// fp16) carried through the layers: small, and on average smaller for fp16's three more bits.
+TEST(FlowModel, SixteenBitWeightsChangeLogQOnlyInItsLastDigits) {
+  for (const std::string base : {"gaussian", "resampled"}) {
+    SCOPED_TRACE(base);
+    FlowModel model = trained(small_config(base, false), 10);
+    for (const int n : {1, 150}) {
+      const Eigen::MatrixXd x = correlated_gaussian(n, 7, 3);
+      const flow::FlowScores exact = model.score(x);
+      model.set_inference_precision(flow::WeightPrecision::bfloat16);
+      const flow::FlowScores bf16 = model.score(x);
+      model.set_inference_precision(flow::WeightPrecision::float16);
+      EXPECT_EQ(model.inference_precision(), flow::WeightPrecision::float16);
+      const flow::FlowScores fp16 = model.score(x);
+      model.set_inference_precision(flow::WeightPrecision::float32);
+      const double bf16_error = (bf16.log_q - exact.log_q).cwiseAbs().maxCoeff(),
+                   fp16_error = (fp16.log_q - exact.log_q).cwiseAbs().maxCoeff();
+      EXPECT_GT(bf16_error, 0.0) << "the bf16 weights were not used";
+      EXPECT_LT(bf16_error, 2e-2);
+      EXPECT_LT(fp16_error, 5e-3);
+      if (n > 1) {
+        EXPECT_LT((fp16.log_q - exact.log_q).cwiseAbs().mean(), (bf16.log_q - exact.log_q).cwiseAbs().mean());
+      }
+      EXPECT_LT((fp16.latent - exact.latent).cwiseAbs().maxCoeff(), 2e-3);
+      EXPECT_EQ(model.score(x).log_q, exact.log_q) << "back to float32";
+    }
+  }
+}
+
 TEST(FlowModel, LogQIsBasePlusLogDet) {
   const FlowModel model = trained(small_config("resampled", false));
   const flow::FlowScores s = model.score(correlated_gaussian(20, 7, 4));

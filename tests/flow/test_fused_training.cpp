@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <random>
 #include <sstream>
 
 #include "flow/fused_flow.h"
+#include "flow/internal/fused_kernels.h"
 #include "flow/normalizing_flow.h"
 
 namespace feasiflow {
@@ -17,6 +21,55 @@ NormalizingFlow random_flow(bool act_norm, bool resampled) {
   torch::NoGradGuard no_grad;
   for (auto& p : f->parameters()) p.copy_(0.2 * torch::randn_like(p));
   return f;
+}
+
+// The 16-bit weight forms round to nearest (ties to even) and widen exactly.
+TEST(FusedKernels, SixteenBitFormsRoundToNearestAndWidenExactly) {
+  using flow::kernels::BFloat16;
+  using flow::kernels::Float16;
+  using flow::kernels::narrow_to_bfloat16;
+  using flow::kernels::narrow_to_float16;
+  // Known bit patterns of IEEE binary16.
+  EXPECT_EQ(narrow_to_float16(1.0f), 0x3c00);
+  EXPECT_EQ(narrow_to_float16(-2.0f), 0xc000);
+  EXPECT_EQ(narrow_to_float16(65504.0f), 0x7bff);
+  EXPECT_EQ(narrow_to_float16(1e6f), 0x7c00);
+  EXPECT_EQ(narrow_to_float16(std::ldexp(1.0f, -24)), 0x0001);  // the smallest subnormal
+  EXPECT_EQ(narrow_to_float16(std::ldexp(1.0f, -14)), 0x0400);  // the smallest normal
+  EXPECT_EQ(narrow_to_float16(1.0f + std::ldexp(1.0f, -11)), 0x3c00);                          // a tie: to even
+  EXPECT_EQ(narrow_to_float16(1.0f + 3 * std::ldexp(1.0f, -11)), 0x3c02);                      // a tie: to even
+  EXPECT_EQ(narrow_to_float16(std::numeric_limits<float>::quiet_NaN()) & 0x7c00, 0x7c00);
+  EXPECT_EQ(Float16::widen(0x3555), 0.333251953125f);
+  EXPECT_EQ(Float16::widen(0x8001), -std::ldexp(1.0f, -24));
+  EXPECT_EQ(narrow_to_bfloat16(1.0f), 0x3f80);
+  EXPECT_EQ(narrow_to_bfloat16(1.0f + std::ldexp(1.0f, -8)), 0x3f80);      // a tie: to even
+  EXPECT_EQ(narrow_to_bfloat16(1.0f + 3 * std::ldexp(1.0f, -8)), 0x3f82);  // a tie: to even
+  EXPECT_EQ(BFloat16::widen(0xc040), -3.0f);
+  // Every value in range comes back within half a unit in the last place.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> exponent(-13.0f, 15.0f);
+  for (int i = 0; i < 10000; ++i) {
+    const float x = (i % 2 ? -1.0f : 1.0f) * std::exp2(exponent(rng));
+    EXPECT_LE(std::fabs(Float16::widen(narrow_to_float16(x)) - x), std::ldexp(std::fabs(x), -11) * 1.0001f) << x;
+    EXPECT_LE(std::fabs(BFloat16::widen(narrow_to_bfloat16(x)) - x), std::ldexp(std::fabs(x), -8) * 1.0001f) << x;
+  }
+}
+
+// A float16 flow refuses a weight that float16 cannot hold, instead of scoring with infinities.
+TEST(FusedKernels, Float16RefusesAWeightOutsideItsRange) {
+  flow::FusedFlowWeights w;
+  w.dim = 2;
+  flow::FusedLayer coupling;
+  coupling.kind = flow::FusedLayer::Kind::affine_coupling;
+  coupling.passive = 1;
+  coupling.mlp[0] = {1, 2, {1e5f, 0.5f}, {0.0f, 0.0f}};
+  coupling.mlp[1] = {2, 2, {1, 0, 0, 1}, {0.0f, 0.0f}};
+  coupling.mlp[2] = {2, 2, {1, 0, 0, 1}, {0.0f, 0.0f}};
+  w.layers = {coupling};
+  w.base_loc = {0.0f, 0.0f};
+  w.base_log_scale = {0.0f, 0.0f};
+  EXPECT_THROW(flow::FusedFlow(w, flow::WeightPrecision::float16), std::invalid_argument);
+  EXPECT_NO_THROW(flow::FusedFlow(w, flow::WeightPrecision::bfloat16));
 }
 
 // The fused trainer's loss and gradients equal LibTorch's autograd on the same flow and batch
