@@ -112,7 +112,7 @@ class FlowModel {
   // How score() keeps the coupling weights (float32 unless set; the model's files are unchanged).
   // The 16-bit forms halve the bytes that a single design's log q streams; they change log q in
   // its last digits (docs/results/flow-speed.md). Throws std::invalid_argument when a weight does
-  // not fit the form (float16: |w| ≥ 65504).
+  // not fit the form (float16: |w| ≥ 65520, which rounds to infinity).
   void set_inference_precision(WeightPrecision precision);
   WeightPrecision inference_precision() const;
   // The same through LibTorch's modules, for checking the fused path.

@@ -54,7 +54,8 @@ FusedFlow::FusedFlow(FusedFlowWeights weights, WeightPrecision precision) : weig
           if (precision_ == WeightPrecision::bfloat16) {
             compact_.push_back(kernels::narrow_to_bfloat16(w));
           } else {
-            if (!(std::fabs(w) < 65504.0f)) throw std::invalid_argument("fused flow: a weight outside float16's range");
+            // From 65520 on a float rounds to infinity in float16.
+            if (!(std::fabs(w) < 65520.0f)) throw std::invalid_argument("fused flow: a weight outside float16's range");
             compact_.push_back(kernels::narrow_to_float16(w));
           }
         }

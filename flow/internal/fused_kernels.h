@@ -72,10 +72,12 @@ struct Float16 {
   }
 };
 
-// Nearest bf16 / fp16 of a float32 (ties to even; fp16 overflows to ±inf, the caller checks).
+// Nearest bf16 / fp16 of a float32 (ties to even; fp16 overflows to ±inf from 65520 on, the
+// caller checks).
 inline std::uint16_t narrow_to_bfloat16(float f) {
   std::uint32_t u;
   std::memcpy(&u, &f, sizeof u);
+  if ((u & 0x7fffffffu) > 0x7f800000u) return static_cast<std::uint16_t>((u >> 16) | 0x40u);  // NaN stays NaN (rounding would carry)
   u += 0x7fffu + ((u >> 16) & 1u);
   return static_cast<std::uint16_t>(u >> 16);
 }
@@ -176,7 +178,8 @@ inline void linear_one_tiled(const LinearView<F>& l, const float* x, float* y) {
     for (Lanes& a : acc) a = Lanes{};
     for (int k = 0; k < l.in; ++k, w += kTile) {
       for (std::size_t line = 0; line < kTile * sizeof(*w); line += 64) {
-        __builtin_prefetch(reinterpret_cast<const char*>(w) + kPrefetchBytes + line);
+        // As an integer: the address may lie past the buffer's end (a prefetch never faults).
+        __builtin_prefetch(reinterpret_cast<const void*>(reinterpret_cast<std::uintptr_t>(w) + kPrefetchBytes + line));
       }
       for (int v = 0; v < kVectors; ++v) add_widened_lanes<F>(w + v * kLanes, x[k], acc[v]);
     }

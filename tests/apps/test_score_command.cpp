@@ -64,6 +64,7 @@ TEST(ScoreCommand, SixteenBitFlowWeightsKeepTheVerdicts) {
       EXPECT_NEAR(compact[i]["log_q"].get<double>(), exact[i]["log_q"].get<double>(), tolerance);
       EXPECT_EQ(compact[i]["feasible"], exact[i]["feasible"]);
     }
+    EXPECT_NE(compact[0]["log_q"].get<double>(), exact[0]["log_q"].get<double>()) << "the 16-bit weights were not used";
   }
   EXPECT_EQ(run_cli({"score", test::sample_design("l_joint"), "--model", test::shipped_model(), "--flow-weights", "int8"}).exit_code, 2);
 }

@@ -66,8 +66,29 @@ TEST(FlowModel, FusedPathEqualsTheModules) {
   }
 }
 
-// 16-bit weights change log q by the rounding of each weight (relative 2⁻⁹ for bf16, 2⁻¹² for
-// fp16) carried through the layers: small, and on average smaller for fp16's three more bits.
+// Coupling MLPs wider than one tile of the fused weights (32 outputs), 70 wide: neither a multiple of
+// 8 nor of 32, so that both the batched kernel's groups of 8 and the last, padded tile are used.
+TEST(FlowModel, FusedPathEqualsTheModulesAcrossWeightTiles) {
+  for (const std::string base : {"gaussian", "resampled"}) {
+    for (const bool act_norm : {false, true}) {
+      SCOPED_TRACE(base + (act_norm ? " with ActNorm" : ""));
+      FlowConfig config = small_config(base, act_norm);
+      config.dim = 75;
+      config.hidden = 70;
+      const FlowModel model = trained(config, 3);
+      EXPECT_GT(model.score(correlated_gaussian(8, 75, 3)).log_det.cwiseAbs().maxCoeff(), 0.05) << "the couplings are still the identity";
+      // log q of 75 coordinates: float32 sums in another order differ by some 1e-5; a weight read
+      // from the wrong place of a tile moves it by far more.
+      for (const int n : {1, 150}) {
+        const Eigen::MatrixXd x = correlated_gaussian(n, 75, 3);
+        expect_same_scores(model.score(x), model.score_with_torch(x), 1e-3);
+      }
+    }
+  }
+}
+
+// 16-bit weights change log q by the rounding of each weight (relative 2⁻⁸ at most for bf16, 2⁻¹¹
+// for fp16) carried through the layers: small, and on average smaller for fp16's three more bits.
 TEST(FlowModel, SixteenBitWeightsChangeLogQOnlyInItsLastDigits) {
   for (const std::string base : {"gaussian", "resampled"}) {
     SCOPED_TRACE(base);
@@ -85,6 +106,7 @@ TEST(FlowModel, SixteenBitWeightsChangeLogQOnlyInItsLastDigits) {
                    fp16_error = (fp16.log_q - exact.log_q).cwiseAbs().maxCoeff();
       EXPECT_GT(bf16_error, 0.0) << "the bf16 weights were not used";
       EXPECT_LT(bf16_error, 2e-2);
+      EXPECT_GT(fp16_error, 0.0) << "the fp16 weights were not used";
       EXPECT_LT(fp16_error, 5e-3);
       if (n > 1) {
         EXPECT_LT((fp16.log_q - exact.log_q).cwiseAbs().mean(), (bf16.log_q - exact.log_q).cwiseAbs().mean());

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -45,6 +46,13 @@ TEST(FusedKernels, SixteenBitFormsRoundToNearestAndWidenExactly) {
   EXPECT_EQ(narrow_to_bfloat16(1.0f + std::ldexp(1.0f, -8)), 0x3f80);      // a tie: to even
   EXPECT_EQ(narrow_to_bfloat16(1.0f + 3 * std::ldexp(1.0f, -8)), 0x3f82);  // a tie: to even
   EXPECT_EQ(BFloat16::widen(0xc040), -3.0f);
+  // A NaN stays a NaN whatever its payload (rounding its mantissa up would carry into the sign).
+  for (const std::uint32_t bits : {0x7fffffffu, 0x7f800001u, 0xffc00000u}) {
+    float nan;
+    std::memcpy(&nan, &bits, sizeof nan);
+    const std::uint16_t b = narrow_to_bfloat16(nan);
+    EXPECT_TRUE((b & 0x7f80) == 0x7f80 && (b & 0x7f) != 0) << std::hex << bits << " → " << b;
+  }
   // Every value in range comes back within half a unit in the last place.
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> exponent(-13.0f, 15.0f);
