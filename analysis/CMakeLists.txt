@@ -26,6 +26,7 @@ feasiflow_library(analysis
     metrics/threshold.cpp
     model/feasibility_model.cpp
     model/model_domain.cpp
+    model/near_miss_background.cpp
   HEADERS baselines discussion experiment explanations metrics model
   PUBLIC feasiflow::flow feasiflow::encoder feasiflow::planner feasiflow::dataset
   PRIVATE opencv_core opencv_ml fmt::fmt)

@@ -33,17 +33,16 @@ geometry::Assembly relocated(geometry::Assembly design, const std::filesystem::p
   return design;
 }
 
-// The explanation on stdout: log q against δ, the parts by blame, the planner's reasons, the
+// The explanation on stdout: the score against δ, the parts by blame, the planner's reasons, the
 // counterfactual's moves.
 void print_explanation(const analysis::DesignExplanation& e) {
   const analysis::GradientMap& map = e.map;
-  std::cout << fmt::format("{}: log q {:.2f} (base {:.2f}, log-det {:.2f}) {} δ {:.2f}: {}\n", e.design, map.score.log_q, map.score.base,
-                           map.score.log_det, map.score.feasible ? "≥" : "<", map.delta, analysis::verdict_text(map.score));
-  std::cout << "parts by blame (sensitivity: |Δlog q| per σ of each feature; ∂log q/∂x, ∂y per mm):\n";
+  std::cout << fmt::format("{}: {}: {}\n", e.design, analysis::score_text(map.score, map.score_name, map.delta), analysis::verdict_text(map.score));
+  std::cout << fmt::format("parts by blame (sensitivity: |Δ{0}| per σ of each feature; ∂{0}/∂x, ∂y per mm):\n", map.score_name);
   for (int p : analysis::parts_by_sensitivity(map)) {
     const auto& a = map.parts[static_cast<std::size_t>(p)];
     const bool named = e.diagnosis && e.diagnosis->named.count(a.id) > 0;
-    std::cout << fmt::format("  {:<8} {:8.3f}   {:+.4f} {:+.4f}{}\n", a.id, a.sensitivity, a.log_q_per_mm.x(), a.log_q_per_mm.y(),
+    std::cout << fmt::format("  {:<8} {:8.3f}   {:+.4f} {:+.4f}{}\n", a.id, a.sensitivity, a.score_per_mm.x(), a.score_per_mm.y(),
                              named ? "   ← named by the planner" : "");
   }
   if (!e.reasons.empty()) {
@@ -55,8 +54,8 @@ void print_explanation(const analysis::DesignExplanation& e) {
   }
   if (e.counterfactual) {
     const analysis::Counterfactual& c = *e.counterfactual;
-    std::cout << fmt::format("counterfactual: {} move(s), {:.0f} mm in all, log q {:.2f} → {:.2f}, planner: {}{}\n", c.moves.size(), c.total_mm,
-                             c.log_q_before, c.log_q_after, analysis::planner_status_name(c), c.verified ? " (verified)" : "");
+    std::cout << fmt::format("counterfactual: {} move(s), {:.0f} mm in all, {} {:.2f} → {:.2f}, planner: {}{}\n", c.moves.size(), c.total_mm,
+                             map.score_name, c.score_before, c.score_after, analysis::planner_status_name(c), c.verified ? " (verified)" : "");
     for (const auto& m : c.moves) std::cout << fmt::format("  move {} by ({:+.0f}, {:+.0f}) mm\n", m.part, m.translation_mm.x(), m.translation_mm.y());
   }
 }
@@ -71,7 +70,7 @@ Command add_explain_command(CLI::App& app) {
     geometry::GeometryOptions geometry;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand("explain", "Explain a design's score: ∂log q per part, surface and contact and per part translation "
+  CLI::App* sub = app.add_subcommand("explain", "Explain a design's score: ∂score (log q or the near-miss ratio) per part, surface and contact and per part translation "
                                                 "(gradient_map.json); the planner's reasons beside the parts it blames; a counterfactual.");
   sub->add_option("assembly", o->assembly, "assembly folder or assembly.json")->required();
   sub->add_option("--model", o->model, "feasibility model folder")->required();
@@ -156,7 +155,8 @@ Command add_analyse_command(CLI::App& app) {
                                          {"latent", {{"points", points(map_latent)}, {"trustworthiness_k10", k >= 1 ? analysis::trustworthiness(s.latent, map_latent, k) : 0.0}}}};
             const auto sim_input = analysis::cosine_similarity(x, feasible), sim_latent = analysis::cosine_similarity(s.latent, feasible);
             common::write_file_atomically(out / "ablation.json", nlohmann::json{{"assemblies", ids}, {"log_q", v(s.log_q)}, {"base", v(s.base)},
-                                                                                  {"log_det", v(s.log_det)}, {"delta", model.delta},
+                                                                                  {"log_det", v(s.log_det)},
+                                                                                  {"delta", model.near_miss_ratio ? nlohmann::json() : nlohmann::json(model.delta)},
                                                                                   {"terms", analysis::to_json(ablation)}}.dump(2) + "\n");
             common::write_file_atomically(out / "tsne.json", tsne.dump(2) + "\n");
             common::write_file_atomically(out / "similarity.json", nlohmann::json{{"input", analysis::to_json(sim_input, true)},

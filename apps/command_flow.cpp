@@ -12,6 +12,7 @@
 
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/model/feasibility_model.h"
+#include "analysis/model/near_miss_background.h"
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
 #include "apps/mpi_world.h"
@@ -66,6 +67,8 @@ Command add_train_flow_command(CLI::App& app) {
     flow::FlowTrainingOptions training = analysis::feasibility_flow_training();
     int threads = 0;
     double delta_at_fpr = 0.0;
+    std::string score = "log-q";
+    int near_misses = analysis::kNearMissVariants;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("train-flow", "Train the normalizing flow on the GRACE embeddings of the feasible train assemblies; "
@@ -81,10 +84,21 @@ Command add_train_flow_command(CLI::App& app) {
   sub->add_option("--delta-at-fpr", o->delta_at_fpr,
                   "δ for a target false-positive rate on val (e.g. 0.05: the highest val TPR at most 5 % val FPR) instead of Youden's J")
       ->check(CLI::Range(1e-6, 0.999999));
+  sub->add_option("--score", o->score,
+                  "what δ is a threshold on: log-q (the flow's, the paper's) or near-miss-ratio (log N_feasible − log N_near-miss of the "
+                  "embedding, two Gaussians: one on the feasible train designs, one on near-misses of them with one part moved 5–20 mm)")
+      ->check(CLI::IsMember({"log-q", "near-miss-ratio"}))
+      ->capture_default_str();
+  sub->add_option("--near-misses", o->near_misses, "with --score near-miss-ratio: near-miss designs per feasible train design")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   add_flow_training_options(sub, o->config, o->training, o->threads);
-  return {sub, [o] {
+  return {sub, [o, sub] {
             graph::set_torch_threads(o->threads);
             for (int blocks : o->layers) common::check_limit("flow_blocks", blocks, "--layers", "", "the flow's block count");
+            if (o->score != "near-miss-ratio" && sub->count("--near-misses") > 0) {
+              throw common::InputError("--near-misses", "", "only with --score near-miss-ratio");
+            }
             // Under mpirun the ranks train every flow data-parallel (each its share of every batch)
             // and rank 0 writes the model.
             const common::TrainingGroup group = launch_training_group();
@@ -112,11 +126,23 @@ Command add_train_flow_command(CLI::App& app) {
             }
             model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
                                                       model.flow.score(val_embeddings).log_q);
+            if (o->score == "near-miss-ratio") {
+              std::vector<const geometry::Assembly*> designs;
+              for (const auto& a : train) designs.push_back(&a.assembly);
+              // Every rank makes the same near-misses (deterministic, no planner); only rank 0 saves.
+              spdlog::info("embedding up to {} near-misses of each of the {} feasible train designs", o->near_misses, designs.size());
+              const Eigen::MatrixXd background =
+                  analysis::near_miss_embeddings(model.encoder, designs, o->near_misses, samples::dataset_robot(o->data).touch_tolerance_mm);
+              if (background.rows() < 2) throw common::InputError(o->data, "train", "fewer than two near-miss designs could be made of its train designs");
+              analysis::use_near_miss_ratio(model, train_embeddings, background, val_embeddings, val_labels);
+              spdlog::info("score: the near-miss ratio on {} near-misses (shrinkage {:g}, val AUROC {:.4f})", background.rows(),
+                           model.near_miss_ratio->shrinkage(), model.near_miss_ratio->val_auroc());
+            }
             if (o->delta_at_fpr > 0.0) analysis::set_delta_at_false_positive_rate(model, val_embeddings, val_labels, o->delta_at_fpr);
             if (group.rank() != 0) return 0;
             model.save(o->out);
-            spdlog::info("kept {} layers (val AUROC {:.4f}); δ = {:.3f} ({}: val TPR {:.3f}, FPR {:.3f}); wrote {}",
-                         model.flow.config().blocks, model.report["val_auroc"].get<double>(), model.delta,
+            spdlog::info("kept {} layers (val AUROC {:.4f}); δ = {:.3f} on {} ({}: val TPR {:.3f}, FPR {:.3f}); wrote {}",
+                         model.flow.config().blocks, model.report["val_auroc"].get<double>(), model.delta, model.score_name(),
                          o->delta_at_fpr > 0.0 ? fmt::format("at most {:g} val FPR", o->delta_at_fpr) : std::string("Youden"),
                          model.report["delta"]["val_tpr"].get<double>(), model.report["delta"]["val_fpr"].get<double>(), o->out);
             return 0;
@@ -132,12 +158,12 @@ Command add_score_command(CLI::App& app) {
     geometry::GeometryOptions geometry;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand("score", "Score assembly designs: log q of their embedding (with its base and log-det terms) "
-                                              "against δ, or outside the model's domain. Exit code 0 if all are predicted feasible, 3 if any inside the "
+  CLI::App* sub = app.add_subcommand("score", "Score assembly designs: the model's score of their embedding (log q with its base and "
+                                              "log-det terms, or the near-miss ratio) against δ, or outside the model's domain. Exit code 0 if all are predicted feasible, 3 if any inside the "
                                               "domain is not, else 5 if any is outside it.");
   sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files")->required();
   sub->add_option("--model", o->model, "feasibility model folder (from train-flow or experiment)")->required();
-  sub->add_flag("--json", o->json, "print JSON: per assembly log q, its terms, δ and the verdict");
+  sub->add_flag("--json", o->json, "print JSON: per assembly the score, log q and its terms, δ and the verdict");
   sub->add_option("--flow-weights", o->flow_weights,
                   "the flow's coupling weights as scored: float32 as trained, or fp16/bf16 (half the bytes: about 2.5x faster for one design "
                   "of a deep flow, log q changed in its last digits)")
@@ -163,11 +189,11 @@ Command add_score_command(CLI::App& app) {
               nlohmann::json rows = nlohmann::json::array();
               for (std::size_t i = 0; i < loaded.size(); ++i) {
                 const auto& s = scores[i];
-                rows.push_back({{"assembly", loaded[i].row.id}, {"log_q", s.log_q}, {"base", s.base}, {"log_det", s.log_det},
-                                {"delta", model.delta}, {"feasible", s.feasible}, {"status", analysis::status(s)},
-                                {"out_of_domain", s.out_of_domain},
-                                {"text", fmt::format("{}: log q {:.2f} (base {:.2f}, log-det {:.2f}) {} δ {:.2f}: {}", loaded[i].row.id, s.log_q,
-                                                     s.base, s.log_det, s.feasible ? "≥" : "<", model.delta, analysis::verdict_text(s))}});
+                rows.push_back({{"assembly", loaded[i].row.id}, {"score", s.score}, {"score_name", model.score_name()}, {"log_q", s.log_q},
+                                {"base", s.base}, {"log_det", s.log_det}, {"delta", model.delta}, {"feasible", s.feasible},
+                                {"status", analysis::status(s)}, {"out_of_domain", s.out_of_domain},
+                                {"text", fmt::format("{}: {}: {}", loaded[i].row.id, analysis::score_text(s, model.score_name(), model.delta),
+                                                     analysis::verdict_text(s))}});
               }
               return nlohmann::json{{"rows", rows}, {"has_domain", model.domain.has_value()}}.dump();
             };

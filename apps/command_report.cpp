@@ -29,7 +29,7 @@ Command add_report_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("report", "Write an HTML report (index.html, summary.json, PNGs) of designs scored by a feasibility "
-                                               "model: renders, log q against δ, gradient maps, counterfactuals, plots.");
+                                               "model: renders, the score (log q or the near-miss ratio) against δ, gradient maps, counterfactuals, plots.");
   sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files");
   sub->add_option("--data", o->data, "a data set instead: its --split (with ROC and Table 1 when it has train and val splits)")
       ->check(CLI::ExistingDirectory);

@@ -84,14 +84,14 @@ window.addEventListener('load', function () {
 </script>)";
 
 
-// Labels without a data set to fit baselines on: the flow's own row of the table and its ROC.
+// Labels without a data set to fit baselines on: the model's own row of the table and its ROC.
 analysis::Evaluation own_evaluation(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& s) {
   analysis::Evaluation own;
   analysis::ClassifierScores nf{analysis::classifier_name(model), analysis::classifier_column(model), {}, model.delta, {}, {}};
   for (std::size_t i = 0; i < designs.size(); ++i) {
     if (!s.labelled[i]) continue;
     own.rows.push_back({designs[i].id, static_cast<int>(designs[i].assembly.parts.size()), s.feasible[i]});
-    nf.scores.push_back(s.scores[i].log_q);
+    nf.scores.push_back(s.scores[i].score);
   }
   own.classifiers.push_back(nf);
   return own;
@@ -137,14 +137,15 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
   gradient_view.part_colours = colours_for_values(sensitivity);
   gradient_view.highlight_contacts = false;
   for (const auto& p : e.map.parts) {
-    // The move that raises log q most by 20 mm, drawn where it is worth at least 0.05 nats.
-    const Eigen::Vector2d g = p.log_q_per_mm;
+    // The move that raises the score most by 20 mm, drawn where it is worth at least 0.05 nats.
+    const Eigen::Vector2d g = p.score_per_mm;
     if (g.norm() * 20.0 >= 0.05) gradient_view.arrows.push_back({p.part, g.normalized() * 40.0});
   }
   write_png(side_by_side({render_assembly(geometry, gradient_view), colour_bar(sensitivity, "sensitivity", gradient_view.height)}),
             folder / (stem + "-gradient.png"));
 
-  nlohmann::json entry = {{"id", d.id}, {"n_parts", d.assembly.parts.size()}, {"log_q", s.log_q}, {"base", s.base},
+  nlohmann::json entry = {{"id", d.id}, {"n_parts", d.assembly.parts.size()}, {"score", s.score}, {"score_name", model.score_name()},
+                          {"log_q", s.log_q}, {"base", s.base},
                           {"log_det", s.log_det}, {"delta", model.delta}, {"predicted_feasible", s.feasible},
                           {"status", analysis::status(s)}, {"out_of_domain", s.out_of_domain},
                           {"explanation", analysis::to_json(e)}, {"images", {stem + ".png", stem + "-gradient.png"}}};
@@ -184,18 +185,18 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
     std::string moves;
     for (const auto& m : c.moves) moves += fmt::format("<code>{}</code> by ({:+.0f}, {:+.0f}) mm; ", escape(m.part), m.translation_mm.x(), m.translation_mm.y());
     if (c.verified && c.moves.empty()) {
-      counterfactual_html = "<p>Counterfactual: none needed — the planner can assemble the design as it is (the flow's verdict is a false alarm).</p>";
+      counterfactual_html = "<p>Counterfactual: none needed — the planner can assemble the design as it is (the model's verdict is a false alarm).</p>";
     } else {
       counterfactual_html = fmt::format(
-          "<p>Counterfactual: {} move(s), {:.0f} mm in all: {} log q {:.2f} → {:.2f}; planner: <b>{}</b>{}.</p>{}", c.moves.size(),
-          c.total_mm, moves, c.log_q_before, c.log_q_after, escape(analysis::planner_status_name(c)), c.verified ? " (verified)" : "",
+          "<p>Counterfactual: {} move(s), {:.0f} mm in all: {} {} {:.2f} → {:.2f}; planner: <b>{}</b>{}.</p>{}", c.moves.size(),
+          c.total_mm, moves, escape(model.score_name()), c.score_before, c.score_after, escape(analysis::planner_status_name(c)), c.verified ? " (verified)" : "",
           c.moves.empty() ? "" : img(stem + "-counterfactual.png", d.id + " before and after (top view)"));
     }
   }
   const std::string html = fmt::format(
-      "<h2 id=\"{0}\">{0}</h2><p>log q = {1:.2f} (base {2:.2f}, log-det {3:.2f}) {4} δ = {5:.2f}: <span class=\"{6}\">{7}</span>{8}</p>"
-      "<div class=\"grid\">{9}{10}</div>{11}{12}",
-      escape(d.id), s.log_q, s.base, s.log_det, s.feasible ? "≥" : "<", model.delta, analysis::status(s),
+      "<h2 id=\"{0}\">{0}</h2><p>{1}: <span class=\"{2}\">{3}</span>{4}</p>"
+      "<div class=\"grid\">{5}{6}</div>{7}{8}",
+      escape(d.id), escape(analysis::score_text(s, model.score_name(), model.delta)), analysis::status(s),
       !s.out_of_domain.empty() ? escape("outside the model's domain: " + fmt::format("{}", fmt::join(s.out_of_domain, "; ")))
       : s.feasible            ? "predicted feasible"
                               : "predicted infeasible",
@@ -205,7 +206,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
   return {html, entry};
 }
 
-// The summary figures (histograms of log q and its terms, ROC, t-SNE and similarity maps of input
+// The summary figures (histograms of the score, log q and its terms, ROC, t-SNE and similarity maps of input
 // and latent space) as PNGs, and their <img> tags.
 std::string summary_figures(const analysis::FeasibilityModel& model, const ScoredDesigns& s, const std::optional<analysis::Evaluation>& evaluation,
                             const ReportOptions& options, const std::filesystem::path& folder) {
@@ -229,7 +230,12 @@ std::string summary_figures(const analysis::FeasibilityModel& model, const Score
     write_png(histogram_plot(series, {s.both_classes ? name + " by class" : name, name, "density"}, 30, marker, marker ? "δ" : ""), folder / file);
     figures += img(file, name + " histogram");
   };
-  terms(s.flow_scores.log_q, "log q", "log_q.png", model.delta);
+  if (model.near_miss_ratio) {
+    Eigen::VectorXd score(static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) score(static_cast<Eigen::Index>(i)) = s.scores[i].score;
+    terms(score, model.score_name(), "score.png", model.delta);
+  }
+  terms(s.flow_scores.log_q, "log q", "log_q.png", model.near_miss_ratio ? std::nullopt : std::optional<double>(model.delta));
   terms(s.flow_scores.base, "base term log p(z)", "base.png", std::nullopt);
   terms(s.flow_scores.log_det, "log-det term", "log_det.png", std::nullopt);
 
@@ -293,7 +299,7 @@ ScoredDesigns score_designs(const analysis::FeasibilityModel& model, const std::
   }
   s.embeddings = model.embed(graphs);
   s.flow_scores = model.flow.score(s.embeddings);
-  s.scores = model.verdicts(s.flow_scores, ids);
+  s.scores = model.verdicts(s.embeddings, s.flow_scores, ids);
   for (std::size_t i = 0; i < s.scores.size(); ++i) model.check_domain(s.scores[i], graphs[i], s.embeddings.row(static_cast<Eigen::Index>(i)));
   bool seen[2] = {false, false};
   for (const auto& d : designs) {
@@ -354,13 +360,15 @@ ReportSummary finish_report(const analysis::FeasibilityModel& model, const std::
   const std::string html = fmt::format(
       "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>feasiflow report</title><style>{}</style></head><body>"
       "<h1>feasiflow feasibility report</h1><p>{} designs: {} predicted feasible, {} predicted infeasible, {} outside the model's domain "
-      "(δ = {:.2f} on log q).</p>"
+      "(δ = {:.2f} on {}).</p>"
       "<p id=\"image-status\">images not checked</p>{}<div class=\"grid\">{}</div>{}{}</body></html>\n",
-      kStyle, designs.size(), summary.predicted_feasible, summary.predicted_infeasible, summary.outside_domain, model.delta, table, figures,
+      kStyle, designs.size(), summary.predicted_feasible, summary.predicted_infeasible, summary.outside_domain, model.delta,
+      escape(model.score_name()), table, figures,
       html_sections, kImageCheck);
   common::write_file_atomically(folder / "index.html", html);
   common::write_file_atomically(folder / "summary.json",
-                                nlohmann::json{{"designs", summary_designs}, {"delta", model.delta},
+                                nlohmann::json{{"designs", summary_designs}, {"score", model.near_miss_ratio ? "near_miss_ratio" : "log_q"},
+                                               {"delta", model.delta},
                                                {"predicted_feasible", summary.predicted_feasible},
                                                {"predicted_infeasible", summary.predicted_infeasible},
                                                {"outside_domain", summary.outside_domain},

@@ -1,6 +1,9 @@
 #include "analysis/baselines/gaussian_likelihood_ratio.h"
 
+#include <cmath>
+
 #include "analysis/baselines/internal/best_on_val.h"
+#include "common/input_error.h"
 
 namespace feasiflow::analysis {
 
@@ -24,6 +27,28 @@ GaussianLikelihoodRatio GaussianLikelihoodRatio::fit_on_val(const Eigen::MatrixX
 Eigen::VectorXd GaussianLikelihoodRatio::score(const Eigen::MatrixXd& x) const {
   // MahalanobisDistance's score is −(x − μ)ᵀ Σ⁻¹ (x − μ), twice a Gaussian's log-density up to its normaliser.
   return 0.5 * (feasible_.score(x) - background_.score(x));
+}
+
+Eigen::MatrixXd GaussianLikelihoodRatio::gradient(const Eigen::MatrixXd& x) const {
+  return 0.5 * (feasible_.gradient(x) - background_.gradient(x));
+}
+
+nlohmann::json GaussianLikelihoodRatio::to_json() const {
+  return {{"feasible", feasible_.to_json()}, {"background", background_.to_json()}, {"shrinkage", shrinkage_}, {"val_auroc", val_auroc_}};
+}
+
+GaussianLikelihoodRatio GaussianLikelihoodRatio::from_json(const nlohmann::json& j, const std::string& file) {
+  if (!j.is_object()) throw common::InputError(file, "", "must be a JSON object");
+  GaussianLikelihoodRatio r;
+  r.feasible_ = MahalanobisDistance::from_json(j.value("feasible", nlohmann::json()), file, "feasible");
+  r.background_ = MahalanobisDistance::from_json(j.value("background", nlohmann::json()), file, "background");
+  if (r.background_.dimension() != r.feasible_.dimension()) throw common::InputError(file, "background.mean", "differs in size from feasible.mean");
+  for (const char* key : {"shrinkage", "val_auroc"}) {
+    if (!j.contains(key) || !j[key].is_number() || !std::isfinite(j[key].get<double>())) throw common::InputError(file, key, "missing or not a number");
+  }
+  r.shrinkage_ = j["shrinkage"].get<double>();
+  r.val_auroc_ = j["val_auroc"].get<double>();
+  return r;
 }
 
 }  // namespace feasiflow::analysis

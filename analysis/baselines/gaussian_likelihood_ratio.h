@@ -8,6 +8,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "analysis/baselines/mahalanobis_distance.h"
@@ -25,8 +27,16 @@ class GaussianLikelihoodRatio {
   // log N_feasible(x) − log N_background(x) of each row of x ([n]) up to a constant (the two
   // normalisers'): higher = more like a feasible design.
   Eigen::VectorXd score(const Eigen::MatrixXd& x) const;
+  // Its gradient with respect to each row of x ([n, d]): Σ_b⁻¹ (x − μ_b) − Σ_f⁻¹ (x − μ_f).
+  Eigen::MatrixXd gradient(const Eigen::MatrixXd& x) const;
   double shrinkage() const { return shrinkage_; }
+  Eigen::Index dimension() const { return feasible_.dimension(); }
   double val_auroc() const { return val_auroc_; }
+
+  // {"feasible": Gaussian, "background": Gaussian, "shrinkage", "val_auroc"} (the Gaussians as
+  // MahalanobisDistance writes them); from_json refuses a wrong shape (common::InputError).
+  nlohmann::json to_json() const;
+  static GaussianLikelihoodRatio from_json(const nlohmann::json& j, const std::string& file);
 
  private:
   MahalanobisDistance feasible_, background_;

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 namespace feasiflow::analysis {
@@ -18,7 +20,15 @@ class MahalanobisDistance {
 
   // −(x − μ)ᵀ Σ⁻¹ (x − μ) of each row of x ([n]): higher = more typical.
   Eigen::VectorXd score(const Eigen::MatrixXd& x) const;
+  // Its gradient with respect to each row of x: −2 Σ⁻¹ (x − μ) ([n, d]).
+  Eigen::MatrixXd gradient(const Eigen::MatrixXd& x) const;
   double shrinkage() const { return shrinkage_; }
+  Eigen::Index dimension() const { return mean_.size(); }
+
+  // {"mean": [d], "precision": [d][d], "shrinkage", "val_auroc"}; from_json refuses a wrong shape or
+  // a value that is not finite (common::InputError naming file and field).
+  nlohmann::json to_json() const;
+  static MahalanobisDistance from_json(const nlohmann::json& j, const std::string& file, const std::string& field);
   double val_auroc() const { return val_auroc_; }
 
  private:

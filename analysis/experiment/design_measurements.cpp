@@ -7,8 +7,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "analysis/model/near_miss_background.h"
 #include "samples/dataset/design_statistics.h"
-#include "samples/dataset/perturbed_designs.h"
 
 namespace feasiflow::analysis {
 
@@ -77,32 +77,15 @@ DesignMeasurements measure_designs(const std::vector<const FeasibilityModel*>& m
   }
   const graph::GraceModel& encoder = models.front()->encoder;
   m.embeddings = encoder.embed(graphs);
-  if (background_variants > 0) {
-    samples::PerturbationOptions perturbation;
-    perturbation.variants = background_variants;
-    perturbation.touch_tolerance_mm = robot.touch_tolerance_mm;
-    perturbation.geometry = geometry;
-    // The near-misses of each group of kEmbeddingBatchDesigns designs embedded apart: the
-    // encoder's batches are then the same whichever block of the split this is.
-    std::vector<Eigen::MatrixXd> groups;
-    for (std::size_t begin = 0; begin < assemblies.size(); begin += graph::kEmbeddingBatchDesigns) {
-      const std::size_t end = std::min(assemblies.size(), begin + graph::kEmbeddingBatchDesigns);
-      const std::vector<const geometry::Assembly*> group(assemblies.begin() + static_cast<std::ptrdiff_t>(begin),
-                                                         assemblies.begin() + static_cast<std::ptrdiff_t>(end));
-      groups.push_back(encoder.embed(samples::perturbed_designs(group, perturbation)));
-    }
-    std::vector<const Eigen::MatrixXd*> pointers;
-    for (const auto& g : groups) pointers.push_back(&g);
-    m.background = stack(pointers);
-  }
+  if (background_variants > 0) m.background = near_miss_embeddings(encoder, assemblies, background_variants, robot.touch_tolerance_mm, geometry);
   if (!full) {
     m.statistics.resize(static_cast<Eigen::Index>(designs.size()), 0);
     return m;
   }
   for (const FeasibilityModel* model : models) {
-    std::vector<double> log_q;
-    for (const FeasibilityScore& s : model->score(graphs, ids)) log_q.push_back(s.log_q);
-    m.log_q.push_back(std::move(log_q));
+    std::vector<double> scores;
+    for (const FeasibilityScore& s : model->score(graphs, ids)) scores.push_back(s.score);
+    m.model_scores.push_back(std::move(scores));
   }
   for (const auto& g : graphs) m.sequencing.push_back(encoder.sequence(g).feasibility_score);
   m.statistics = samples::design_statistics(assemblies, robot, catalog);
@@ -117,8 +100,8 @@ DesignMeasurements join_measurements(const std::vector<DesignMeasurements>& bloc
     embeddings.push_back(&b.embeddings);
     background.push_back(&b.background);
     statistics.push_back(&b.statistics);
-    if (out.log_q.size() < b.log_q.size()) out.log_q.resize(b.log_q.size());
-    for (std::size_t k = 0; k < b.log_q.size(); ++k) out.log_q[k].insert(out.log_q[k].end(), b.log_q[k].begin(), b.log_q[k].end());
+    if (out.model_scores.size() < b.model_scores.size()) out.model_scores.resize(b.model_scores.size());
+    for (std::size_t k = 0; k < b.model_scores.size(); ++k) out.model_scores[k].insert(out.model_scores[k].end(), b.model_scores[k].begin(), b.model_scores[k].end());
     out.sequencing.insert(out.sequencing.end(), b.sequencing.begin(), b.sequencing.end());
   }
   out.embeddings = stack(embeddings);
@@ -128,13 +111,13 @@ DesignMeasurements join_measurements(const std::vector<DesignMeasurements>& bloc
 }
 
 std::string measurements_to_bytes(const DesignMeasurements& m) {
-  nlohmann::json rows = nlohmann::json::array(), log_q = nlohmann::json::array();
+  nlohmann::json rows = nlohmann::json::array(), model_scores = nlohmann::json::array();
   for (const auto& r : m.rows) rows.push_back({r.id, r.n_parts, r.feasible, r.n_sequences, r.split});
-  for (const auto& q : m.log_q) log_q.push_back(doubles_to_json(q.data(), q.size()));
+  for (const auto& q : m.model_scores) model_scores.push_back(doubles_to_json(q.data(), q.size()));
   const nlohmann::json doc = {{"rows", rows},
                               {"embeddings", matrix_to_json(m.embeddings)},
                               {"background", matrix_to_json(m.background)},
-                              {"log_q", log_q},
+                              {"model_scores", model_scores},
                               {"sequencing", doubles_to_json(m.sequencing.data(), m.sequencing.size())},
                               {"statistics", matrix_to_json(m.statistics)}};
   const std::vector<std::uint8_t> cbor = nlohmann::json::to_cbor(doc);
@@ -152,11 +135,11 @@ DesignMeasurements measurements_from_bytes(const std::string& bytes) {
     const auto& background = doc.at("background");
     const std::size_t background_rows = doubles_from_json(background.at("values")).size() / std::max<std::size_t>(1, background.at("cols").get<std::size_t>());
     m.background = matrix_from_json(background, background_rows);
-    for (const auto& q : doc.at("log_q")) m.log_q.push_back(doubles_from_json(q));
+    for (const auto& q : doc.at("model_scores")) m.model_scores.push_back(doubles_from_json(q));
     m.sequencing = doubles_from_json(doc.at("sequencing"));
     m.statistics = matrix_from_json(doc.at("statistics"), m.rows.size());
     bool sizes_agree = m.sequencing.empty() || m.sequencing.size() == m.rows.size();
-    for (const auto& q : m.log_q) sizes_agree = sizes_agree && q.size() == m.rows.size();
+    for (const auto& q : m.model_scores) sizes_agree = sizes_agree && q.size() == m.rows.size();
     if (!sizes_agree) throw std::runtime_error("design measurements: scores of a different number of designs than the block's");
     return m;
   } catch (const nlohmann::json::exception& e) {

@@ -1,5 +1,5 @@
 // What the Table 1 evaluation needs of each design of a split, measured design by design: each
-// model's log q, the first model's embedding and GRACE sequencing score, the design statistics,
+// model's score (log q or its near-miss ratio), the first model's embedding and GRACE sequencing score, the design statistics,
 // and for the train split the embeddings of the designs' near-misses (samples::perturbed_designs). Any block of a split that starts at a multiple of graph::kEmbeddingBatchDesigns (an
 // MPI rank's) can be measured apart, and the blocks joined in order are bit for bit the split
 // measured at once; the classifiers are then fitted and scored on the joined numbers
@@ -22,7 +22,7 @@ struct DesignMeasurements {
   Eigen::MatrixXd embeddings;              // [designs, d] by the first model's encoder
   Eigen::MatrixXd background;              // [near-misses, d] of the designs, by that encoder ([0, 0] if not asked for)
   // The rest only when measured in full (val and test; the train split needs the embeddings alone):
-  std::vector<std::vector<double>> log_q;  // [models][designs] each model's log q
+  std::vector<std::vector<double>> model_scores;  // [models][designs] each model's score (log q or its near-miss ratio)
   std::vector<double> sequencing;          // [designs] GRACE sequencing score, the first model's encoder
   Eigen::MatrixXd statistics;              // [designs, statistics] samples::design_statistics ([designs, 0] if not)
 };

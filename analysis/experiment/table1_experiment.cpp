@@ -72,11 +72,14 @@ std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& as
 }
 
 std::string classifier_name(const FeasibilityModel& model) {
+  if (model.near_miss_ratio) return "Feasibility model scored by its near-miss ratio (Gaussians on GRACE embeddings)";
   const auto& c = model.flow.config();
   return fmt::format("GRACE + NF, {} base, {} layers", c.base == flow::FlowBase::resampled ? "resampled" : "Gaussian", c.blocks);
 }
 
-std::string classifier_column(const FeasibilityModel& model) { return "nf_" + flow::to_string(model.flow.config().base); }
+std::string classifier_column(const FeasibilityModel& model) {
+  return model.near_miss_ratio ? "model_near_miss_ratio" : "nf_" + flow::to_string(model.flow.config().base);
+}
 
 namespace {
 
@@ -153,14 +156,20 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
     throw common::InputError("val split", "", "needs feasible and infeasible designs (the baselines choose their settings by val AUROC)");
   }
   if (test.rows.empty()) throw common::InputError("test split", "", "no designs to evaluate");
-  if (val.log_q.size() != models.size() || test.log_q.size() != models.size()) {
+  if (val.model_scores.size() != models.size() || test.model_scores.size() != models.size()) {
     throw std::invalid_argument("evaluate_measurements: val and test must be measured in full with the models");
   }
   e.val_labels = val_labels;
   for (std::size_t i = 0; i < test.rows.size(); ++i) e.rows.push_back({test.rows[i].id, test.rows[i].n_parts, test_labels[i]});
   for (std::size_t k = 0; k < models.size(); ++k) {
-    e.classifiers.push_back({classifier_name(*models[k]), classifier_column(*models[k]), test.log_q[k], models[k]->delta, models[k]->report,
-                             val.log_q[k]});
+    nlohmann::json config = models[k]->report;
+    // A model scored by its near-miss ratio: its row's val AUROC is the ratio's, the flow's kept beside it.
+    if (models[k]->near_miss_ratio) {
+      config["flow_val_auroc"] = config.value("val_auroc", nlohmann::json());
+      config["val_auroc"] = models[k]->near_miss_ratio->val_auroc();
+    }
+    e.classifiers.push_back({classifier_name(*models[k]), classifier_column(*models[k]), test.model_scores[k], models[k]->delta, config,
+                             val.model_scores[k]});
   }
   const OneClassSvm svm = OneClassSvm::fit_on_grid(train.embeddings, val.embeddings, val_labels, svm_grid);
   e.classifiers.push_back({"OC-SVM on GRACE embeddings", "oc_svm", as_vector(svm.score(test.embeddings)), 0.0,

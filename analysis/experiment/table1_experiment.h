@@ -13,14 +13,12 @@
 #include "analysis/experiment/design_measurements.h"
 #include "analysis/metrics/evaluation.h"
 #include "analysis/model/feasibility_model.h"
+#include "analysis/model/near_miss_background.h"
 #include "graph/encoder/grace_model.h"
 #include "samples/dataset/dataset_generation.h"
 #include "samples/dataset/dataset_reading.h"
 
 namespace feasiflow::analysis {
-
-// Near-misses per feasible train design in the likelihood-ratio baseline (evaluate's default).
-constexpr int kNearMissVariants = 4;
 
 // A data set's splits as the experiment needs them: graphs, labels, ids.
 struct DatasetSplits {
@@ -57,7 +55,7 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
                                  const OneClassSvmGrid& svm_grid = {});
 
 // The display name and scores.csv column of a feasibility model ("GRACE + NF, Gaussian base, 749
-// layers", "nf_gaussian").
+// layers", "nf_gaussian"; a model scored by its near-miss ratio: "model_near_miss_ratio").
 std::string classifier_name(const FeasibilityModel& model);
 std::string classifier_column(const FeasibilityModel& model);
 

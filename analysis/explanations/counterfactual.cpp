@@ -19,11 +19,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// A candidate design: geometry, its log q, and whether its parts stay apart.
+// A candidate design: geometry, the model's score of it, and whether its parts stay apart.
 struct Evaluated {
   geometry::Assembly design;
   geometry::AssemblyGeometry geometry;
-  double log_q = 0.0;
+  double score = 0.0;
   int components = 0;
   bool valid = false;
 };
@@ -38,10 +38,10 @@ Evaluated evaluate(const FeasibilityModel& model, geometry::Assembly design, geo
                                : geometry::derive_assembly_geometry(design, cache);
   e.design = std::move(design);
   e.components = geometry::contact_components(e.geometry);
-  const std::optional<double> log_q = candidate_log_q(model, e.geometry, max_components, overlaps);
-  e.valid = log_q.has_value();
+  const std::optional<double> score = candidate_score(model, e.geometry, max_components, overlaps);
+  e.valid = score.has_value();
   if (e.valid) {
-    e.log_q = *log_q;
+    e.score = *score;
     ++scored;
   }
   return e;
@@ -76,8 +76,8 @@ struct Reached {
 using WalkFrom = std::function<std::vector<Reached>(const Evaluated& given, int& designs_scored)>;
 
 enum class JudgingOrder {
-  highest_log_q,  // the planner judges the moved designs from the highest log q down; without a
-                  // verified one, the design of highest log q (the given one included) is returned
+  highest_score,  // the planner judges the moved designs from the highest score down; without a
+                  // verified one, the design of highest score (the given one included) is returned
   farthest_first  // from the last design of the walk back; without a verified one, the last
 };
 
@@ -132,15 +132,15 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
   if (!walk.front().design.valid && !overlaps.parts_interpenetrate(walk.front().design.geometry)) {
     model.score({graph::make_grace_graph(graph::build_assembly_graph(walk.front().design.geometry))}, {assembly.name});
   }
-  c.log_q_before = walk.front().design.log_q;
+  c.score_before = walk.front().design.score;
   run_planner(c, walk.front().design, options.robot);
   std::size_t result = 0;
   if (!c.verified && c.planner_runs < options.max_planner_runs) {
     walk = walk_from(walk.front().design, c.designs_scored);
     std::vector<std::size_t> order(walk.size() - 1);
     std::iota(order.begin(), order.end(), std::size_t{1});
-    if (judging == JudgingOrder::highest_log_q) {
-      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return walk[a].design.log_q > walk[b].design.log_q; });
+    if (judging == JudgingOrder::highest_score) {
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return walk[a].design.score > walk[b].design.score; });
     } else {
       std::reverse(order.begin(), order.end());
     }
@@ -150,7 +150,7 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
     for (const std::size_t i : order) {
       if (c.planner_runs >= options.max_planner_runs) break;
       run_planner(c, walk[i].design, options.robot);
-      const bool better = judging == JudgingOrder::highest_log_q ? walk[i].design.log_q > walk[result].design.log_q : i == result;
+      const bool better = judging == JudgingOrder::highest_score ? walk[i].design.score > walk[result].design.score : i == result;
       if (c.verified || better) {
         result = i;
         result_status = c.planner_status;
@@ -165,8 +165,8 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
   }
   c.moves = changed.moves;
   c.total_mm = changed.total_mm;
-  c.log_q_after = changed.design.log_q;
-  c.reached_delta = c.log_q_after >= c.delta;
+  c.score_after = changed.design.score;
+  c.reached_delta = c.score_after >= c.delta;
   c.design = changed.design.design;
   c.design.name += "-counterfactual";
   c.design.label.reset();
@@ -176,14 +176,15 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
 
 }  // namespace
 
-std::optional<double> candidate_log_q(const FeasibilityModel& model, const geometry::AssemblyGeometry& geometry, int max_components,
+std::optional<double> candidate_score(const FeasibilityModel& model, const geometry::AssemblyGeometry& geometry, int max_components,
                                       geometry::InterpenetrationChecker& overlaps) {
   if (geometry::contact_components(geometry) > max_components || overlaps.parts_interpenetrate(geometry)) return std::nullopt;
   // A flow of many layers can overflow far from its training data: a design it cannot score (log q
-  // not finite) is no candidate.
-  const double log_q = model.flow.score(model.embed({graph::make_grace_graph(graph::build_assembly_graph(geometry))})).log_q(0);
-  if (!std::isfinite(log_q)) return std::nullopt;
-  return log_q;
+  // not finite, so no verdict) is no candidate.
+  const Eigen::MatrixXd embedding = model.embed({graph::make_grace_graph(graph::build_assembly_graph(geometry))});
+  const FeasibilityScore s = model.verdicts(embedding, model.flow.score(embedding), {""})[0];
+  if (!s.out_of_domain.empty() || !std::isfinite(s.score)) return std::nullopt;
+  return s.score;
 }
 
 Counterfactual search_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
@@ -197,9 +198,9 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
     for (int move = 0; move < options.max_moves; ++move) {
       const Reached& current = walk.back();
       const GradientMap map = gradient_map(model, current.design.design, cache);
-      // The best by the flow's actual log q of the few unvisited candidates (each part along each
+      // The best by the model's actual score of the few unvisited candidates (each part along each
       // axis by ± step) that the gradient predicts to gain most; none when no candidate is valid.
-      // Judging only the gradient's few keeps the walk off moves of high log q that the gradient
+      // Judging only the gradient's few keeps the walk off moves of high score that the gradient
       // does not foresee, which the planner accepts less often (docs/decisions/counterfactual-walk-variants.md).
       struct Step {
         Evaluated design;
@@ -219,7 +220,7 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
             for (const double sign : {1.0, -1.0}) {
               Eigen::Vector2d t = Eigen::Vector2d::Zero();
               t(axis) = sign * step_mm;
-              candidates.push_back({p.part, t, p.log_q_per_mm.dot(t)});
+              candidates.push_back({p.part, t, p.score_per_mm.dot(t)});
             }
           }
         }
@@ -233,7 +234,7 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
           if (std::find(visited.begin(), visited.end(), translations(next)) != visited.end()) continue;
           ++tried;
           Evaluated e = evaluate(model, std::move(next), cache, overlaps, current.design.components, designs_scored, &current.design, cand.part);
-          if (e.valid && (!best.found || e.log_q > best.design.log_q)) {
+          if (e.valid && (!best.found || e.score > best.design.score)) {
             best.design = std::move(e);
             best.move = {current.design.design.parts[static_cast<std::size_t>(cand.part)].id, cand.t};
             best.found = true;
@@ -241,12 +242,12 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
         }
         return best;
       };
-      // A coarse step that raises log q, else a fine one that does; at a local maximum the best
+      // A coarse step that raises the score, else a fine one that does; at a local maximum the best
       // coarse step all the same, so the walk spends its budget rather than stopping early.
       Step step = best_step(options.grid_mm);
-      if (!step.found || step.design.log_q <= current.design.log_q) {
+      if (!step.found || step.design.score <= current.design.score) {
         Step fine = best_step(options.fine_mm);
-        if (fine.found && (fine.design.log_q > current.design.log_q || !step.found)) step = std::move(fine);
+        if (fine.found && (fine.design.score > current.design.score || !step.found)) step = std::move(fine);
       }
       if (!step.found) break;
       Reached next{std::move(step.design), current.moves, current.total_mm + step.move.translation_mm.norm()};
@@ -256,7 +257,7 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
     }
     return walk;
   };
-  return judge_walk("gradient", model, assembly, cache, overlaps, options, walk_from, JudgingOrder::highest_log_q);
+  return judge_walk("gradient", model, assembly, cache, overlaps, options, walk_from, JudgingOrder::highest_score);
 }
 
 Counterfactual random_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
@@ -296,7 +297,7 @@ nlohmann::json to_json(const Counterfactual& c) {
   for (const auto& m : c.moves) moves.push_back({{"part", m.part}, {"translation_mm", {m.translation_mm.x(), m.translation_mm.y()}}});
   return {{"method", c.method},         {"reached_delta", c.reached_delta}, {"verified", c.verified},
           {"planner", planner_status_name(c)}, {"moves", moves},                  {"total_mm", c.total_mm},
-          {"log_q_before", c.log_q_before}, {"log_q_after", c.log_q_after}, {"delta", c.delta},
+          {"score_before", c.score_before}, {"score_after", c.score_after}, {"delta", c.delta},
           {"designs_scored", c.designs_scored}, {"planner_runs", c.planner_runs}, {"planner_runs_dropping", c.planner_runs_dropping}};
 }
 

@@ -1,10 +1,11 @@
-// Counterfactual search: for a design the flow scores infeasible (log q < δ), a small change of
-// part translations in the table plane that raises log q, guided by the gradient map; parts never
+// Counterfactual search: for a design the model scores infeasible (score < δ; the score is log q
+// or the model's near-miss ratio), a small change of part translations in the table plane that
+// raises the score, guided by the gradient map; parts never
 // interpenetrate and a move never splits the parts into more groups of touching parts than before.
 // A counterfactual counts only when the planner, run on the re-derived geometry of the changed
 // design, says it can be assembled. The planner first judges the design as given (a false alarm
-// of the flow needs no change); then the flow alone walks through the budget of moves and
-// displacement, and the planner judges the designs of the walk from the highest log q down until
+// of the model needs no change); then the model alone walks through the budget of moves and
+// displacement, and the planner judges the designs of the walk from the highest score down until
 // it accepts one or its runs are spent — with a budget of two runs: search,
 // then verify the result once. The random baseline walks by random moves of random parts through the
 // same budget of moves and displacement, and the planner judges its designs from the farthest
@@ -30,7 +31,7 @@ namespace feasiflow::analysis {
 
 struct CounterfactualOptions {
   double grid_mm = 20.0;          // coarse steps, the generator's grid
-  double fine_mm = 5.0;           // fine steps when no coarse step raises log q
+  double fine_mm = 5.0;           // fine steps when no coarse step raises the score
   int max_moves = 8;              // moves of a walk
   double max_total_mm = 120.0;    // budget: total displacement of all moves
   int max_planner_runs = 7;       // budget: designs the planner judges, the given one included
@@ -47,12 +48,12 @@ struct PartMove {
 
 struct Counterfactual {
   std::string method;                 // "gradient" or "random"
-  bool reached_delta = false;         // log q ≥ δ at the end
+  bool reached_delta = false;         // score ≥ δ at the end
   bool verified = false;              // the planner says the changed design is feasible
   std::optional<graph::PlanStatus> planner_status;  // the planner's verdict on the changed design; nothing: not run
   std::vector<PartMove> moves;        // the moves that make the changed design, in order
   double total_mm = 0.0;              // Σ |move|
-  double log_q_before = 0.0, log_q_after = 0.0, delta = 0.0;
+  double score_before = 0.0, score_after = 0.0, delta = 0.0;
   int designs_scored = 0;
   int planner_runs = 0;               // the planner stops at the first design it accepts: a verified
                                       // counterfactual within a budget of B runs has planner_runs ≤ B
@@ -67,11 +68,11 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
 Counterfactual random_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
                                      geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options = {});
 
-// log q of a changed design, or nothing when the searches may not move to it: its parts
+// The model's score of a changed design, or nothing when the searches may not move to it: its parts
 // interpenetrate, they fall into more than max_components groups of touching parts (a move may not
-// break the structure apart), or the flow cannot score it (log q not finite). overlaps holds the
+// break the structure apart), or the flow cannot score it (log q not finite: no verdict). overlaps holds the
 // touching tolerance and keeps its collision models across the candidates of one search.
-std::optional<double> candidate_log_q(const FeasibilityModel& model, const geometry::AssemblyGeometry& geometry, int max_components,
+std::optional<double> candidate_score(const FeasibilityModel& model, const geometry::AssemblyGeometry& geometry, int max_components,
                                       geometry::InterpenetrationChecker& overlaps);
 
 // The planner's verdict as written in the JSON form: "feasible", "infeasible", "unknown", "not run".

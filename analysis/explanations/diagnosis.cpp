@@ -26,9 +26,9 @@ Diagnosis diagnose(const GradientMap& map, const std::vector<graph::BlockedPart>
   Diagnosis d;
   if (!map.parts.empty()) {
     const auto steepest = std::max_element(map.parts.begin(), map.parts.end(), [](const PartAttribution& a, const PartAttribution& b) {
-      return a.log_q_per_mm.norm() < b.log_q_per_mm.norm();
+      return a.score_per_mm.norm() < b.score_per_mm.norm();
     });
-    d.most_blamed = steepest->log_q_per_mm.norm() > 0.0 ? steepest->id : map.parts[static_cast<std::size_t>(parts_by_sensitivity(map).front())].id;
+    d.most_blamed = steepest->score_per_mm.norm() > 0.0 ? steepest->id : map.parts[static_cast<std::size_t>(parts_by_sensitivity(map).front())].id;
   }
   for (const auto& r : reasons) {
     d.named.insert(r.part);

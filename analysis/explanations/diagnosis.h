@@ -17,7 +17,7 @@ namespace feasiflow::analysis {
 std::vector<graph::BlockedPart> blocking_reasons(const nlohmann::json& reasons);
 
 struct Diagnosis {
-  // The part whose translation changes log q most (largest |∂log q/∂(x, y)|); by the largest
+  // The part whose translation changes the model's score most (largest |∂score/∂(x, y)|); by the largest
   // sensitivity when the map has no translation gradients. Why translation: on the infeasible test
   // designs the planner's reasons name it more often than the part of largest feature sensitivity
   // (docs/decisions/diagnosis-by-sensitivity.md).

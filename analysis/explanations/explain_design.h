@@ -21,7 +21,7 @@ namespace feasiflow::analysis {
 
 enum class CounterfactualSearch {
   none,
-  if_predicted_infeasible,  // only for a design inside the model's domain the flow scores below δ (the report)
+  if_predicted_infeasible,  // only for a design inside the model's domain the model scores below δ (the report)
   always,
 };
 
@@ -38,7 +38,7 @@ enum class VerdictSource { none, label, planner };
 
 struct DesignExplanation {
   std::string design;                              // the design's name
-  GradientMap map;                                 // log q, its terms, δ and the attributions
+  GradientMap map;                                 // the score, log q and its terms, δ and the attributions
   VerdictSource verdict_source = VerdictSource::none;
   std::optional<graph::PlanStatus> planner_status;  // nothing when there is no verdict
   std::vector<graph::BlockedPart> reasons;         // for the first deepest partial sequence

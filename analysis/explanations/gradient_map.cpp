@@ -41,11 +41,12 @@ GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly
   const graph::GraceGraph graph = graph::make_grace_graph(graph::build_assembly_graph(geometry));
   GradientMap map;
   map.delta = model.delta;
+  map.score_name = model.score_name();
   const Eigen::MatrixXd embedding = model.encoder.embed({graph});
-  map.score = model.verdicts(model.flow.score(embedding), {assembly.name})[0];
+  map.score = model.verdicts(embedding, model.flow.score(embedding), {assembly.name})[0];
   model.check_domain(map.score, graph, embedding.row(0));
-  const Eigen::VectorXd d_log_q_d_embedding = model.flow.log_q_gradient(embedding).row(0).transpose();
-  const graph::GraceFeatureGradient g = model.encoder.embedding_gradient(graph, d_log_q_d_embedding);
+  const Eigen::VectorXd d_score_d_embedding = model.feasibility_score_gradient(embedding).row(0).transpose();
+  const graph::GraceFeatureGradient g = model.encoder.embedding_gradient(graph, d_score_d_embedding);
   const graph::FeatureNormalisation& n = model.encoder.normalisation();
   const auto surface_names = graph::surface_feature_names(), part_names = graph::part_feature_names(),
              edge_names = graph::grace_edge_feature_names();
@@ -111,7 +112,7 @@ GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly
           if (here == edge_of.end() || there == minus_edge.end()) continue;
           derivative += g.edge.row(here->second).dot(plus.edge_features.row(e) - minus.edge_features.row(there->second)) / (2 * h);
         }
-        map.parts[static_cast<std::size_t>(p)].log_q_per_mm(axis) = derivative;
+        map.parts[static_cast<std::size_t>(p)].score_per_mm(axis) = derivative;
       }
     }
   }
@@ -135,7 +136,7 @@ nlohmann::json to_json(const GradientMap& map) {
   nlohmann::json parts = nlohmann::json::array(), surfaces = nlohmann::json::array(), contacts = nlohmann::json::array();
   for (const auto& p : map.parts) {
     parts.push_back({{"part", p.id}, {"sensitivity", p.sensitivity},
-                     {"log_q_per_mm", {{"x", p.log_q_per_mm.x()}, {"y", p.log_q_per_mm.y()}}}});
+                     {"score_per_mm", {{"x", p.score_per_mm.x()}, {"y", p.score_per_mm.y()}}}});
   }
   for (const auto& s : map.surfaces) {
     surfaces.push_back({{"surface", s.surface}, {"part", map.parts[static_cast<std::size_t>(s.part)].id}, {"sensitivity", s.sensitivity},
@@ -145,7 +146,7 @@ nlohmann::json to_json(const GradientMap& map) {
     contacts.push_back({{"parts", {map.parts[static_cast<std::size_t>(c.part_a)].id, map.parts[static_cast<std::size_t>(c.part_b)].id}},
                         {"in_contact", c.in_contact}, {"sensitivity", c.sensitivity}, {"features", features(c.features)}});
   }
-  return {{"log_q", map.score.log_q}, {"base", map.score.base}, {"log_det", map.score.log_det}, {"delta", map.delta},
+  return {{"score", map.score.score}, {"score_name", map.score_name}, {"log_q", map.score.log_q}, {"base", map.score.base}, {"log_det", map.score.log_det}, {"delta", map.delta},
           {"feasible", map.score.feasible}, {"status", status(map.score)}, {"out_of_domain", map.score.out_of_domain}, {"parts", parts}, {"surfaces", surfaces}, {"contacts", contacts}};
 }
 

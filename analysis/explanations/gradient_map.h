@@ -1,10 +1,11 @@
-// Gradient maps: ∂log q/∂(input geometry) of a design, through the flow and the GRACE encoder
-// down to the graph's continuous features, aggregated per surface, per contact (part pair) and per
-// part; and ∂log q/∂(part translation in the table plane), the features being functions of the
-// part poses. A positive derivative says that increasing the quantity raises log q, i.e. makes the
-// design look more like the feasible ones.
+// Gradient maps: ∂score/∂(input geometry) of a design — the model's score, log q or its near-miss
+// ratio (FeasibilityModel::feasibility_score_gradient) — through the GRACE encoder down to the
+// graph's continuous features, aggregated per surface, per contact (part pair) and per part; and
+// ∂score/∂(part translation in the table plane), the features being functions of the part poses.
+// A positive derivative says that increasing the quantity raises the score, i.e. makes the design
+// look more like the feasible ones.
 //
-// Sensitivities are unit-free: Σ_features |∂log q/∂f| · σ_f, the change of log q per one
+// Sensitivities are unit-free: Σ_features |∂score/∂f| · σ_f, the change of the score per one
 // training-set standard deviation σ_f of each feature. The pose derivative chains the autograd
 // gradient with the features' derivatives by central differences of the geometry (contacts and
 // distances are computed by CGAL and FLANN, not by differentiable code): ∂f/∂t ≈ (f(t + h) −
@@ -25,8 +26,8 @@ namespace feasiflow::analysis {
 
 struct FeatureDerivative {
   std::string feature;
-  double per_unit = 0.0;  // ∂log q/∂f (per mm, per mm², …)
-  double per_std = 0.0;   // ∂log q/∂f · σ_f
+  double per_unit = 0.0;  // ∂score/∂f (per mm, per mm², …)
+  double per_std = 0.0;   // ∂score/∂f · σ_f
 };
 
 struct SurfaceAttribution {
@@ -49,11 +50,12 @@ struct PartAttribution {
   std::string id;
   // Its part features, its surfaces and its share (half) of the edges it takes part in.
   double sensitivity = 0.0;
-  Eigen::Vector2d log_q_per_mm = Eigen::Vector2d::Zero();  // ∂log q/∂(x, y) of its translation
+  Eigen::Vector2d score_per_mm = Eigen::Vector2d::Zero();  // ∂score/∂(x, y) of its translation
 };
 
 struct GradientMap {
   FeasibilityScore score;
+  std::string score_name;  // what the score is: "log q" or "near-miss ratio" (FeasibilityModel::score_name)
   double delta = 0.0;
   std::vector<SurfaceAttribution> surfaces;
   std::vector<ContactAttribution> contacts;
@@ -61,7 +63,7 @@ struct GradientMap {
 };
 
 struct GradientMapOptions {
-  bool translations = true;    // also ∂log q/∂(part translation)
+  bool translations = true;    // also ∂score/∂(part translation)
   double step_mm = 0.5;        // h of the central differences
 };
 

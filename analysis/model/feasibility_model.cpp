@@ -26,6 +26,7 @@ namespace feasiflow::analysis {
 namespace {
 
 constexpr const char* kFormat = "feasiflow-model";
+constexpr const char* kNearMissRatioFile = "near_miss_ratio.json";
 constexpr int kFormatVersion = 1;
 
 std::vector<double> as_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
@@ -37,10 +38,10 @@ constexpr const char* kNoDensityReason = "log q is not finite: the flow gives th
 std::vector<FeasibilityScore> FeasibilityModel::score(const std::vector<graph::GraceGraph>& graphs,
                                                       const std::vector<std::string>& ids) const {
   if (graphs.empty()) return {};
-  common::StageLog stage("scored " + std::to_string(graphs.size()) + " designs: GRACE embedding and flow log q",
+  common::StageLog stage("scored " + std::to_string(graphs.size()) + " designs: GRACE embedding and " + score_name(),
                          common::StageLog::kPerDesignMinimumMs);
   const Eigen::MatrixXd embeddings = encoder.embed(graphs);
-  std::vector<FeasibilityScore> out = verdicts(flow.score(embeddings), ids);
+  std::vector<FeasibilityScore> out = verdicts(embeddings, flow.score(embeddings), ids);
   for (std::size_t i = 0; i < out.size(); ++i) check_domain(out[i], graphs[i], embeddings.row(static_cast<Eigen::Index>(i)));
   return out;
 }
@@ -64,16 +65,28 @@ void FeasibilityModel::check_domain(FeasibilityScore& score, const graph::GraceG
   }
 }
 
-std::vector<FeasibilityScore> FeasibilityModel::verdicts(const flow::FlowScores& s, const std::vector<std::string>& ids) const {
-  if (ids.size() != static_cast<std::size_t>(s.log_q.size())) throw std::invalid_argument("verdicts: one id per scored design");
+std::vector<FeasibilityScore> FeasibilityModel::verdicts(const Eigen::MatrixXd& embeddings, const flow::FlowScores& s,
+                                                         const std::vector<std::string>& ids) const {
+  if (ids.size() != static_cast<std::size_t>(s.log_q.size()) || embeddings.rows() != s.log_q.size()) {
+    throw std::invalid_argument("verdicts: one id and one embedding per scored design");
+  }
+  const Eigen::VectorXd scores = near_miss_ratio ? near_miss_ratio->score(embeddings) : s.log_q;
   std::vector<FeasibilityScore> out(static_cast<std::size_t>(s.log_q.size()));
   for (std::size_t i = 0; i < out.size(); ++i) {
     const auto r = static_cast<Eigen::Index>(i);
-    out[i] = {s.log_q(r), s.base(r), s.log_det(r), s.log_q(r) >= delta, {}};
+    out[i] = {scores(r), s.log_q(r), s.base(r), s.log_det(r), scores(r) >= delta, {}};
     // A design so far from the training designs that the flow gives it no density has no verdict.
     if (!std::isfinite(s.log_q(r))) out[i].out_of_domain.push_back(kNoDensityReason);
   }
   return out;
+}
+
+Eigen::VectorXd FeasibilityModel::feasibility_score(const Eigen::MatrixXd& embeddings) const {
+  return near_miss_ratio ? near_miss_ratio->score(embeddings) : flow.score(embeddings).log_q;
+}
+
+Eigen::MatrixXd FeasibilityModel::feasibility_score_gradient(const Eigen::MatrixXd& embeddings) const {
+  return near_miss_ratio ? near_miss_ratio->gradient(embeddings) : flow.log_q_gradient(embeddings);
 }
 
 std::string status(const FeasibilityScore& score) {
@@ -86,11 +99,19 @@ std::string verdict_text(const FeasibilityScore& score) {
   return score.feasible ? "feasible" : "INFEASIBLE";
 }
 
+std::string score_text(const FeasibilityScore& s, const std::string& score_name, double delta) {
+  const char* side = s.feasible ? "≥" : "<";
+  if (score_name == "log q") return fmt::format("log q {:.2f} (base {:.2f}, log-det {:.2f}) {} δ {:.2f}", s.log_q, s.base, s.log_det, side, delta);
+  return fmt::format("{} {:.2f} {} δ {:.2f} (log q {:.2f})", score_name, s.score, side, delta, s.log_q);
+}
+
 namespace {
 
-// The checksum of every file of the encoder and the flow, by path relative to the model folder.
+// The checksum of every file of the encoder, the flow and the near-miss ratio, by path relative to
+// the model folder.
 nlohmann::json weight_checksums(const std::filesystem::path& folder) {
   std::map<std::string, std::string> sums;
+  if (std::filesystem::is_regular_file(folder / kNearMissRatioFile)) sums[kNearMissRatioFile] = common::file_checksum(folder / kNearMissRatioFile);
   for (const char* part : {"encoder", "flow"}) {
     if (!std::filesystem::is_directory(folder / part)) continue;
     for (const auto& entry : std::filesystem::recursive_directory_iterator(folder / part)) {
@@ -108,12 +129,14 @@ void FeasibilityModel::save(const std::filesystem::path& folder) const {
   common::StagedFolder staged(folder, "model.json", "", "feasibility model");
   encoder.save(staged.path() / "encoder");
   flow.save(staged.path() / "flow");
+  if (near_miss_ratio) common::write_file_atomically(staged.path() / kNearMissRatioFile, near_miss_ratio->to_json().dump() + "\n");
   save_description(staged.path());
   staged.commit();
 }
 
 void FeasibilityModel::save_description(const std::filesystem::path& folder) const {
   nlohmann::json doc = {{"format", kFormat}, {"format_version", kFormatVersion}, {"delta", delta},
+                        {"score", near_miss_ratio ? "near_miss_ratio" : "log_q"},
                         {"encoder", "encoder"}, {"flow", "flow"}, {"report", report}, {"files", weight_checksums(folder)},
                         {"catalog", common::part_catalog_to_json(catalog)}};
   if (domain) doc["domain"] = to_json(*domain);
@@ -156,6 +179,19 @@ FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
   }
   if (model.domain && model.domain->embedding_mean.size() != model.flow.config().dim) {
     throw common::InputError(file, "domain.embedding.mean", "differs from the flow's dimension");
+  }
+  // Models made before the score could be chosen score by log q.
+  const std::string score = doc.contains("score") && doc["score"].is_string() ? doc["score"].get<std::string>() : "log_q";
+  if (doc.contains("score") && !doc["score"].is_string()) throw common::InputError(file, "score", "must be \"log_q\" or \"near_miss_ratio\"");
+  if (score == "near_miss_ratio") {
+    const std::string ratio_file = (folder / kNearMissRatioFile).string();
+    if (!doc.contains("files") || !doc["files"].contains(kNearMissRatioFile)) throw common::InputError(file, "files", std::string("must list ") + kNearMissRatioFile);
+    model.near_miss_ratio = GaussianLikelihoodRatio::from_json(common::read_json_file(ratio_file, "the near-miss ratio of a feasibility model"), ratio_file);
+    if (model.near_miss_ratio->dimension() != model.encoder.hidden()) {
+      throw common::InputError(ratio_file, "feasible.mean", "differs from the encoder's embedding size");
+    }
+  } else if (score != "log_q") {
+    throw common::InputError(file, "score", "must be \"log_q\" or \"near_miss_ratio\", not \"" + score + "\"");
   }
   // Models made before catalog files were all of the built-in catalog.
   model.catalog = doc.contains("catalog") ? common::part_catalog_from_json(doc["catalog"], file + ": catalog", {}) : common::builtin_part_catalog();
@@ -241,10 +277,26 @@ FeasibilityModel train_feasibility_model(graph::GraceModel encoder, const Eigen:
 void set_delta_at_false_positive_rate(FeasibilityModel& model, const Eigen::MatrixXd& val, const std::vector<bool>& val_feasible,
                                       double false_positive_rate) {
   if (!(false_positive_rate > 0.0 && false_positive_rate < 1.0)) throw std::invalid_argument("the target FPR must lie in (0, 1)");
-  const ThresholdChoice t = threshold_at_false_positive_rate(as_vector(model.flow.score(val).log_q), val_feasible, false_positive_rate);
+  const ThresholdChoice t = threshold_at_false_positive_rate(as_vector(model.feasibility_score(val)), val_feasible, false_positive_rate);
   model.delta = t.threshold;
   model.report["delta"] = {{"method", "val_fpr"}, {"target_fpr", false_positive_rate}, {"value", t.threshold},
                            {"val_tpr", t.true_positive_rate}, {"val_fpr", t.false_positive_rate}};
+}
+
+void use_near_miss_ratio(FeasibilityModel& model, const Eigen::MatrixXd& train, const Eigen::MatrixXd& background,
+                         const Eigen::MatrixXd& val, const std::vector<bool>& val_feasible) {
+  if (background.rows() < 2) throw std::invalid_argument("the near-miss ratio needs at least two near-miss designs");
+  model.near_miss_ratio = GaussianLikelihoodRatio::fit_on_val(train, background, val, val_feasible);
+  const std::vector<double> val_scores = as_vector(model.near_miss_ratio->score(val));
+  const ThresholdChoice youden = youden_threshold(val_scores, val_feasible);
+  const ThresholdChoice at_5 = threshold_at_false_positive_rate(val_scores, val_feasible, 0.05);
+  model.delta = youden.threshold;
+  model.report["score"] = {{"kind", "near_miss_ratio"}, {"shrinkage", model.near_miss_ratio->shrinkage()},
+                           {"val_auroc", model.near_miss_ratio->val_auroc()}, {"near_miss_designs", background.rows()},
+                           {"feasible_designs", train.rows()}};
+  model.report["delta"] = {{"method", "youden"}, {"value", youden.threshold}, {"val_tpr", youden.true_positive_rate},
+                           {"val_fpr", youden.false_positive_rate}};
+  model.report["at_5_percent_fpr"] = {{"threshold", at_5.threshold}, {"val_tpr", at_5.true_positive_rate}, {"val_fpr", at_5.false_positive_rate}};
 }
 
 }  // namespace feasiflow::analysis

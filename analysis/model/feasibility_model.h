@@ -1,6 +1,8 @@
 // FeasibilityModel: the paper's classifier. The GRACE encoder embeds an assembly graph (94
-// values), the flow gives log q of the embedding, and a design is predicted feasible when
-// log q ≥ δ, δ chosen on the validation set. train_feasibility_model() runs the layer search.
+// values), the flow gives log q of the embedding, and a design is predicted feasible when its
+// score ≥ δ, δ chosen on the validation set. The score is log q (the paper's) or, for a model
+// trained with `train-flow --score near-miss-ratio`, a likelihood ratio of the embedding against
+// near-miss designs (use_near_miss_ratio). train_feasibility_model() runs the layer search.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/baselines/gaussian_likelihood_ratio.h"
 #include "analysis/model/model_domain.h"
 #include "common/part_types.h"
 #include "flow/flow_model.h"
@@ -19,12 +22,13 @@
 namespace feasiflow::analysis {
 
 struct FeasibilityScore {
+  double score = 0.0;    // the model's score, compared with δ: log q or the near-miss ratio (FeasibilityModel::score_name)
   double log_q = 0.0;    // log q(embedding), nats
   double base = 0.0;     // its base-distribution term
   double log_det = 0.0;  // its log|det J| term
-  bool feasible = false; // log_q ≥ δ
+  bool feasible = false; // score ≥ δ
   // Why the design is outside the model's domain (empty: inside, or a model without a domain):
-  // then log q says nothing and the design has no verdict.
+  // then its score says nothing and the design has no verdict.
   std::vector<std::string> out_of_domain;
 };
 
@@ -32,11 +36,17 @@ struct FeasibilityScore {
 std::string status(const FeasibilityScore& score);
 // The same for a reader: "feasible", "INFEASIBLE", "OUTSIDE THE MODEL'S DOMAIN (<reasons>)".
 std::string verdict_text(const FeasibilityScore& score);
+// The score against δ for a reader: "log q -12.34 (base -50.10, log-det 37.76) ≥ δ -20.00", or for
+// a model scored by its near-miss ratio "near-miss ratio 3.21 ≥ δ 1.05 (log q -12.34)".
+std::string score_text(const FeasibilityScore& score, const std::string& score_name, double delta);
 
 struct FeasibilityModel {
   graph::GraceModel encoder;
   flow::FlowModel flow;
-  double delta = 0.0;     // threshold on log q
+  double delta = 0.0;     // threshold on the score
+  // When present, the score is this log-likelihood ratio of the embedding, feasible designs against
+  // near-misses of them (nats, up to a constant); absent, it is the flow's log q.
+  std::optional<GaussianLikelihoodRatio> near_miss_ratio;
   nlohmann::json report;  // how it was chosen: the layer search, δ's method and rates, provenance
   std::optional<ModelDomain> domain;  // what it was trained on (absent in models made before domains)
   // The part catalog of its data set (types, roles, colours; mesh paths as there, not read):
@@ -46,15 +56,21 @@ struct FeasibilityModel {
   // Scores graphs (ids: one per graph) through embedding and flow, each checked against the domain.
   // A design whose log q is not finite is outside the domain, with that reason (never a silent score).
   std::vector<FeasibilityScore> score(const std::vector<graph::GraceGraph>& graphs, const std::vector<std::string>& ids) const;
-  // The same from the flow's scores of already embedded designs, without the domain check (but a
-  // log q that is not finite still makes a design outside the domain).
-  std::vector<FeasibilityScore> verdicts(const flow::FlowScores& scores, const std::vector<std::string>& ids) const;
+  // The same for already embedded designs ([n, d]) and the flow's scores of them, without the domain
+  // check (but a log q that is not finite still makes a design outside the domain).
+  std::vector<FeasibilityScore> verdicts(const Eigen::MatrixXd& embeddings, const flow::FlowScores& scores,
+                                         const std::vector<std::string>& ids) const;
+  // The score of each embedding ([n, d] → [n]) and its gradient with respect to them ([n, d]).
+  Eigen::VectorXd feasibility_score(const Eigen::MatrixXd& embeddings) const;
+  Eigen::MatrixXd feasibility_score_gradient(const Eigen::MatrixXd& embeddings) const;
+  // What the score is: "log q" or "near-miss ratio".
+  std::string score_name() const { return near_miss_ratio ? "near-miss ratio" : "log q"; }
   Eigen::MatrixXd embed(const std::vector<graph::GraceGraph>& graphs) const { return encoder.embed(graphs); }
   // Sets score.out_of_domain for the design of graph and embedding (nothing without a domain).
   void check_domain(FeasibilityScore& score, const graph::GraceGraph& graph, const Eigen::RowVectorXd& embedding) const;
 
-  // Folder: model.json (δ, report, domain, versions, a checksum of every weight file), encoder/
-  // (GraceModel), flow/ (FlowModel). Written beside folder and moved into place, replacing an
+  // Folder: model.json (δ, the score, report, domain, versions, a checksum of every weight file),
+  // encoder/ (GraceModel), flow/ (FlowModel), near_miss_ratio.json when the score is that ratio. Written beside folder and moved into place, replacing an
   // earlier model there; a folder of other files is refused (common::InputError). Loading refuses
   // weight files whose checksum differs, naming the file.
   void save(const std::filesystem::path& folder) const;
@@ -94,6 +110,13 @@ FeasibilityModel train_feasibility_model(graph::GraceModel encoder, const Eigen:
                                          const std::vector<bool>& val_feasible, flow::FlowConfig config,
                                          const std::vector<int>& layers, flow::FlowTrainingOptions options,
                                          const std::function<void(const LayerCandidate&)>& on_candidate = {});
+
+// Makes the model's score the likelihood ratio of an embedding, feasible designs (train: [n, d], the
+// feasible training embeddings) against background ([m, d], the embeddings of near-misses of them,
+// samples::perturbed_designs; no planner label), its shrinkage chosen on val by AUROC, and sets δ by
+// Youden's J on val's ratios (report["score"] says how it was fitted). val_feasible: val's labels.
+void use_near_miss_ratio(FeasibilityModel& model, const Eigen::MatrixXd& train, const Eigen::MatrixXd& background,
+                         const Eigen::MatrixXd& val, const std::vector<bool>& val_feasible);
 
 // Replaces δ (Youden's J by default) with the threshold of the highest validation TPR whose
 // validation FPR is at most false_positive_rate (0 < rate < 1), recorded in report["delta"]

@@ -10,8 +10,8 @@
 //    of runs, so a design verified within two runs has planner_runs ≤ 2;
 //  - one move away: every valid 20 mm move of one part along x or y, scored by the flow and judged
 //    by the planner — how often a single move makes the design buildable at all, how often a
-//    random one does, and how often the move of highest log q (or of highest predicted gain by the
-//    gradient) does: the room the search has and how well log q ranks the moves;
+//    random one does, and how often the move of highest score (or of highest predicted gain by the
+//    gradient) does: the room the search has and how well the model's score ranks the moves;
 //  - diagnosis: how often the part the gradient map blames most (analysis::diagnose: the steepest
 //    translation gradient) is one the planner names in its blocking reasons (the blocked part or
 //    the parts involved), against the rate of a part drawn at random and of the part of largest
@@ -48,12 +48,12 @@ double median(std::vector<double> v) {
 }
 
 struct ScoredMove {
-  double log_q = 0.0, predicted_gain = 0.0;
+  double score = 0.0, predicted_gain = 0.0;
   bool feasible = false;
 };
 
 // Every single move of a design by step_mm that the counterfactual searches may take
-// (analysis::candidate_log_q), with its log q, the gain the design's gradient map predicts, and
+// (analysis::candidate_score), with the model's score of it, the gain the design's gradient map predicts, and
 // the planner's verdict.
 std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, const geometry::Assembly& design,
                                      const analysis::GradientMap& map, geometry::SegmentedMeshCache& cache, const graph::RobotConfig& robot,
@@ -68,11 +68,11 @@ std::vector<ScoredMove> single_moves(const analysis::FeasibilityModel& model, co
         t(axis) = sign * step_mm;
         const geometry::Assembly changed = geometry::moved(design, p.part, t);
         const geometry::AssemblyGeometry g = geometry::derive_assembly_geometry(changed, cache);
-        const std::optional<double> log_q = analysis::candidate_log_q(model, g, components, overlaps);
-        if (!log_q) continue;
+        const std::optional<double> score = analysis::candidate_score(model, g, components, overlaps);
+        if (!score) continue;
         ScoredMove m;
-        m.log_q = *log_q;
-        m.predicted_gain = p.log_q_per_mm.dot(t);
+        m.score = *score;
+        m.predicted_gain = p.score_per_mm.dot(t);
         m.feasible = graph::AssemblyPlanner(robot).plan(g).status == graph::PlanStatus::feasible;
         moves.push_back(m);
       }
@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
   std::vector<std::array<Tally, 2>> tally(budgets_mm.size());
   int agree = 0, agree_sensitivity = 0, diagnosed = 0;
   double chance = 0.0;
-  int with_moves = 0, any_feasible = 0, top_log_q = 0, top_gradient = 0, top_six_log_q = 0;
+  int with_moves = 0, any_feasible = 0, top_score = 0, top_gradient = 0, top_six_score = 0;
   double random_move = 0.0;
   for (const auto& a : infeasible) {
     for (std::size_t b = 0; b < budgets_mm.size(); ++b) {
@@ -155,11 +155,11 @@ int main(int argc, char** argv) {
     const analysis::GradientMap map = analysis::gradient_map(model, a.assembly, cache);
     const std::vector<ScoredMove> moves = single_moves(model, a.assembly, map, cache, analysis::CounterfactualOptions().robot, 20.0);
     if (!moves.empty()) {
-      const auto log_q = [](const ScoredMove& m) { return m.log_q; };
+      const auto score = [](const ScoredMove& m) { return m.score; };
       ++with_moves;
-      any_feasible += feasible_among_top(moves, moves.size(), log_q);
-      top_log_q += feasible_among_top(moves, 1, log_q);
-      top_six_log_q += feasible_among_top(moves, 6, log_q);
+      any_feasible += feasible_among_top(moves, moves.size(), score);
+      top_score += feasible_among_top(moves, 1, score);
+      top_six_score += feasible_among_top(moves, 6, score);
       top_gradient += feasible_among_top(moves, 1, [](const ScoredMove& m) { return m.predicted_gain; });
       random_move += static_cast<double>(std::count_if(moves.begin(), moves.end(), [](const ScoredMove& m) { return m.feasible; })) /
                      static_cast<double>(moves.size());
@@ -190,11 +190,11 @@ int main(int argc, char** argv) {
   }
   const double one_per_cent = std::max(1, with_moves) / 100.0;  // of the designs with a valid move
   std::printf("one move away (every valid 20 mm move of one part, each judged by the planner), %d designs: a feasible move exists for %d "
-              "(%.0f %%); a random valid move is feasible %.0f %% of the time; the move of highest log q is feasible for %d (%.0f %%), the "
-              "one the gradient predicts best for %d (%.0f %%); a feasible move is among the 6 of highest log q for %d (%.0f %%)\n",
-              with_moves, any_feasible, any_feasible / one_per_cent, random_move / one_per_cent, top_log_q, top_log_q / one_per_cent, top_gradient,
-              top_gradient / one_per_cent, top_six_log_q, top_six_log_q / one_per_cent);
-  std::printf("diagnosis: the most blamed part (steepest ∂log q/∂translation) is named by the planner in %d of %d designs (%.0f %%; a "
+              "(%.0f %%); a random valid move is feasible %.0f %% of the time; the move of highest score is feasible for %d (%.0f %%), the "
+              "one the gradient predicts best for %d (%.0f %%); a feasible move is among the 6 of highest score for %d (%.0f %%)\n",
+              with_moves, any_feasible, any_feasible / one_per_cent, random_move / one_per_cent, top_score, top_score / one_per_cent, top_gradient,
+              top_gradient / one_per_cent, top_six_score, top_six_score / one_per_cent);
+  std::printf("diagnosis: the most blamed part (steepest ∂score/∂translation) is named by the planner in %d of %d designs (%.0f %%; a "
               "random part: %.0f %%); the part of largest feature sensitivity in %d (%.0f %%)\n",
               agree, diagnosed, diagnosed ? 100.0 * agree / diagnosed : 0.0, diagnosed ? 100.0 * chance / diagnosed : 0.0, agree_sensitivity,
               diagnosed ? 100.0 * agree_sensitivity / diagnosed : 0.0);

@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
   }
   const analysis::DatasetSplits splits = analysis::load_splits(argv[1]);
   analysis::FeasibilityModel model = analysis::FeasibilityModel::load(argv[2]);
+  if (model.near_miss_ratio) {
+    std::fprintf(stderr, "%s: scored by its near-miss ratio, whose δ is not on log q: give a model scored by log q\n", argv[2]);
+    return 2;
+  }
   const std::vector<bool> test_labels = analysis::feasible_labels(splits.test);
   Eigen::MatrixXd x(static_cast<Eigen::Index>(splits.val.size() + splits.test.size()), model.flow.config().dim);
   x << model.embed(analysis::graphs_of(splits.val)), model.embed(analysis::graphs_of(splits.test));

@@ -1,7 +1,7 @@
 // score_design MODEL ASSEMBLY...: scores assembly designs with a feasibility model through
 // feasiflow's library API, as `feasiflow score` does: each design's meshes and poses become its
 // geometry and GRACE graph, the model embeds and scores them, and a design is predicted feasible
-// when log q ≥ δ. Prints one line per design; exit 0 when all are predicted feasible, 3 when any
+// when its score ≥ δ (the score: log q, or the model's near-miss ratio). Prints one line per design; exit 0 when all are predicted feasible, 3 when any
 // is not, 2 for bad input.
 #include <feasiflow/analysis/model/feasibility_model.h>
 #include <feasiflow/common/input_error.h>
@@ -32,8 +32,8 @@ int main(int argc, char** argv) {
     const std::vector<analysis::FeasibilityScore> scores = model.score(graphs, names);
     bool all_feasible = true;
     for (std::size_t i = 0; i < scores.size(); ++i) {
-      std::printf("%s log_q %.6f delta %.6f %s\n", names[i].c_str(), scores[i].log_q, model.delta,
-                  scores[i].feasible ? "feasible" : "infeasible");
+      std::printf("%s %s %.6f delta %.6f %s\n", names[i].c_str(), model.near_miss_ratio ? "near_miss_ratio" : "log_q", scores[i].score,
+                  model.delta, scores[i].feasible ? "feasible" : "infeasible");
       all_feasible = all_feasible && scores[i].feasible;
     }
     return all_feasible ? 0 : 3;

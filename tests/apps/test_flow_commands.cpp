@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <algorithm>
 #include <sstream>
 
 #include "analysis/metrics/roc.h"
@@ -74,6 +75,64 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowSetsDeltaForATargetFalsePositiveRat
   EXPECT_EQ(doc["delta"].get<double>(), doc["report"]["delta"]["value"].get<double>());
   EXPECT_EQ(run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--delta-at-fpr", "1.5",
                      "--out", out + "_bad"}).exit_code, 2);
+}
+
+// A model scored by its near-miss ratio: train-flow fits the two Gaussians (the encoder's train
+// embeddings against those of their near-misses) and sets δ on the ratio; score prints the ratio
+// against δ; and evaluate's column for the model is its own near-miss-ratio row (the same
+// near-misses, encoder and shrinkage grid), score for score.
+TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowWithTheNearMissRatioScoresByIt) {
+  const std::string out = (folder_->path() / "model_ratio").string();
+  const auto r = run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--layers", "1", "--epochs", "2",
+                          "--lr", "1e-3", "--score", "near-miss-ratio", "--out", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(test::read_text(out + "/model.json"));
+  EXPECT_EQ(doc["score"], "near_miss_ratio");
+  EXPECT_TRUE(doc["files"].contains("near_miss_ratio.json"));
+  EXPECT_EQ(doc["report"]["score"]["kind"], "near_miss_ratio");
+  EXPECT_GT(doc["report"]["score"]["near_miss_designs"].get<int>(), doc["report"]["score"]["feasible_designs"].get<int>());
+  EXPECT_EQ(doc["delta"].get<double>(), doc["report"]["delta"]["value"].get<double>());
+
+  std::vector<std::string> args{"score", "--model", out, "--json", "--quiet"};
+  for (const auto& row : samples::read_manifest(data())) {
+    if (row.split == "test") args.push_back(data() + "/" + row.id);
+  }
+  const auto scored = run_cli(args);
+  ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3) << scored.err;
+  const auto rows = nlohmann::json::parse(scored.out);
+  ASSERT_FALSE(rows.empty());
+  for (const auto& s : rows) {
+    EXPECT_EQ(s["score_name"], "near-miss ratio");
+    EXPECT_EQ(s["feasible"].get<bool>(), s["score"].get<double>() >= s["delta"].get<double>()) << s.dump();
+    EXPECT_NE(s["score"].get<double>(), s["log_q"].get<double>());
+  }
+  const auto text = run_cli({"score", args[5], "--model", out, "--quiet"});
+  EXPECT_NE(text.out.find(": near-miss ratio "), std::string::npos) << text.out;
+
+  const std::string eval = (folder_->path() / "eval_ratio").string();
+  const auto e = run_cli({"evaluate", "--data", data(), "--model", out, "--out", eval, "--quiet"});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_NE(e.out.find("Feasibility model scored by its near-miss ratio"), std::string::npos) << e.out;
+  std::istringstream csv(test::read_text(eval + "/scores.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> header;
+  for (std::stringstream fields(line); std::getline(fields, line, ',');) header.push_back(line);
+  const auto column = [&](const std::string& name) { return std::find(header.begin(), header.end(), name) - header.begin(); };
+  const auto model_column = column("model_near_miss_ratio"), baseline_column = column("near_miss_ratio");
+  ASSERT_LT(model_column, static_cast<std::ptrdiff_t>(header.size()));
+  ASSERT_LT(baseline_column, static_cast<std::ptrdiff_t>(header.size()));
+  int designs = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    for (std::stringstream fields(line); std::getline(fields, line, ',');) f.push_back(line);
+    EXPECT_NEAR(std::stod(f[static_cast<std::size_t>(model_column)]), std::stod(f[static_cast<std::size_t>(baseline_column)]), 1e-9) << f[0];
+    ++designs;
+  }
+  EXPECT_GT(designs, 10);
+  expect_one_line_error(run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--near-misses", "3",
+                                 "--out", out + "_bad"}),
+                        "--near-misses");
 }
 
 // Two ranks train the flows data-parallel (each its share of every batch, gradients summed over

@@ -10,6 +10,7 @@
 #include "analysis/baselines/mahalanobis_distance.h"
 #include "analysis/baselines/supervised_svm.h"
 #include "analysis/metrics/roc.h"
+#include "common/input_error.h"
 
 namespace feasiflow {
 namespace {
@@ -34,6 +35,51 @@ TEST(GaussianLikelihoodRatio, LogRatioOfTheTwoGaussians) {
   const auto chosen = analysis::GaussianLikelihoodRatio::fit_on_val(feasible, background, val, {true, true, false, false}, {0.1, 1.0});
   EXPECT_DOUBLE_EQ(chosen.val_auroc(), 1.0);
   EXPECT_TRUE(chosen.shrinkage() == 0.1 || chosen.shrinkage() == 1.0);
+}
+
+// The analytic gradient against central differences, and a JSON round trip that scores alike; a
+// precision of the wrong shape or asymmetric is refused naming the field.
+TEST(GaussianLikelihoodRatio, GradientAndJsonRoundTrip) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::MatrixXd feasible(40, 3), background(60, 3), x(5, 3);
+  for (Eigen::Index i = 0; i < feasible.size(); ++i) feasible(i) = n(rng);
+  for (Eigen::Index i = 0; i < background.size(); ++i) background(i) = 1.5 * n(rng) + 0.5;
+  for (Eigen::Index i = 0; i < x.size(); ++i) x(i) = 2.0 * n(rng);
+  const auto ratio = analysis::GaussianLikelihoodRatio::fit(feasible, background, 0.1);
+  const Eigen::MatrixXd g = ratio.gradient(x);
+  ASSERT_EQ(g.rows(), 5);
+  ASSERT_EQ(g.cols(), 3);
+  constexpr double h = 1e-5;
+  for (Eigen::Index r = 0; r < x.rows(); ++r) {
+    for (Eigen::Index c = 0; c < x.cols(); ++c) {
+      Eigen::MatrixXd plus = x.row(r), minus = x.row(r);
+      plus(0, c) += h;
+      minus(0, c) -= h;
+      EXPECT_NEAR(g(r, c), (ratio.score(plus)(0) - ratio.score(minus)(0)) / (2 * h), 1e-6) << r << ", " << c;
+    }
+  }
+  const auto copy = analysis::GaussianLikelihoodRatio::from_json(nlohmann::json::parse(ratio.to_json().dump()), "ratio.json");
+  EXPECT_EQ(copy.score(x), ratio.score(x));
+  EXPECT_EQ(copy.shrinkage(), 0.1);
+  nlohmann::json short_precision = ratio.to_json();
+  short_precision["background"]["precision"].erase(2);
+  EXPECT_THROW(
+      {
+        try {
+          analysis::GaussianLikelihoodRatio::from_json(short_precision, "ratio.json");
+        } catch (const common::InputError& e) {
+          EXPECT_EQ(e.field(), "background.precision");
+          throw;
+        }
+      },
+      common::InputError);
+  nlohmann::json asymmetric = ratio.to_json();
+  asymmetric["feasible"]["precision"][0][1] = asymmetric["feasible"]["precision"][0][1].get<double>() + 1.0;
+  EXPECT_THROW(analysis::GaussianLikelihoodRatio::from_json(asymmetric, "ratio.json"), common::InputError);
+  nlohmann::json not_finite = ratio.to_json();
+  not_finite["feasible"]["mean"][1] = "nan";
+  EXPECT_THROW(analysis::GaussianLikelihoodRatio::from_json(not_finite, "ratio.json"), common::InputError);
 }
 
 // Train {0, 10} standardises to {−1, 1}: x = 5 is at 0, 1 from either (score −1); x = 20 is at 3,

@@ -16,7 +16,7 @@ analysis::DesignMeasurements block(const std::string& prefix, int designs, bool 
   m.background = Eigen::MatrixXd::Random(2 * designs, 3);
   m.statistics.resize(designs, 0);
   if (full) {
-    m.log_q = {std::vector<double>(static_cast<std::size_t>(designs), -1.0 / 3.0), std::vector<double>(static_cast<std::size_t>(designs), 1e300)};
+    m.model_scores = {std::vector<double>(static_cast<std::size_t>(designs), -1.0 / 3.0), std::vector<double>(static_cast<std::size_t>(designs), 1e300)};
     for (int i = 0; i < designs; ++i) m.sequencing.push_back(std::nextafter(0.5, 1.0) * i);
     m.statistics = Eigen::MatrixXd::Random(designs, 4);
     if (designs > 0) m.statistics(0, 0) = std::numeric_limits<double>::denorm_min();
@@ -35,7 +35,7 @@ void expect_same(const analysis::DesignMeasurements& a, const analysis::DesignMe
   }
   EXPECT_EQ(a.embeddings, b.embeddings);  // bit for bit
   EXPECT_EQ(a.background, b.background);
-  EXPECT_EQ(a.log_q, b.log_q);
+  EXPECT_EQ(a.model_scores, b.model_scores);
   EXPECT_EQ(a.sequencing, b.sequencing);
   EXPECT_EQ(a.statistics.rows(), b.statistics.rows());
   EXPECT_EQ(a.statistics.cols(), b.statistics.cols());
@@ -64,8 +64,8 @@ TEST(DesignMeasurements, JoinedBlocksAreTheWholeSplit) {
   ASSERT_EQ(joined.background.rows(), 10);
   EXPECT_EQ(joined.background.bottomRows(4), b.background);
   EXPECT_EQ(joined.statistics.bottomRows(2), b.statistics);
-  ASSERT_EQ(joined.log_q.size(), 2u);
-  EXPECT_EQ(joined.log_q[1].size(), 5u);
+  ASSERT_EQ(joined.model_scores.size(), 2u);
+  EXPECT_EQ(joined.model_scores[1].size(), 5u);
   EXPECT_EQ(joined.sequencing.size(), 5u);
   EXPECT_EQ(joined.sequencing[4], b.sequencing[1]);
 }

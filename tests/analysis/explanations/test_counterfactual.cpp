@@ -42,13 +42,13 @@ TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
       EXPECT_FALSE(geometry::parts_interpenetrate(changed, options.robot.touch_tolerance_mm));
       EXPECT_LE(geometry::contact_components(changed),
                 geometry::contact_components(geometry::derive_assembly_geometry(design, cache)));
-      EXPECT_NEAR(c.log_q_after, log_q(c.design, cache), 1e-9);
+      EXPECT_NEAR(c.score_after, log_q(c.design, cache), 1e-9);
       // Both ask the planner about the design as given, then within the same budget of runs.
       EXPECT_GE(c.planner_runs, 1);
       EXPECT_LE(c.planner_runs, options.max_planner_runs);
       // Unless the planner accepted a design on the way, the search returns the best it saw.
       if (!random && !c.verified) {
-        EXPECT_GE(c.log_q_after, c.log_q_before);
+        EXPECT_GE(c.score_after, c.score_before);
       }
       // The verdict is the planner's on the changed design.
       if (c.planner_status) {
@@ -84,7 +84,7 @@ TEST(Counterfactual, TheDesignAsGivenIsJudgedFirst) {
     EXPECT_EQ(floating.planner_status, graph::PlanStatus::infeasible);
     EXPECT_TRUE(floating.moves.empty());
     EXPECT_EQ(floating.planner_runs, 1);
-    EXPECT_DOUBLE_EQ(floating.log_q_after, floating.log_q_before);
+    EXPECT_DOUBLE_EQ(floating.score_after, floating.score_before);
   }
 }
 
@@ -111,9 +111,9 @@ TEST(Counterfactual, ASmallerPlannerBudgetJudgesAPrefixOfTheSameDesigns) {
       EXPECT_NEAR(seven.total_mm, two.total_mm, 1e-9);
     } else if (!random) {
       // Two runs judge the walk's design of highest log q, and more runs go on to lower ones.
-      EXPECT_GT(two.log_q_after, two.log_q_before);
+      EXPECT_GT(two.score_after, two.score_before);
       EXPECT_EQ(two.planner_status, graph::PlanStatus::infeasible);
-      EXPECT_LE(seven.log_q_after, two.log_q_after + 1e-9);
+      EXPECT_LE(seven.score_after, two.score_after + 1e-9);
     } else {
       // Two runs judge the random walk's last design, which is then the result.
       EXPECT_EQ(two.planner_status, graph::PlanStatus::infeasible);
@@ -144,7 +144,7 @@ TEST(Counterfactual, AVerifiedCounterfactualKeepsOnlyTheMovesThePlannerNeeds) {
   EXPECT_LE(kept.total_mm, all.total_mm + 1e-9);
   EXPECT_LE(kept.moves.size(), all.moves.size());
   EXPECT_TRUE(buildable(kept.design));
-  EXPECT_NEAR(kept.log_q_after, log_q(kept.design, cache), 1e-9);
+  EXPECT_NEAR(kept.score_after, log_q(kept.design, cache), 1e-9);
   const auto part_index = [&](const std::string& id) {
     for (std::size_t i = 0; i < pulled.parts.size(); ++i) {
       if (pulled.parts[i].id == id) return static_cast<int>(i);

@@ -30,9 +30,9 @@ TEST(Diagnosis, ReadsBothReasonFormsAndComparesWithTheMostBlamedPart) {
   map.parts[0].sensitivity = 1, map.parts[1].sensitivity = 3, map.parts[2].sensitivity = 2;
   // Without translation gradients the sensitivity decides; with them, the steepest translation.
   EXPECT_EQ(analysis::diagnose(map, analysis::blocking_reasons(label)).most_blamed, "p1");
-  map.parts[0].log_q_per_mm = {0.5, 0.0}, map.parts[1].log_q_per_mm = {0.0, -0.3}, map.parts[2].log_q_per_mm = {0.2, 0.2};
+  map.parts[0].score_per_mm = {0.5, 0.0}, map.parts[1].score_per_mm = {0.0, -0.3}, map.parts[2].score_per_mm = {0.2, 0.2};
   EXPECT_EQ(analysis::diagnose(map, analysis::blocking_reasons(label)).most_blamed, "p0");
-  map.parts[1].log_q_per_mm = {0.0, -0.6};
+  map.parts[1].score_per_mm = {0.0, -0.6};
   const analysis::Diagnosis d = analysis::diagnose(map, analysis::blocking_reasons(label));
   EXPECT_EQ(d.most_blamed, "p1");
   EXPECT_EQ(d.named, (std::set<std::string>{"p0", "p1"}));

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "analysis/explanations/counterfactual.h"
 #include "analysis/explanations/diagnosis.h"
@@ -55,26 +56,28 @@ TEST(GradientMap, FeatureGradientMatchesFiniteDifferences) {
   EXPECT_EQ(checked, 4);
 }
 
-// Moving a part by a small step changes log q as the translation gradient predicts. The chain rule
-// linearises log q in the features over the features' change in a ±0.5 mm move; distances from
-// sampled points and the contact test are piecewise functions of the pose, so a second-order error
-// remains. On the 5- and 6-part samples, with more contacts and the shipped paper-size flow sharper
-// there, it exceeds any useful tolerance, so the chain rule is checked on l_joint, where log q is
-// nearly linear over the move: the direction of the whole gradient, the sign of each clear
-// component and each magnitude within 25 %.
-TEST(GradientMap, TranslationGradientPredictsTheChangeOfLogQ) {
+// Moving a part by a small step changes the model's score as the translation gradient predicts.
+// The chain rule linearises the score in the features over the features' change in a ±0.5 mm move;
+// distances from sampled points and the contact test are piecewise functions of the pose, so a
+// second-order error remains. On the 5- and 6-part samples, with more contacts and the shipped
+// paper-size flow sharper there, it exceeds any useful tolerance, so the chain rule is checked on
+// l_joint, where log q is nearly linear over the move: the direction of the whole gradient, the
+// sign of each clear component and each magnitude within 25 %.
+void expect_translation_gradient_predicts_the_score(const analysis::FeasibilityModel& m) {
   geometry::SegmentedMeshCache cache;
   const geometry::Assembly design = sample("l_joint");
-  const analysis::GradientMap map = analysis::gradient_map(model(), design, cache);
+  const auto score = [&](const geometry::Assembly& a) { return m.score({graph::grace_graph_of_assembly(a, cache)}, {a.name})[0].score; };
+  const analysis::GradientMap map = analysis::gradient_map(m, design, cache);
   ASSERT_EQ(map.parts.size(), design.parts.size());
-  EXPECT_NEAR(map.score.log_q, log_q(design, cache), 1e-9);
+  EXPECT_EQ(map.score_name, m.score_name());
+  EXPECT_NEAR(map.score.score, score(design), 1e-9);
   std::vector<double> predicted, numeric;
   for (const auto& part : map.parts) {
     for (int axis = 0; axis < 2; ++axis) {
       Eigen::Vector2d step = Eigen::Vector2d::Zero();
       step(axis) = 0.5;
-      predicted.push_back(part.log_q_per_mm(axis));
-      numeric.push_back((log_q(geometry::moved(design, part.part, step), cache) - log_q(geometry::moved(design, part.part, -step), cache)) / 1.0);
+      predicted.push_back(part.score_per_mm(axis));
+      numeric.push_back((score(geometry::moved(design, part.part, step)) - score(geometry::moved(design, part.part, -step))) / 1.0);
       const double p = predicted.back(), n = numeric.back();
       if (std::abs(n) > 1e-3) {
         EXPECT_GT(p * n, 0.0) << part.id << " axis " << axis;
@@ -86,6 +89,35 @@ TEST(GradientMap, TranslationGradientPredictsTheChangeOfLogQ) {
       n(numeric.data(), static_cast<Eigen::Index>(numeric.size()));
   EXPECT_GT(p.dot(n) / (p.norm() * n.norm()), 0.98);
   EXPECT_GT(n.cwiseAbs().maxCoeff(), 5e-3);  // not a flat design, where float32 noise would dominate
+}
+
+TEST(GradientMap, TranslationGradientPredictsTheChangeOfLogQ) {
+  geometry::SegmentedMeshCache cache;
+  const geometry::Assembly design = sample("l_joint");
+  EXPECT_NEAR(analysis::gradient_map(model(), design, cache, {false, 0.5}).score.log_q, log_q(design, cache), 1e-9);
+  expect_translation_gradient_predicts_the_score(model());
+}
+
+// A model scored by its near-miss ratio is explained by the ratio's gradient: two Gaussians about
+// the sample's own embedding (the near-misses' shifted along a random direction), so the ratio is
+// far from flat there.
+TEST(GradientMap, ANearMissRatioModelIsExplainedByTheRatiosGradient) {
+  geometry::SegmentedMeshCache cache;
+  analysis::FeasibilityModel m = analysis::FeasibilityModel::load(test::source_path("samples/data/model"));
+  const Eigen::RowVectorXd centre = m.embed({graph::grace_graph_of_assembly(sample("l_joint"), cache)}).row(0);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::RowVectorXd shift(centre.size());
+  for (Eigen::Index c = 0; c < shift.size(); ++c) shift(c) = 0.05 * n(rng);
+  Eigen::MatrixXd feasible(400, centre.size()), background(400, centre.size());
+  for (Eigen::Index r = 0; r < 400; ++r) {
+    for (Eigen::Index c = 0; c < centre.size(); ++c) {
+      feasible(r, c) = centre(c) + 0.1 * n(rng);
+      background(r, c) = centre(c) + shift(c) + 0.1 * n(rng);
+    }
+  }
+  m.near_miss_ratio = analysis::GaussianLikelihoodRatio::fit(feasible, background, 0.1);
+  expect_translation_gradient_predicts_the_score(m);
 }
 
 TEST(GradientMap, AggregatesCoverEveryPartSurfaceAndPartPair) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 
 #include "analysis/metrics/roc.h"
@@ -106,6 +107,76 @@ TEST(FeasibilityModel, SavesWholeAndRefusesChangedWeights) {
   config["config"]["blocks"] = config["config"]["blocks"].get<int>() + 1;
   test::write_text(copy / "flow" / "flow.json", config.dump());
   expect_refused("flow/flow.json");
+}
+
+// A model scored by its near-miss ratio: the verdict is the ratio against δ (Youden's J on val's
+// ratios), log q and its terms are still the flow's, the gradient is the ratio's; it saves the
+// ratio beside the weights under a checksum and loads to the same scores.
+TEST(FeasibilityModel, ANearMissRatioModelScoresByItsRatioAndSavesIt) {
+  test::TemporaryFolder folder;
+  analysis::FeasibilityModel model = analysis::FeasibilityModel::load(test::shipped_model());
+  const auto d = static_cast<Eigen::Index>(model.encoder.hidden());
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::MatrixXd train(300, d), background(400, d), val(60, d);
+  std::vector<bool> val_feasible;
+  for (Eigen::Index i = 0; i < train.size(); ++i) train(i) = n(rng);
+  for (Eigen::Index i = 0; i < background.size(); ++i) background(i) = n(rng) + 0.3;
+  for (Eigen::Index r = 0; r < val.rows(); ++r) {
+    val_feasible.push_back(r % 2 == 0);
+    for (Eigen::Index c = 0; c < d; ++c) val(r, c) = n(rng) + (r % 2 == 0 ? 0.0 : 0.3);
+  }
+  analysis::use_near_miss_ratio(model, train, background, val, val_feasible);
+  ASSERT_TRUE(model.near_miss_ratio.has_value());
+  EXPECT_EQ(model.score_name(), "near-miss ratio");
+  EXPECT_GT(model.near_miss_ratio->val_auroc(), 0.8);
+  EXPECT_EQ(model.report["score"]["near_miss_designs"].get<int>(), 400);
+  EXPECT_EQ(model.delta, model.report["delta"]["value"].get<double>());
+
+  const auto loaded = samples::load_assembly_paths({test::sample_design("l_joint"), test::sample_design("frame")});
+  const std::vector<graph::GraceGraph> graphs{loaded[0].graph, loaded[1].graph};
+  const Eigen::MatrixXd x = model.embed(graphs);
+  const Eigen::VectorXd ratio = model.near_miss_ratio->score(x), log_q = model.flow.score(x).log_q;
+  const auto scores = model.score(graphs, {"l_joint", "frame"});
+  for (std::size_t i = 0; i < scores.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    EXPECT_EQ(scores[i].score, ratio(r));
+    EXPECT_EQ(scores[i].log_q, log_q(r));
+    EXPECT_EQ(scores[i].feasible, ratio(r) >= model.delta);
+  }
+  EXPECT_EQ(model.feasibility_score(x), ratio);
+  EXPECT_EQ(model.feasibility_score_gradient(x), model.near_miss_ratio->gradient(x));
+  EXPECT_NE(analysis::score_text(scores[0], model.score_name(), model.delta).find("near-miss ratio "), std::string::npos);
+
+  const auto copy = folder.path() / "ratio_model";
+  model.save(copy);
+  const auto doc = nlohmann::json::parse(test::read_text(copy / "model.json"));
+  EXPECT_EQ(doc["score"], "near_miss_ratio");
+  EXPECT_EQ(doc["files"].size(), 5u);
+  const analysis::FeasibilityModel again = analysis::FeasibilityModel::load(copy);
+  ASSERT_TRUE(again.near_miss_ratio.has_value());
+  const auto rescored = again.score(graphs, {"l_joint", "frame"});
+  for (std::size_t i = 0; i < scores.size(); ++i) EXPECT_EQ(rescored[i].score, scores[i].score);
+
+  std::string bytes = test::read_text(copy / "near_miss_ratio.json");
+  bytes[bytes.size() / 2] = bytes[bytes.size() / 2] == '1' ? '2' : '1';
+  test::write_text(copy / "near_miss_ratio.json", bytes);
+  try {
+    analysis::FeasibilityModel::load(copy);
+    ADD_FAILURE() << "a changed near-miss ratio was loaded";
+  } catch (const common::InputError& e) {
+    EXPECT_EQ(e.file(), (copy / "near_miss_ratio.json").string());
+  }
+  model.save(copy);
+  auto edited = doc;
+  edited["score"] = "typicality";
+  test::write_text(copy / "model.json", edited.dump());
+  try {
+    analysis::FeasibilityModel::load(copy);
+    ADD_FAILURE() << "an unknown score was loaded";
+  } catch (const common::InputError& e) {
+    EXPECT_EQ(e.field(), "score");
+  }
 }
 
 }  // namespace
