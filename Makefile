@@ -28,7 +28,14 @@ bench: build
 # The test suite built with AddressSanitizer and UndefinedBehaviorSanitizer, in its own build folder.
 # Not the install test: its example is built unsanitised against the sanitised libraries.
 sanitize: export UBSAN_OPTIONS ?= print_stacktrace=1
-sanitize: export LSAN_OPTIONS ?= suppressions=$(CURDIR)/tests/sanitize/lsan_suppressions.txt
+# intercept_tls_get_addr=0: LeakSanitizer misreads glibc's dynamic TLS blocks of some libraries and
+# its tracer crashes at exit ("Tracer caught signal 11"); without it no dynamic TLS is scanned.
+sanitize: export LSAN_OPTIONS ?= suppressions=$(CURDIR)/tests/sanitize/lsan_suppressions.txt:intercept_tls_get_addr=0
+# Processes mpirun starts check no leaks (ASan and UBSan still run in them): Open MPI's allocations
+# there have two-frame stacks no suppression can name, and unwinding them in full
+# (fast_unwind_on_malloc=0) deadlocks the two-rank report. Every command the ranks run is also run,
+# leak-checked, as one process by the same tests.
+sanitize: export FEASIFLOW_RANK_LSAN_OPTIONS ?= $(LSAN_OPTIONS):detect_leaks=0
 sanitize: setup
 	@cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Release -DFEASIFLOW_SANITIZE=ON -DFEASIFLOW_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-sanitize -j $(JOBS)

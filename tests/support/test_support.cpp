@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -185,7 +186,10 @@ CliResult run_cli(const std::vector<std::string>& args) { return run_command(std
 CliResult run_cli_on_ranks(int ranks, const std::vector<std::string>& args) {
   // Open MPI refuses root unless told; CI runs as root.
   const std::string as_root = geteuid() == 0 ? " --allow-run-as-root" : "";
-  return run_command("mpirun" + as_root + " --oversubscribe -n " + std::to_string(ranks) + " '" + FEASIFLOW_CLI + "'", args);
+  // `make sanitize` gives the ranks their own LeakSanitizer options (see its Makefile target).
+  const char* rank_lsan_options = std::getenv("FEASIFLOW_RANK_LSAN_OPTIONS");
+  const std::string rank_env = rank_lsan_options ? " -x 'LSAN_OPTIONS=" + std::string(rank_lsan_options) + "'" : "";
+  return run_command("mpirun" + as_root + rank_env + " --oversubscribe -n " + std::to_string(ranks) + " '" + FEASIFLOW_CLI + "'", args);
 }
 
 void expect_one_line_error(const CliResult& r, const std::string& must_contain) {
