@@ -51,41 +51,33 @@ void expect_same_scores(const flow::FlowScores& a, const flow::FlowScores& b, do
   EXPECT_LT((a.latent - b.latent).cwiseAbs().maxCoeff(), tolerance);
 }
 
-TEST(FlowModel, FusedPathEqualsTheModules) {
+// For both bases, with and without ActNorm: a flow of `config`'s shape trained for `epochs` scores 1
+// sample (the single-vector path) and 150 (blocks of 64 with a padded remainder) on the fused path
+// as LibTorch's modules do, log q within tolerance.
+void expect_fused_path_equals_the_modules(int dim, int hidden, int epochs, double tolerance) {
   for (const std::string base : {"gaussian", "resampled"}) {
     for (const bool act_norm : {false, true}) {
       SCOPED_TRACE(base + (act_norm ? " with ActNorm" : ""));
-      const FlowModel model = trained(small_config(base, act_norm), 10);
-      EXPECT_GT(model.score(correlated_gaussian(8, 7, 3)).log_det.cwiseAbs().maxCoeff(), 0.05) << "the couplings are still the identity";
-      // 1 sample (the single-vector path), and 150 (blocks of 64 with a padded remainder).
+      FlowConfig config = small_config(base, act_norm);
+      config.dim = dim;
+      config.hidden = hidden;
+      const FlowModel model = trained(config, epochs);
+      EXPECT_GT(model.score(correlated_gaussian(8, dim, 3)).log_det.cwiseAbs().maxCoeff(), 0.05) << "the couplings are still the identity";
       for (const int n : {1, 150}) {
-        const Eigen::MatrixXd x = correlated_gaussian(n, 7, 3);
-        expect_same_scores(model.score(x), model.score_with_torch(x), 2e-4);
+        const Eigen::MatrixXd x = correlated_gaussian(n, dim, 3);
+        expect_same_scores(model.score(x), model.score_with_torch(x), tolerance);
       }
     }
   }
 }
 
+TEST(FlowModel, FusedPathEqualsTheModules) { expect_fused_path_equals_the_modules(7, 12, 10, 2e-4); }
+
 // Coupling MLPs wider than one tile of the fused weights (32 outputs), 70 wide: neither a multiple of
 // 8 nor of 32, so that both the batched kernel's groups of 8 and the last, padded tile are used.
-TEST(FlowModel, FusedPathEqualsTheModulesAcrossWeightTiles) {
-  for (const std::string base : {"gaussian", "resampled"}) {
-    for (const bool act_norm : {false, true}) {
-      SCOPED_TRACE(base + (act_norm ? " with ActNorm" : ""));
-      FlowConfig config = small_config(base, act_norm);
-      config.dim = 75;
-      config.hidden = 70;
-      const FlowModel model = trained(config, 3);
-      EXPECT_GT(model.score(correlated_gaussian(8, 75, 3)).log_det.cwiseAbs().maxCoeff(), 0.05) << "the couplings are still the identity";
-      // log q of 75 coordinates: float32 sums in another order differ by some 1e-5; a weight read
-      // from the wrong place of a tile moves it by far more.
-      for (const int n : {1, 150}) {
-        const Eigen::MatrixXd x = correlated_gaussian(n, 75, 3);
-        expect_same_scores(model.score(x), model.score_with_torch(x), 1e-3);
-      }
-    }
-  }
-}
+// log q of 75 coordinates: float32 sums in another order differ by some 1e-5; a weight read from the
+// wrong place of a tile moves it by far more.
+TEST(FlowModel, FusedPathEqualsTheModulesAcrossWeightTiles) { expect_fused_path_equals_the_modules(75, 70, 3, 1e-3); }
 
 // 16-bit weights change log q by the rounding of each weight (relative 2⁻⁸ at most for bf16, 2⁻¹¹
 // for fp16) carried through the layers: small, and on average smaller for fp16's three more bits.
