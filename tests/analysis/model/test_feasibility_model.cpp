@@ -8,6 +8,7 @@
 
 #include "analysis/metrics/roc.h"
 #include "analysis/model/feasibility_model.h"
+#include "common/file_checksum.h"
 #include "common/input_error.h"
 #include "graph/encoder/grace_model.h"
 #include "graph/grace_features.h"
@@ -166,6 +167,19 @@ TEST(FeasibilityModel, ANearMissRatioModelScoresByItsRatioAndSavesIt) {
     ADD_FAILURE() << "a changed near-miss ratio was loaded";
   } catch (const common::InputError& e) {
     EXPECT_EQ(e.file(), (copy / "near_miss_ratio.json").string());
+  }
+  // A ratio of another dimension than the encoder's embedding (its checksum made to match).
+  Eigen::MatrixXd small(3, 2);
+  small << 0, 0, 1, 0, 0, 1;
+  test::write_text(copy / "near_miss_ratio.json", analysis::GaussianLikelihoodRatio::fit(small, small, 0.1).to_json().dump());
+  auto resummed = doc;
+  resummed["files"]["near_miss_ratio.json"] = common::file_checksum(copy / "near_miss_ratio.json");
+  test::write_text(copy / "model.json", resummed.dump());
+  try {
+    analysis::FeasibilityModel::load(copy);
+    ADD_FAILURE() << "a ratio of the wrong dimension was loaded";
+  } catch (const common::InputError& e) {
+    EXPECT_EQ(e.field(), "feasible.mean");
   }
   model.save(copy);
   auto edited = doc;
