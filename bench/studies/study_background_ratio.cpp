@@ -4,8 +4,8 @@
 // and a density of their embeddings is the background. A
 // design's score is log q(x) − log q_background(x): typical of feasible designs and untypical of
 // near-misses of them. Compared with log q alone, on the test split, per part count, for a
-// Gaussian density pair (Mahalanobis with shrinkage) and for the model's flow against a flow
-// trained on the background.
+// Gaussian density pair (Mahalanobis with shrinkage), for the model's flow against a flow trained
+// on the background, and for an RBF SVM trained to tell the feasible designs from their near-misses.
 // Usage: study_background_ratio DATA MODEL [K] [BLOCKS] [EPOCHS]   (EPOCHS 0: the Gaussian rows only)
 #include <fmt/format.h>
 
@@ -15,6 +15,7 @@
 
 #include "analysis/baselines/gaussian_likelihood_ratio.h"
 #include "analysis/baselines/mahalanobis_distance.h"
+#include "analysis/baselines/supervised_svm.h"
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/metrics/roc.h"
 #include "samples/dataset/perturbed_designs.h"
@@ -85,6 +86,16 @@ int main(int argc, char** argv) {
     // The flow's log q against the Gaussian background (MahalanobisDistance's score is twice its log-density up to a constant).
     print_row(fmt::format("flow − Gaussian background, λ {:g}", shrinkage), flow_test - 0.5 * b.score(test), flow_val - 0.5 * b.score(val),
               splits.test, test_labels, val_labels);
+  }
+  // A classifier of the feasible train designs against their near-misses (synthetic negatives, no
+  // planner label): the labelled ceiling's RBF SVM, trained on them instead of val's labels.
+  {
+    Eigen::MatrixXd x(train.rows() + background.rows(), train.cols());
+    x << train, background;
+    std::vector<bool> positive(static_cast<std::size_t>(train.rows()), true);
+    positive.resize(static_cast<std::size_t>(x.rows()), false);
+    const analysis::SupervisedSvm svm = analysis::SupervisedSvm::fit(x, positive);
+    print_row("RBF SVM, feasible vs near-miss designs (no planner label)", svm.score(test), svm.score(val), splits.test, test_labels, val_labels);
   }
   // The ratio and the flow's log q together: each standardised by its spread on val, the flow's
   // weighted by α.
