@@ -1,8 +1,7 @@
 #include "analysis/baselines/gaussian_likelihood_ratio.h"
 
-#include <cmath>
-
 #include "analysis/baselines/internal/best_on_val.h"
+#include "analysis/baselines/internal/json_number.h"
 #include "common/input_error.h"
 
 namespace feasiflow::analysis {
@@ -43,11 +42,8 @@ GaussianLikelihoodRatio GaussianLikelihoodRatio::from_json(const nlohmann::json&
   r.feasible_ = MahalanobisDistance::from_json(j.value("feasible", nlohmann::json()), file, "feasible");
   r.background_ = MahalanobisDistance::from_json(j.value("background", nlohmann::json()), file, "background");
   if (r.background_.dimension() != r.feasible_.dimension()) throw common::InputError(file, "background.mean", "differs in size from feasible.mean");
-  for (const char* key : {"shrinkage", "val_auroc"}) {
-    if (!j.contains(key) || !j[key].is_number() || !std::isfinite(j[key].get<double>())) throw common::InputError(file, key, "missing or not a number");
-  }
-  r.shrinkage_ = j["shrinkage"].get<double>();
-  r.val_auroc_ = j["val_auroc"].get<double>();
+  r.shrinkage_ = internal::finite_number(j, "shrinkage", file, "");
+  r.val_auroc_ = internal::finite_number(j, "val_auroc", file, "");
   return r;
 }
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "analysis/baselines/internal/best_on_val.h"
+#include "analysis/baselines/internal/json_number.h"
 #include "common/input_error.h"
 
 namespace feasiflow::analysis {
@@ -83,11 +84,8 @@ MahalanobisDistance MahalanobisDistance::from_json(const nlohmann::json& j, cons
   }
   // gradient() relies on a symmetric precision matrix (the inverse of a covariance).
   if (!m.precision_.isApprox(m.precision_.transpose(), 1e-9)) throw common::InputError(file, field + ".precision", "must be symmetric");
-  for (const char* key : {"shrinkage", "val_auroc"}) {
-    if (!j.contains(key) || !j[key].is_number() || !std::isfinite(j[key].get<double>())) throw common::InputError(file, field + "." + key, "missing or not a number");
-  }
-  m.shrinkage_ = j["shrinkage"].get<double>();
-  m.val_auroc_ = j["val_auroc"].get<double>();
+  m.shrinkage_ = internal::finite_number(j, "shrinkage", file, field);
+  m.val_auroc_ = internal::finite_number(j, "val_auroc", file, field);
   return m;
 }
 
