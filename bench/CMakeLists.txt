@@ -38,3 +38,6 @@ target_link_libraries(study_background_ratio PRIVATE feasiflow::analysis fmt::fm
 
 add_executable(study_weight_precision studies/study_weight_precision.cpp)
 target_link_libraries(study_weight_precision PRIVATE feasiflow::analysis fmt::fmt)
+
+add_executable(study_local_contrast studies/study_local_contrast.cpp)
+target_link_libraries(study_local_contrast PRIVATE feasiflow::analysis fmt::fmt TBB::tbb)

@@ -18,6 +18,7 @@
 #include "analysis/baselines/supervised_svm.h"
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/metrics/roc.h"
+#include "bench/studies/score_table_row.h"
 #include "samples/dataset/perturbed_designs.h"
 
 namespace {
@@ -36,24 +37,7 @@ std::vector<graph::GraceGraph> near_misses(const std::vector<samples::LoadedAsse
   return out;
 }
 
-std::vector<double> as_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-
-void print_row(const std::string& name, const Eigen::VectorXd& test_score, const Eigen::VectorXd& val_score,
-               const std::vector<samples::LoadedAssembly>& test, const std::vector<bool>& test_labels, const std::vector<bool>& val_labels) {
-  std::string row = fmt::format("| {} | {:.3f} |", name, analysis::auroc(as_vector(val_score), val_labels));
-  for (int n : {5, 6, 0}) {
-    std::vector<double> s;
-    std::vector<bool> positive;
-    for (std::size_t i = 0; i < test.size(); ++i) {
-      if (n != 0 && test[i].row.n_parts != n) continue;
-      s.push_back(test_score(static_cast<Eigen::Index>(i)));
-      positive.push_back(test_labels[i]);
-    }
-    row += fmt::format(" {:.3f} |", analysis::auroc(s, positive));
-  }
-  std::printf("%s\n", row.c_str());
-  std::fflush(stdout);
-}
+using studies::as_vector;
 
 }  // namespace
 
@@ -77,14 +61,14 @@ int main(int argc, char** argv) {
 
   std::printf("| score | val AUROC | test 5 parts | test 6 parts | test all |\n| --- | --- | --- | --- | --- |\n");
   const Eigen::VectorXd flow_val = model.flow.score(val).log_q, flow_test = model.flow.score(test).log_q;
-  print_row("log q (the model's flow)", flow_test, flow_val, splits.test, test_labels, val_labels);
+  studies::print_score_row("log q (the model's flow)", flow_test, flow_val, splits.test, test_labels, val_labels);
   for (double shrinkage : {1e-3, 1e-2, 1e-1}) {
     const auto f = analysis::MahalanobisDistance::fit(train, shrinkage), b = analysis::MahalanobisDistance::fit(background, shrinkage);
     const auto ratio = analysis::GaussianLikelihoodRatio::fit(train, background, shrinkage);
-    print_row(fmt::format("Gaussian feasible, λ {:g}", shrinkage), f.score(test), f.score(val), splits.test, test_labels, val_labels);
-    print_row(fmt::format("Gaussian ratio, λ {:g}", shrinkage), ratio.score(test), ratio.score(val), splits.test, test_labels, val_labels);
+    studies::print_score_row(fmt::format("Gaussian feasible, λ {:g}", shrinkage), f.score(test), f.score(val), splits.test, test_labels, val_labels);
+    studies::print_score_row(fmt::format("Gaussian ratio, λ {:g}", shrinkage), ratio.score(test), ratio.score(val), splits.test, test_labels, val_labels);
     // The flow's log q against the Gaussian background (MahalanobisDistance's score is twice its log-density up to a constant).
-    print_row(fmt::format("flow − Gaussian background, λ {:g}", shrinkage), flow_test - 0.5 * b.score(test), flow_val - 0.5 * b.score(val),
+    studies::print_score_row(fmt::format("flow − Gaussian background, λ {:g}", shrinkage), flow_test - 0.5 * b.score(test), flow_val - 0.5 * b.score(val),
               splits.test, test_labels, val_labels);
   }
   // A classifier of the feasible train designs against their near-misses (synthetic negatives, no
@@ -95,7 +79,7 @@ int main(int argc, char** argv) {
     std::vector<bool> positive(static_cast<std::size_t>(train.rows()), true);
     positive.resize(static_cast<std::size_t>(x.rows()), false);
     const analysis::SupervisedSvm svm = analysis::SupervisedSvm::fit(x, positive);
-    print_row("RBF SVM, feasible vs near-miss designs (no planner label)", svm.score(test), svm.score(val), splits.test, test_labels, val_labels);
+    studies::print_score_row("RBF SVM, feasible vs near-miss designs (no planner label)", svm.score(test), svm.score(val), splits.test, test_labels, val_labels);
   }
   // The ratio and the flow's log q together: each standardised by its spread on val, the flow's
   // weighted by α.
@@ -105,7 +89,7 @@ int main(int argc, char** argv) {
     const auto spread = [](const Eigen::VectorXd& v) { return std::sqrt((v.array() - v.mean()).square().mean()); };
     const double r_scale = spread(r_val), q_scale = spread(flow_val);
     for (double alpha : {0.25, 0.5, 1.0}) {
-      print_row(fmt::format("ratio (λ 0.001) + {:g} · log q, each over its val spread", alpha), r_test / r_scale + alpha * flow_test / q_scale,
+      studies::print_score_row(fmt::format("ratio (λ 0.001) + {:g} · log q, each over its val spread", alpha), r_test / r_scale + alpha * flow_test / q_scale,
                 r_val / r_scale + alpha * flow_val / q_scale, splits.test, test_labels, val_labels);
     }
   }
@@ -136,7 +120,7 @@ int main(int argc, char** argv) {
         if (splits.test[static_cast<std::size_t>(i)].row.n_parts == n) test_score(i) = t(i);
       }
     }
-    print_row(fmt::format("Gaussian ratio per part count, λ {:g}", shrinkage), test_score, val_score, splits.test, test_labels, val_labels);
+    studies::print_score_row(fmt::format("Gaussian ratio per part count, λ {:g}", shrinkage), test_score, val_score, splits.test, test_labels, val_labels);
   }
   if (epochs == 0) return 0;  // the Gaussian rows only
   flow::FlowConfig config = model.flow.config();
@@ -153,15 +137,15 @@ int main(int argc, char** argv) {
   };
   const flow::FlowModel bg = flow::FlowModel::train(background, val, config, options);
   const Eigen::VectorXd bg_val = bg.score(val).log_q, bg_test = bg.score(test).log_q;
-  print_row(fmt::format("−log q_background (flow, {} blocks)", blocks), -bg_test, -bg_val, splits.test, test_labels, val_labels);
-  print_row(fmt::format("log q − log q_background (flows, {} blocks)", blocks), flow_test - bg_test, flow_val - bg_val, splits.test, test_labels,
+  studies::print_score_row(fmt::format("−log q_background (flow, {} blocks)", blocks), -bg_test, -bg_val, splits.test, test_labels, val_labels);
+  studies::print_score_row(fmt::format("log q − log q_background (flows, {} blocks)", blocks), flow_test - bg_test, flow_val - bg_val, splits.test, test_labels,
             val_labels);
   // The same background flow selected by its own likelihood on held-out background designs (no
   // validation label at all).
   options.validation_score = nullptr;
   const flow::FlowModel bg_nll = flow::FlowModel::train(background, background_val, config, options);
   const Eigen::VectorXd b2_val = bg_nll.score(val).log_q, b2_test = bg_nll.score(test).log_q;
-  print_row("log q − log q_background (background flow by its own val NLL)", flow_test - b2_test, flow_val - b2_val, splits.test, test_labels,
+  studies::print_score_row("log q − log q_background (background flow by its own val NLL)", flow_test - b2_test, flow_val - b2_val, splits.test, test_labels,
             val_labels);
   return 0;
 }
