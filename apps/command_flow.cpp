@@ -79,7 +79,7 @@ Command add_train_flow_command(CLI::App& app) {
   sub->add_option("--base", o->base, "base distribution")->check(CLI::IsMember({"gaussian", "resampled"}))->capture_default_str();
   sub->add_option("--layers", o->layers, "coupling-block counts to try; the best val AUROC wins")
       ->delimiter(',')->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--embedding", o->embedding, "the flow's input, surface_messages or part_mean (default: the encoder's own)")
+  sub->add_option("--embedding", o->embedding, "the flow's input: surface_messages, surface_messages_spread or part_mean (default: the encoder's own)")
       ->check(CLI::IsMember(graph::grace_embedding_names()));
   sub->add_option("--delta-at-fpr", o->delta_at_fpr,
                   "δ for a target false-positive rate on val (e.g. 0.05: the highest val TPR at most 5 % val FPR) instead of Youden's J")
@@ -346,7 +346,7 @@ Command add_experiment_command(CLI::App& app) {
   table1->add_option("--grace-epochs", o->grace_epochs, "most GRACE epochs")->check(CLI::PositiveNumber);
   table1->add_flag("--edge-messages,!--no-edge-messages", o->edge_messages,
                    "GRACE with edge features in the surface layers' messages (default; --no-edge-messages: the reference network)");
-  table1->add_option("--embedding", o->embedding, "the flows' input: surface_messages or part_mean (the reference)")
+  table1->add_option("--embedding", o->embedding, "the flows' input: surface_messages, surface_messages_spread or part_mean (the reference)")
       ->check(CLI::IsMember(graph::grace_embedding_names()))
       ->capture_default_str();
   table1->add_flag("--standardise,!--no-standardise", o->standardise,

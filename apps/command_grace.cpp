@@ -72,7 +72,8 @@ Command add_train_grace_command(CLI::App& app) {
                 "on by default; --no-edge-messages: the reference network");
   sub->add_option("--embedding", o->embedding,
                   "what the model embeds a design as: surface_messages (the mean of the last surface layer's output before its "
-                  "instance norm) or part_mean (the reference: the mean of the final part embeddings)")
+                  "instance norm), surface_messages_spread (that mean and the same values' standard deviation over the surfaces) "
+                  "or part_mean (the reference: the mean of the final part embeddings)")
       ->check(CLI::IsMember(graph::grace_embedding_names()))
       ->capture_default_str();
   sub->add_option("--seed", o->training.seed, "random seed")->check(CLI::NonNegativeNumber)->capture_default_str();
@@ -182,7 +183,7 @@ Command add_embed_command(CLI::App& app) {
               }
               const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = e;
               const auto* bytes = reinterpret_cast<const std::uint8_t*>(row_major.data());
-              const nlohmann::json part{{"ids", ids}, {"csv", csv}, {"columns", model.hidden()},
+              const nlohmann::json part{{"ids", ids}, {"csv", csv}, {"columns", model.embedding_dim()},
                                         {"values", nlohmann::json::binary(std::vector<std::uint8_t>(bytes, bytes + row_major.size() * sizeof(double)))}};
               const std::vector<std::uint8_t> cbor = nlohmann::json::to_cbor(part);
               return std::string(cbor.begin(), cbor.end());

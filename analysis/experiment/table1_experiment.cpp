@@ -72,9 +72,15 @@ std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& as
 }
 
 std::string classifier_name(const FeasibilityModel& model) {
-  if (model.near_miss_ratio) return "Feasibility model scored by its near-miss ratio (Gaussians on GRACE embeddings)";
+  // The embedding is named where it is not the default, so that models on two embeddings stay apart.
+  const graph::GraceEmbedding embedding = model.encoder.embedding();
+  const bool named = embedding != graph::GraceEmbedding::surface_messages;
+  if (model.near_miss_ratio) {
+    return fmt::format("Feasibility model scored by its near-miss ratio (Gaussians on GRACE {}embeddings)", named ? graph::to_string(embedding) + " " : "");
+  }
   const auto& c = model.flow.config();
-  return fmt::format("GRACE + NF, {} base, {} layers", c.base == flow::FlowBase::resampled ? "resampled" : "Gaussian", c.blocks);
+  return fmt::format("GRACE + NF, {} base, {} layers{}", c.base == flow::FlowBase::resampled ? "resampled" : "Gaussian", c.blocks,
+                     named ? ", " + graph::to_string(embedding) + " embedding" : "");
 }
 
 std::string classifier_column(const FeasibilityModel& model) {
@@ -168,8 +174,12 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
       config["flow_val_auroc"] = config.value("val_auroc", nlohmann::json());
       config["val_auroc"] = models[k]->near_miss_ratio->val_auroc();
     }
-    e.classifiers.push_back({classifier_name(*models[k]), classifier_column(*models[k]), test.model_scores[k], models[k]->delta, config,
-                             val.model_scores[k]});
+    // Two models of one kind get one column name: the later ones are numbered (nf_gaussian_2, …).
+    std::string column = classifier_column(*models[k]);
+    int same = 0;
+    for (const auto& c : e.classifiers) same += c.column == column || c.column.rfind(column + "_", 0) == 0;
+    if (same > 0) column += "_" + std::to_string(same + 1);
+    e.classifiers.push_back({classifier_name(*models[k]), column, test.model_scores[k], models[k]->delta, config, val.model_scores[k]});
   }
   const OneClassSvm svm = OneClassSvm::fit_on_grid(train.embeddings, val.embeddings, val_labels, svm_grid);
   e.classifiers.push_back({"OC-SVM on GRACE embeddings", "oc_svm", as_vector(svm.score(test.embeddings)), 0.0,

@@ -174,7 +174,7 @@ FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
   };
   model.encoder = graph::GraceModel::load(weights_folder("encoder"));
   model.flow = flow::FlowModel::load(weights_folder("flow"));
-  if (model.flow.config().dim != model.encoder.hidden()) {
+  if (model.flow.config().dim != model.encoder.embedding_dim()) {
     throw common::InputError((folder / "flow" / "flow.json").string(), "config.dim", "differs from the encoder's embedding size");
   }
   if (model.domain && model.domain->embedding_mean.size() != model.flow.config().dim) {
@@ -187,7 +187,7 @@ FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
     const std::string ratio_file = (folder / kNearMissRatioFile).string();
     if (!doc.contains("files") || !doc["files"].contains(kNearMissRatioFile)) throw common::InputError(file, "files", std::string("must list ") + kNearMissRatioFile);
     model.near_miss_ratio = GaussianLikelihoodRatio::from_json(common::read_json_file(ratio_file, "the near-miss ratio of a feasibility model"), ratio_file);
-    if (model.near_miss_ratio->dimension() != model.encoder.hidden()) {
+    if (model.near_miss_ratio->dimension() != model.encoder.embedding_dim()) {
       throw common::InputError(ratio_file, "feasible.mean", "differs from the encoder's embedding size");
     }
   } else if (score != "log_q") {
@@ -226,7 +226,7 @@ FeasibilityModel train_feasibility_model(graph::GraceModel encoder, const Eigen:
   if (layers.empty()) throw std::invalid_argument("no layer counts to try");
   if (static_cast<std::size_t>(val.rows()) != val_feasible.size()) throw std::invalid_argument("validation labels differ in count");
   options.validation_score = [&](const Eigen::VectorXd& log_q) { return auroc(as_vector(log_q), val_feasible); };
-  config.dim = encoder.hidden();
+  config.dim = encoder.embedding_dim();
   FeasibilityModel best;
   double best_auroc = -1.0;
   nlohmann::json search = nlohmann::json::array();

@@ -5,19 +5,25 @@
 namespace feasiflow::graph {
 
 std::string to_string(GraceEmbedding embedding) {
-  return embedding == GraceEmbedding::part_mean ? "part_mean" : "surface_messages";
+  switch (embedding) {
+    case GraceEmbedding::part_mean: return "part_mean";
+    case GraceEmbedding::surface_messages: return "surface_messages";
+    case GraceEmbedding::surface_messages_spread: return "surface_messages_spread";
+  }
+  return "surface_messages";
 }
 
 const std::vector<std::string>& grace_embedding_names() {
-  static const std::vector<std::string> names{to_string(GraceEmbedding::surface_messages), to_string(GraceEmbedding::part_mean)};
+  static const std::vector<std::string> names{to_string(GraceEmbedding::surface_messages), to_string(GraceEmbedding::part_mean),
+                                              to_string(GraceEmbedding::surface_messages_spread)};
   return names;
 }
 
 GraceEmbedding grace_embedding_from_string(const std::string& name) {
-  for (const GraceEmbedding e : {GraceEmbedding::part_mean, GraceEmbedding::surface_messages}) {
+  for (const GraceEmbedding e : {GraceEmbedding::part_mean, GraceEmbedding::surface_messages, GraceEmbedding::surface_messages_spread}) {
     if (name == to_string(e)) return e;
   }
-  throw std::invalid_argument("unknown embedding \"" + name + "\" (part_mean or surface_messages)");
+  throw std::invalid_argument("unknown embedding \"" + name + "\" (part_mean, surface_messages or surface_messages_spread)");
 }
 
 }  // namespace feasiflow::graph

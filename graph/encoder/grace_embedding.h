@@ -7,6 +7,9 @@
 //    normalised part embeddings keeps little more than the shape of each channel over 5 or 6
 //    parts. On the paper-size data set this embedding raised the flows' test AUROC well above
 //    part_mean's (docs/results/grace.md, "The embedding").
+//  - surface_messages_spread: surface_messages followed by the standard deviation over the
+//    surfaces of the same values (2 · hidden values). A mean hides one surface out of line with
+//    the rest — a part moved off its place changes few surfaces' messages.
 #pragma once
 
 #include <string>
@@ -14,10 +17,11 @@
 
 namespace feasiflow::graph {
 
-enum class GraceEmbedding { part_mean, surface_messages };
+enum class GraceEmbedding { part_mean, surface_messages, surface_messages_spread };
 
-std::string to_string(GraceEmbedding embedding);  // "part_mean", "surface_messages"
-// Every name to_string gives, for command-line checks: "surface_messages", "part_mean".
+std::string to_string(GraceEmbedding embedding);  // "part_mean", "surface_messages", "surface_messages_spread"
+// Every name to_string gives, for command-line checks: "surface_messages", "part_mean",
+// "surface_messages_spread".
 const std::vector<std::string>& grace_embedding_names();
 // Throws std::invalid_argument naming the accepted values for any other name.
 GraceEmbedding grace_embedding_from_string(const std::string& name);

@@ -130,7 +130,10 @@ GraceModel::~GraceModel() = default;
 GraceModel::GraceModel(GraceModel&&) noexcept = default;
 GraceModel& GraceModel::operator=(GraceModel&&) noexcept = default;
 
-int GraceModel::hidden() const { return static_cast<int>(impl_->config.hidden); }
+int GraceModel::embedding_dim() const {
+  const auto hidden = static_cast<int>(impl_->config.hidden);
+  return impl_->embedding == GraceEmbedding::surface_messages_spread ? 2 * hidden : hidden;
+}
 const std::vector<std::string>& GraceModel::part_types() const { return impl_->config.part_types; }
 GraceEmbedding GraceModel::embedding() const { return impl_->embedding; }
 void GraceModel::set_embedding(GraceEmbedding embedding) { impl_->embedding = embedding; }
@@ -368,7 +371,7 @@ SequencingResult GraceModel::sequence(const GraceGraph& graph, double threshold,
 
 Eigen::MatrixXd GraceModel::embed(const std::vector<GraceGraph>& graphs) const {
   torch::NoGradGuard no_grad;
-  Eigen::MatrixXd out(static_cast<Eigen::Index>(graphs.size()), impl_->config.hidden);
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(graphs.size()), embedding_dim());
   for (std::size_t begin = 0; begin < graphs.size(); begin += kEmbeddingBatchDesigns) {
     const std::size_t end = std::min(graphs.size(), begin + kEmbeddingBatchDesigns);
     std::vector<GraceGraph> normalised_graphs;
@@ -385,7 +388,7 @@ Eigen::MatrixXd GraceModel::embed(const std::vector<GraceGraph>& graphs) const {
 }
 
 GraceFeatureGradient GraceModel::embedding_gradient(const GraceGraph& graph, const Eigen::VectorXd& weight) const {
-  if (weight.size() != impl_->config.hidden) throw std::invalid_argument("embedding_gradient: one weight per embedding value");
+  if (weight.size() != embedding_dim()) throw std::invalid_argument("embedding_gradient: one weight per embedding value");
   const GraceGraph g = normalised(graph, impl_->normalisation);
   GraceBatch batch = make_batch({&g}, {}, impl_->config.part_types);
   batch.surface_x.requires_grad_(true);

@@ -127,13 +127,14 @@ class GraceModel {
   double step_accuracy(const std::vector<GraceTrainingAssembly>& assemblies) const;
   // Walks the tree of next parts whose probability exceeds threshold (model default when < 0).
   SequencingResult sequence(const GraceGraph& graph, double threshold = -1.0, std::size_t max_sequences = 1000) const;
-  // The embedding() of each unplaced graph: graphs.size() × hidden, kEmbeddingBatchDesigns graphs
+  // The embedding() of each unplaced graph: graphs.size() × embedding_dim(), kEmbeddingBatchDesigns graphs
   // per forward pass.
   Eigen::MatrixXd embed(const std::vector<GraceGraph>& graphs) const;
   // The vector-Jacobian product of the embedding: ∂(weight · embed(graph))/∂(raw features), by
-  // autograd through the network and the feature normalisation. weight: hidden values.
+  // autograd through the network and the feature normalisation. weight: embedding_dim() values.
   GraceFeatureGradient embedding_gradient(const GraceGraph& graph, const Eigen::VectorXd& weight) const;
-  int hidden() const;
+  // Values per embedding: hidden, or 2 · hidden for surface_messages_spread.
+  int embedding_dim() const;
   // The catalog type names the encoder was trained with (its one-hot type columns).
   const std::vector<std::string>& part_types() const;
   // What embed() and embedding_gradient() compute. Models saved before the choice existed

@@ -172,10 +172,14 @@ GraceOutput GraceEncoderImpl::forward(const GraceBatch& b) {
 
 torch::Tensor GraceEncoderImpl::graph_embedding(const GraceBatch& batch, GraceEmbedding embedding) {
   if (embedding == GraceEmbedding::part_mean) return scatter_mean(forward(batch).part_embedding, batch.part_graph, batch.n_graphs);
-  if (surface_convs.empty()) throw std::invalid_argument("the surface_messages embedding needs at least one surface layer");
+  if (surface_convs.empty()) throw std::invalid_argument("the surface_messages embeddings need at least one surface layer");
   torch::Tensor last_messages;
   surface_states(batch, &last_messages);
-  return scatter_mean(last_messages, batch.surface_graph, batch.n_graphs);
+  const torch::Tensor mean = scatter_mean(last_messages, batch.surface_graph, batch.n_graphs);
+  if (embedding == GraceEmbedding::surface_messages) return mean;
+  // The variance as E[x²] − E[x]², kept off 0 so that its square root has a finite gradient.
+  const torch::Tensor variance = (scatter_mean(last_messages * last_messages, batch.surface_graph, batch.n_graphs) - mean * mean).clamp_min(0);
+  return torch::cat({mean, (variance + 1e-8).sqrt()}, 1);
 }
 
 }  // namespace feasiflow::graph

@@ -135,6 +135,39 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowWithTheNearMissRatioScoresByIt) {
                         "--near-misses");
 }
 
+// The spread embedding (twice the encoder's hidden values) through train-flow, score and explain:
+// the flow and the ratio are fit on 2 · hidden values, the model loads and scores by its ratio, and
+// explain follows the ratio's gradient through the surfaces' standard deviation.
+TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowOnTheSpreadEmbeddingFitsTwiceTheValues) {
+  const std::string out = (folder_->path() / "model_spread").string();
+  const auto r = run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--layers", "1", "--epochs", "2",
+                          "--lr", "1e-3", "--score", "near-miss-ratio", "--embedding", "surface_messages_spread", "--out", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const int hidden = nlohmann::json::parse(test::read_text(test::shipped_model() + "/encoder/model.json"))["config"]["hidden"].get<int>();
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(out + "/flow/flow.json"))["config"]["dim"].get<int>(), 2 * hidden);
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(out + "/near_miss_ratio.json"))["feasible"]["mean"].size(), static_cast<std::size_t>(2 * hidden));
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(out + "/encoder/model.json"))["embedding"], "surface_messages_spread");
+  std::string design;
+  for (const auto& row : samples::read_manifest(data())) {
+    if (row.split == "test" && design.empty()) design = data() + "/" + row.id;
+  }
+  const auto scored = run_cli({"score", design, "--model", out, "--json", "--quiet"});
+  ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3) << scored.err;
+  EXPECT_EQ(nlohmann::json::parse(scored.out)[0]["score_name"], "near-miss ratio");
+  const auto explained = run_cli({"explain", design, "--model", out, "--out", (folder_->path() / "explain_spread").string(), "--quiet"});
+  ASSERT_EQ(explained.exit_code, 0) << explained.err;
+  const auto map = nlohmann::json::parse(test::read_text(folder_->path() / "explain_spread/gradient_map.json"));
+  EXPECT_FALSE(map["parts"].empty());
+
+  // Given twice, the model gets two columns, the second numbered, and its row names its embedding.
+  const std::string eval = (folder_->path() / "eval_spread").string();
+  const auto e = run_cli({"evaluate", "--data", data(), "--model", out, "--model", out, "--near-misses", "0", "--out", eval, "--quiet"});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const std::string header = test::read_text(eval + "/scores.csv").substr(0, test::read_text(eval + "/scores.csv").find('\n'));
+  EXPECT_NE(header.find(",model_near_miss_ratio,model_near_miss_ratio_2,"), std::string::npos) << header;
+  EXPECT_NE(e.out.find("near-miss ratio (Gaussians on GRACE surface_messages_spread embeddings)"), std::string::npos) << e.out;
+}
+
 // Two ranks train the flows data-parallel (each its share of every batch, gradients summed over
 // c10d/Gloo; the 20 training vectors in batches of 19 and 1, the second a row one rank lacks): the model is the
 // one process's up to the order of floating-point sums — the training NLL of every epoch within

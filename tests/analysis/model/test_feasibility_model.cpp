@@ -116,7 +116,7 @@ TEST(FeasibilityModel, SavesWholeAndRefusesChangedWeights) {
 TEST(FeasibilityModel, ANearMissRatioModelScoresByItsRatioAndSavesIt) {
   test::TemporaryFolder folder;
   analysis::FeasibilityModel model = analysis::FeasibilityModel::load(test::shipped_model());
-  const auto d = static_cast<Eigen::Index>(model.encoder.hidden());
+  const auto d = static_cast<Eigen::Index>(model.encoder.embedding_dim());
   std::mt19937 rng(5);
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::MatrixXd train(300, d), background(400, d), val(60, d);

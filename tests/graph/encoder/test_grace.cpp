@@ -15,7 +15,8 @@ namespace feasiflow {
 namespace {
 
 using graph::GATv2Conv;
-constexpr graph::GraceEmbedding kEmbeddings[] = {graph::GraceEmbedding::part_mean, graph::GraceEmbedding::surface_messages};
+constexpr graph::GraceEmbedding kEmbeddings[] = {graph::GraceEmbedding::part_mean, graph::GraceEmbedding::surface_messages,
+                                                 graph::GraceEmbedding::surface_messages_spread};
 
 GATv2Conv hand_layer(double target_weight, bool edge_messages = false) {
   GATv2Conv conv(1, 1, 1, 1, 0.15, false, edge_messages);
@@ -130,9 +131,9 @@ TEST(GraceEncoder, EmbeddingGradientsMatchFiniteDifferences) {
   const graph::GraceGraph raw = sample_graph("l_joint");
   const graph::GraceGraph g = graph::normalised(raw, graph::fit_normalisation({raw}));
   const graph::GraceBatch b = double_batch({&g});
-  const torch::Tensor weights = torch::randn({1, 8}, torch::kFloat64);
   for (const auto kind : kEmbeddings) {
     SCOPED_TRACE(graph::to_string(kind));
+    const torch::Tensor weights = torch::randn({1, kind == graph::GraceEmbedding::surface_messages_spread ? 16 : 8}, torch::kFloat64);
     expect_gradient_matches([&](const torch::Tensor& s) {
       graph::GraceBatch c = b;
       c.surface_x = s;
@@ -146,8 +147,9 @@ TEST(GraceEncoder, EmbeddingGradientsMatchFiniteDifferences) {
   }
 }
 
-// The two embeddings by hand from the layers: the mean over parts of the part embeddings, and
-// the mean over surfaces of the last surface layer's output before its instance norm.
+// The embeddings by hand from the layers: the mean over parts of the part embeddings, the mean
+// over surfaces of the last surface layer's output before its instance norm, and that mean beside
+// the same values' standard deviation over the surfaces.
 TEST(GraceEncoder, EmbeddingsAreTheMeansTheirNamesSay) {
   torch::manual_seed(4);
   graph::GraceConfig config;
@@ -167,12 +169,17 @@ TEST(GraceEncoder, EmbeddingsAreTheMeansTheirNamesSay) {
   const torch::Tensor parts = encoder->forward(batch).part_embedding;
   const torch::Tensor surface_messages = encoder->graph_embedding(batch, graph::GraceEmbedding::surface_messages);
   const torch::Tensor part_mean = encoder->graph_embedding(batch, graph::GraceEmbedding::part_mean);
+  const torch::Tensor spread = encoder->graph_embedding(batch, graph::GraceEmbedding::surface_messages_spread);
   ASSERT_EQ(surface_messages.sizes(), (std::vector<int64_t>{2, 6}));
+  ASSERT_EQ(spread.sizes(), (std::vector<int64_t>{2, 12}));
   for (int64_t g = 0; g < 2; ++g) {
     const torch::Tensor surfaces_of_g = (batch.surface_graph == g).nonzero().squeeze(1);
     const torch::Tensor parts_of_g = (batch.part_graph == g).nonzero().squeeze(1);
     EXPECT_LT((surface_messages[g] - last.index_select(0, surfaces_of_g).mean(0)).abs().max().item<double>(), 1e-5) << g;
     EXPECT_LT((part_mean[g] - parts.index_select(0, parts_of_g).mean(0)).abs().max().item<double>(), 1e-5) << g;
+    EXPECT_LT((spread[g].slice(0, 0, 6) - surface_messages[g]).abs().max().item<double>(), 1e-6) << g;
+    const torch::Tensor std_dev = last.index_select(0, surfaces_of_g).std(0, /*unbiased=*/false);
+    EXPECT_LT((spread[g].slice(0, 6, 12) - std_dev).abs().max().item<double>(), 1e-4) << g;  // 1e-4: the square root's offset of 1e-8
   }
 }
 
@@ -308,6 +315,15 @@ TEST(GraceModel, TheEmbeddingIsStoredWithTheModel) {
   model.set_embedding(graph::GraceEmbedding::part_mean);
   const Eigen::MatrixXd part_mean = model.embed(graphs);
   EXPECT_GT((surface_messages - part_mean).cwiseAbs().maxCoeff(), 1e-3);
+  model.set_embedding(graph::GraceEmbedding::surface_messages_spread);
+  EXPECT_EQ(model.embedding_dim(), 16);
+  const Eigen::MatrixXd spread = model.embed(graphs);
+  ASSERT_EQ(spread.cols(), 16);
+  EXPECT_LT((spread.leftCols(8) - surface_messages).cwiseAbs().maxCoeff(), 1e-6);
+  model.save(folder.path() / "spread");
+  EXPECT_EQ(graph::GraceModel::load(folder.path() / "spread").embed(graphs), spread);
+  model.set_embedding(graph::GraceEmbedding::part_mean);
+  EXPECT_EQ(model.embedding_dim(), 8);
   model.save(folder.path() / "model");
   const auto file = folder.path() / "model/model.json";
   EXPECT_EQ(nlohmann::json::parse(test::read_text(file))["embedding"], "part_mean");
