@@ -22,7 +22,7 @@ class GaussianLikelihoodRatio {
   // (n, m ≥ 2); shrinkage λ ≥ 0.
   static GaussianLikelihoodRatio fit(const Eigen::MatrixXd& feasible, const Eigen::MatrixXd& background, double shrinkage);
   static GaussianLikelihoodRatio fit_on_val(const Eigen::MatrixXd& feasible, const Eigen::MatrixXd& background, const Eigen::MatrixXd& val,
-                                            const std::vector<bool>& val_positive, const std::vector<double>& shrinkages = {1e-3, 1e-2, 1e-1});
+                                            const std::vector<bool>& val_positive, const std::vector<double>& shrinkages = {1e-3, 1e-2, 1e-1, 0.3, 1.0, 3.0, 10.0});
 
   // log N_feasible(x) − log N_background(x) of each row of x ([n]) up to a constant (the two
   // normalisers'): higher = more like a feasible design.
