@@ -143,8 +143,8 @@ Command add_embed_command(CLI::App& app) {
     geometry::GeometryOptions geometry;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand("embed", "Embed a data set's assemblies with a trained GRACE model: the mean of the final part "
-                                              "embeddings of the unplaced graph, one row of 94 values per assembly.");
+  CLI::App* sub = app.add_subcommand("embed", "Embed a data set's assemblies with a trained GRACE model: one row per assembly of the "
+                                              "model's embedding of the unplaced graph (94 values, 188 for surface_messages_spread).");
   sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--model", o->model, "GRACE model folder")->required();
   sub->add_option("--out", o->out, "output: FILE.csv (id, n_parts, feasible, split, e0…) or FILE.npy (with FILE.ids.csv)")->required();

@@ -174,12 +174,16 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
       config["flow_val_auroc"] = config.value("val_auroc", nlohmann::json());
       config["val_auroc"] = models[k]->near_miss_ratio->val_auroc();
     }
-    // Two models of one kind get one column name: the later ones are numbered (nf_gaussian_2, …).
-    std::string column = classifier_column(*models[k]);
-    int same = 0;
-    for (const auto& c : e.classifiers) same += c.column == column || c.column.rfind(column + "_", 0) == 0;
-    if (same > 0) column += "_" + std::to_string(same + 1);
-    e.classifiers.push_back({classifier_name(*models[k]), column, test.model_scores[k], models[k]->delta, config, val.model_scores[k]});
+    // Models of one kind would share a row name and a column: the later ones are numbered
+    // ("… (2)", nf_gaussian_2).
+    const auto earlier = [&](const auto& label_of) {
+      return std::count_if(models.begin(), models.begin() + static_cast<std::ptrdiff_t>(k),
+                           [&](const FeasibilityModel* m) { return label_of(*m) == label_of(*models[k]); });
+    };
+    std::string name = classifier_name(*models[k]), column = classifier_column(*models[k]);
+    if (const auto n = earlier(classifier_name); n > 0) name += " (" + std::to_string(n + 1) + ")";
+    if (const auto n = earlier(classifier_column); n > 0) column += "_" + std::to_string(n + 1);
+    e.classifiers.push_back({name, column, test.model_scores[k], models[k]->delta, config, val.model_scores[k]});
   }
   const OneClassSvm svm = OneClassSvm::fit_on_grid(train.embeddings, val.embeddings, val_labels, svm_grid);
   e.classifiers.push_back({"OC-SVM on GRACE embeddings", "oc_svm", as_vector(svm.score(test.embeddings)), 0.0,

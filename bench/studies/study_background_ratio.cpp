@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
     studies::print_score_row(fmt::format("Gaussian ratio, λ {:g}", shrinkage), ratio.score(test), ratio.score(val), splits.test, test_labels, val_labels);
     // The flow's log q against the Gaussian background (MahalanobisDistance's score is twice its log-density up to a constant).
     studies::print_score_row(fmt::format("flow − Gaussian background, λ {:g}", shrinkage), flow_test - 0.5 * b.score(test), flow_val - 0.5 * b.score(val),
-              splits.test, test_labels, val_labels);
+                             splits.test, test_labels, val_labels);
   }
   // A classifier of the feasible train designs against their near-misses (synthetic negatives, no
   // planner label): the labelled ceiling's RBF SVM, trained on them instead of val's labels.
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
     const double r_scale = spread(r_val), q_scale = spread(flow_val);
     for (double alpha : {0.25, 0.5, 1.0}) {
       studies::print_score_row(fmt::format("ratio (λ 0.001) + {:g} · log q, each over its val spread", alpha), r_test / r_scale + alpha * flow_test / q_scale,
-                r_val / r_scale + alpha * flow_val / q_scale, splits.test, test_labels, val_labels);
+                               r_val / r_scale + alpha * flow_val / q_scale, splits.test, test_labels, val_labels);
     }
   }
   // One ratio per part count: the feasible and near-miss Gaussians of the designs of n parts score
@@ -139,13 +139,13 @@ int main(int argc, char** argv) {
   const Eigen::VectorXd bg_val = bg.score(val).log_q, bg_test = bg.score(test).log_q;
   studies::print_score_row(fmt::format("−log q_background (flow, {} blocks)", blocks), -bg_test, -bg_val, splits.test, test_labels, val_labels);
   studies::print_score_row(fmt::format("log q − log q_background (flows, {} blocks)", blocks), flow_test - bg_test, flow_val - bg_val, splits.test, test_labels,
-            val_labels);
+                           val_labels);
   // The same background flow selected by its own likelihood on held-out background designs (no
   // validation label at all).
   options.validation_score = nullptr;
   const flow::FlowModel bg_nll = flow::FlowModel::train(background, background_val, config, options);
   const Eigen::VectorXd b2_val = bg_nll.score(val).log_q, b2_test = bg_nll.score(test).log_q;
   studies::print_score_row("log q − log q_background (background flow by its own val NLL)", flow_test - b2_test, flow_val - b2_val, splits.test, test_labels,
-            val_labels);
+                           val_labels);
   return 0;
 }

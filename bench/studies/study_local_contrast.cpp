@@ -3,26 +3,25 @@
 // keeps it together and overlap-free; no planner label) are embedded and scored by the model's
 // ratio r; the design's local contrast is r(x) − max r(moves) or r(x) − mean r(moves). An
 // infeasible design whose fault is a misplaced part has a move that undoes it; a feasible one's
-// moves make it worse. Compared with r(x) alone on the test split, per part count.
+// moves make it worse. Compared with r(x) alone: the val AUROC and the test AUROC per part count.
+// A design without a valid move gets a contrast of 0 (no neighbour better or worse).
 // Usage: study_local_contrast DATA RATIO_MODEL [K]   (K: moves per design, at most; default all)
 // Figures: docs/decisions/near-miss-local-contrast.md.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cstdio>
-#include <random>
+#include <cstdlib>
 
 #include <tbb/parallel_for.h>
 
 #include "analysis/experiment/table1_experiment.h"
-#include "analysis/metrics/roc.h"
 #include "bench/studies/score_table_row.h"
 #include "samples/dataset/perturbed_designs.h"
 
 namespace {
 
 using namespace feasiflow;
-
 
 // The ratios of each design's moves, design by design.
 std::vector<std::vector<double>> move_ratios(const analysis::FeasibilityModel& model, const std::vector<samples::LoadedAssembly>& designs, int k,
@@ -69,6 +68,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int k = argc > 3 ? std::atoi(argv[3]) : 1000;
+  if (k < 1) {
+    std::fprintf(stderr, "K must be a positive number of moves, not %s\n", argv[3]);
+    return 2;
+  }
   const analysis::DatasetSplits splits = analysis::load_splits(argv[1]);
   const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(argv[2]);
   if (!model.near_miss_ratio) {
@@ -83,14 +86,13 @@ int main(int argc, char** argv) {
   std::printf("| score | val AUROC | test 5 parts | test 6 parts | test all |\n| --- | --- | --- | --- | --- |\n");
   studies::print_score_row("r(x), the model's ratio", r_test, r_val, splits.test, test_labels, val_labels);
   for (int use : {4, 12, 1000}) {
-    studies::print_score_row(fmt::format("r(x) − max r(moves), {} moves", use), contrast(r_test, m_test, use, true), contrast(r_val, m_val, use, true), splits.test,
-              test_labels, val_labels);
-    studies::print_score_row(fmt::format("r(x) − mean r(moves), {} moves", use), contrast(r_test, m_test, use, false), contrast(r_val, m_val, use, false), splits.test,
-              test_labels, val_labels);
-    for (double w : {0.5}) {
-      studies::print_score_row(fmt::format("r(x) − {:g} mean r(moves), {} moves", w, use), r_test - w * (r_test - contrast(r_test, m_test, use, false)),
-                r_val - w * (r_val - contrast(r_val, m_val, use, false)), splits.test, test_labels, val_labels);
-    }
+    const std::string moves = use == 1000 ? "all moves" : fmt::format("{} moves", use);
+    studies::print_score_row("r(x) − max r(moves), " + moves, contrast(r_test, m_test, use, true), contrast(r_val, m_val, use, true), splits.test,
+                             test_labels, val_labels);
+    studies::print_score_row("r(x) − mean r(moves), " + moves, contrast(r_test, m_test, use, false), contrast(r_val, m_val, use, false), splits.test,
+                             test_labels, val_labels);
+    studies::print_score_row("r(x) − ½ mean r(moves), " + moves, r_test - 0.5 * (r_test - contrast(r_test, m_test, use, false)),
+                             r_val - 0.5 * (r_val - contrast(r_val, m_val, use, false)), splits.test, test_labels, val_labels);
   }
   return 0;
 }

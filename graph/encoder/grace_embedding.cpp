@@ -4,23 +4,32 @@
 
 namespace feasiflow::graph {
 
+namespace {
+
+constexpr GraceEmbedding kAll[] = {GraceEmbedding::surface_messages, GraceEmbedding::part_mean, GraceEmbedding::surface_messages_spread};
+
+}  // namespace
+
 std::string to_string(GraceEmbedding embedding) {
   switch (embedding) {
     case GraceEmbedding::part_mean: return "part_mean";
     case GraceEmbedding::surface_messages: return "surface_messages";
     case GraceEmbedding::surface_messages_spread: return "surface_messages_spread";
   }
-  return "surface_messages";
+  throw std::logic_error("to_string: not a GraceEmbedding");
 }
 
 const std::vector<std::string>& grace_embedding_names() {
-  static const std::vector<std::string> names{to_string(GraceEmbedding::surface_messages), to_string(GraceEmbedding::part_mean),
-                                              to_string(GraceEmbedding::surface_messages_spread)};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const GraceEmbedding e : kAll) out.push_back(to_string(e));
+    return out;
+  }();
   return names;
 }
 
 GraceEmbedding grace_embedding_from_string(const std::string& name) {
-  for (const GraceEmbedding e : {GraceEmbedding::part_mean, GraceEmbedding::surface_messages, GraceEmbedding::surface_messages_spread}) {
+  for (const GraceEmbedding e : kAll) {
     if (name == to_string(e)) return e;
   }
   throw std::invalid_argument("unknown embedding \"" + name + "\" (part_mean, surface_messages or surface_messages_spread)");

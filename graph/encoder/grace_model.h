@@ -1,8 +1,8 @@
 // GraceModel: the trained GRACE network with its feature normalisation, behind a header free of
 // LibTorch. It trains on the states of feasible sequences (which parts may come next), predicts
 // next-part probabilities, sequences assemblies by walking confident next parts (the paper's
-// "GRACE, feasible-only" baseline) and embeds assemblies (94 values each, the flow's input; what
-// they are made of is the model's GraceEmbedding).
+// "GRACE, feasible-only" baseline) and embeds assemblies (embedding_dim() values each — 94, or
+// 188 with the spread — the flow's input; what they are made of is the model's GraceEmbedding).
 #pragma once
 
 #include <Eigen/Core>

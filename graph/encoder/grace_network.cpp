@@ -177,8 +177,10 @@ torch::Tensor GraceEncoderImpl::graph_embedding(const GraceBatch& batch, GraceEm
   surface_states(batch, &last_messages);
   const torch::Tensor mean = scatter_mean(last_messages, batch.surface_graph, batch.n_graphs);
   if (embedding == GraceEmbedding::surface_messages) return mean;
-  // The variance as E[x²] − E[x]², kept off 0 so that its square root has a finite gradient.
-  const torch::Tensor variance = (scatter_mean(last_messages * last_messages, batch.surface_graph, batch.n_graphs) - mean * mean).clamp_min(0);
+  // From centred values (E[x²] − E[x]² cancels in float32 where a channel's mean is large next to
+  // its spread); the offset keeps the square root's gradient finite where a channel is constant.
+  const torch::Tensor centred = last_messages - mean.index_select(0, batch.surface_graph);
+  const torch::Tensor variance = scatter_mean(centred * centred, batch.surface_graph, batch.n_graphs);
   return torch::cat({mean, (variance + 1e-8).sqrt()}, 1);
 }
 

@@ -81,7 +81,8 @@ struct GraceOutput {
 struct GraceEncoderImpl : torch::nn::Module {
   explicit GraceEncoderImpl(const GraceConfig& config);
   GraceOutput forward(const GraceBatch& batch);
-  // Each graph's embedding of the given kind (grace_embedding.h): [n_graphs, hidden].
+  // Each graph's embedding of the given kind (grace_embedding.h): [n_graphs, hidden], or
+  // [n_graphs, 2 · hidden] for surface_messages_spread.
   torch::Tensor graph_embedding(const GraceBatch& batch, GraceEmbedding embedding);
 
   GraceConfig config;

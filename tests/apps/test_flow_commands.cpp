@@ -135,9 +135,9 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowWithTheNearMissRatioScoresByIt) {
                         "--near-misses");
 }
 
-// The spread embedding (twice the encoder's hidden values) through train-flow, score and explain:
-// the flow and the ratio are fit on 2 · hidden values, the model loads and scores by its ratio, and
-// explain follows the ratio's gradient through the surfaces' standard deviation.
+// The spread embedding (twice the encoder's hidden values) through train-flow, score, explain and
+// evaluate: the flow and the ratio are fit on 2 · hidden values, and the model loads, scores by its
+// ratio and is explained (its gradient checked against finite differences by the encoder's tests).
 TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowOnTheSpreadEmbeddingFitsTwiceTheValues) {
   const std::string out = (folder_->path() / "model_spread").string();
   const auto r = run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--layers", "1", "--epochs", "2",
@@ -159,13 +159,14 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowOnTheSpreadEmbeddingFitsTwiceTheVal
   const auto map = nlohmann::json::parse(test::read_text(folder_->path() / "explain_spread/gradient_map.json"));
   EXPECT_FALSE(map["parts"].empty());
 
-  // Given twice, the model gets two columns, the second numbered, and its row names its embedding.
+  // Given twice, the model gets two rows and columns, the second numbered, and its row names its embedding.
   const std::string eval = (folder_->path() / "eval_spread").string();
   const auto e = run_cli({"evaluate", "--data", data(), "--model", out, "--model", out, "--near-misses", "0", "--out", eval, "--quiet"});
   ASSERT_EQ(e.exit_code, 0) << e.err;
   const std::string header = test::read_text(eval + "/scores.csv").substr(0, test::read_text(eval + "/scores.csv").find('\n'));
   EXPECT_NE(header.find(",model_near_miss_ratio,model_near_miss_ratio_2,"), std::string::npos) << header;
-  EXPECT_NE(e.out.find("near-miss ratio (Gaussians on GRACE surface_messages_spread embeddings)"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("near-miss ratio (Gaussians on GRACE surface_messages_spread embeddings) |"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("near-miss ratio (Gaussians on GRACE surface_messages_spread embeddings) (2) |"), std::string::npos) << e.out;
 }
 
 // Two ranks train the flows data-parallel (each its share of every batch, gradients summed over
