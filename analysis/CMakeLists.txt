@@ -11,6 +11,7 @@ feasiflow_library(analysis
     baselines/logistic_regression.cpp
     baselines/mahalanobis_distance.cpp
     baselines/one_class_svm.cpp
+    baselines/score_ensemble.cpp
     baselines/supervised_svm.cpp
     discussion/cosine_similarity.cpp
     discussion/likelihood_ablation.cpp

@@ -252,6 +252,7 @@ Command add_evaluate_command(CLI::App& app) {
     std::string data, out;
     std::vector<std::string> models;
     int near_misses = analysis::kNearMissVariants;
+    bool ensemble = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("evaluate", "Score the test split with every classifier (each --model, OC-SVM and GRACE "
@@ -263,7 +264,11 @@ Command add_evaluate_command(CLI::App& app) {
                   "near-miss designs per feasible train design (one part moved 5–20 mm) for the likelihood-ratio row; 0: no such row")
       ->check(CLI::Range(0, 100))
       ->capture_default_str();
+  sub->add_flag("--ensemble", o->ensemble,
+                "a row more: the models' ensemble (each model's scores standardised over the val designs, then averaged; "
+                "e.g. models on several GRACE trainings)");
   return {sub, [o] {
+            if (o->ensemble && o->models.size() < 2) throw common::InputError("--ensemble", "", "needs at least two --model");
             // Under mpirun each rank loads and measures its block of every split (whole encoder
             // batches, so the numbers are those of one process); rank 0 joins the blocks, fits and
             // scores the classifiers and writes the files.
@@ -309,9 +314,10 @@ Command add_evaluate_command(CLI::App& app) {
                   per_split[s].push_back(analysis::measurements_from_bytes(std::string(binary.begin(), binary.end())));
                 }
               }
-              const analysis::Evaluation e =
+              analysis::Evaluation e =
                   analysis::evaluate_measurements(pointers, analysis::join_measurements(per_split[0]), analysis::join_measurements(per_split[1]),
                                                   analysis::join_measurements(per_split[2]), catalog);
+              if (o->ensemble) analysis::add_model_ensemble(e, pointers.size());
               analysis::write_evaluation(e, {{"data", o->data}, {"models", o->models}}, o->out);
               std::cout << analysis::table1_markdown(e, analysis::evaluation_metrics(e));
               spdlog::info("wrote {}/table1.md, results.json, scores.csv", o->out);

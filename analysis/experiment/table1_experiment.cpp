@@ -14,7 +14,10 @@
 #include "analysis/baselines/knn_distance.h"
 #include "analysis/baselines/logistic_regression.h"
 #include "analysis/baselines/mahalanobis_distance.h"
+#include "analysis/baselines/score_ensemble.h"
 #include "analysis/baselines/supervised_svm.h"
+#include "analysis/metrics/roc.h"
+#include "analysis/metrics/threshold.h"
 #include "common/input_error.h"
 #include "samples/dataset/design_statistics.h"
 
@@ -198,6 +201,31 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
                            val.sequencing});
   add_statistic_baselines(val.statistics, val_labels, test.statistics, catalog, e);
   return e;
+}
+
+void add_model_ensemble(Evaluation& e, std::size_t models) {
+  if (models < 2 || models > e.classifiers.size()) throw std::invalid_argument("add_model_ensemble: needs at least two model rows");
+  const auto n_val = static_cast<Eigen::Index>(e.val_labels.size()), n_test = static_cast<Eigen::Index>(e.rows.size());
+  Eigen::MatrixXd val(n_val, static_cast<Eigen::Index>(models)), test(n_test, static_cast<Eigen::Index>(models));
+  std::vector<std::string> members;
+  for (std::size_t k = 0; k < models; ++k) {
+    const ClassifierScores& c = e.classifiers[k];
+    if (static_cast<Eigen::Index>(c.val_scores.size()) != n_val || static_cast<Eigen::Index>(c.scores.size()) != n_test) {
+      throw std::invalid_argument("add_model_ensemble: " + c.name + " lacks its val or test scores");
+    }
+    val.col(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::VectorXd>(c.val_scores.data(), n_val);
+    test.col(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::VectorXd>(c.scores.data(), n_test);
+    members.push_back(c.column);
+  }
+  const ScoreEnsemble ensemble = ScoreEnsemble::fit(val);
+  const std::vector<double> val_scores = as_vector(ensemble.score(val));
+  const ThresholdChoice delta = youden_threshold(val_scores, e.val_labels);
+  e.classifiers.insert(e.classifiers.begin() + static_cast<std::ptrdiff_t>(models),
+                       {fmt::format("Ensemble of the {} models (their scores standardised on val, averaged)", models), "model_ensemble",
+                        as_vector(ensemble.score(test)), delta.threshold,
+                        {{"members", members}, {"val_mean", as_vector(ensemble.mean().transpose())},
+                         {"val_std", as_vector(ensemble.std_dev().transpose())}, {"val_auroc", auroc(val_scores, e.val_labels)}},
+                        val_scores});
 }
 
 Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,

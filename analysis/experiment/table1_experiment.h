@@ -54,6 +54,12 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
                                  const DesignMeasurements& val, const DesignMeasurements& test, const common::PartCatalog& catalog,
                                  const OneClassSvmGrid& svm_grid = {});
 
+// Inserts, after the first `models` classifiers of e (the feasibility models' rows, where
+// evaluate_measurements puts them), their ensemble: the mean of their scores, each standardised on
+// the val designs (ScoreEnsemble; no label used), column "model_ensemble", δ by Youden's J on val.
+// models ≥ 2, each with its val scores (std::invalid_argument otherwise).
+void add_model_ensemble(Evaluation& e, std::size_t models);
+
 // The display name and scores.csv column of a feasibility model ("GRACE + NF, Gaussian base, 749
 // layers", "nf_gaussian"; a model scored by its near-miss ratio: "model_near_miss_ratio"). The name
 // says the embedding where it is not surface_messages; evaluate numbers a repeated name and column

@@ -169,6 +169,45 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowOnTheSpreadEmbeddingFitsTwiceTheVal
   EXPECT_NE(e.out.find("near-miss ratio (Gaussians on GRACE surface_messages_spread embeddings) (2) |"), std::string::npos) << e.out;
 }
 
+// --ensemble: a row after the models' own, whose test scores are the mean of the models' scores
+// standardised by the val means and standard deviations it reports (recomputed here from
+// scores.csv). One model is no ensemble: a one-line error, exit code 2, no output.
+TEST_F(FlowCommandsOnAGeneratedSet, EvaluateEnsembleAveragesTheModelsStandardisedScores) {
+  const std::string second = (folder_->path() / "model_for_ensemble").string();
+  const auto trained = run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--layers", "1", "--epochs",
+                                "2", "--lr", "1e-3", "--score", "near-miss-ratio", "--out", second, "--quiet"});
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  const std::string out = (folder_->path() / "eval_ensemble").string();
+  const auto r = run_cli({"evaluate", "--data", data(), "--model", test::shipped_model(), "--model", second, "--ensemble", "--near-misses",
+                          "0", "--out", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto results = nlohmann::json::parse(test::read_text(out + "/results.json"));
+  const auto& ensemble = results["classifiers"][2];
+  ASSERT_EQ(ensemble["column"], "model_ensemble");
+  EXPECT_EQ(ensemble["details"]["members"], nlohmann::json({"nf_resampled", "model_near_miss_ratio"}));
+  std::istringstream csv(test::read_text(out + "/scores.csv"));
+  std::string line;
+  std::getline(csv, line);
+  ASSERT_EQ(line.rfind("id,n_parts,label,nf_resampled,model_near_miss_ratio,model_ensemble,", 0), 0u) << line;
+  std::size_t designs = 0;
+  while (std::getline(csv, line)) {
+    std::stringstream fields(line);
+    std::vector<std::string> f;
+    for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
+    double expected = 0.0;
+    for (int m = 0; m < 2; ++m) {
+      expected += 0.5 * (std::stod(f[3 + m]) - ensemble["details"]["val_mean"][m].get<double>()) / ensemble["details"]["val_std"][m].get<double>();
+    }
+    EXPECT_NEAR(std::stod(f[5]), expected, 1e-9 * (1.0 + std::abs(expected))) << f[0];
+    ++designs;
+  }
+  EXPECT_EQ(designs, results["test_assemblies"].get<std::size_t>());
+
+  const std::string refused = (folder_->path() / "eval_ensemble_one").string();
+  expect_one_line_error(run_cli({"evaluate", "--data", data(), "--model", second, "--ensemble", "--out", refused, "--quiet"}), "--ensemble");
+  EXPECT_FALSE(std::filesystem::exists(refused));
+}
+
 // Two ranks train the flows data-parallel (each its share of every batch, gradients summed over
 // c10d/Gloo; the 20 training vectors in batches of 19 and 1, the second a row one rank lacks): the model is the
 // one process's up to the order of floating-point sums — the training NLL of every epoch within

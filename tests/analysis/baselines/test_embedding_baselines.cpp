@@ -1,6 +1,8 @@
 // The one-class baselines on embeddings and the supervised ceiling, against answers worked by hand.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "analysis/baselines/deep_svdd.h"
@@ -8,6 +10,7 @@
 #include "analysis/baselines/isolation_forest.h"
 #include "analysis/baselines/knn_distance.h"
 #include "analysis/baselines/mahalanobis_distance.h"
+#include "analysis/baselines/score_ensemble.h"
 #include "analysis/baselines/supervised_svm.h"
 #include "analysis/metrics/roc.h"
 #include "common/input_error.h"
@@ -16,6 +19,42 @@ namespace feasiflow {
 namespace {
 
 std::vector<double> values(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+// Val scores {1, 2, 3, NaN} and {10, 30, 50, 30}: the NaN is left out, so the means are 2 and 30
+// and the population standard deviations √(2/3) and √200. A design scored (3, 10) gets
+// ½ (1/√(2/3) − 20/√200), one at the means 0; a test score of −∞ ranks lowest.
+TEST(ScoreEnsemble, AveragesScoresStandardisedOnVal) {
+  Eigen::MatrixXd val(4, 2), x(3, 2);
+  val << 1, 10, 2, 30, 3, 50, std::numeric_limits<double>::quiet_NaN(), 30;
+  const auto e = analysis::ScoreEnsemble::fit(val);
+  EXPECT_NEAR(e.mean()(0), 2.0, 1e-12);
+  EXPECT_NEAR(e.std_dev()(0), std::sqrt(2.0 / 3.0), 1e-12);
+  EXPECT_NEAR(e.mean()(1), 30.0, 1e-12);
+  EXPECT_NEAR(e.std_dev()(1), std::sqrt(800.0 / 4.0), 1e-12);
+  x << 3, 10, 2, 30, -std::numeric_limits<double>::infinity(), 50;
+  const Eigen::VectorXd s = e.score(x);
+  EXPECT_NEAR(s(0), 0.5 * (1.0 / std::sqrt(2.0 / 3.0) - 20.0 / std::sqrt(200.0)), 1e-12);
+  EXPECT_NEAR(s(1), 0.0, 1e-12);
+  EXPECT_EQ(s(2), -std::numeric_limits<double>::infinity());
+}
+
+// An affine change of one member's scale (a model in other units) leaves the ensemble as it was; a
+// member without spread is refused.
+TEST(ScoreEnsemble, IgnoresEachMembersUnitsAndRefusesAConstantOne) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd val(50, 2), x(20, 2);
+  for (Eigen::Index i = 0; i < val.size(); ++i) val.data()[i] = normal(rng);
+  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = normal(rng);
+  Eigen::MatrixXd val_scaled = val, x_scaled = x;
+  val_scaled.col(1) = 1000.0 * val.col(1).array() - 7.0;
+  x_scaled.col(1) = 1000.0 * x.col(1).array() - 7.0;
+  const Eigen::VectorXd a = analysis::ScoreEnsemble::fit(val).score(x), b = analysis::ScoreEnsemble::fit(val_scaled).score(x_scaled);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-9);
+  Eigen::MatrixXd constant = val;
+  constant.col(0).setConstant(4.0);
+  EXPECT_THROW(analysis::ScoreEnsemble::fit(constant), std::invalid_argument);
+}
 
 // Feasible {(±2, 0), (0, ±1)} (mean 0, covariance diag(8/3, 2/3), precision P = diag(3/8, 3/2)) and
 // its near-misses the same shifted by μ = (1, 0): with equal covariances the log ratio is linear,
