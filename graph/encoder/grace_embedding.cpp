@@ -32,7 +32,9 @@ GraceEmbedding grace_embedding_from_string(const std::string& name) {
   for (const GraceEmbedding e : kAll) {
     if (name == to_string(e)) return e;
   }
-  throw std::invalid_argument("unknown embedding \"" + name + "\" (part_mean, surface_messages or surface_messages_spread)");
+  std::string known;
+  for (const std::string& n : grace_embedding_names()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown embedding \"" + name + "\" (one of: " + known + ")");
 }
 
 }  // namespace feasiflow::graph

@@ -341,6 +341,7 @@ TEST(GraceModel, TheEmbeddingIsStoredWithTheModel) {
     ADD_FAILURE() << "an unknown embedding was accepted";
   } catch (const common::InputError& e) {
     EXPECT_EQ(e.field(), "embedding");
+    EXPECT_NE(std::string(e.what()).find("one of: surface_messages, part_mean, surface_messages_spread"), std::string::npos) << e.what();
   }
 }
 
