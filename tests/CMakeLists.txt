@@ -64,6 +64,7 @@ feasiflow_test(test_analysis
     analysis/baselines/test_statistics_baselines.cpp
     analysis/discussion/test_tsne_similarity.cpp
     analysis/experiment/test_design_measurements.cpp
+    analysis/experiment/test_model_ensemble.cpp
     analysis/explanations/test_counterfactual.cpp
     analysis/explanations/test_diagnosis.cpp
     analysis/explanations/test_gradient_map.cpp

@@ -1,39 +1,46 @@
 #include "analysis/baselines/score_ensemble.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace feasiflow::analysis {
 
 ScoreEnsemble ScoreEnsemble::fit(const Eigen::MatrixXd& val) {
   if (val.cols() < 1) throw std::invalid_argument("ScoreEnsemble::fit: no classifiers");
+  // Standardiser::fit over each column's finite values only: a model may score a design −∞.
   ScoreEnsemble e;
-  e.mean_.resize(val.cols());
-  e.std_dev_.resize(val.cols());
+  e.standardiser_.mean.resize(val.cols());
+  e.standardiser_.inverse_std.resize(val.cols());
   for (Eigen::Index c = 0; c < val.cols(); ++c) {
-    double sum = 0.0;
-    Eigen::Index finite = 0;
+    std::vector<double> finite;
     for (Eigen::Index r = 0; r < val.rows(); ++r) {
-      if (std::isfinite(val(r, c))) sum += val(r, c), ++finite;
+      if (std::isfinite(val(r, c))) finite.push_back(val(r, c));
     }
-    if (finite < 2) throw std::invalid_argument("ScoreEnsemble::fit: column " + std::to_string(c) + " has fewer than two finite scores");
-    const double mean = sum / static_cast<double>(finite);
-    double squares = 0.0;
-    for (Eigen::Index r = 0; r < val.rows(); ++r) {
-      if (std::isfinite(val(r, c))) squares += (val(r, c) - mean) * (val(r, c) - mean);
-    }
-    const double std_dev = std::sqrt(squares / static_cast<double>(finite));
-    if (!(std_dev > 0.0)) throw std::invalid_argument("ScoreEnsemble::fit: column " + std::to_string(c) + " has no spread");
-    e.mean_(c) = mean;
-    e.std_dev_(c) = std_dev;
+    const std::string column = "ScoreEnsemble::fit: column " + std::to_string(c);
+    if (finite.size() < 2) throw std::invalid_argument(column + " has fewer than two finite scores");
+    const Eigen::Map<const Eigen::VectorXd> v(finite.data(), static_cast<Eigen::Index>(finite.size()));
+    const double mean = v.mean();
+    const double std_dev = std::sqrt((v.array() - mean).square().mean());
+    if (!(std_dev > 1e-12 * std::max(1.0, std::abs(mean)))) throw std::invalid_argument(column + " has no spread");
+    e.standardiser_.mean(c) = mean;
+    e.standardiser_.inverse_std(c) = 1.0 / std_dev;
   }
   return e;
 }
 
 Eigen::VectorXd ScoreEnsemble::score(const Eigen::MatrixXd& scores) const {
-  if (scores.cols() != mean_.size()) throw std::invalid_argument("ScoreEnsemble::score: wrong number of columns");
-  return ((scores.rowwise() - mean_).array().rowwise() / std_dev_.array()).rowwise().mean().matrix();
+  if (scores.cols() != standardiser_.mean.size()) throw std::invalid_argument("ScoreEnsemble::score: wrong number of columns");
+  Eigen::VectorXd out = standardiser_.apply(scores).rowwise().mean();
+  for (Eigen::Index r = 0; r < scores.rows(); ++r) {
+    if ((scores.row(r).array() == -std::numeric_limits<double>::infinity()).any() || std::isnan(out(r))) {
+      out(r) = -std::numeric_limits<double>::infinity();
+    }
+  }
+  return out;
 }
 
 }  // namespace feasiflow::analysis

@@ -203,25 +203,42 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
   return e;
 }
 
-void add_model_ensemble(Evaluation& e, std::size_t models) {
-  if (models < 2 || models > e.classifiers.size()) throw std::invalid_argument("add_model_ensemble: needs at least two model rows");
+void add_model_ensemble(Evaluation& e, std::size_t model_rows) {
+  if (model_rows < 2) throw std::invalid_argument("add_model_ensemble: an ensemble needs at least two model rows");
+  if (model_rows > e.classifiers.size()) throw std::invalid_argument("add_model_ensemble: fewer classifiers than model rows");
   const auto n_val = static_cast<Eigen::Index>(e.val_labels.size()), n_test = static_cast<Eigen::Index>(e.rows.size());
-  Eigen::MatrixXd val(n_val, static_cast<Eigen::Index>(models)), test(n_test, static_cast<Eigen::Index>(models));
+  const auto m = static_cast<Eigen::Index>(model_rows);
+  Eigen::MatrixXd val(n_val, m), test(n_test, m);
   std::vector<std::string> members;
-  for (std::size_t k = 0; k < models; ++k) {
-    const ClassifierScores& c = e.classifiers[k];
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const ClassifierScores& c = e.classifiers[static_cast<std::size_t>(k)];
     if (static_cast<Eigen::Index>(c.val_scores.size()) != n_val || static_cast<Eigen::Index>(c.scores.size()) != n_test) {
       throw std::invalid_argument("add_model_ensemble: " + c.name + " lacks its val or test scores");
     }
-    val.col(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::VectorXd>(c.val_scores.data(), n_val);
-    test.col(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::VectorXd>(c.scores.data(), n_test);
+    val.col(k) = Eigen::Map<const Eigen::VectorXd>(c.val_scores.data(), n_val);
+    test.col(k) = Eigen::Map<const Eigen::VectorXd>(c.scores.data(), n_test);
     members.push_back(c.column);
   }
-  const ScoreEnsemble ensemble = ScoreEnsemble::fit(val);
+  const ScoreEnsemble ensemble = [&] {
+    try {
+      return ScoreEnsemble::fit(val);
+    } catch (const std::invalid_argument&) {
+      // Name the member: a model that scores every val design alike is bad input, not a fault.
+      for (Eigen::Index k = 0; k < m; ++k) {
+        try {
+          ScoreEnsemble::fit(val.col(k));
+        } catch (const std::invalid_argument&) {
+          throw common::InputError(members[static_cast<std::size_t>(k)], "val scores",
+                                   "no spread over the val designs (fewer than two finite or all alike): no ensemble of it");
+        }
+      }
+      throw;
+    }
+  }();
   const std::vector<double> val_scores = as_vector(ensemble.score(val));
   const ThresholdChoice delta = youden_threshold(val_scores, e.val_labels);
-  e.classifiers.insert(e.classifiers.begin() + static_cast<std::ptrdiff_t>(models),
-                       {fmt::format("Ensemble of the {} models (their scores standardised on val, averaged)", models), "model_ensemble",
+  e.classifiers.insert(e.classifiers.begin() + static_cast<std::ptrdiff_t>(model_rows),
+                       {fmt::format("Ensemble of the {} models (their scores standardised on val, averaged)", model_rows), "model_ensemble",
                         as_vector(ensemble.score(test)), delta.threshold,
                         {{"members", members}, {"val_mean", as_vector(ensemble.mean().transpose())},
                          {"val_std", as_vector(ensemble.std_dev().transpose())}, {"val_auroc", auroc(val_scores, e.val_labels)}},

@@ -48,17 +48,20 @@ std::vector<bool> feasible_labels(const std::vector<samples::ManifestRow>& rows)
 Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
                                 const OneClassSvmGrid& svm_grid = {}, int background_variants = kNearMissVariants);
 // The same from the splits' measurements (train: the embeddings and, for the likelihood ratio, its
-// near-misses' embeddings; val and test: in full), which
+// near-misses' embeddings; val and test: in full); the models' rows come first, in their order
+// (add_model_ensemble relies on it). The measurements
 // may have been measured in blocks by several processes and joined.
 Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& models, const DesignMeasurements& train,
                                  const DesignMeasurements& val, const DesignMeasurements& test, const common::PartCatalog& catalog,
                                  const OneClassSvmGrid& svm_grid = {});
 
-// Inserts, after the first `models` classifiers of e (the feasibility models' rows, where
-// evaluate_measurements puts them), their ensemble: the mean of their scores, each standardised on
-// the val designs (ScoreEnsemble; no label used), column "model_ensemble", δ by Youden's J on val.
-// models ≥ 2, each with its val scores (std::invalid_argument otherwise).
-void add_model_ensemble(Evaluation& e, std::size_t models);
+// Inserts, after the first model_rows classifiers of e (the feasibility models' rows, which
+// evaluate_measurements puts first), their ensemble: the mean of their scores, each standardised on
+// the val designs (ScoreEnsemble; no label used), column "model_ensemble", δ by Youden's J on val
+// (e.val_labels must hold both classes, as evaluate_measurements ensures). model_rows ≥ 2, each
+// row with its val scores (std::invalid_argument otherwise); a member whose val scores have no
+// spread is refused (common::InputError naming it).
+void add_model_ensemble(Evaluation& e, std::size_t model_rows);
 
 // The display name and scores.csv column of a feasibility model ("GRACE + NF, Gaussian base, 749
 // layers", "nf_gaussian"; a model scored by its near-miss ratio: "model_near_miss_ratio"). The name

@@ -1,8 +1,9 @@
 // FeasibilityModel: the paper's classifier. The GRACE encoder embeds an assembly graph (94
 // values, 188 with the spread embedding), the flow gives log q of the embedding, and a design is
-// predicted feasible when its score ≥ δ, δ chosen on the validation set. The score is log q (the paper's) or, for a model
-// trained with `train-flow --score near-miss-ratio`, a likelihood ratio of the embedding against
-// near-miss designs (use_near_miss_ratio). train_feasibility_model() runs the layer search.
+// predicted feasible when its score ≥ δ, δ chosen on the validation set. The score is log q (the
+// paper's) or, for a model trained with `train-flow --score near-miss-ratio`, a likelihood ratio
+// of the embedding against near-miss designs (use_near_miss_ratio). train_feasibility_model()
+// runs the layer search.
 #pragma once
 
 #include <Eigen/Core>
