@@ -9,6 +9,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/model/feasibility_model.h"
@@ -61,7 +62,8 @@ std::vector<std::string> ids_of(const std::vector<samples::LoadedAssembly>& asse
 
 Command add_train_flow_command(CLI::App& app) {
   struct Options {
-    std::string data, encoder, out, base = "gaussian", embedding;
+    std::string data, out, base = "gaussian", embedding;
+    std::vector<std::string> encoders;
     std::vector<int> layers{109, 200, 400, 749};
     flow::FlowConfig config;
     flow::FlowTrainingOptions training = analysis::feasibility_flow_training();
@@ -74,7 +76,10 @@ Command add_train_flow_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("train-flow", "Train the normalizing flow on the GRACE embeddings of the feasible train assemblies; "
                                                    "pick the layer count and the threshold δ on the val split.");
   sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
-  sub->add_option("--encoder", o->encoder, "GRACE model folder (from train-grace)")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--encoder", o->encoders,
+                  "GRACE model folder (from train-grace); several (comma-separated or repeated, e.g. GRACE trained with other seeds): "
+                  "a model on each, the best val AUROC of its score kept")
+      ->required()->delimiter(',')->check(CLI::ExistingDirectory);
   sub->add_option("--out", o->out, "feasibility model folder to write (model.json, encoder/, flow/)")->required();
   sub->add_option("--base", o->base, "base distribution")->check(CLI::IsMember({"gaussian", "resampled"}))->capture_default_str();
   sub->add_option("--layers", o->layers, "coupling-block counts to try; the best val AUROC wins")
@@ -105,43 +110,66 @@ Command add_train_flow_command(CLI::App& app) {
             const auto train = load_split(o->data, "train", true), val = load_split(o->data, "val", false);
             if (train.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
             if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
-            graph::GraceModel encoder = graph::GraceModel::load(o->encoder);
-            if (!o->embedding.empty()) encoder.set_embedding(graph::grace_embedding_from_string(o->embedding));
-            const Eigen::MatrixXd train_embeddings = encoder.embed(analysis::graphs_of(train));
-            const Eigen::MatrixXd val_embeddings = encoder.embed(analysis::graphs_of(val));
             const std::vector<bool> val_labels = analysis::feasible_labels(val);
-            spdlog::info("training flows ({} base) on {} {} embeddings, validating on {}", o->base, train.size(),
-                         graph::to_string(encoder.embedding()), val.size());
             o->config.base = flow::flow_base_from_string(o->base);
             log_flow_epochs(o->training);
             o->training.group = &group;
-            analysis::FeasibilityModel model = analysis::train_feasibility_model(
-                std::move(encoder), train_embeddings, val_embeddings, val_labels, o->config, o->layers, o->training,
-                [](const analysis::LayerCandidate& c) { spdlog::info("{}", analysis::to_string(c)); });
-            model.report["provenance"] = {{"data", o->data}, {"encoder", o->encoder}};
-            model.catalog = analysis::model_catalog(samples::dataset_catalog(o->data));
-            if (model.catalog.type_names() != model.encoder.part_types()) {
-              throw common::InputError(o->encoder + "/model.json", "config.part_types",
-                                       "the encoder was trained on another catalog than the data set's (" + model.catalog.name + ")");
+            // One model per encoder (e.g. GRACE trained with several seeds); the best val AUROC of
+            // the model's score is kept, as the layer search keeps its best flow.
+            struct Candidate {
+              analysis::FeasibilityModel model;
+              Eigen::MatrixXd val_embeddings;
+              double val_auroc = 0.0;
+            };
+            const auto train_on = [&](const std::string& encoder_folder) {
+              graph::GraceModel encoder = graph::GraceModel::load(encoder_folder);
+              if (!o->embedding.empty()) encoder.set_embedding(graph::grace_embedding_from_string(o->embedding));
+              const Eigen::MatrixXd train_embeddings = encoder.embed(analysis::graphs_of(train));
+              Eigen::MatrixXd val_embeddings = encoder.embed(analysis::graphs_of(val));
+              spdlog::info("training flows ({} base) on {} {} embeddings of {}, validating on {}", o->base, train.size(),
+                           graph::to_string(encoder.embedding()), encoder_folder, val.size());
+              analysis::FeasibilityModel model = analysis::train_feasibility_model(
+                  std::move(encoder), train_embeddings, val_embeddings, val_labels, o->config, o->layers, o->training,
+                  [](const analysis::LayerCandidate& c) { spdlog::info("{}", analysis::to_string(c)); });
+              model.report["provenance"] = {{"data", o->data}, {"encoder", encoder_folder}};
+              model.catalog = analysis::model_catalog(samples::dataset_catalog(o->data));
+              if (model.catalog.type_names() != model.encoder.part_types()) {
+                throw common::InputError(encoder_folder + "/model.json", "config.part_types",
+                                         "the encoder was trained on another catalog than the data set's (" + model.catalog.name + ")");
+              }
+              model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
+                                                        model.flow.score(val_embeddings).log_q);
+              if (o->score == "near-miss-ratio") {
+                std::vector<const geometry::Assembly*> designs;
+                for (const auto& a : train) designs.push_back(&a.assembly);
+                // Every rank makes the same near-misses (deterministic, no planner); only rank 0 saves.
+                spdlog::info("embedding up to {} near-misses of each of the {} feasible train designs", o->near_misses, designs.size());
+                const Eigen::MatrixXd background =
+                    analysis::near_miss_embeddings(model.encoder, designs, o->near_misses, samples::dataset_robot(o->data).touch_tolerance_mm);
+                if (background.rows() < 2) throw common::InputError(o->data, "train", "fewer than two near-miss designs could be made of its train designs");
+                analysis::use_near_miss_ratio(model, train_embeddings, background, val_embeddings, val_labels);
+                spdlog::info("score: the near-miss ratio on {} near-misses (shrinkage {:g}, val AUROC {:.4f})", background.rows(),
+                             model.near_miss_ratio->shrinkage(), model.near_miss_ratio->val_auroc());
+              }
+              const double val_auroc = model.near_miss_ratio ? model.near_miss_ratio->val_auroc() : model.report["val_auroc"].get<double>();
+              return Candidate{std::move(model), std::move(val_embeddings), val_auroc};
+            };
+            std::optional<Candidate> kept;
+            nlohmann::json search = nlohmann::json::array();
+            for (const std::string& encoder_folder : o->encoders) {
+              Candidate c = train_on(encoder_folder);
+              search.push_back({{"encoder", encoder_folder}, {"val_auroc", c.val_auroc}});
+              if (o->encoders.size() > 1) spdlog::info("encoder {}: val AUROC {:.4f} of the {}", encoder_folder, c.val_auroc, c.model.score_name());
+              if (!kept || c.val_auroc > kept->val_auroc) kept = std::move(c);
             }
-            model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
-                                                      model.flow.score(val_embeddings).log_q);
-            if (o->score == "near-miss-ratio") {
-              std::vector<const geometry::Assembly*> designs;
-              for (const auto& a : train) designs.push_back(&a.assembly);
-              // Every rank makes the same near-misses (deterministic, no planner); only rank 0 saves.
-              spdlog::info("embedding up to {} near-misses of each of the {} feasible train designs", o->near_misses, designs.size());
-              const Eigen::MatrixXd background =
-                  analysis::near_miss_embeddings(model.encoder, designs, o->near_misses, samples::dataset_robot(o->data).touch_tolerance_mm);
-              if (background.rows() < 2) throw common::InputError(o->data, "train", "fewer than two near-miss designs could be made of its train designs");
-              analysis::use_near_miss_ratio(model, train_embeddings, background, val_embeddings, val_labels);
-              spdlog::info("score: the near-miss ratio on {} near-misses (shrinkage {:g}, val AUROC {:.4f})", background.rows(),
-                           model.near_miss_ratio->shrinkage(), model.near_miss_ratio->val_auroc());
-            }
+            analysis::FeasibilityModel& model = kept->model;
+            const Eigen::MatrixXd& val_embeddings = kept->val_embeddings;
+            if (o->encoders.size() > 1) model.report["encoder_search"] = search;
             if (o->delta_at_fpr > 0.0) analysis::set_delta_at_false_positive_rate(model, val_embeddings, val_labels, o->delta_at_fpr);
             if (group.rank() != 0) return 0;
             model.save(o->out);
-            spdlog::info("kept {} layers (val AUROC {:.4f}); δ = {:.3f} on {} ({}: val TPR {:.3f}, FPR {:.3f}); wrote {}",
+            spdlog::info("kept {}{} layers (val AUROC {:.4f}); δ = {:.3f} on {} ({}: val TPR {:.3f}, FPR {:.3f}); wrote {}",
+                         o->encoders.size() > 1 ? "the encoder " + model.report["provenance"]["encoder"].get<std::string>() + ", " : "",
                          model.flow.config().blocks, model.report["val_auroc"].get<double>(), model.delta, model.score_name(),
                          o->delta_at_fpr > 0.0 ? fmt::format("at most {:g} val FPR", o->delta_at_fpr) : std::string("Youden"),
                          model.report["delta"]["val_tpr"].get<double>(), model.report["delta"]["val_fpr"].get<double>(), o->out);

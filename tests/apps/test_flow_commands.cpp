@@ -169,6 +169,29 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowOnTheSpreadEmbeddingFitsTwiceTheVal
   EXPECT_NE(e.out.find("near-miss ratio (Gaussians on GRACE surface_messages_spread embeddings) (2) |"), std::string::npos) << e.out;
 }
 
+// Several encoders (here the shipped one and a GRACE of 8 channels trained for one epoch on this
+// set): a model on each, the best val AUROC of the model's score kept, the search recorded.
+TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowOnSeveralEncodersKeepsTheBestValScore) {
+  const std::string small = (folder_->path() / "grace_small").string();
+  const auto grace = run_cli({"train-grace", "--data", data(), "--out", small, "--epochs", "1", "--hidden", "8", "--quiet"});
+  ASSERT_EQ(grace.exit_code, 0) << grace.err;
+  const std::string out = (folder_->path() / "model_two_encoders").string();
+  const auto r = run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder," + small, "--layers", "1",
+                          "--epochs", "2", "--lr", "1e-3", "--score", "near-miss-ratio", "--out", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto report = nlohmann::json::parse(test::read_text(out + "/model.json"))["report"];
+  const auto& search = report["encoder_search"];
+  ASSERT_EQ(search.size(), 2u);
+  EXPECT_EQ(search[0]["encoder"], test::shipped_model() + "/encoder");
+  EXPECT_EQ(search[1]["encoder"], small);
+  const std::size_t best = search[1]["val_auroc"].get<double>() > search[0]["val_auroc"].get<double>() ? 1 : 0;
+  EXPECT_EQ(report["provenance"]["encoder"], search[best]["encoder"]);
+  const auto ratio = nlohmann::json::parse(test::read_text(out + "/near_miss_ratio.json"));
+  EXPECT_EQ(ratio["val_auroc"].get<double>(), search[best]["val_auroc"].get<double>());
+  const int hidden = best == 0 ? nlohmann::json::parse(test::read_text(test::shipped_model() + "/encoder/model.json"))["config"]["hidden"].get<int>() : 8;
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(out + "/encoder/model.json"))["config"]["hidden"].get<int>(), hidden);
+}
+
 // --ensemble: a row after the models' own, whose test scores are the mean of the models' scores
 // standardised by the val means and standard deviations it reports (recomputed here from
 // scores.csv). One model is no ensemble: a one-line error, exit code 2, no output.
