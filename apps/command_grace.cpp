@@ -72,7 +72,8 @@ Command add_train_grace_command(CLI::App& app) {
                 "on by default; --no-edge-messages: the reference network");
   sub->add_option("--embedding", o->embedding,
                   "what the model embeds a design as: surface_messages (the mean of the last surface layer's output before its "
-                  "instance norm), surface_messages_spread (that mean and the same values' standard deviation over the surfaces) "
+                  "instance norm), surface_messages_spread (that mean and the same values' standard deviation over the surfaces), "
+                  "surface_messages_extremes (both and the same values' maximum and minimum) "
                   "or part_mean (the reference: the mean of the final part embeddings)")
       ->check(CLI::IsMember(graph::grace_embedding_names()))
       ->capture_default_str();
@@ -144,7 +145,8 @@ Command add_embed_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("embed", "Embed a data set's assemblies with a trained GRACE model: one row per assembly of the "
-                                              "model's embedding of the unplaced graph (94 values, 188 for surface_messages_spread).");
+                                              "model's embedding of the unplaced graph (94 values, 188 for surface_messages_spread, 376 for "
+                                              "surface_messages_extremes).");
   sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--model", o->model, "GRACE model folder")->required();
   sub->add_option("--out", o->out, "output: FILE.csv (id, n_parts, feasible, split, e0…) or FILE.npy (with FILE.ids.csv)")->required();

@@ -6,7 +6,8 @@ namespace feasiflow::graph {
 
 namespace {
 
-constexpr GraceEmbedding kAll[] = {GraceEmbedding::surface_messages, GraceEmbedding::part_mean, GraceEmbedding::surface_messages_spread};
+constexpr GraceEmbedding kAll[] = {GraceEmbedding::surface_messages, GraceEmbedding::part_mean, GraceEmbedding::surface_messages_spread,
+                                   GraceEmbedding::surface_messages_extremes};
 
 }  // namespace
 
@@ -15,6 +16,7 @@ std::string to_string(GraceEmbedding embedding) {
     case GraceEmbedding::part_mean: return "part_mean";
     case GraceEmbedding::surface_messages: return "surface_messages";
     case GraceEmbedding::surface_messages_spread: return "surface_messages_spread";
+    case GraceEmbedding::surface_messages_extremes: return "surface_messages_extremes";
   }
   throw std::logic_error("to_string: not a GraceEmbedding");
 }

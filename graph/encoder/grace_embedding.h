@@ -10,6 +10,9 @@
 //  - surface_messages_spread: surface_messages followed by the standard deviation over the
 //    surfaces of the same values (2 · hidden values). A mean hides one surface out of line with
 //    the rest — a part moved off its place changes few surfaces' messages.
+//  - surface_messages_extremes: surface_messages_spread followed by the maximum and the minimum
+//    over the surfaces of the same values (4 · hidden values): the one surface most out of line,
+//    which a standard deviation over 30–60 surfaces dilutes.
 #pragma once
 
 #include <string>
@@ -17,11 +20,12 @@
 
 namespace feasiflow::graph {
 
-enum class GraceEmbedding { part_mean, surface_messages, surface_messages_spread };
+enum class GraceEmbedding { part_mean, surface_messages, surface_messages_spread, surface_messages_extremes };
 
-std::string to_string(GraceEmbedding embedding);  // "part_mean", "surface_messages", "surface_messages_spread"
+// "part_mean", "surface_messages", "surface_messages_spread", "surface_messages_extremes"
+std::string to_string(GraceEmbedding embedding);
 // Every name to_string gives, for command-line checks: "surface_messages", "part_mean",
-// "surface_messages_spread".
+// "surface_messages_spread", "surface_messages_extremes".
 const std::vector<std::string>& grace_embedding_names();
 // Throws std::invalid_argument naming the accepted values for any other name.
 GraceEmbedding grace_embedding_from_string(const std::string& name);

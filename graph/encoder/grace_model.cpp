@@ -132,12 +132,30 @@ GraceModel& GraceModel::operator=(GraceModel&&) noexcept = default;
 
 int GraceModel::embedding_dim() const {
   const auto hidden = static_cast<int>(impl_->config.hidden);
-  return impl_->embedding == GraceEmbedding::surface_messages_spread ? 2 * hidden : hidden;
+  switch (impl_->embedding) {
+    case GraceEmbedding::surface_messages_spread: return 2 * hidden;
+    case GraceEmbedding::surface_messages_extremes: return 4 * hidden;
+    default: return hidden;
+  }
 }
 const std::vector<std::string>& GraceModel::part_types() const { return impl_->config.part_types; }
 GraceEmbedding GraceModel::embedding() const { return impl_->embedding; }
 void GraceModel::set_embedding(GraceEmbedding embedding) { impl_->embedding = embedding; }
 double GraceModel::threshold() const { return impl_->threshold; }
+
+bool GraceModel::trained_as(const GraceTrainingOptions& o, std::size_t train_assemblies) const {
+  const GraceConfig& c = impl_->config;
+  const nlohmann::json& t = impl_->training;
+  if (c.hidden != o.hidden || c.surface_layers != o.surface_layers || c.negative_slope != o.negative_slope || c.edge_messages != o.edge_messages ||
+      (!o.part_types.empty() && c.part_types != o.part_types) || !t.is_object()) {
+    return false;
+  }
+  const auto same = [&](const char* key, const auto& value) { return t.contains(key) && t[key] == nlohmann::json(value); };
+  const bool epochs = t.contains("epochs") ? same("epochs", o.epochs) && same("patience", o.patience)
+                                           : t.contains("history") && t["history"].size() == static_cast<std::size_t>(o.epochs);
+  return epochs && same("seed", o.seed) && same("batch_size", o.batch_size) && same("learning_rate", o.learning_rate) &&
+         same("placed_penalty", o.placed_penalty) && same("train_assemblies", train_assemblies) && impl_->threshold == o.threshold;
+}
 const FeatureNormalisation& GraceModel::normalisation() const { return impl_->normalisation; }
 
 GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, const std::vector<GraceTrainingAssembly>& val,
@@ -236,6 +254,7 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
   torch::load(m.encoder, best_weights);
   m.encoder->eval();
   m.training = {{"best_epoch", stopped.best_epoch}, {"val_step_accuracy", stopped.best_score}, {"seed", options.seed},
+                {"epochs", options.epochs}, {"patience", options.patience},
                 {"train_assemblies", train.size()}, {"train_states", train_states.size()}, {"val_states", val_states.size()},
                 {"learning_rate", options.learning_rate}, {"batch_size", options.batch_size},
                 {"placed_penalty", options.placed_penalty}, {"history", history}};

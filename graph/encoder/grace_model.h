@@ -1,8 +1,9 @@
 // GraceModel: the trained GRACE network with its feature normalisation, behind a header free of
 // LibTorch. It trains on the states of feasible sequences (which parts may come next), predicts
 // next-part probabilities, sequences assemblies by walking confident next parts (the paper's
-// "GRACE, feasible-only" baseline) and embeds assemblies (embedding_dim() values each — 94, or
-// 188 with the spread — the flow's input; what they are made of is the model's GraceEmbedding).
+// "GRACE, feasible-only" baseline) and embeds assemblies (embedding_dim() values each — 94, 188
+// with the spread, 376 with the extremes — the flow's input; what they are made of is the model's
+// GraceEmbedding).
 #pragma once
 
 #include <Eigen/Core>
@@ -133,7 +134,8 @@ class GraceModel {
   // The vector-Jacobian product of the embedding: ∂(weight · embed(graph))/∂(raw features), by
   // autograd through the network and the feature normalisation. weight: embedding_dim() values.
   GraceFeatureGradient embedding_gradient(const GraceGraph& graph, const Eigen::VectorXd& weight) const;
-  // Values per embedding: hidden, or 2 · hidden for surface_messages_spread.
+  // Values per embedding: hidden, 2 · hidden for surface_messages_spread, 4 · hidden for
+  // surface_messages_extremes.
   int embedding_dim() const;
   // The catalog type names the encoder was trained with (its one-hot type columns).
   const std::vector<std::string>& part_types() const;
@@ -143,6 +145,11 @@ class GraceModel {
   void set_embedding(GraceEmbedding embedding);
   double threshold() const;
   const FeatureNormalisation& normalisation() const;
+  // Whether this model is what train(train, val, options) would train: the same network, part
+  // types, seed, epochs, patience, batch size, learning rate and penalty, on train_assemblies
+  // designs (the training record of model.json; one saved before its epochs were recorded passes
+  // when it ran options.epochs epochs). A run that stops may so keep its finished trainings.
+  bool trained_as(const GraceTrainingOptions& options, std::size_t train_assemblies) const;
 
  private:
   struct Impl;

@@ -82,7 +82,8 @@ struct GraceEncoderImpl : torch::nn::Module {
   explicit GraceEncoderImpl(const GraceConfig& config);
   GraceOutput forward(const GraceBatch& batch);
   // Each graph's embedding of the given kind (grace_embedding.h): [n_graphs, hidden], or
-  // [n_graphs, 2 · hidden] for surface_messages_spread.
+  // [n_graphs, 2 · hidden] for surface_messages_spread, [n_graphs, 4 · hidden] for
+  // surface_messages_extremes.
   torch::Tensor graph_embedding(const GraceBatch& batch, GraceEmbedding embedding);
 
   GraceConfig config;

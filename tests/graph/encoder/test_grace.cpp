@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "common/input_error.h"
 #include "geometry/assembly_geometry.h"
@@ -16,7 +17,7 @@ namespace {
 
 using graph::GATv2Conv;
 constexpr graph::GraceEmbedding kEmbeddings[] = {graph::GraceEmbedding::part_mean, graph::GraceEmbedding::surface_messages,
-                                                 graph::GraceEmbedding::surface_messages_spread};
+                                                 graph::GraceEmbedding::surface_messages_spread, graph::GraceEmbedding::surface_messages_extremes};
 
 GATv2Conv hand_layer(double target_weight, bool edge_messages = false) {
   GATv2Conv conv(1, 1, 1, 1, 0.15, false, edge_messages);
@@ -133,7 +134,8 @@ TEST(GraceEncoder, EmbeddingGradientsMatchFiniteDifferences) {
   const graph::GraceBatch b = double_batch({&g});
   for (const auto kind : kEmbeddings) {
     SCOPED_TRACE(graph::to_string(kind));
-    const torch::Tensor weights = torch::randn({1, kind == graph::GraceEmbedding::surface_messages_spread ? 16 : 8}, torch::kFloat64);
+    const int64_t values = kind == graph::GraceEmbedding::surface_messages_spread ? 16 : kind == graph::GraceEmbedding::surface_messages_extremes ? 32 : 8;
+    const torch::Tensor weights = torch::randn({1, values}, torch::kFloat64);
     expect_gradient_matches([&](const torch::Tensor& s) {
       graph::GraceBatch c = b;
       c.surface_x = s;
@@ -148,8 +150,8 @@ TEST(GraceEncoder, EmbeddingGradientsMatchFiniteDifferences) {
 }
 
 // The embeddings by hand from the layers: the mean over parts of the part embeddings, the mean
-// over surfaces of the last surface layer's output before its instance norm, and that mean beside
-// the same values' standard deviation over the surfaces.
+// over surfaces of the last surface layer's output before its instance norm, that mean beside
+// the same values' standard deviation over the surfaces, and both beside their maximum and minimum.
 TEST(GraceEncoder, EmbeddingsAreTheMeansTheirNamesSay) {
   torch::manual_seed(4);
   graph::GraceConfig config;
@@ -170,8 +172,10 @@ TEST(GraceEncoder, EmbeddingsAreTheMeansTheirNamesSay) {
   const torch::Tensor surface_messages = encoder->graph_embedding(batch, graph::GraceEmbedding::surface_messages);
   const torch::Tensor part_mean = encoder->graph_embedding(batch, graph::GraceEmbedding::part_mean);
   const torch::Tensor spread = encoder->graph_embedding(batch, graph::GraceEmbedding::surface_messages_spread);
+  const torch::Tensor extremes = encoder->graph_embedding(batch, graph::GraceEmbedding::surface_messages_extremes);
   ASSERT_EQ(surface_messages.sizes(), (std::vector<int64_t>{2, 6}));
   ASSERT_EQ(spread.sizes(), (std::vector<int64_t>{2, 12}));
+  ASSERT_EQ(extremes.sizes(), (std::vector<int64_t>{2, 24}));
   for (int64_t g = 0; g < 2; ++g) {
     const torch::Tensor surfaces_of_g = (batch.surface_graph == g).nonzero().squeeze(1);
     const torch::Tensor parts_of_g = (batch.part_graph == g).nonzero().squeeze(1);
@@ -180,6 +184,10 @@ TEST(GraceEncoder, EmbeddingsAreTheMeansTheirNamesSay) {
     EXPECT_LT((spread[g].slice(0, 0, 6) - surface_messages[g]).abs().max().item<double>(), 1e-6) << g;
     const torch::Tensor std_dev = last.index_select(0, surfaces_of_g).std(0, /*unbiased=*/false);
     EXPECT_LT((spread[g].slice(0, 6, 12) - std_dev).abs().max().item<double>(), 1e-4) << g;  // 1e-4: the square root's offset of 1e-8
+    EXPECT_TRUE(extremes[g].slice(0, 0, 12).equal(spread[g])) << g;
+    const torch::Tensor of_g = last.index_select(0, surfaces_of_g);
+    EXPECT_LT((extremes[g].slice(0, 12, 18) - std::get<0>(of_g.max(0))).abs().max().item<double>(), 1e-6) << g;
+    EXPECT_LT((extremes[g].slice(0, 18, 24) - std::get<0>(of_g.min(0))).abs().max().item<double>(), 1e-6) << g;
   }
 }
 
@@ -291,6 +299,17 @@ TEST(GraceModel, EdgeMessagesRoundTrip) {
   std::vector<graph::GraceGraph> graphs;
   for (const auto& a : few) graphs.push_back(a.graph);
   EXPECT_EQ(model.embed(graphs), graph::GraceModel::load(folder.path() / "model").embed(graphs));
+  // What it was trained as survives the round trip; any other setting, seed or data size is not it.
+  const graph::GraceModel loaded = graph::GraceModel::load(folder.path() / "model");
+  EXPECT_TRUE(loaded.trained_as(options, few.size()));
+  EXPECT_FALSE(loaded.trained_as(options, few.size() + 1));
+  for (const auto& change : std::vector<std::function<void(graph::GraceTrainingOptions&)>>{
+           [](auto& o) { o.seed = 2; }, [](auto& o) { o.epochs = 3; }, [](auto& o) { o.hidden = 9; }, [](auto& o) { o.learning_rate = 1e-3; },
+           [](auto& o) { o.edge_messages = false; }, [](auto& o) { o.part_types = {"other"}; }}) {
+    graph::GraceTrainingOptions other = options;
+    change(other);
+    EXPECT_FALSE(loaded.trained_as(other, few.size()));
+  }
   // A model.json that asks for edge messages over weights without them is an error, never a
   // network with freshly initialised weights.
   options.edge_messages = false;
@@ -341,7 +360,7 @@ TEST(GraceModel, TheEmbeddingIsStoredWithTheModel) {
     ADD_FAILURE() << "an unknown embedding was accepted";
   } catch (const common::InputError& e) {
     EXPECT_EQ(e.field(), "embedding");
-    EXPECT_NE(std::string(e.what()).find("one of: surface_messages, part_mean, surface_messages_spread"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("one of: surface_messages, part_mean, surface_messages_spread, surface_messages_extremes"), std::string::npos) << e.what();
   }
 }
 
