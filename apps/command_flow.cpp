@@ -84,7 +84,7 @@ Command add_train_flow_command(CLI::App& app) {
   sub->add_option("--base", o->base, "base distribution")->check(CLI::IsMember({"gaussian", "resampled"}))->capture_default_str();
   sub->add_option("--layers", o->layers, "coupling-block counts to try; the best val AUROC wins")
       ->delimiter(',')->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--embedding", o->embedding, "the flow's input: surface_messages, surface_messages_spread or part_mean (default: the encoder's own)")
+  sub->add_option("--embedding", o->embedding, "the flow's input: surface_messages, surface_messages_spread, surface_messages_extremes or part_mean (default: the encoder's own)")
       ->check(CLI::IsMember(graph::grace_embedding_names()));
   sub->add_option("--delta-at-fpr", o->delta_at_fpr,
                   "δ for a target false-positive rate on val (e.g. 0.05: the highest val TPR at most 5 % val FPR) instead of Youden's J")
@@ -121,9 +121,33 @@ Command add_train_flow_command(CLI::App& app) {
               Eigen::MatrixXd val_embeddings;
               double val_auroc = 0.0;
             };
-            const auto train_on = [&](const std::string& encoder_folder) {
+            // Every encoder is loaded and checked against the data set's catalog before any training.
+            const common::PartCatalog catalog = analysis::model_catalog(samples::dataset_catalog(o->data));
+            std::vector<graph::GraceModel> encoders;
+            for (const std::string& encoder_folder : o->encoders) {
               graph::GraceModel encoder = graph::GraceModel::load(encoder_folder);
               if (!o->embedding.empty()) encoder.set_embedding(graph::grace_embedding_from_string(o->embedding));
+              if (catalog.type_names() != encoder.part_types()) {
+                throw common::InputError(encoder_folder + "/model.json", "config.part_types",
+                                         "the encoder was trained on another catalog than the data set's (" + catalog.name + ")");
+              }
+              encoders.push_back(std::move(encoder));
+            }
+            // The near-misses' geometry is made once and embedded by every encoder. Every rank makes
+            // the same near-misses (deterministic, no planner); only rank 0 saves.
+            std::vector<Eigen::MatrixXd> backgrounds;
+            if (o->score == "near-miss-ratio") {
+              std::vector<const geometry::Assembly*> designs;
+              for (const auto& a : train) designs.push_back(&a.assembly);
+              std::vector<const graph::GraceModel*> pointers;
+              for (const graph::GraceModel& e : encoders) pointers.push_back(&e);
+              spdlog::info("embedding up to {} near-misses of each of the {} feasible train designs", o->near_misses, designs.size());
+              backgrounds = analysis::near_miss_embeddings(pointers, designs, o->near_misses, samples::dataset_robot(o->data).touch_tolerance_mm);
+              if (backgrounds.front().rows() < 2) throw common::InputError(o->data, "train", "fewer than two near-miss designs could be made of its train designs");
+            }
+            const auto train_on = [&](std::size_t e) {
+              const std::string& encoder_folder = o->encoders[e];
+              graph::GraceModel& encoder = encoders[e];
               const Eigen::MatrixXd train_embeddings = encoder.embed(analysis::graphs_of(train));
               Eigen::MatrixXd val_embeddings = encoder.embed(analysis::graphs_of(val));
               spdlog::info("training flows ({} base) on {} {} embeddings of {}, validating on {}", o->base, train.size(),
@@ -132,23 +156,12 @@ Command add_train_flow_command(CLI::App& app) {
                   std::move(encoder), train_embeddings, val_embeddings, val_labels, o->config, o->layers, o->training,
                   [](const analysis::LayerCandidate& c) { spdlog::info("{}", analysis::to_string(c)); });
               model.report["provenance"] = {{"data", o->data}, {"encoder", encoder_folder}};
-              model.catalog = analysis::model_catalog(samples::dataset_catalog(o->data));
-              if (model.catalog.type_names() != model.encoder.part_types()) {
-                throw common::InputError(encoder_folder + "/model.json", "config.part_types",
-                                         "the encoder was trained on another catalog than the data set's (" + model.catalog.name + ")");
-              }
+              model.catalog = catalog;
               model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
                                                         model.flow.score(val_embeddings).log_q);
-              if (o->score == "near-miss-ratio") {
-                std::vector<const geometry::Assembly*> designs;
-                for (const auto& a : train) designs.push_back(&a.assembly);
-                // Every rank makes the same near-misses (deterministic, no planner); only rank 0 saves.
-                spdlog::info("embedding up to {} near-misses of each of the {} feasible train designs", o->near_misses, designs.size());
-                const Eigen::MatrixXd background =
-                    analysis::near_miss_embeddings(model.encoder, designs, o->near_misses, samples::dataset_robot(o->data).touch_tolerance_mm);
-                if (background.rows() < 2) throw common::InputError(o->data, "train", "fewer than two near-miss designs could be made of its train designs");
-                analysis::use_near_miss_ratio(model, train_embeddings, background, val_embeddings, val_labels);
-                spdlog::info("score: the near-miss ratio on {} near-misses (shrinkage {:g}, val AUROC {:.4f})", background.rows(),
+              if (!backgrounds.empty()) {
+                analysis::use_near_miss_ratio(model, train_embeddings, backgrounds[e], val_embeddings, val_labels);
+                spdlog::info("score: the near-miss ratio on {} near-misses (shrinkage {:g}, val AUROC {:.4f})", backgrounds[e].rows(),
                              model.near_miss_ratio->shrinkage(), model.near_miss_ratio->val_auroc());
               }
               const double val_auroc = model.near_miss_ratio ? model.near_miss_ratio->val_auroc() : model.report["val_auroc"].get<double>();
@@ -156,10 +169,10 @@ Command add_train_flow_command(CLI::App& app) {
             };
             std::optional<Candidate> kept;
             nlohmann::json search = nlohmann::json::array();
-            for (const std::string& encoder_folder : o->encoders) {
-              Candidate c = train_on(encoder_folder);
-              search.push_back({{"encoder", encoder_folder}, {"val_auroc", c.val_auroc}});
-              if (o->encoders.size() > 1) spdlog::info("encoder {}: val AUROC {:.4f} of the {}", encoder_folder, c.val_auroc, c.model.score_name());
+            for (std::size_t e = 0; e < o->encoders.size(); ++e) {
+              Candidate c = train_on(e);
+              search.push_back({{"encoder", o->encoders[e]}, {"val_auroc", c.val_auroc}});
+              if (o->encoders.size() > 1) spdlog::info("encoder {}: val AUROC {:.4f} of the {}", o->encoders[e], c.val_auroc, c.model.score_name());
               if (!kept || c.val_auroc > kept->val_auroc) kept = std::move(c);
             }
             analysis::FeasibilityModel& model = kept->model;
@@ -345,7 +358,7 @@ Command add_evaluate_command(CLI::App& app) {
               analysis::Evaluation e =
                   analysis::evaluate_measurements(pointers, analysis::join_measurements(per_split[0]), analysis::join_measurements(per_split[1]),
                                                   analysis::join_measurements(per_split[2]), catalog);
-              if (o->ensemble) analysis::add_model_ensemble(e, pointers.size());
+              if (o->ensemble) analysis::add_model_ensemble(e, 0, pointers.size());
               analysis::write_evaluation(e, {{"data", o->data}, {"models", o->models}}, o->out);
               std::cout << analysis::table1_markdown(e, analysis::evaluation_metrics(e));
               spdlog::info("wrote {}/table1.md, results.json, scores.csv", o->out);
@@ -359,9 +372,10 @@ Command add_evaluate_command(CLI::App& app) {
 Command add_experiment_command(CLI::App& app) {
   struct Options {
     std::string out, catalog, embedding = graph::to_string(graph::GraceTrainingOptions().embedding);
-    bool small = false, edge_messages = true, standardise = true, matched_pairs = true;
-    std::vector<int> parts, counts, gaussian_layers, resampled_layers;
-    int grace_epochs = 0, flow_epochs = 0, threads = 0;
+    std::vector<std::string> ratio_embeddings;
+    bool small = false, edge_messages = true, standardise = true, matched_pairs = true, near_miss_ratio = true;
+    std::vector<int> parts, counts, gaussian_layers, resampled_layers, ratio_layers;
+    int grace_epochs = 0, flow_epochs = 0, threads = 0, grace_trainings = 1;
     double flow_lr = 0.0, flow_noise = analysis::feasibility_flow_training().input_noise;
   };
   auto o = std::make_shared<Options>();
@@ -369,7 +383,7 @@ Command add_experiment_command(CLI::App& app) {
   sub->require_subcommand(1);
   CLI::App* table1 = sub->add_subcommand("table1", "Generate the data set, train GRACE, train both flows with the layer search, "
                                                    "evaluate every classifier (Table 1): of the paper's parts, or of any catalog (--catalog).");
-  table1->add_option("--out", o->out, "output folder (data/, grace/, nf_gaussian/, nf_resampled/, table1.md, …)")->required();
+  table1->add_option("--out", o->out, "output folder (data/, grace/, nf_gaussian/, nf_resampled/, near_miss_ratio/, table1.md, …)")->required();
   table1->add_flag("--small", o->small, "a preset that finishes in minutes: 300 + 150 designs, 8/16- and 4-layer flows");
   table1->add_option("--catalog", o->catalog, "catalog.json of the parts to compose (default: the built-in profiles and their generator)")
       ->check(CLI::ExistingFile);
@@ -378,9 +392,21 @@ Command add_experiment_command(CLI::App& app) {
   table1->add_option("--gaussian-layers", o->gaussian_layers, "layer counts to try with the Gaussian base")->delimiter(',');
   table1->add_option("--resampled-layers", o->resampled_layers, "layer counts to try with the resampled base")->delimiter(',');
   table1->add_option("--grace-epochs", o->grace_epochs, "most GRACE epochs")->check(CLI::PositiveNumber);
+  table1->add_option("--grace-trainings", o->grace_trainings,
+                     "GRACE trainings (seeds 1, 2, …): near-miss ratio models on each and their ensemble")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  table1->add_flag("--near-miss-ratio,!--no-near-miss-ratio", o->near_miss_ratio,
+                   "models scored by the near-miss ratio on each GRACE training (default; near_miss_ratio/, …)");
+  table1->add_option("--ratio-layers", o->ratio_layers, "layer counts to try for the near-miss ratio models' flows (default 109; 4 with --small)")
+      ->delimiter(',');
+  table1->add_option("--ratio-embeddings", o->ratio_embeddings,
+                     "the near-miss ratio models' inputs, a model on each (default surface_messages_spread,surface_messages_extremes)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(graph::grace_embedding_names()));
   table1->add_flag("--edge-messages,!--no-edge-messages", o->edge_messages,
                    "GRACE with edge features in the surface layers' messages (default; --no-edge-messages: the reference network)");
-  table1->add_option("--embedding", o->embedding, "the flows' input: surface_messages, surface_messages_spread or part_mean (the reference)")
+  table1->add_option("--embedding", o->embedding, "the flows' input: surface_messages, surface_messages_spread, surface_messages_extremes or part_mean (the reference)")
       ->check(CLI::IsMember(graph::grace_embedding_names()))
       ->capture_default_str();
   table1->add_flag("--standardise,!--no-standardise", o->standardise,
@@ -412,6 +438,17 @@ Command add_experiment_command(CLI::App& app) {
             if (!o->catalog.empty()) samples::use_catalog(options.dataset, common::read_part_catalog(o->catalog));
             if (!o->gaussian_layers.empty()) options.gaussian_layers = o->gaussian_layers;
             if (!o->resampled_layers.empty()) options.resampled_layers = o->resampled_layers;
+            for (int blocks : o->ratio_layers) common::check_limit("flow_blocks", blocks, "--ratio-layers", "", "the flow's block count");
+            if (!o->ratio_layers.empty()) options.ratio_layers = o->ratio_layers;
+            if (!o->near_miss_ratio) {
+              if (o->grace_trainings > 1) throw common::InputError("--grace-trainings", "", "further trainings serve the near-miss ratio models: not with --no-near-miss-ratio");
+              options.ratio_layers.clear();
+            }
+            options.grace_trainings = o->grace_trainings;
+            if (!o->ratio_embeddings.empty()) {
+              options.ratio_embeddings.clear();
+              for (const std::string& name : o->ratio_embeddings) options.ratio_embeddings.push_back(graph::grace_embedding_from_string(name));
+            }
             if (o->grace_epochs) options.grace.epochs = o->grace_epochs;
             options.grace.edge_messages = o->edge_messages;
             options.grace.embedding = graph::grace_embedding_from_string(o->embedding);
@@ -419,6 +456,10 @@ Command add_experiment_command(CLI::App& app) {
             if (o->flow_epochs) options.flow_training.epochs = o->flow_epochs;
             if (o->flow_lr > 0) options.flow_training.learning_rate = o->flow_lr;
             options.flow_training.input_noise = o->flow_noise;
+            // The flags of the flows apply to the near-miss ratio models' flows too.
+            if (o->flow_epochs) options.ratio_flow_training.epochs = o->flow_epochs;
+            if (o->flow_lr > 0) options.ratio_flow_training.learning_rate = o->flow_lr;
+            options.ratio_flow_training.input_noise = o->flow_noise;
             options.dataset.threads = o->threads;
             options.dataset.matched_pairs = o->matched_pairs;
             graph::set_torch_threads(o->threads);
@@ -427,6 +468,7 @@ Command add_experiment_command(CLI::App& app) {
                            r.val_step_accuracy, r.seconds);
             };
             log_flow_epochs(options.flow_training);
+            log_flow_epochs(options.ratio_flow_training);
             const analysis::Evaluation e =
                 analysis::run_table1_experiment(options, o->out, [](const std::string& message) { spdlog::info("{}", message); });
             std::cout << analysis::table1_markdown(e, analysis::evaluation_metrics(e));

@@ -9,6 +9,9 @@
 
 namespace feasiflow::analysis {
 
+ScoreEnsemble::DegenerateMember::DegenerateMember(Eigen::Index c, const std::string& why)
+    : std::invalid_argument("ScoreEnsemble::fit: column " + std::to_string(c) + " " + why), column(c) {}
+
 ScoreEnsemble ScoreEnsemble::fit(const Eigen::MatrixXd& val) {
   if (val.cols() < 1) throw std::invalid_argument("ScoreEnsemble::fit: no classifiers");
   // Standardiser::fit over each column's finite values only: a model may score a design −∞.
@@ -20,12 +23,11 @@ ScoreEnsemble ScoreEnsemble::fit(const Eigen::MatrixXd& val) {
     for (Eigen::Index r = 0; r < val.rows(); ++r) {
       if (std::isfinite(val(r, c))) finite.push_back(val(r, c));
     }
-    const std::string column = "ScoreEnsemble::fit: column " + std::to_string(c);
-    if (finite.size() < 2) throw std::invalid_argument(column + " has fewer than two finite scores");
+    if (finite.size() < 2) throw DegenerateMember(c, "has fewer than two finite scores");
     const Eigen::Map<const Eigen::VectorXd> v(finite.data(), static_cast<Eigen::Index>(finite.size()));
     const double mean = v.mean();
     const double std_dev = std::sqrt((v.array() - mean).square().mean());
-    if (!(std_dev > 1e-12 * std::max(1.0, std::abs(mean)))) throw std::invalid_argument(column + " has no spread");
+    if (!(std_dev > 1e-12 * std::max(1.0, std::abs(mean)))) throw DegenerateMember(c, "has no spread");
     e.standardiser_.mean(c) = mean;
     e.standardiser_.inverse_std(c) = 1.0 / std_dev;
   }

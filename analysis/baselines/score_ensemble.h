@@ -6,6 +6,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <stdexcept>
+#include <string>
 
 #include "analysis/baselines/standardiser.h"
 
@@ -13,10 +15,15 @@ namespace feasiflow::analysis {
 
 class ScoreEnsemble {
  public:
+  // A member fit refuses: its column of val and why.
+  struct DegenerateMember : std::invalid_argument {
+    DegenerateMember(Eigen::Index column, const std::string& why);
+    Eigen::Index column;
+  };
+
   // val: [n, m] m classifiers' scores of n validation designs (m ≥ 1; higher = more feasible). A
   // column's mean and standard deviation are taken over its finite values; a column with fewer than
-  // two of them, or with a spread below 1e-12 of its magnitude, is refused (std::invalid_argument
-  // naming the column's index).
+  // two of them, or with a spread below 1e-12 of its magnitude, is refused (DegenerateMember).
   static ScoreEnsemble fit(const Eigen::MatrixXd& val);
 
   // scores: [k, m] the same m classifiers' scores of any k designs → [k], the mean over the columns

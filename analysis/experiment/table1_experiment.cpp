@@ -203,15 +203,15 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
   return e;
 }
 
-void add_model_ensemble(Evaluation& e, std::size_t model_rows) {
+void add_model_ensemble(Evaluation& e, std::size_t first_row, std::size_t model_rows) {
   if (model_rows < 2) throw std::invalid_argument("add_model_ensemble: an ensemble needs at least two model rows");
-  if (model_rows > e.classifiers.size()) throw std::invalid_argument("add_model_ensemble: fewer classifiers than model rows");
+  if (first_row + model_rows > e.classifiers.size()) throw std::invalid_argument("add_model_ensemble: fewer classifiers than model rows");
   const auto n_val = static_cast<Eigen::Index>(e.val_labels.size()), n_test = static_cast<Eigen::Index>(e.rows.size());
   const auto m = static_cast<Eigen::Index>(model_rows);
   Eigen::MatrixXd val(n_val, m), test(n_test, m);
   std::vector<std::string> members;
   for (Eigen::Index k = 0; k < m; ++k) {
-    const ClassifierScores& c = e.classifiers[static_cast<std::size_t>(k)];
+    const ClassifierScores& c = e.classifiers[first_row + static_cast<std::size_t>(k)];
     if (static_cast<Eigen::Index>(c.val_scores.size()) != n_val || static_cast<Eigen::Index>(c.scores.size()) != n_test) {
       throw std::invalid_argument("add_model_ensemble: " + c.name + " lacks its val or test scores");
     }
@@ -222,22 +222,15 @@ void add_model_ensemble(Evaluation& e, std::size_t model_rows) {
   const ScoreEnsemble ensemble = [&] {
     try {
       return ScoreEnsemble::fit(val);
-    } catch (const std::invalid_argument&) {
-      // Name the member: a model that scores every val design alike is bad input, not a fault.
-      for (Eigen::Index k = 0; k < m; ++k) {
-        try {
-          ScoreEnsemble::fit(val.col(k));
-        } catch (const std::invalid_argument&) {
-          throw common::InputError(members[static_cast<std::size_t>(k)], "val scores",
-                                   "no spread over the val designs (fewer than two finite or all alike): no ensemble of it");
-        }
-      }
-      throw;
+    } catch (const ScoreEnsemble::DegenerateMember& d) {
+      // A model that scores every val design alike is bad input, not a fault: name it.
+      throw common::InputError(members[static_cast<std::size_t>(d.column)], "val scores",
+                               "no spread over the val designs (fewer than two finite or all alike): no ensemble of it");
     }
   }();
   const std::vector<double> val_scores = as_vector(ensemble.score(val));
   const ThresholdChoice delta = youden_threshold(val_scores, e.val_labels);
-  e.classifiers.insert(e.classifiers.begin() + static_cast<std::ptrdiff_t>(model_rows),
+  e.classifiers.insert(e.classifiers.begin() + static_cast<std::ptrdiff_t>(first_row + model_rows),
                        {fmt::format("Ensemble of the {} models (their scores standardised on val, averaged)", model_rows), "model_ensemble",
                         as_vector(ensemble.score(test)), delta.threshold,
                         {{"members", members}, {"val_mean", as_vector(ensemble.mean().transpose())},
@@ -253,7 +246,13 @@ Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& mode
                                measure_designs(models, splits.test, splits.robot, splits.catalog, true), splits.catalog, svm_grid);
 }
 
-Table1Options::Table1Options() : flow_training(feasibility_flow_training()) { dataset.counts = {6036, 2865}; }
+Table1Options::Table1Options() : flow_training(feasibility_flow_training()), ratio_flow_training(feasibility_flow_training()) {
+  dataset.counts = {6036, 2865};
+  // The ratio models' flows as measured at the paper's size (docs/results/table1.md): the score is
+  // the ratio, the flow gives log q and the domain.
+  ratio_flow_training.epochs = 40;
+  ratio_flow_training.learning_rate = 1e-4;
+}
 
 Table1Options Table1Options::small() {
   Table1Options o;
@@ -267,6 +266,8 @@ Table1Options Table1Options::small() {
   o.flow_training.learning_rate = 1e-4;  // few layers and few epochs: a larger step than the paper's
   o.gaussian_layers = {8, 16};
   o.resampled_layers = {4};
+  o.ratio_layers = {4};
+  o.ratio_flow_training = o.flow_training;
   o.svm_grid.nu = {0.05, 0.2};
   o.svm_grid.gamma_factor = {0.3, 1.0};
   return o;
@@ -290,18 +291,33 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
   stage = std::chrono::steady_clock::now();
   const DatasetSplits splits = load_splits(out / "data");
   run["loading_seconds"] = seconds_since(stage);
-  log(fmt::format("training GRACE on {} feasible assemblies", splits.train.size()));
   std::vector<graph::GraceTrainingAssembly> train, val;
   for (const auto& a : splits.train) train.push_back({a.row.id, a.graph, a.assembly.label->sequences});
   for (const auto& a : splits.val) {
     if (a.row.feasible == "true") val.push_back({a.row.id, a.graph, a.assembly.label->sequences});
   }
-  stage = std::chrono::steady_clock::now();
-  graph::GraceTrainingOptions grace = options.grace;
-  grace.part_types = splits.catalog.type_names();
-  const graph::GraceModel encoder = graph::GraceModel::train(train, val, grace);
-  run["grace_seconds"] = seconds_since(stage);
-  encoder.save(out / "grace");
+  if (options.grace_trainings < 1) throw std::invalid_argument("the Table 1 experiment needs at least one GRACE training");
+  // Training k's folders: grace/ and near_miss_ratio/ for the first, grace_seed<s>/ and
+  // near_miss_ratio_seed<s>/ for the others.
+  const auto suffix = [&](int k) { return k == 0 ? std::string() : fmt::format("_seed{}", options.grace.seed + static_cast<std::uint64_t>(k)); };
+  std::vector<std::filesystem::path> encoder_folders;
+  for (int k = 0; k < options.grace_trainings; ++k) {
+    graph::GraceTrainingOptions grace = options.grace;
+    grace.part_types = splits.catalog.type_names();
+    grace.seed = options.grace.seed + static_cast<std::uint64_t>(k);
+    const std::string name = "grace" + suffix(k);
+    encoder_folders.push_back(out / name);
+    // A training finished by an earlier run of the same settings is kept, as complete designs are.
+    if (std::filesystem::exists(out / name / "model.json") && graph::GraceModel::load(out / name).trained_as(grace, train.size())) {
+      log(fmt::format("keeping {}/: GRACE trained as asked (seed {})", name, grace.seed));
+      continue;
+    }
+    log(fmt::format("training GRACE on {} feasible assemblies (seed {}) into {}", splits.train.size(), grace.seed, name));
+    stage = std::chrono::steady_clock::now();
+    graph::GraceModel::train(train, val, grace).save(out / name);
+    run[name + "_seconds"] = seconds_since(stage);
+  }
+  const graph::GraceModel encoder = graph::GraceModel::load(out / "grace");
 
   const Eigen::MatrixXd train_embeddings = encoder.embed(graphs_of(splits.train)), val_embeddings = encoder.embed(graphs_of(splits.val));
   const std::vector<bool> val_labels = feasible_labels(splits.val);
@@ -324,10 +340,56 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     models.push_back(std::move(m));
   }
   if (models.empty()) throw std::invalid_argument("no flow to train: both layer lists are empty");
+  const std::size_t paper_models = models.size();
+  if (!options.ratio_layers.empty()) {
+    // One ratio model per embedding and GRACE training: near_miss_ratio<suffix>/ on the first
+    // embedding, near_miss_ratio_<embedding><suffix>/ on the others.
+    std::vector<graph::GraceModel> encoders;
+    std::vector<std::string> names;
+    std::vector<std::size_t> trainings;
+    for (std::size_t j = 0; j < options.ratio_embeddings.size(); ++j) {
+      for (std::size_t k = 0; k < encoder_folders.size(); ++k) {
+        encoders.push_back(graph::GraceModel::load(encoder_folders[k]));
+        encoders.back().set_embedding(options.ratio_embeddings[j]);
+        names.push_back("near_miss_ratio" + (j == 0 ? std::string() : "_" + graph::to_string(options.ratio_embeddings[j])) + suffix(static_cast<int>(k)));
+        trainings.push_back(k);
+      }
+    }
+    std::vector<const graph::GraceModel*> encoder_pointers;
+    for (const auto& e : encoders) encoder_pointers.push_back(&e);
+    std::vector<const geometry::Assembly*> designs;
+    for (const auto& a : splits.train) designs.push_back(&a.assembly);
+    log(fmt::format("embedding up to {} near-misses of each of the {} feasible train designs", kNearMissVariants, designs.size()));
+    const std::vector<Eigen::MatrixXd> backgrounds =
+        near_miss_embeddings(encoder_pointers, designs, kNearMissVariants, splits.robot.touch_tolerance_mm, splits.geometry);
+    if (backgrounds.empty() || backgrounds.front().rows() < 2) {
+      throw std::invalid_argument("fewer than two near-miss designs could be made of the train designs");
+    }
+    for (std::size_t i = 0; i < encoders.size(); ++i) {
+      const std::string encoder_name = encoder_folders[trainings[i]].filename().string(), embedding = graph::to_string(encoders[i].embedding());
+      log(fmt::format("training {}: the near-miss ratio on {} ({} embeddings, layers {})", names[i], encoder_name, embedding,
+                      fmt::join(options.ratio_layers, ",")));
+      const Eigen::MatrixXd ratio_train = encoders[i].embed(graphs_of(splits.train)), ratio_val = encoders[i].embed(graphs_of(splits.val));
+      stage = std::chrono::steady_clock::now();
+      FeasibilityModel m = train_feasibility_model(std::move(encoders[i]), ratio_train, ratio_val, val_labels, options.flow,
+                                                   options.ratio_layers, options.ratio_flow_training,
+                                                   [&](const LayerCandidate& c) { log("  " + to_string(c)); });
+      m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", "data/ of the experiment folder"},
+                                {"encoder", encoder_name + "/ of the experiment folder"}};
+      m.domain = fit_model_domain(graphs_of(splits.train), ratio_train, ratio_val, m.flow.score(ratio_val).log_q);
+      m.catalog = model_catalog(splits.catalog);
+      use_near_miss_ratio(m, ratio_train, backgrounds[i], ratio_val, val_labels);
+      run[names[i] + "_seconds"] = seconds_since(stage);
+      log(fmt::format("  the near-miss ratio: val AUROC {:.4f} (shrinkage {:g})", m.near_miss_ratio->val_auroc(), m.near_miss_ratio->shrinkage()));
+      m.save(out / names[i]);
+      models.push_back(std::move(m));
+    }
+  }
   log("evaluating on the test split");
   std::vector<const FeasibilityModel*> pointers;
   for (const auto& m : models) pointers.push_back(&m);
-  const Evaluation evaluation = evaluate_classifiers(pointers, splits, options.svm_grid);
+  Evaluation evaluation = evaluate_classifiers(pointers, splits, options.svm_grid);
+  if (models.size() - paper_models >= 2) add_model_ensemble(evaluation, paper_models, models.size() - paper_models);
   run["total_seconds"] = seconds_since(start);
   write_evaluation(evaluation, run, out);
   return evaluation;

@@ -55,13 +55,13 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
                                  const DesignMeasurements& val, const DesignMeasurements& test, const common::PartCatalog& catalog,
                                  const OneClassSvmGrid& svm_grid = {});
 
-// Inserts, after the first model_rows classifiers of e (the feasibility models' rows, which
-// evaluate_measurements puts first), their ensemble: the mean of their scores, each standardised on
-// the val designs (ScoreEnsemble; no label used), column "model_ensemble", δ by Youden's J on val
-// (e.val_labels must hold both classes, as evaluate_measurements ensures). model_rows ≥ 2, each
-// row with its val scores (std::invalid_argument otherwise); a member whose val scores have no
-// spread is refused (common::InputError naming it).
-void add_model_ensemble(Evaluation& e, std::size_t model_rows);
+// Inserts, after the classifiers first_row … first_row + members − 1 of e (feasibility models'
+// rows, which evaluate_measurements puts first), their ensemble: the mean of their scores, each
+// standardised on the val designs (ScoreEnsemble; no label used), column "model_ensemble", δ by
+// Youden's J on val (e.val_labels must hold both classes, as evaluate_measurements ensures).
+// members ≥ 2 rows within e, each with its val scores (std::invalid_argument otherwise); a member
+// whose val scores have no spread is refused (common::InputError naming it).
+void add_model_ensemble(Evaluation& e, std::size_t first_row, std::size_t members);
 
 // The display name and scores.csv column of a feasibility model ("GRACE + NF, Gaussian base, 749
 // layers", "nf_gaussian"; a model scored by its near-miss ratio: "model_near_miss_ratio"). The name
@@ -77,6 +77,17 @@ struct Table1Options {
   flow::FlowTrainingOptions flow_training;
   std::vector<int> gaussian_layers{109, 200, 400, 749};
   std::vector<int> resampled_layers{109};
+  // Beyond the paper: models scored by the near-miss ratio (train-flow --score near-miss-ratio),
+  // one on each of ratio_embeddings for each of grace_trainings GRACE trainings (seeds grace.seed,
+  // grace.seed + 1, …; the paper's flows are on the first), each with a flow (for log q and the
+  // domain) of ratio_layers blocks trained with ratio_flow_training; with two or more such
+  // models, their ensemble (add_model_ensemble). Empty ratio_layers: none. The default pair of
+  // embeddings made the best ensemble on val at the paper's size (docs/results/table1.md).
+  int grace_trainings = 1;
+  std::vector<int> ratio_layers{109};
+  std::vector<graph::GraceEmbedding> ratio_embeddings{graph::GraceEmbedding::surface_messages_spread,
+                                                      graph::GraceEmbedding::surface_messages_extremes};
+  flow::FlowTrainingOptions ratio_flow_training;
   OneClassSvmGrid svm_grid;
   std::string preset = "paper";
   Table1Options();
@@ -85,8 +96,10 @@ struct Table1Options {
 };
 
 // Into out: data/ (the generated data set with its difficulty.json; complete designs are reused
-// on a rerun), grace/ (the encoder), nf_gaussian/ and nf_resampled/ (feasibility models), and
-// table1.md, results.json, scores.csv. log(message) reports each stage.
+// on a rerun), grace/ (the encoder; grace_seed<s>/ for each further training), nf_gaussian/ and
+// nf_resampled/ (feasibility models), near_miss_ratio/ and near_miss_ratio_<embedding>/ (and
+// their _seed<s>/ on each further training), and table1.md, results.json, scores.csv. log(message)
+// reports each stage.
 Evaluation run_table1_experiment(const Table1Options& options, const std::filesystem::path& out,
                                  const std::function<void(const std::string&)>& log);
 

@@ -23,5 +23,10 @@ constexpr int kNearMissVariants = 4;
 // rows the whole list gives for it (the ranks of evaluate agree with one process).
 Eigen::MatrixXd near_miss_embeddings(const graph::GraceModel& encoder, const std::vector<const geometry::Assembly*>& designs, int variants,
                                      double touch_tolerance_mm, const geometry::GeometryOptions& geometry = {});
+// The same near-misses embedded by each encoder (one matrix per encoder, in order; their rows are
+// the same designs): the near-misses' geometry is derived once, not once per encoder.
+std::vector<Eigen::MatrixXd> near_miss_embeddings(const std::vector<const graph::GraceModel*>& encoders,
+                                                  const std::vector<const geometry::Assembly*>& designs, int variants, double touch_tolerance_mm,
+                                                  const geometry::GeometryOptions& geometry = {});
 
 }  // namespace feasiflow::analysis

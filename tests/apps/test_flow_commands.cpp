@@ -353,17 +353,51 @@ TEST_F(FlowCommandsOnAGeneratedSet, AnalyseWritesAblationTsneAndSimilarity) {
 
 // A user's own catalog end to end: one command makes the data set, GRACE, both flows and Table 1;
 // the model scores that catalog's designs, refuses the paper's parts by name, and the paper's
-// encoder is refused for a flow on this catalog's data set.
+// encoder is refused for a flow on this catalog's data set, before any flow is trained.
 TEST(Pipeline, ACatalogOfOnesOwnPartsGivesADataSetAModelAndItsTable1) {
   test::TemporaryFolder folder;
   const std::string catalog = (folder.path() / "catalog").string(), out = (folder.path() / "run").string();
   ASSERT_EQ(run_cli({"parts", "--catalog", "flat-pack", "--out", catalog, "--quiet"}).exit_code, 0);
+  const auto refused = run_cli({"experiment", "table1", "--small", "--grace-trainings", "2", "--no-near-miss-ratio", "--out", out, "--quiet"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("--grace-trainings"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
   const auto r = run_cli({"experiment", "table1", "--small", "--catalog", catalog + "/catalog.json", "--parts", "5", "--counts", "60",
                           "--grace-epochs", "2", "--gaussian-layers", "2", "--resampled-layers", "1", "--flow-epochs", "3",
-                          "--out", out, "--quiet"});
+                          "--grace-trainings", "2", "--ratio-layers", "1", "--out", out, "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("GRACE + NF, Gaussian base, 2 layers"), std::string::npos) << r.out;
   EXPECT_TRUE(std::filesystem::exists(out + "/table1.md"));
+  // Two GRACE trainings (seeds 1 and 2), a near-miss ratio model on each embedding of each and
+  // their ensemble's row.
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(out + "/grace_seed2/model.json"))["training"]["seed"], 2);
+  const std::vector<std::pair<std::string, graph::GraceEmbedding>> ratios{
+      {"/near_miss_ratio", graph::GraceEmbedding::surface_messages_spread},
+      {"/near_miss_ratio_seed2", graph::GraceEmbedding::surface_messages_spread},
+      {"/near_miss_ratio_surface_messages_extremes", graph::GraceEmbedding::surface_messages_extremes},
+      {"/near_miss_ratio_surface_messages_extremes_seed2", graph::GraceEmbedding::surface_messages_extremes}};
+  for (const auto& [folder, embedding] : ratios) {
+    const analysis::FeasibilityModel m = analysis::FeasibilityModel::load(out + folder);
+    ASSERT_TRUE(m.near_miss_ratio.has_value()) << folder;
+    EXPECT_EQ(m.encoder.embedding(), embedding) << folder;
+    EXPECT_EQ(m.report["provenance"]["encoder"], std::string(folder.find("seed2") != std::string::npos ? "grace_seed2" : "grace") + "/ of the experiment folder");
+  }
+  const auto results = nlohmann::json::parse(test::read_text(out + "/results.json"));
+  const auto& classifiers = results["classifiers"];
+  ASSERT_GE(classifiers.size(), 7u);
+  EXPECT_EQ(classifiers[2]["column"], "model_near_miss_ratio");
+  EXPECT_EQ(classifiers[5]["column"], "model_near_miss_ratio_4");
+  EXPECT_EQ(classifiers[6]["column"], "model_ensemble");
+  EXPECT_EQ(classifiers[6]["details"]["members"].size(), 4u);
+  // Run again with three trainings: the two finished ones are kept, the third is trained.
+  const auto again = run_cli({"experiment", "table1", "--small", "--catalog", catalog + "/catalog.json", "--parts", "5", "--counts", "60",
+                              "--grace-epochs", "2", "--gaussian-layers", "2", "--resampled-layers", "1", "--flow-epochs", "3",
+                              "--grace-trainings", "3", "--ratio-layers", "1", "--ratio-embeddings", "surface_messages_spread", "--out", out});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("keeping grace/"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("keeping grace_seed2/"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("into grace_seed3"), std::string::npos) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(out + "/results.json"))["classifiers"][5]["column"], "model_ensemble");
   EXPECT_EQ(common::read_part_catalog(out + "/data/parts/catalog.json").name, "flat-pack");
   const auto model = nlohmann::json::parse(test::read_text(out + "/nf_gaussian/model.json"));
   EXPECT_EQ(model["catalog"]["name"], "flat-pack");
@@ -382,10 +416,13 @@ TEST(Pipeline, ACatalogOfOnesOwnPartsGivesADataSetAModelAndItsTable1) {
   EXPECT_EQ(foreign.exit_code, 5) << foreign.err;
   EXPECT_NE(foreign.out.find("is of type profile_200"), std::string::npos) << foreign.out;
 
-  const auto mismatched = run_cli({"train-flow", "--data", out + "/data", "--encoder", test::shipped_model() + "/encoder",
+  // Its own encoder first, then one of another catalog: refused before any flow is trained.
+  const auto mismatched = run_cli({"train-flow", "--data", out + "/data", "--encoder", out + "/grace," + test::shipped_model() + "/encoder",
                                    "--layers", "1", "--epochs", "1", "--out", (folder.path() / "m").string()});
   EXPECT_EQ(mismatched.exit_code, 2);
   EXPECT_NE(mismatched.err.find("another catalog"), std::string::npos) << mismatched.err;
+  EXPECT_EQ(mismatched.err.find("training flows"), std::string::npos) << mismatched.err;
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "m"));
 }
 
 }  // namespace

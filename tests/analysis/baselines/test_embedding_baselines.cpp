@@ -52,8 +52,13 @@ TEST(ScoreEnsemble, IgnoresEachMembersUnitsAndRefusesAConstantOne) {
   const Eigen::VectorXd a = analysis::ScoreEnsemble::fit(val).score(x), b = analysis::ScoreEnsemble::fit(val_scaled).score(x_scaled);
   EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-9);
   Eigen::MatrixXd constant = val;
-  constant.col(0).setConstant(4.0);
-  EXPECT_THROW(analysis::ScoreEnsemble::fit(constant), std::invalid_argument);
+  constant.col(1).setConstant(4.0);
+  try {
+    analysis::ScoreEnsemble::fit(constant);
+    ADD_FAILURE() << "a member without spread was accepted";
+  } catch (const analysis::ScoreEnsemble::DegenerateMember& e) {
+    EXPECT_EQ(e.column, 1);
+  }
 }
 
 // Feasible {(±2, 0), (0, ±1)} (mean 0, covariance diag(8/3, 2/3), precision P = diag(3/8, 3/2)) and

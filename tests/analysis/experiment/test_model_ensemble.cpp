@@ -25,7 +25,7 @@ analysis::Evaluation two_models_and_a_baseline() {
 
 TEST(ModelEnsemble, IsInsertedAfterTheModelsWithItsValStatisticsAndDelta) {
   analysis::Evaluation e = two_models_and_a_baseline();
-  analysis::add_model_ensemble(e, 2);
+  analysis::add_model_ensemble(e, 0, 2);
   ASSERT_EQ(e.classifiers.size(), 4u);
   EXPECT_EQ(e.classifiers[2].column, "model_ensemble");
   EXPECT_EQ(e.classifiers[3].column, "oc_svm");
@@ -45,16 +45,28 @@ TEST(ModelEnsemble, IsInsertedAfterTheModelsWithItsValStatisticsAndDelta) {
   EXPECT_NEAR(ensemble.details["val_auroc"].get<double>(), 1.0, 1e-12);
 }
 
+// Members need not start at the first row: rows 1 and 2 make an ensemble inserted after row 2.
+TEST(ModelEnsemble, OfLaterRowsIsInsertedAfterThem) {
+  analysis::Evaluation e = two_models_and_a_baseline();
+  analysis::add_model_ensemble(e, 1, 2);
+  ASSERT_EQ(e.classifiers.size(), 4u);
+  EXPECT_EQ(e.classifiers[0].column, "nf_gaussian");
+  EXPECT_EQ(e.classifiers[3].column, "model_ensemble");
+  EXPECT_EQ(e.classifiers[3].details["members"], nlohmann::json({"model_near_miss_ratio", "oc_svm"}));
+  EXPECT_NEAR(e.classifiers[3].details["val_mean"][1].get<double>(), 1.5, 1e-12);
+}
+
 TEST(ModelEnsemble, RefusesOneModelMissingScoresAndAMemberWithoutSpread) {
   analysis::Evaluation e = two_models_and_a_baseline();
-  EXPECT_THROW(analysis::add_model_ensemble(e, 1), std::invalid_argument);
-  EXPECT_THROW(analysis::add_model_ensemble(e, 4), std::invalid_argument);
+  EXPECT_THROW(analysis::add_model_ensemble(e, 0, 1), std::invalid_argument);
+  EXPECT_THROW(analysis::add_model_ensemble(e, 0, 4), std::invalid_argument);
+  EXPECT_THROW(analysis::add_model_ensemble(e, 2, 2), std::invalid_argument);
   e.classifiers[1].val_scores.clear();
-  EXPECT_THROW(analysis::add_model_ensemble(e, 2), std::invalid_argument);
+  EXPECT_THROW(analysis::add_model_ensemble(e, 0, 2), std::invalid_argument);
   e = two_models_and_a_baseline();
   e.classifiers[1].val_scores = {7.0, 7.0, 7.0, 7.0};
   try {
-    analysis::add_model_ensemble(e, 2);
+    analysis::add_model_ensemble(e, 0, 2);
     ADD_FAILURE() << "a member without spread was accepted";
   } catch (const common::InputError& error) {
     EXPECT_NE(std::string(error.what()).find("model_near_miss_ratio"), std::string::npos) << error.what();
