@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
@@ -389,8 +390,8 @@ Command add_experiment_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   table1->add_option("--parts", o->parts, "part counts (default 5,6)")->delimiter(',')->check(CLI::Range(1, 12));
   table1->add_option("--counts", o->counts, "designs per part count, e.g. 6036,2865")->delimiter(',')->check(CLI::Range(2, std::numeric_limits<int>::max()));
-  table1->add_option("--gaussian-layers", o->gaussian_layers, "layer counts to try with the Gaussian base")->delimiter(',');
-  table1->add_option("--resampled-layers", o->resampled_layers, "layer counts to try with the resampled base")->delimiter(',');
+  table1->add_option("--gaussian-layers", o->gaussian_layers, "layer counts to try with the Gaussian base")->delimiter(',')->check(CLI::PositiveNumber);
+  table1->add_option("--resampled-layers", o->resampled_layers, "layer counts to try with the resampled base")->delimiter(',')->check(CLI::PositiveNumber);
   table1->add_option("--grace-epochs", o->grace_epochs, "most GRACE epochs")->check(CLI::PositiveNumber);
   table1->add_option("--grace-trainings", o->grace_trainings,
                      "GRACE trainings (seeds 1, 2, …): near-miss ratio models on each and their ensemble")
@@ -399,7 +400,8 @@ Command add_experiment_command(CLI::App& app) {
   table1->add_flag("--near-miss-ratio,!--no-near-miss-ratio", o->near_miss_ratio,
                    "models scored by the near-miss ratio on each GRACE training (default; near_miss_ratio/, …)");
   table1->add_option("--ratio-layers", o->ratio_layers, "layer counts to try for the near-miss ratio models' flows (default 109; 4 with --small)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
   table1->add_option("--ratio-embeddings", o->ratio_embeddings,
                      "the near-miss ratio models' inputs, a model on each (default surface_messages_spread,surface_messages_extremes)")
       ->delimiter(',')
@@ -418,7 +420,7 @@ Command add_experiment_command(CLI::App& app) {
       ->capture_default_str();
   table1->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::NonNegativeNumber);
   table1->add_flag("!--unpaired", o->matched_pairs, "a data set of random designs, not matched pairs (generator version 1)");
-  return {sub, [o] {
+  return {sub, [o, table1] {
             analysis::Table1Options options = o->small ? analysis::Table1Options::small() : analysis::Table1Options();
             if (!o->parts.empty()) {
               if (o->counts.size() != o->parts.size()) throw common::InputError("--counts", "", "one count per part count of --parts");
@@ -441,8 +443,16 @@ Command add_experiment_command(CLI::App& app) {
             for (int blocks : o->ratio_layers) common::check_limit("flow_blocks", blocks, "--ratio-layers", "", "the flow's block count");
             if (!o->ratio_layers.empty()) options.ratio_layers = o->ratio_layers;
             if (!o->near_miss_ratio) {
-              if (o->grace_trainings > 1) throw common::InputError("--grace-trainings", "", "further trainings serve the near-miss ratio models: not with --no-near-miss-ratio");
+              for (const char* flag : {"--grace-trainings", "--ratio-layers", "--ratio-embeddings"}) {
+                if (table1->count(flag) > 0) throw common::InputError(flag, "", "serves the near-miss ratio models: not with --no-near-miss-ratio");
+              }
               options.ratio_layers.clear();
+            }
+            for (std::size_t i = 0; i < o->ratio_embeddings.size(); ++i) {
+              if (std::find(o->ratio_embeddings.begin(), o->ratio_embeddings.begin() + static_cast<std::ptrdiff_t>(i), o->ratio_embeddings[i]) !=
+                  o->ratio_embeddings.begin() + static_cast<std::ptrdiff_t>(i)) {
+                throw common::InputError("--ratio-embeddings", "", o->ratio_embeddings[i] + " named twice");
+              }
             }
             options.grace_trainings = o->grace_trainings;
             if (!o->ratio_embeddings.empty()) {

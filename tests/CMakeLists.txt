@@ -73,6 +73,7 @@ feasiflow_test(test_analysis
     analysis/metrics/test_threshold.cpp
     analysis/model/test_feasibility_model.cpp
     analysis/model/test_model_domain.cpp
+    analysis/model/test_near_miss_background.cpp
   LIBRARIES feasiflow::analysis feasiflow::catalog feasiflow::generator)
 feasiflow_test(test_reports SOURCES reports/test_render_and_plots.cpp LIBRARIES feasiflow::reports)
 feasiflow_test(test_apps

@@ -307,17 +307,32 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     grace.seed = options.grace.seed + static_cast<std::uint64_t>(k);
     const std::string name = "grace" + suffix(k);
     encoder_folders.push_back(out / name);
-    // A training finished by an earlier run of the same settings is kept, as complete designs are.
-    if (std::filesystem::exists(out / name / "model.json") && graph::GraceModel::load(out / name).trained_as(grace, train.size())) {
-      log(fmt::format("keeping {}/: GRACE trained as asked (seed {})", name, grace.seed));
-      continue;
+    // A training finished by an earlier run of the same settings on this data set (data/ refuses
+    // other options) is kept, as complete designs are; one that does not load is trained again.
+    if (std::filesystem::exists(out / name / "model.json")) {
+      try {
+        if (graph::GraceModel::load(out / name).trained_as(grace, train.size())) {
+          log(fmt::format("keeping {}/: GRACE trained as asked (seed {})", name, grace.seed));
+          continue;
+        }
+      } catch (const common::InputError& e) {
+        log(fmt::format("training {}/ again: {}", name, e.what()));
+      }
+      // Its description goes first: weights and description of two trainings never pair up.
+      std::filesystem::remove(out / name / "model.json");
     }
     log(fmt::format("training GRACE on {} feasible assemblies (seed {}) into {}", splits.train.size(), grace.seed, name));
     stage = std::chrono::steady_clock::now();
     graph::GraceModel::train(train, val, grace).save(out / name);
     run[name + "_seconds"] = seconds_since(stage);
   }
-  const graph::GraceModel encoder = graph::GraceModel::load(out / "grace");
+  // The embedding asked for, whatever a kept training was saved with (it does not change weights).
+  const auto load_encoder = [&](const std::filesystem::path& folder, graph::GraceEmbedding embedding) {
+    graph::GraceModel e = graph::GraceModel::load(folder);
+    e.set_embedding(embedding);
+    return e;
+  };
+  const graph::GraceModel encoder = load_encoder(out / "grace", options.grace.embedding);
 
   const Eigen::MatrixXd train_embeddings = encoder.embed(graphs_of(splits.train)), val_embeddings = encoder.embed(graphs_of(splits.val));
   const std::vector<bool> val_labels = feasible_labels(splits.val);
@@ -329,7 +344,7 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     flow::FlowConfig config = options.flow;
     config.base = base;
     stage = std::chrono::steady_clock::now();
-    FeasibilityModel m = train_feasibility_model(graph::GraceModel::load(out / "grace"), train_embeddings, val_embeddings, val_labels,
+    FeasibilityModel m = train_feasibility_model(load_encoder(out / "grace", options.grace.embedding), train_embeddings, val_embeddings, val_labels,
                                                  config, layers, options.flow_training,
                                                  [&](const LayerCandidate& c) { log("  " + to_string(c)); });
     run["nf_" + flow::to_string(base) + "_seconds"] = seconds_since(stage);
@@ -341,7 +356,7 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
   }
   if (models.empty()) throw std::invalid_argument("no flow to train: both layer lists are empty");
   const std::size_t paper_models = models.size();
-  if (!options.ratio_layers.empty()) {
+  if (!options.ratio_layers.empty() && !options.ratio_embeddings.empty()) {
     // One ratio model per embedding and GRACE training: near_miss_ratio<suffix>/ on the first
     // embedding, near_miss_ratio_<embedding><suffix>/ on the others.
     std::vector<graph::GraceModel> encoders;
@@ -349,8 +364,7 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     std::vector<std::size_t> trainings;
     for (std::size_t j = 0; j < options.ratio_embeddings.size(); ++j) {
       for (std::size_t k = 0; k < encoder_folders.size(); ++k) {
-        encoders.push_back(graph::GraceModel::load(encoder_folders[k]));
-        encoders.back().set_embedding(options.ratio_embeddings[j]);
+        encoders.push_back(load_encoder(encoder_folders[k], options.ratio_embeddings[j]));
         names.push_back("near_miss_ratio" + (j == 0 ? std::string() : "_" + graph::to_string(options.ratio_embeddings[j])) + suffix(static_cast<int>(k)));
         trainings.push_back(k);
       }
@@ -362,8 +376,8 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     log(fmt::format("embedding up to {} near-misses of each of the {} feasible train designs", kNearMissVariants, designs.size()));
     const std::vector<Eigen::MatrixXd> backgrounds =
         near_miss_embeddings(encoder_pointers, designs, kNearMissVariants, splits.robot.touch_tolerance_mm, splits.geometry);
-    if (backgrounds.empty() || backgrounds.front().rows() < 2) {
-      throw std::invalid_argument("fewer than two near-miss designs could be made of the train designs");
+    if (backgrounds.front().rows() < 2) {
+      throw common::InputError((out / "data").string(), "train", "fewer than two near-miss designs could be made of its train designs");
     }
     for (std::size_t i = 0; i < encoders.size(); ++i) {
       const std::string encoder_name = encoder_folders[trainings[i]].filename().string(), embedding = graph::to_string(encoders[i].embedding());
@@ -389,7 +403,14 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
   std::vector<const FeasibilityModel*> pointers;
   for (const auto& m : models) pointers.push_back(&m);
   Evaluation evaluation = evaluate_classifiers(pointers, splits, options.svm_grid);
-  if (models.size() - paper_models >= 2) add_model_ensemble(evaluation, paper_models, models.size() - paper_models);
+  if (models.size() - paper_models >= 2) {
+    try {
+      add_model_ensemble(evaluation, paper_models, models.size() - paper_models);
+    } catch (const common::InputError& e) {
+      // A ratio model that scores every val design alike leaves the table without the ensemble's row.
+      log(fmt::format("no ensemble row: {}", e.what()));
+    }
+  }
   run["total_seconds"] = seconds_since(start);
   write_evaluation(evaluation, run, out);
   return evaluation;

@@ -55,13 +55,13 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
                                  const DesignMeasurements& val, const DesignMeasurements& test, const common::PartCatalog& catalog,
                                  const OneClassSvmGrid& svm_grid = {});
 
-// Inserts, after the classifiers first_row … first_row + members − 1 of e (feasibility models'
+// Inserts, after the classifiers first_row … first_row + model_rows − 1 of e (feasibility models'
 // rows, which evaluate_measurements puts first), their ensemble: the mean of their scores, each
 // standardised on the val designs (ScoreEnsemble; no label used), column "model_ensemble", δ by
 // Youden's J on val (e.val_labels must hold both classes, as evaluate_measurements ensures).
-// members ≥ 2 rows within e, each with its val scores (std::invalid_argument otherwise); a member
-// whose val scores have no spread is refused (common::InputError naming it).
-void add_model_ensemble(Evaluation& e, std::size_t first_row, std::size_t members);
+// model_rows ≥ 2 rows within e, each with its val scores (std::invalid_argument otherwise); a
+// member whose val scores have no spread is refused (common::InputError naming it).
+void add_model_ensemble(Evaluation& e, std::size_t first_row, std::size_t model_rows);
 
 // The display name and scores.csv column of a feasibility model ("GRACE + NF, Gaussian base, 749
 // layers", "nf_gaussian"; a model scored by its near-miss ratio: "model_near_miss_ratio"). The name
@@ -81,7 +81,8 @@ struct Table1Options {
   // one on each of ratio_embeddings for each of grace_trainings GRACE trainings (seeds grace.seed,
   // grace.seed + 1, …; the paper's flows are on the first), each with a flow (for log q and the
   // domain) of ratio_layers blocks trained with ratio_flow_training; with two or more such
-  // models, their ensemble (add_model_ensemble). Empty ratio_layers: none. The default pair of
+  // models, their ensemble (add_model_ensemble; left out, with a log line, when a member scores
+  // every val design alike). Empty ratio_layers or ratio_embeddings: none. The default pair of
   // embeddings made the best ensemble on val at the paper's size (docs/results/table1.md).
   int grace_trainings = 1;
   std::vector<int> ratio_layers{109};

@@ -11,8 +11,8 @@
 //    surfaces of the same values (2 · hidden values). A mean hides one surface out of line with
 //    the rest — a part moved off its place changes few surfaces' messages.
 //  - surface_messages_extremes: surface_messages_spread followed by the maximum and the minimum
-//    over the surfaces of the same values (4 · hidden values): the one surface most out of line,
-//    which a standard deviation over 30–60 surfaces dilutes.
+//    over the surfaces of the same values (4 · hidden values): each channel's most extreme
+//    surface, which a standard deviation over 30–60 surfaces dilutes.
 #pragma once
 
 #include <string>

@@ -145,10 +145,12 @@ class GraceModel {
   void set_embedding(GraceEmbedding embedding);
   double threshold() const;
   const FeatureNormalisation& normalisation() const;
-  // Whether this model is what train(train, val, options) would train: the same network, part
-  // types, seed, epochs, patience, batch size, learning rate and penalty, on train_assemblies
-  // designs (the training record of model.json; one saved before its epochs were recorded passes
-  // when it ran options.epochs epochs). A run that stops may so keep its finished trainings.
+  // Whether this model was trained with options' settings: the same network, part types (when
+  // options names them), seed, epochs, patience, batch size, learning rate, penalty and threshold,
+  // on train_assemblies designs (the training record of model.json; one saved before its epochs
+  // were recorded passes when it ran options.epochs epochs). Which designs is the caller's to
+  // vouch for (the Table 1 experiment's data/ refuses other options); the embedding is not
+  // compared (it changes no weight: set_embedding). A run that stops may so keep its trainings.
   bool trained_as(const GraceTrainingOptions& options, std::size_t train_assemblies) const;
 
  private:

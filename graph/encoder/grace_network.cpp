@@ -184,12 +184,13 @@ torch::Tensor GraceEncoderImpl::graph_embedding(const GraceBatch& batch, GraceEm
   const torch::Tensor spread = torch::cat({mean, (variance + 1e-8).sqrt()}, 1);
   if (embedding == GraceEmbedding::surface_messages_spread) return spread;
   // Graph by graph (at most kEmbeddingBatchDesigns per pass): LibTorch's scatter_reduce is beta
-  // and warns on every run. A graph without surfaces gets zeros, as its mean.
+  // and warns on every run. amax/amin share a tied extreme's gradient among its surfaces. A graph
+  // without surfaces gets zeros, as its mean.
   std::vector<torch::Tensor> maxima, minima;
   for (int64_t g = 0; g < batch.n_graphs; ++g) {
     const torch::Tensor rows = last_messages.index_select(0, (batch.surface_graph == g).nonzero().squeeze(1));
-    maxima.push_back(rows.size(0) > 0 ? std::get<0>(rows.max(0)) : torch::zeros({last_messages.size(1)}, last_messages.options()));
-    minima.push_back(rows.size(0) > 0 ? std::get<0>(rows.min(0)) : torch::zeros({last_messages.size(1)}, last_messages.options()));
+    maxima.push_back(rows.size(0) > 0 ? rows.amax(0) : torch::zeros({last_messages.size(1)}, last_messages.options()));
+    minima.push_back(rows.size(0) > 0 ? rows.amin(0) : torch::zeros({last_messages.size(1)}, last_messages.options()));
   }
   return torch::cat({spread, torch::stack(maxima), torch::stack(minima)}, 1);
 }

@@ -358,10 +358,19 @@ TEST(Pipeline, ACatalogOfOnesOwnPartsGivesADataSetAModelAndItsTable1) {
   test::TemporaryFolder folder;
   const std::string catalog = (folder.path() / "catalog").string(), out = (folder.path() / "run").string();
   ASSERT_EQ(run_cli({"parts", "--catalog", "flat-pack", "--out", catalog, "--quiet"}).exit_code, 0);
-  const auto refused = run_cli({"experiment", "table1", "--small", "--grace-trainings", "2", "--no-near-miss-ratio", "--out", out, "--quiet"});
-  EXPECT_EQ(refused.exit_code, 2);
-  EXPECT_NE(refused.err.find("--grace-trainings"), std::string::npos) << refused.err;
-  EXPECT_FALSE(std::filesystem::exists(out));
+  // Settings of the ratio models that cannot be met are refused before anything is made.
+  for (const auto& [flag, args] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"--grace-trainings", {"--grace-trainings", "2", "--no-near-miss-ratio"}},
+           {"--ratio-layers", {"--ratio-layers", "4", "--no-near-miss-ratio"}},
+           {"--ratio-embeddings", {"--ratio-embeddings", "surface_messages_spread,surface_messages_spread"}},
+           {"--ratio-layers", {"--ratio-layers", "0"}}}) {
+    std::vector<std::string> command{"experiment", "table1", "--small", "--out", out, "--quiet"};
+    command.insert(command.end(), args.begin(), args.end());
+    const auto refused = run_cli(command);
+    EXPECT_EQ(refused.exit_code, 2) << flag;
+    EXPECT_NE(refused.err.find(flag), std::string::npos) << refused.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << flag;
+  }
   const auto r = run_cli({"experiment", "table1", "--small", "--catalog", catalog + "/catalog.json", "--parts", "5", "--counts", "60",
                           "--grace-epochs", "2", "--gaussian-layers", "2", "--resampled-layers", "1", "--flow-epochs", "3",
                           "--grace-trainings", "2", "--ratio-layers", "1", "--out", out, "--quiet"});
@@ -389,15 +398,28 @@ TEST(Pipeline, ACatalogOfOnesOwnPartsGivesADataSetAModelAndItsTable1) {
   EXPECT_EQ(classifiers[5]["column"], "model_near_miss_ratio_4");
   EXPECT_EQ(classifiers[6]["column"], "model_ensemble");
   EXPECT_EQ(classifiers[6]["details"]["members"].size(), 4u);
-  // Run again with three trainings: the two finished ones are kept, the third is trained.
+  // Run again with three trainings and the reference embedding for the flows: the two finished
+  // trainings are kept (their flows on the embedding asked for) and the third is trained; then one
+  // whose description no longer loads is trained again.
   const auto again = run_cli({"experiment", "table1", "--small", "--catalog", catalog + "/catalog.json", "--parts", "5", "--counts", "60",
                               "--grace-epochs", "2", "--gaussian-layers", "2", "--resampled-layers", "1", "--flow-epochs", "3",
-                              "--grace-trainings", "3", "--ratio-layers", "1", "--ratio-embeddings", "surface_messages_spread", "--out", out});
+                              "--embedding", "part_mean", "--grace-trainings", "3", "--ratio-layers", "1", "--ratio-embeddings",
+                              "surface_messages_spread", "--out", out});
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.err.find("keeping grace/"), std::string::npos) << again.err;
   EXPECT_NE(again.err.find("keeping grace_seed2/"), std::string::npos) << again.err;
   EXPECT_NE(again.err.find("into grace_seed3"), std::string::npos) << again.err;
+  EXPECT_EQ(analysis::FeasibilityModel::load(out + "/nf_gaussian").encoder.embedding(), graph::GraceEmbedding::part_mean);
   EXPECT_EQ(nlohmann::json::parse(test::read_text(out + "/results.json"))["classifiers"][5]["column"], "model_ensemble");
+  auto broken = nlohmann::json::parse(test::read_text(out + "/grace_seed3/model.json"));
+  broken["format_version"] = 999;
+  test::write_text(out + "/grace_seed3/model.json", broken.dump());
+  const auto third = run_cli({"experiment", "table1", "--small", "--catalog", catalog + "/catalog.json", "--parts", "5", "--counts", "60",
+                              "--grace-epochs", "2", "--gaussian-layers", "2", "--resampled-layers", "1", "--flow-epochs", "3",
+                              "--grace-trainings", "3", "--ratio-layers", "1", "--ratio-embeddings", "surface_messages_spread", "--out", out});
+  ASSERT_EQ(third.exit_code, 0) << third.err;
+  EXPECT_NE(third.err.find("training grace_seed3/ again"), std::string::npos) << third.err;
+  EXPECT_NE(third.err.find("keeping grace_seed2/"), std::string::npos) << third.err;
   EXPECT_EQ(common::read_part_catalog(out + "/data/parts/catalog.json").name, "flat-pack");
   const auto model = nlohmann::json::parse(test::read_text(out + "/nf_gaussian/model.json"));
   EXPECT_EQ(model["catalog"]["name"], "flat-pack");
