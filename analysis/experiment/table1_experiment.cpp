@@ -231,7 +231,7 @@ void add_model_ensemble(Evaluation& e, std::size_t first_row, std::size_t model_
   const std::vector<double> val_scores = as_vector(ensemble.score(val));
   const ThresholdChoice delta = youden_threshold(val_scores, e.val_labels);
   e.classifiers.insert(e.classifiers.begin() + static_cast<std::ptrdiff_t>(first_row + model_rows),
-                       {fmt::format("Ensemble of the {} models (their scores standardised on val, averaged)", model_rows), "model_ensemble",
+                       {fmt::format("Ensemble of the {} models above it (their scores standardised on val, averaged)", model_rows), "model_ensemble",
                         as_vector(ensemble.score(test)), delta.threshold,
                         {{"members", members}, {"val_mean", as_vector(ensemble.mean().transpose())},
                          {"val_std", as_vector(ensemble.std_dev().transpose())}, {"val_auroc", auroc(val_scores, e.val_labels)}},

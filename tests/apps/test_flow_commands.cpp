@@ -207,7 +207,7 @@ TEST_F(FlowCommandsOnAGeneratedSet, EvaluateEnsembleAveragesTheModelsStandardise
   const auto results = nlohmann::json::parse(test::read_text(out + "/results.json"));
   const auto& ensemble = results["classifiers"][2];
   ASSERT_EQ(ensemble["column"], "model_ensemble");
-  EXPECT_NE(r.out.find("| Ensemble of the 2 models (their scores standardised on val, averaged) |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| Ensemble of the 2 models above it (their scores standardised on val, averaged) |"), std::string::npos) << r.out;
   EXPECT_EQ(ensemble["details"]["members"], nlohmann::json({"nf_resampled", "model_near_miss_ratio"}));
   std::istringstream csv(test::read_text(out + "/scores.csv"));
   std::string line;
