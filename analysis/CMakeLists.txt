@@ -25,6 +25,7 @@ feasiflow_library(analysis
     metrics/evaluation.cpp
     metrics/roc.cpp
     metrics/threshold.cpp
+    model/ensemble_model.cpp
     model/feasibility_model.cpp
     model/model_domain.cpp
     model/near_miss_background.cpp

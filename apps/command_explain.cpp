@@ -86,9 +86,10 @@ Command add_explain_command(CLI::App& app) {
   sub->add_option("--robot", o->robot, "robot config JSON for the planner (default: the built-in robot)");
   add_geometry_options(sub, o->geometry, true);
   return {sub, [o] {
-            const std::filesystem::path out = created_output_folder(o->out);
+            // The inputs first: a bad model or design leaves no output folder behind.
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
             const geometry::Assembly design = geometry::read_assembly(o->assembly);
+            const std::filesystem::path out = created_output_folder(o->out);
             analysis::ExplainOptions options;
             options.plan = o->plan;
             options.counterfactual = o->counterfactual ? analysis::CounterfactualSearch::always : analysis::CounterfactualSearch::none;

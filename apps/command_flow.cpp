@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "analysis/experiment/table1_experiment.h"
+#include "analysis/model/ensemble_model.h"
 #include "analysis/model/feasibility_model.h"
 #include "analysis/model/near_miss_background.h"
 #include "apps/commands.h"
@@ -204,8 +205,8 @@ Command add_score_command(CLI::App& app) {
                                               "log-det terms, or the near-miss ratio) against δ, or outside the model's domain. Exit code 0 if all are predicted feasible, 3 if any inside the "
                                               "domain is not, else 5 if any is outside it.");
   sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files")->required();
-  sub->add_option("--model", o->model, "feasibility model folder (from train-flow or experiment)")->required();
-  sub->add_flag("--json", o->json, "print JSON: per assembly the score, log q and its terms, δ and the verdict");
+  sub->add_option("--model", o->model, "feasibility model folder (from train-flow or experiment), or an ensemble's (from ensemble)")->required();
+  sub->add_flag("--json", o->json, "print JSON: per assembly the score, log q and its terms, δ and the verdict (an ensemble: its members' scores)");
   sub->add_option("--flow-weights", o->flow_weights,
                   "the flow's coupling weights as scored: float32 as trained, or fp16/bf16 (half the bytes: about 2.5x faster for one design "
                   "of a deep flow, log q changed in its last digits)")
@@ -216,28 +217,49 @@ Command add_score_command(CLI::App& app) {
             // Under mpirun each rank scores its block of designs (whole encoder batches, so the
             // numbers are those of one process) and rank 0 prints them all in input order.
             const auto work = [&](const RankShare share) {
-              analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+              // One model, or an ensemble of several (ensemble.json): its members' scores beside.
+              std::vector<analysis::FeasibilityModel> single;
+              std::optional<analysis::EnsembleModel> ensemble;
+              if (analysis::EnsembleModel::is_ensemble(o->model)) {
+                ensemble = analysis::EnsembleModel::load(o->model);
+              } else {
+                single.push_back(analysis::FeasibilityModel::load(o->model));
+              }
+              std::vector<analysis::FeasibilityModel>& models = ensemble ? ensemble->members : single;
               if (o->flow_weights != "float32") {
-                try {
-                  model.flow.set_inference_precision(o->flow_weights == "fp16" ? flow::WeightPrecision::float16 : flow::WeightPrecision::bfloat16);
-                } catch (const std::invalid_argument&) {
-                  throw common::InputError(o->model, "--flow-weights", "a weight of the flow does not fit " + o->flow_weights + " (use bf16)");
+                for (analysis::FeasibilityModel& model : models) {
+                  try {
+                    model.flow.set_inference_precision(o->flow_weights == "fp16" ? flow::WeightPrecision::float16 : flow::WeightPrecision::bfloat16);
+                  } catch (const std::invalid_argument&) {
+                    throw common::InputError(o->model, "--flow-weights", "a weight of the flow does not fit " + o->flow_weights + " (use bf16)");
+                  }
                 }
               }
               const std::vector<std::string> mine(o->assemblies.begin() + static_cast<std::ptrdiff_t>(share.begin),
                                                   o->assemblies.begin() + static_cast<std::ptrdiff_t>(share.end));
               const auto loaded = samples::load_assembly_paths(mine, o->geometry);
-              const auto scores = model.score(analysis::graphs_of(loaded), ids_of(loaded));
+              std::vector<analysis::EnsembleScore> scores;
+              if (ensemble) {
+                scores = ensemble->score(analysis::graphs_of(loaded), ids_of(loaded));
+              } else {
+                for (analysis::FeasibilityScore& s : single.front().score(analysis::graphs_of(loaded), ids_of(loaded))) scores.push_back({std::move(s), {}});
+              }
+              const std::string score_name = ensemble ? ensemble->score_name() : single.front().score_name();
+              const double delta = ensemble ? ensemble->delta : single.front().delta;
               nlohmann::json rows = nlohmann::json::array();
               for (std::size_t i = 0; i < loaded.size(); ++i) {
-                const auto& s = scores[i];
-                rows.push_back({{"assembly", loaded[i].row.id}, {"score", s.score}, {"score_name", model.score_name()}, {"log_q", s.log_q},
-                                {"base", s.base}, {"log_det", s.log_det}, {"delta", model.delta}, {"feasible", s.feasible},
-                                {"status", analysis::status(s)}, {"out_of_domain", s.out_of_domain},
-                                {"text", fmt::format("{}: {}: {}", loaded[i].row.id, analysis::score_text(s, model.score_name(), model.delta),
-                                                     analysis::verdict_text(s))}});
+                const auto& s = scores[i].combined;
+                nlohmann::json row = {{"assembly", loaded[i].row.id}, {"score", s.score}, {"score_name", score_name}, {"log_q", s.log_q},
+                                      {"base", s.base}, {"log_det", s.log_det}, {"delta", delta}, {"feasible", s.feasible},
+                                      {"status", analysis::status(s)}, {"out_of_domain", s.out_of_domain},
+                                      {"text", fmt::format("{}: {}: {}", loaded[i].row.id, analysis::score_text(s, score_name, delta),
+                                                           analysis::verdict_text(s))}};
+                if (ensemble) row["member_scores"] = scores[i].member_scores;
+                rows.push_back(std::move(row));
               }
-              return nlohmann::json{{"rows", rows}, {"has_domain", model.domain.has_value()}}.dump();
+              bool has_domain = true;
+              for (const analysis::FeasibilityModel& model : models) has_domain = has_domain && model.domain.has_value();
+              return nlohmann::json{{"rows", rows}, {"has_domain", has_domain}}.dump();
             };
             const auto finish = [&](const std::vector<std::string>& ranks) {
               nlohmann::json out = nlohmann::json::array();
@@ -285,6 +307,37 @@ Command add_fit_domain_command(CLI::App& app) {
             spdlog::info("{}: trained on {} parts of {}, {:.0f}–{:.0f} mm long; validation log q from {:.1f} (median {:.1f})", o->model,
                          d.min_parts == d.max_parts ? std::to_string(d.min_parts) : fmt::format("{}–{}", d.min_parts, d.max_parts),
                          fmt::join(d.part_types, ", "), d.min_part_length_mm, d.max_part_length_mm, d.val_log_q_min, d.val_log_q_median);
+            return 0;
+          }};
+}
+
+Command add_ensemble_command(CLI::App& app) {
+  struct Options {
+    std::string data, out;
+    std::vector<std::string> models;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("ensemble", "Make one model of several (e.g. near-miss ratio models on GRACE trainings of other seeds): each "
+                                                 "member's score standardised by its mean and deviation over the data set's val designs, "
+                                                 "averaged, δ by Youden's J on val — the ensemble row of evaluate, as a model score takes.");
+  sub->add_option("--data", o->data, "the data set the members were trained on (its val split)")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--model", o->models, "a member's feasibility model folder (at least two)")->required();
+  sub->add_option("--out", o->out, "the ensemble's folder (ensemble.json, member_<k>/)")->required();
+  return {sub, [o] {
+            if (o->models.size() < 2) throw common::InputError("--model", "", "an ensemble needs at least two models");
+            const auto val = load_split(o->data, "val", false);
+            if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
+            const std::vector<bool> labels = analysis::feasible_labels(val);
+            if (std::count(labels.begin(), labels.end(), true) == 0 || std::count(labels.begin(), labels.end(), false) == 0) {
+              throw common::InputError(o->data + "/manifest.csv", "feasible", "the val split needs feasible and infeasible designs for δ");
+            }
+            std::vector<analysis::FeasibilityModel> members;
+            for (const std::string& m : o->models) members.push_back(analysis::FeasibilityModel::load(m));
+            const analysis::EnsembleModel e = analysis::EnsembleModel::fit(std::move(members), o->models, analysis::graphs_of(val), ids_of(val), labels);
+            e.save(o->out);
+            spdlog::info("the ensemble of {} models: val AUROC {:.4f}; δ = {:.3f} (Youden: val TPR {:.3f}, FPR {:.3f}); wrote {}", o->models.size(),
+                         e.report["val_auroc"].get<double>(), e.delta, e.report["delta"]["val_tpr"].get<double>(),
+                         e.report["delta"]["val_fpr"].get<double>(), o->out);
             return 0;
           }};
 }

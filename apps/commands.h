@@ -34,6 +34,7 @@ Command add_embed_command(CLI::App& app);
 Command add_train_flow_command(CLI::App& app);
 Command add_score_command(CLI::App& app);
 Command add_fit_domain_command(CLI::App& app);
+Command add_ensemble_command(CLI::App& app);
 Command add_evaluate_command(CLI::App& app);
 Command add_experiment_command(CLI::App& app);
 Command add_explain_command(CLI::App& app);
@@ -44,7 +45,7 @@ Command add_report_command(CLI::App& app);
 // (after it configured LibTorch's threads for the process).
 inline const std::vector<std::string>& model_command_names() {
   static const std::vector<std::string> names{"generate", "dataset",    "train-grace", "sequence", "embed",   "train-flow",
-                                              "score",    "fit-domain", "evaluate",    "experiment", "explain", "analyse", "report"};
+                                              "score",    "fit-domain", "ensemble", "evaluate",    "experiment", "explain", "analyse", "report"};
   return names;
 }
 using AddModelCommands = void(CLI::App& app, std::vector<Command>& commands);

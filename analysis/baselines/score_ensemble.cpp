@@ -34,6 +34,16 @@ ScoreEnsemble ScoreEnsemble::fit(const Eigen::MatrixXd& val) {
   return e;
 }
 
+ScoreEnsemble ScoreEnsemble::from_statistics(const Eigen::RowVectorXd& mean, const Eigen::RowVectorXd& std_dev) {
+  if (mean.size() < 1 || mean.size() != std_dev.size() || !mean.allFinite() || !std_dev.allFinite() || (std_dev.array() <= 0.0).any()) {
+    throw std::invalid_argument("ScoreEnsemble::from_statistics: one finite mean and positive deviation per member");
+  }
+  ScoreEnsemble e;
+  e.standardiser_.mean = mean;
+  e.standardiser_.inverse_std = std_dev.cwiseInverse();
+  return e;
+}
+
 Eigen::VectorXd ScoreEnsemble::score(const Eigen::MatrixXd& scores) const {
   if (scores.cols() != standardiser_.mean.size()) throw std::invalid_argument("ScoreEnsemble::score: wrong number of columns");
   Eigen::VectorXd out = standardiser_.apply(scores).rowwise().mean();

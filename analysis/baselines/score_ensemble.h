@@ -25,6 +25,9 @@ class ScoreEnsemble {
   // column's mean and standard deviation are taken over its finite values; a column with fewer than
   // two of them, or with a spread below 1e-12 of its magnitude, is refused (DegenerateMember).
   static ScoreEnsemble fit(const Eigen::MatrixXd& val);
+  // From the members' val means and standard deviations ([m] each, every deviation > 0; as a saved
+  // model keeps them). std::invalid_argument otherwise.
+  static ScoreEnsemble from_statistics(const Eigen::RowVectorXd& mean, const Eigen::RowVectorXd& std_dev);
 
   // scores: [k, m] the same m classifiers' scores of any k designs → [k], the mean over the columns
   // of (s − mean) / std. A design that any member scores −∞ or NaN gets −∞ (ranks lowest).

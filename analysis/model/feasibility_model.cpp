@@ -146,6 +146,10 @@ void FeasibilityModel::save_description(const std::filesystem::path& folder) con
 FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
   common::StageLog stage("model " + folder.string() + " loaded");
   const std::string file = (folder / "model.json").string();
+  if (std::filesystem::exists(folder / "ensemble.json")) {
+    throw common::InputError((folder / "ensemble.json").string(), "",
+                             "an ensemble of feasibility models: `score` takes it; this command takes one model (one of its member_<k>/ folders)");
+  }
   const nlohmann::json doc = common::read_versioned_json_file(file, "a feasibility model (from train-flow)", kFormat, kFormatVersion);
   if (!doc.contains("delta") || !doc["delta"].is_number()) throw common::InputError(file, "delta", "missing or not a number");
   FeasibilityModel model;

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 #include <algorithm>
+#include <map>
 #include <sstream>
 
 #include "analysis/metrics/roc.h"
@@ -194,7 +195,8 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowOnSeveralEncodersKeepsTheBestValSco
 
 // --ensemble: a row after the models' own, whose test scores are the mean of the models' scores
 // standardised by the val means and standard deviations it reports (recomputed here from
-// scores.csv). One model is no ensemble: a one-line error, exit code 2, no output.
+// scores.csv), and the same ensemble made a model scores each design as the row does. One model is
+// no ensemble: a one-line error, exit code 2, no output.
 TEST_F(FlowCommandsOnAGeneratedSet, EvaluateEnsembleAveragesTheModelsStandardisedScores) {
   const std::string second = (folder_->path() / "model_for_ensemble").string();
   const auto trained = run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--layers", "1", "--epochs",
@@ -230,6 +232,42 @@ TEST_F(FlowCommandsOnAGeneratedSet, EvaluateEnsembleAveragesTheModelsStandardise
   const std::string refused = (folder_->path() / "eval_ensemble_one").string();
   expect_one_line_error(run_cli({"evaluate", "--data", data(), "--model", second, "--ensemble", "--out", refused, "--quiet"}), "--ensemble");
   EXPECT_FALSE(std::filesystem::exists(refused));
+
+  // The same ensemble as a model (`ensemble`): score gives each test design the row's score and
+  // compares it with the row's δ; explain takes one model, not an ensemble; one model is no ensemble.
+  const std::string model = (folder_->path() / "ensemble_model").string();
+  const auto made = run_cli({"ensemble", "--data", data(), "--model", test::shipped_model(), "--model", second, "--out", model, "--quiet"});
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  std::map<std::string, double> row_score;
+  std::istringstream again(test::read_text(out + "/scores.csv"));
+  std::getline(again, line);
+  while (std::getline(again, line)) {
+    std::stringstream fields(line);
+    std::vector<std::string> f;
+    for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
+    row_score[f[0]] = std::stod(f[5]);
+  }
+  std::vector<std::string> args{"score", "--model", model, "--json", "--quiet"};
+  for (const auto& row : samples::read_manifest(data())) {
+    if (row.split == "test") args.push_back(data() + "/" + row.id);
+  }
+  const auto scored = run_cli(args);
+  ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3 || scored.exit_code == 5) << scored.err;
+  const auto rows = nlohmann::json::parse(scored.out);
+  ASSERT_EQ(rows.size(), designs);
+  for (const auto& s : rows) {
+    const std::string id = s["assembly"];
+    ASSERT_TRUE(row_score.count(id)) << id;
+    EXPECT_NEAR(s["score"].get<double>(), row_score[id], 1e-9 * (1.0 + std::abs(row_score[id]))) << id;
+    EXPECT_EQ(s["delta"].get<double>(), ensemble["threshold"].get<double>()) << id;
+    EXPECT_EQ(s["feasible"].get<bool>(), s["score"].get<double>() >= s["delta"].get<double>()) << id;
+    EXPECT_EQ(s["member_scores"].size(), 2u) << id;
+  }
+  expect_one_line_error(run_cli({"explain", test::sample_design("l_joint"), "--model", model, "--out", (folder_->path() / "explained").string()}),
+                        "ensemble.json");
+  EXPECT_FALSE(std::filesystem::exists(folder_->path() / "explained"));
+  expect_one_line_error(run_cli({"ensemble", "--data", data(), "--model", second, "--out", (folder_->path() / "one").string()}), "--model");
+  EXPECT_FALSE(std::filesystem::exists(folder_->path() / "one"));
 }
 
 // Two ranks train the flows data-parallel (each its share of every batch, gradients summed over
