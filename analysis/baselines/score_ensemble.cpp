@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
+
 namespace feasiflow::analysis {
 
 ScoreEnsemble::DegenerateMember::DegenerateMember(Eigen::Index c, const std::string& why)
@@ -32,6 +34,16 @@ ScoreEnsemble ScoreEnsemble::fit(const Eigen::MatrixXd& val) {
     e.standardiser_.inverse_std(c) = 1.0 / std_dev;
   }
   return e;
+}
+
+ScoreEnsemble ScoreEnsemble::fit(const Eigen::MatrixXd& val, const std::vector<std::string>& member_names) {
+  if (static_cast<Eigen::Index>(member_names.size()) != val.cols()) throw std::invalid_argument("ScoreEnsemble::fit: one name per column");
+  try {
+    return fit(val);
+  } catch (const DegenerateMember& d) {
+    throw common::InputError(member_names[static_cast<std::size_t>(d.column)], "val scores",
+                             "no spread over the val designs (fewer than two finite or all alike): no ensemble of it");
+  }
 }
 
 ScoreEnsemble ScoreEnsemble::from_statistics(const Eigen::RowVectorXd& mean, const Eigen::RowVectorXd& std_dev) {

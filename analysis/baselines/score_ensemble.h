@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "analysis/baselines/standardiser.h"
 
@@ -25,6 +26,9 @@ class ScoreEnsemble {
   // column's mean and standard deviation are taken over its finite values; a column with fewer than
   // two of them, or with a spread below 1e-12 of its magnitude, is refused (DegenerateMember).
   static ScoreEnsemble fit(const Eigen::MatrixXd& val);
+  // The same with each column named (member_names: one per column): a refused column is bad input,
+  // common::InputError naming its member.
+  static ScoreEnsemble fit(const Eigen::MatrixXd& val, const std::vector<std::string>& member_names);
   // From the members' val means and standard deviations ([m] each, every deviation > 0; as a saved
   // model keeps them). std::invalid_argument otherwise.
   static ScoreEnsemble from_statistics(const Eigen::RowVectorXd& mean, const Eigen::RowVectorXd& std_dev);

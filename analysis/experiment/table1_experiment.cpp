@@ -219,15 +219,8 @@ void add_model_ensemble(Evaluation& e, std::size_t first_row, std::size_t model_
     test.col(k) = Eigen::Map<const Eigen::VectorXd>(c.scores.data(), n_test);
     members.push_back(c.column);
   }
-  const ScoreEnsemble ensemble = [&] {
-    try {
-      return ScoreEnsemble::fit(val);
-    } catch (const ScoreEnsemble::DegenerateMember& d) {
-      // A model that scores every val design alike is bad input, not a fault: name it.
-      throw common::InputError(members[static_cast<std::size_t>(d.column)], "val scores",
-                               "no spread over the val designs (fewer than two finite or all alike): no ensemble of it");
-    }
-  }();
+  // A model that scores every val design alike is bad input, not a fault: the error names it.
+  const ScoreEnsemble ensemble = ScoreEnsemble::fit(val, members);
   const std::vector<double> val_scores = as_vector(ensemble.score(val));
   const ThresholdChoice delta = youden_threshold(val_scores, e.val_labels);
   e.classifiers.insert(e.classifiers.begin() + static_cast<std::ptrdiff_t>(first_row + model_rows),

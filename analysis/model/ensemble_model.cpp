@@ -45,12 +45,7 @@ EnsembleModel EnsembleModel::fit(std::vector<FeasibilityModel> members, const st
   EnsembleModel e;
   e.members = std::move(members);
   const Eigen::MatrixXd scores = member_scores(e.members, val, val_ids);
-  try {
-    e.standardisation = ScoreEnsemble::fit(scores);
-  } catch (const ScoreEnsemble::DegenerateMember& d) {
-    throw common::InputError(member_names[static_cast<std::size_t>(d.column)], "val scores",
-                             "no spread over the val designs (fewer than two finite or all alike): no ensemble of it");
-  }
+  e.standardisation = ScoreEnsemble::fit(scores, member_names);
   const std::vector<double> combined = as_vector(e.standardisation.score(scores));
   const ThresholdChoice delta = youden_threshold(combined, val_feasible);
   e.delta = delta.threshold;
