@@ -32,7 +32,7 @@ void print_text(const std::string& name, const graph::PlanResult& r) {
     std::cout << ", " << r.sequences.size() << (r.sequences_truncated ? "+" : "") << " sequences\n";
     for (std::size_t s = 0; s < r.steps.size() && s < 10; ++s) {
       std::vector<std::string> steps;
-      for (const auto& step : r.steps[s]) steps.push_back(step.part + " (" + graph::to_string(step.approach) + ")");
+      for (const auto& step : r.steps[s]) steps.push_back(step.part + " (" + graph::approach_text(step) + (step.held.empty() ? "" : ", holding " + joined(step.held, ", ")) + ")");
       std::cout << "  " << joined(steps, " → ") << "\n";
     }
     if (r.steps.size() > 10) std::cout << "  … " << r.steps.size() - 10 << " more (--json lists all)\n";
@@ -56,14 +56,13 @@ Command add_plan_command(CLI::App& app) {
       "plan", "Search every assembly sequence of a design with the robot model (the feasibility oracle). "
               "Exit code 0: feasible, 3: infeasible, 4: unknown (state budget spent), 2: bad input.");
   sub->add_option("assembly", o->assembly, "assembly folder or its assembly.json")->required();
-  sub->add_option("--robot", o->robot, "robot config JSON (fields and defaults: README, graph/planner/robot_config.h)")
-      ->check(CLI::ExistingFile);
+  sub->add_option("--robot", o->robot, "the robot cell: paper, general, or a cell file (samples/data/robots/; docs/robot-cells.md)");
   sub->add_flag("--json", o->json, "print the result as JSON: status, feasible, sequences, steps, reasons");
   sub->add_option("--budget", o->budget, "states to search at most before answering unknown (default: the robot config's)")
       ->check(CLI::PositiveNumber);
   add_geometry_options(sub, o->geometry, false);
   return {sub, [o] {
-            graph::RobotConfig robot = o->robot.empty() ? graph::RobotConfig{} : graph::read_robot_config(o->robot);
+            graph::RobotConfig robot = o->robot.empty() ? graph::RobotConfig{} : graph::robot_config_named(o->robot);
             if (o->budget > 0) robot.state_budget = o->budget;
             const geometry::Assembly assembly = geometry::read_assembly(o->assembly);
             const geometry::AssemblyGeometry geometry = geometry::derive_assembly_geometry(assembly, o->geometry);

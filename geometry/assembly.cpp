@@ -118,12 +118,13 @@ Assembly parse_assembly(const json& doc, const std::filesystem::path& path) {
     const std::string where = "parts[" + std::to_string(i) + "].";
     const json& p = parts[i];
     if (!p.is_object()) throw InputError(file, "parts[" + std::to_string(i) + "]", "expected an object");
-    check_keys(p, {"id", "type", "mesh", "pose"}, file, where);
+    check_keys(p, {"id", "type", "mesh", "pose", "fixture"}, file, where);
     AssemblyPart part;
     part.id = require(p, "id", json::value_t::string, file, where).get<std::string>();
     if (part.id.empty()) throw InputError(file, where + "id", "empty part id");
     if (!ids.insert(part.id).second) throw InputError(file, where + "id", "duplicate part id '" + part.id + "'");
     if (p.contains("type")) part.type = require(p, "type", json::value_t::string, file, where).get<std::string>();
+    if (p.contains("fixture")) part.fixture = require(p, "fixture", json::value_t::boolean, file, where).get<bool>();
     part.mesh_ref = require(p, "mesh", json::value_t::string, file, where).get<std::string>();
     if (part.mesh_ref.empty()) throw InputError(file, where + "mesh", "empty mesh path");
     const std::filesystem::path mesh(part.mesh_ref);
@@ -178,6 +179,7 @@ json assembly_to_json(const Assembly& assembly) {
     json rows = json::array();
     for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
     p["pose"] = rows;
+    if (part.fixture) p["fixture"] = true;
     doc["parts"].push_back(p);
   }
   if (assembly.label) {

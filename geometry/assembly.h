@@ -16,6 +16,8 @@ struct AssemblyPart {
   std::filesystem::path mesh_file;    // absolute or relative to the current directory
   std::string mesh_ref;               // the mesh path exactly as written in assembly.json
   Eigen::Isometry3d pose;             // part frame → world (translation in mm)
+  // Placed first by the cell and held there (a base plate in its jig, a table slab): never grasped.
+  bool fixture = false;
 };
 
 struct AssemblyLabel {

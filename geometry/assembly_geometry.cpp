@@ -83,6 +83,7 @@ AssemblyGeometry derive_without_distances(const Assembly& assembly, SegmentedMes
     PartGeometry p;
     p.id = part.id;
     p.type = part.type;
+    p.fixture = part.fixture;
     p.pose = onto_table * part.pose;
     p.world_mesh = transformed(loaded.mesh, p.pose);
     p.mesh_key = part.mesh_file.string() + "@" + std::to_string(assembly.mesh_scale_to_mm);

@@ -18,6 +18,7 @@ namespace feasiflow::geometry {
 struct PartGeometry {
   std::string id;
   std::string type;                 // catalog type, empty when unknown
+  bool fixture = false;             // placed first by the cell, never grasped (assembly.json)
   Eigen::Isometry3d pose;           // part frame → world
   TriangleMesh world_mesh;          // mesh in world coordinates (mm)
   std::string mesh_key;             // identifies the mesh file (and unit scale): parts sharing it share geometry

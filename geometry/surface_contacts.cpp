@@ -160,6 +160,7 @@ struct Facets {
   FacetTriangles triangles;
   std::vector<Eigen::Vector3d> centroid, unit_normal;
   std::vector<double> area_mm2;
+  std::vector<Eigen::Index> triangle;  // the surface's triangle each facet is
   FacetTree tree;
 
   explicit Facets(const Surface& s) {
@@ -172,6 +173,7 @@ struct Facets {
       centroid.push_back((a + b + c) / 3.0);
       unit_normal.push_back(n.normalized());
       area_mm2.push_back(0.5 * n.norm());
+      triangle.push_back(t);
     }
     tree.insert(triangles.begin(), triangles.end());
     tree.accelerate_distance_queries();
@@ -198,14 +200,14 @@ Box bounding_box(const Surface& s) {
 
 double box_gap(const Box& a, const Box& b) { return (b.lo - a.hi).cwiseMax(a.lo - b.hi).maxCoeff(); }
 
-// For the curved surface `from`: the facets that touch each of the candidate surfaces — the
-// closest point of the candidate within max_gap_mm of the facet's centroid, on a facet that faces
-// it within max_curved_angle_deg — each facet counted once, for the nearest candidate it touches
-// (so a dowel's facet between two sectors of a bore is not counted twice).
-std::map<std::size_t, TouchingFacets> touching_facets(const Facets& from, const std::vector<std::pair<std::size_t, const Facets*>>& candidates,
-                                                      const ContactOptions& options) {
+// For the curved surface `from`: calls visit(facet, candidate, gap_mm) for each facet that touches
+// one of the candidate surfaces — the closest point of the candidate within max_gap_mm of the
+// facet's centroid, on a facet that faces it within max_curved_angle_deg — once, for the nearest
+// candidate it touches (so a dowel's facet between two sectors of a bore is not counted twice).
+template <typename Visit>
+void for_each_touching_facet(const Facets& from, const std::vector<std::pair<std::size_t, const Facets*>>& candidates,
+                             const ContactOptions& options, Visit visit) {
   const double cos_tolerance = std::cos(options.max_curved_angle_deg * M_PI / 180.0);
-  std::map<std::size_t, TouchingFacets> out;
   for (std::size_t f = 0; f < from.centroid.size(); ++f) {
     const Eigen::Vector3d& c = from.centroid[f];
     const FacetKernel::Point_3 query(c.x(), c.y(), c.z());
@@ -224,31 +226,98 @@ std::map<std::size_t, TouchingFacets> touching_facets(const Facets& from, const 
       best_gap = (q - c).dot(from.unit_normal[f]);
       best = k;
     }
-    if (best == candidates.size()) continue;
-    TouchingFacets& t = out[candidates[best].first];
-    t.area_mm2 += from.area_mm2[f];
-    t.gap_mm += from.area_mm2[f] * best_gap;
+    if (best != candidates.size()) visit(f, best, best_gap);
   }
+}
+
+// The facets of `from` touching each candidate (for_each_touching_facet), summed per candidate.
+std::map<std::size_t, TouchingFacets> touching_facets(const Facets& from, const std::vector<std::pair<std::size_t, const Facets*>>& candidates,
+                                                      const ContactOptions& options) {
+  std::map<std::size_t, TouchingFacets> out;
+  for_each_touching_facet(from, candidates, options, [&](std::size_t f, std::size_t k, double gap) {
+    TouchingFacets& t = out[candidates[k].first];
+    t.area_mm2 += from.area_mm2[f];
+    t.gap_mm += from.area_mm2[f] * gap;
+  });
   for (auto& [surface, t] : out) t.gap_mm /= t.area_mm2;
   return out;
 }
 
-}  // namespace
-
-double projected_overlap_area(const Surface& a, const Surface& b) {
+// Calls visit(piece) with each convex piece of the overlap of a and b projected onto a's plane, in
+// a's (axis_u, axis_v) frame about its centroid: the pairwise intersections of their triangles.
+template <typename Visit>
+void for_each_overlap_piece(const Surface& a, const Surface& b, Visit visit) {
   const std::vector<Triangle2> ta = project(a, a.centroid_mm, a.axis_u, a.axis_v);
   const std::vector<Triangle2> tb = project(b, a.centroid_mm, a.axis_u, a.axis_v);
   TriangleGrid grid(tb);
-  double area = 0.0;
   for (const Triangle2& x : ta) {
     grid.candidates(x.lo, x.hi, [&](int j) {
       const Triangle2& y = tb[j];
       if ((x.hi.array() < y.lo.array()).any() || (y.hi.array() < x.lo.array()).any()) return;
       const Polygon2 overlap = clip_convex(x.corners, y.corners);
-      if (overlap.size >= 3) area += std::abs(signed_area(overlap));
+      if (overlap.size >= 3) visit(overlap);
     });
   }
+}
+
+// Andrew's monotone chain: the convex hull of points, counter-clockwise, without collinear points.
+std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points) {
+  std::sort(points.begin(), points.end(), [](const auto& p, const auto& q) { return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y()); });
+  const std::size_t n = points.size();
+  if (n < 3) return points;
+  std::vector<Eigen::Vector2d> hull(2 * n);
+  std::size_t k = 0;
+  auto turn = [&](const Eigen::Vector2d& p) { return cross2(hull[k - 1] - hull[k - 2], p - hull[k - 2]); };
+  for (std::size_t i = 0; i < n; ++i) {
+    while (k >= 2 && turn(points[i]) <= 1e-12) --k;
+    hull[k++] = points[i];
+  }
+  for (std::size_t i = n - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && turn(points[i]) <= 1e-12) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+}  // namespace
+
+double projected_overlap_area(const Surface& a, const Surface& b) {
+  double area = 0.0;
+  for_each_overlap_piece(a, b, [&](const Polygon2& piece) { area += std::abs(signed_area(piece)); });
   return area;
+}
+
+std::vector<std::vector<Eigen::Vector3d>> projected_overlap_pieces(const Surface& a, const Surface& b) {
+  std::vector<std::vector<Eigen::Vector3d>> pieces;
+  for_each_overlap_piece(a, b, [&](const Polygon2& piece) {
+    std::vector<Eigen::Vector3d> corners;
+    for (std::size_t i = 0; i < piece.size; ++i) corners.push_back(a.centroid_mm + piece[i].x() * a.axis_u + piece[i].y() * a.axis_v);
+    pieces.push_back(std::move(corners));
+  });
+  return pieces;
+}
+
+std::vector<ContactPoint> contact_patch(const Surface& a, const Surface& b, const ContactOptions& options) {
+  std::vector<ContactPoint> points;
+  if (!a.curved && !b.curved) {
+    std::vector<Eigen::Vector2d> corners;
+    for_each_overlap_piece(a, b, [&](const Polygon2& piece) {
+      for (std::size_t i = 0; i < piece.size; ++i) corners.push_back(piece[i]);
+    });
+    for (const Eigen::Vector2d& c : convex_hull(corners)) points.push_back({a.centroid_mm + c.x() * a.axis_u + c.y() * a.axis_v, a.normal});
+    return points;
+  }
+  // The curved side's touching facets, each facet's corners with its normal turned to point from a
+  // into b.
+  const bool from_a = a.curved;
+  const Surface& curved = from_a ? a : b;
+  const Facets from(curved), to(from_a ? b : a);
+  for_each_touching_facet(from, {{0, &to}}, options, [&](std::size_t f, std::size_t, double) {
+    const Eigen::Vector3d normal = from_a ? from.unit_normal[f] : Eigen::Vector3d(-from.unit_normal[f]);
+    for (int k = 0; k < 3; ++k) points.push_back({curved.triangles_mm.row(static_cast<Eigen::Index>(3 * from.triangle[f] + k)).transpose(), normal});
+  });
+  return points;
 }
 
 bool SurfaceKey::operator==(const SurfaceKey& o) const {

@@ -81,4 +81,23 @@ std::vector<SurfaceContact> find_surface_contacts(const std::vector<Surface>& su
 // Area (mm²) of the overlap of surfaces a and b, both projected onto the plane of a.
 double projected_overlap_area(const Surface& a, const Surface& b);
 
+// The same overlap as convex pieces (the pairwise intersections of their triangles), each a
+// counter-clockwise polygon of corners on a's plane (world, mm).
+std::vector<std::vector<Eigen::Vector3d>> projected_overlap_pieces(const Surface& a, const Surface& b);
+
+// A point of a contact region with the contact's normal there: unit, pointing out of the first
+// surface's part into the second's (the direction in which the first part pushes the second).
+struct ContactPoint {
+  Eigen::Vector3d point_mm;
+  Eigen::Vector3d normal;
+};
+
+// The points that span the contact of surfaces a and b, for force and friction analysis (any
+// pressure over the region is a combination of forces at them). Two planar surfaces: the corners of
+// the convex hull of their projected overlap, on a's plane, with a's normal. With a curved patch:
+// the corners of its facets that touch the other surface (as find_surface_contacts decides, with
+// options' gap and angle), each with its facet's normal turned from a to b. Empty when they do not
+// touch.
+std::vector<ContactPoint> contact_patch(const Surface& a, const Surface& b, const ContactOptions& options = {});
+
 }  // namespace feasiflow::geometry

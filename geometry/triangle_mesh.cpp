@@ -1,5 +1,6 @@
 #include "geometry/triangle_mesh.h"
 
+#include <cmath>
 #include <map>
 #include <utility>
 
@@ -49,6 +50,22 @@ double enclosed_volume(const TriangleMesh& mesh) {
     six_volume += a.dot(b.cross(c));
   });
   return six_volume / 6.0;
+}
+
+Eigen::Vector3d volume_centroid(const TriangleMesh& mesh) {
+  // Each triangle with the origin spans a tetrahedron of signed volume a·(b×c)/6 and centroid
+  // (a+b+c)/4; about a vertex of the mesh, so that far-off designs lose no precision.
+  if (mesh.vertices_mm.rows() == 0) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d origin = mesh.vertices_mm.row(0).transpose();
+  double six_volume = 0.0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  for_each_triangle(mesh, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    const double v = (a - origin).dot((b - origin).cross(c - origin));
+    six_volume += v;
+    moment += v * (a + b + c - 3.0 * origin) / 4.0;
+  });
+  if (std::abs(six_volume) < 1e-12) return mesh.vertices_mm.colwise().mean().transpose();
+  return origin + moment / six_volume;
 }
 
 double surface_area(const TriangleMesh& mesh) {

@@ -20,6 +20,10 @@ TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Isometry3d& pose
 // Signed volume (mm³) enclosed by a closed, outward-oriented mesh; positive when oriented outward.
 double enclosed_volume(const TriangleMesh& mesh);
 
+// Centroid (mm) of the solid a closed, outward-oriented mesh encloses: its centre of mass at
+// uniform density. The mean vertex when the mesh encloses no volume.
+Eigen::Vector3d volume_centroid(const TriangleMesh& mesh);
+
 // Total surface area (mm²).
 double surface_area(const TriangleMesh& mesh);
 

@@ -39,7 +39,8 @@ feasiflow_test(test_geometry
     geometry/test_swept_collision.cpp
   LIBRARIES feasiflow::geometry feasiflow::catalog)
 feasiflow_test(test_graph SOURCES graph/test_assembly_graph.cpp LIBRARIES feasiflow::graph feasiflow::dataset feasiflow::catalog)
-feasiflow_test(test_planner SOURCES graph/planner/test_assembly_planner.cpp graph/planner/test_real_parts.cpp
+feasiflow_test(test_planner SOURCES graph/planner/test_assembly_planner.cpp graph/planner/test_general_cell.cpp graph/planner/test_real_assemblies_general.cpp
+               graph/planner/test_real_parts.cpp
                LIBRARIES feasiflow::planner feasiflow::generator feasiflow::catalog)
 feasiflow_test(test_encoder SOURCES graph/encoder/test_grace.cpp
                LIBRARIES feasiflow::encoder feasiflow::planner feasiflow::generator feasiflow::catalog)

@@ -7,9 +7,12 @@
 #include <map>
 #include <unordered_map>
 
+#include <fmt/format.h>
+
 #include "common/input_error.h"
 #include "common/stage_log.h"
 #include "geometry/swept_collision.h"
+#include "graph/planner/general_cell_planner.h"
 
 namespace feasiflow::graph {
 
@@ -207,9 +210,11 @@ std::string to_string(Approach approach) {
     case Approach::plus_axial: return "+axial";
     case Approach::minus_axial: return "-axial";
     case Approach::plus_lateral: return "+lateral";
-    case Approach::minus_lateral: break;
+    case Approach::minus_lateral: return "-lateral";
+    case Approach::direction: return "direction";
+    case Approach::fixture: break;
   }
-  return "-lateral";
+  return "fixture";
 }
 
 std::string to_string(Constraint constraint) {
@@ -220,14 +225,26 @@ std::string to_string(Constraint constraint) {
     case Constraint::part_collision: return "part_collision";
     case Constraint::gripper_collision: return "gripper_collision";
     case Constraint::finger_hits_table: return "finger_hits_table";
-    case Constraint::holding_limit: break;
+    case Constraint::holding_limit: return "holding_limit";
+    case Constraint::unsupported: return "unsupported";
+    case Constraint::unstable: break;
   }
-  return "holding_limit";
+  return "unstable";
+}
+
+std::string approach_text(const PlanStep& step) {
+  if (step.approach != Approach::direction) return to_string(step.approach);
+  static const std::pair<Eigen::Vector3d, const char*> axes[] = {{{0, 0, 1}, "+z"},  {{0, 0, -1}, "-z"}, {{1, 0, 0}, "+x"},
+                                                                 {{-1, 0, 0}, "-x"}, {{0, 1, 0}, "+y"},  {{0, -1, 0}, "-y"}};
+  for (const auto& [axis, name] : axes) {
+    if (axis.dot(step.from) > 0.99996) return std::string("from ") + name;
+  }
+  return fmt::format("from ({:.2f}, {:.2f}, {:.2f})", step.from.x(), step.from.y(), step.from.z());
 }
 
 std::optional<Constraint> constraint_from_string(const std::string& name) {
   for (Constraint c : {Constraint::below_table, Constraint::no_grasp, Constraint::not_connected, Constraint::part_collision, Constraint::gripper_collision,
-                       Constraint::finger_hits_table, Constraint::holding_limit}) {
+                       Constraint::finger_hits_table, Constraint::holding_limit, Constraint::unsupported, Constraint::unstable}) {
     if (to_string(c) == name) return c;
   }
   return std::nullopt;
@@ -245,8 +262,11 @@ struct AssemblyPlanner::Impl {
   RobotConfig robot;
   geometry::SweptCollisionChecker checker;
   std::map<std::string, MeshModel> models;
+  std::unique_ptr<GeneralCellPlanner> general;  // the general cell's search, when robot.cell is general
 
-  explicit Impl(RobotConfig r) : robot(std::move(r)), checker(robot.touch_tolerance_mm) {}
+  explicit Impl(RobotConfig r) : robot(std::move(r)), checker(robot.touch_tolerance_mm) {
+    if (robot.cell == CellKind::general) general = std::make_unique<GeneralCellPlanner>(robot);
+  }
 
   const MeshModel& model(const geometry::PartGeometry& part) {
     auto it = models.find(part.mesh_key);
@@ -414,7 +434,12 @@ void list_sequences(const geometry::AssemblyGeometry& g, const BlockingTables& t
   const int n = static_cast<int>(g.parts.size());
   auto step_of = [&](int p, Mask placed) {
     const auto [a, k] = rules.way_in(p, placed);
-    return PlanStep{g.parts[p].id, tables.approaches[p][a].approach, k, (*grasps[p])[k].description};
+    PlanStep step;
+    step.part = g.parts[p].id;
+    step.approach = tables.approaches[p][a].approach;
+    step.grasp = k;
+    step.grasp_description = (*grasps[p])[k].description;
+    return step;
   };
   std::vector<std::string> sequence;
   std::vector<PlanStep> steps;
@@ -556,6 +581,7 @@ BlockingCounts count_blocking(const BlockingTables& t) {
 }  // namespace
 
 PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
+  if (impl_->general) return impl_->general->plan(g);
   common::StageLog stage(g.name + ": plan", common::StageLog::kPerDesignMinimumMs);
   const int n = static_cast<int>(g.parts.size());
   const RobotConfig& robot = impl_->robot;
@@ -578,7 +604,12 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
     result.status = PlanStatus::unknown;
   }
   if (result.status == PlanStatus::feasible) {
-    list_sequences(g, tables, grasps, rules, search, robot.max_sequences, result);
+    // The verdict stands; a budget spent while listing only cuts the list short.
+    try {
+      list_sequences(g, tables, grasps, rules, search, robot.max_sequences, result);
+    } catch (const BudgetExceeded&) {
+      result.sequences_truncated = true;
+    }
   } else {
     find_blocking_reasons(g, tables, rules, robot.state_budget, result);
   }
@@ -587,11 +618,13 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
 }
 
 BlockingCounts AssemblyPlanner::blocking_counts(const geometry::AssemblyGeometry& g) {
+  if (impl_->general) return impl_->general->blocking_counts(g);
   return count_blocking(impl_->blocking_tables(g, impl_->models_of(g)));
 }
 
 std::optional<std::string> AssemblyPlanner::check_sequence(const geometry::AssemblyGeometry& g,
                                                            const std::vector<PlanStep>& steps) {
+  if (impl_->general) return impl_->general->check_sequence(g, steps);
   const RobotConfig& robot = impl_->robot;
   const int n = static_cast<int>(g.parts.size());
   if (static_cast<int>(steps.size()) != n) return "the sequence does not place every part";
@@ -649,7 +682,12 @@ nlohmann::json plan_to_json(const PlanResult& r) {
   for (const auto& sequence : r.steps) {
     nlohmann::json s = nlohmann::json::array();
     for (const PlanStep& step : sequence) {
-      s.push_back({{"part", step.part}, {"approach", to_string(step.approach)}, {"grasp", step.grasp}, {"grasp_description", step.grasp_description}});
+      nlohmann::json j = {{"part", step.part}, {"approach", to_string(step.approach)}, {"grasp", step.grasp}, {"grasp_description", step.grasp_description}};
+      if (step.approach == Approach::direction || step.approach == Approach::fixture) {
+        j["from"] = {step.from.x(), step.from.y(), step.from.z()};
+        j["held"] = step.held;
+      }
+      s.push_back(j);
     }
     steps.push_back(s);
   }

@@ -1,10 +1,14 @@
-// AssemblyPlanner: the feasibility oracle. Exhaustive search over assembly orders, memoised on
-// (first part, set of placed parts), with geometry computed on the meshes: each part reaches its
-// final pose along a straight approach, held by parallel-jaw fingers, and neither the part nor the
-// fingers may hit a placed part on the way (touching allowed); the placed parts stay connected
-// through contacts; the second arm holds at most RobotConfig::holding_limit unfastened parts.
-// Pairwise blocking (part p along approach a hits part q; the fingers of grasp g hit q) is computed
-// once per assembly and reused by the search.
+// AssemblyPlanner: the feasibility oracle, for either robot cell (robot_config.h). Exhaustive
+// search over assembly orders, memoised on the state, with geometry computed on the meshes.
+// The paper cell: the state is (first part, set of placed parts); each part reaches its final pose
+// along a straight approach, held by parallel-jaw fingers, and neither the part nor the fingers may
+// hit a placed part on the way (touching allowed); the placed parts stay connected through
+// contacts; the second arm holds at most RobotConfig::holding_limit unfastened parts. Pairwise
+// blocking (part p along approach a hits part q; the fingers of grasp g hit q) is computed once per
+// assembly and reused by the search.
+// The general cell (general_cell_planner.h): the state is (placed parts, parts arms hold); a part
+// comes in along a free straight path, gripper included, rests on the table or placed parts, and
+// every state stands under gravity with friction unless arms hold what would move.
 #pragma once
 
 #include <memory>
@@ -21,10 +25,12 @@ namespace feasiflow::graph {
 enum class PlanStatus { feasible, infeasible, unknown };
 std::string to_string(PlanStatus status);  // "feasible", "infeasible", "unknown"
 
-// Where a part comes from on its straight approach: from above, or from either end of its longer
-// horizontal axis (axial) or of the other one (lateral).
-enum class Approach { top, plus_axial, minus_axial, plus_lateral, minus_lateral };
-std::string to_string(Approach approach);  // "top", "+axial", "-axial", "+lateral", "-lateral"
+// Where a part comes from on its straight approach. The paper cell: from above, or from either end
+// of its longer horizontal axis (axial) or of the other one (lateral). The general cell: along a
+// direction (PlanStep::from), or placed by the cell as a fixture.
+enum class Approach { top, plus_axial, minus_axial, plus_lateral, minus_lateral, direction, fixture };
+// "top", "+axial", "-axial", "+lateral", "-lateral", "direction", "fixture"
+std::string to_string(Approach approach);
 
 // Why a part cannot be added to a partial assembly:
 //  below_table        it reaches below the table by more than the touching tolerance;
@@ -33,8 +39,12 @@ std::string to_string(Approach approach);  // "top", "+axial", "-axial", "+later
 //  part_collision     along every approach the part itself hits a placed part;
 //  gripper_collision  some approach is clear for the part, but the fingers of every grasp hit a placed part;
 //  finger_hits_table  the only clear ways in have fingers below the table;
-//  holding_limit      it could go in, but then more parts would be unfastened than the second arm holds.
-enum class Constraint { below_table, no_grasp, not_connected, part_collision, gripper_collision, finger_hits_table, holding_limit };
+//  holding_limit      it could go in, but then more parts would be unfastened than the second arm holds;
+// and in the general cell:
+//  unsupported        it would rest on nothing: it touches neither the table nor a placed part;
+//  unstable           it could go in, but then the parts named would move under gravity, even
+//                     with the free arms holding what they may.
+enum class Constraint { below_table, no_grasp, not_connected, part_collision, gripper_collision, finger_hits_table, holding_limit, unsupported, unstable };
 std::string to_string(Constraint constraint);
 // The constraint whose to_string is name, or nothing.
 std::optional<Constraint> constraint_from_string(const std::string& name);
@@ -45,7 +55,15 @@ struct PlanStep {
   Approach approach = Approach::top;
   int grasp = 0;         // index into the part's grasps (see grasp_description)
   std::string grasp_description;
+  // The general cell: the unit direction the part comes from (world; it moves by −from into
+  // place), and the parts arms hold once it is placed.
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();
+  std::vector<std::string> held;
 };
+
+// How a step's part goes in, for people: "top", "+axial", … (the paper cell), "from +z" or
+// "from (0.71, 0.00, 0.71)" (the general cell's direction), "fixture".
+std::string approach_text(const PlanStep& step);
 
 // Why a part could not be added to a partial assembly.
 struct BlockedPart {
@@ -107,7 +125,8 @@ class AssemblyPlanner {
 };
 
 // {"status", "feasible" (null when unknown), "sequences", "steps", "reasons": {"deepest_partial",
-//  "blocked": [[{"part", "constraint", "parts"}]]}, "states_visited", "sequences_truncated"}
+//  "blocked": [[{"part", "constraint", "parts"}]]}, "states_visited", "sequences_truncated"}; a
+// general-cell step also has "from" ([x, y, z]) and "held" (part ids).
 nlohmann::json plan_to_json(const PlanResult& result);
 
 }  // namespace feasiflow::graph
