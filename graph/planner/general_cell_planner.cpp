@@ -161,18 +161,28 @@ class Problem {
   int grasp_count(int p) const { return static_cast<int>(grasp_order_[static_cast<std::size_t>(p)].size()); }
   const GraspCandidate& grasp(int p, int k) const { return model_[static_cast<std::size_t>(p)]->grasps[grasp_index(p, k)]; }
 
-  // Obstacles (parts and the table, bit n) that part p hits on its way in from direction d.
-  Mask part_blockers(int p, int d) {
-    auto& known = part_blockers_[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)];
-    if (known) return *known;
-    const Eigen::Vector3d motion = sweep_length_mm_ * directions(p)[static_cast<std::size_t>(d)];
-    Mask hit = 0;
-    const int solid = model_[static_cast<std::size_t>(p)]->solid;
-    for (int q = 0; q <= n_; ++q) {
-      if (q != p && sweep(solid, p, motion, q)) hit |= bit(q);
+  // Which of the obstacles `among` (parts and the table, bit n) part p hits on its way in from
+  // direction d. Each obstacle is tested once: first the part a step along d (one static test on
+  // the part's own collision model — most blocked directions are blocked at the contact), then the
+  // whole path (a swept volume of its own per direction).
+  Mask part_blockers(int p, int d, Mask among) {
+    Blocking& known = part_blockers_[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)];
+    const Mask unknown = among & ~known.tested & ~bit(p);
+    if (unknown) {
+      const Eigen::Vector3d direction = directions(p)[static_cast<std::size_t>(d)];
+      const int solid = model_[static_cast<std::size_t>(p)]->solid;
+      Eigen::Isometry3d stepped = pose(p);
+      stepped.pretranslate(std::max(1.0, 5.0 * impl_.robot.touch_tolerance_mm) * direction);
+      for (int q = 0; q <= n_; ++q) {
+        if (!(unknown & bit(q))) continue;
+        const int obstacle = q == table_ ? table_solid_ : model_[static_cast<std::size_t>(q)]->solid;
+        const bool hit = impl_.checker.sweep_hits(solid, stepped, Eigen::Vector3d::Zero(), obstacle, pose(q)) ||
+                         sweep(solid, p, sweep_length_mm_ * direction, q);
+        if (hit) known.hit |= bit(q);
+      }
+      known.tested |= unknown;
     }
-    known = hit;
-    return hit;
+    return known.hit & among;
   }
   // Obstacles that the gripper of grasp k of part p overlaps at the part's pose: blocked whatever
   // the direction (checked first, as one static test stands for a sweep per direction).
@@ -268,9 +278,15 @@ class Problem {
   const Eigen::Isometry3d& pose(int p) const { return p == table_ ? table_pose_ : g_.parts[static_cast<std::size_t>(p)].pose; }
 
  private:
+  // Does solid (in part p's frame) moved from p's pose by s·motion, s ∈ [0, 1], hit obstacle q?
+  // The table is a half-space below z = 0, and the path is longer than anything stands above it:
+  // a solid clear of it at the pose hits it exactly when the path goes down.
   bool sweep(int solid, int p, const Eigen::Vector3d& motion, int q) {
-    const int obstacle = q == table_ ? table_solid_ : model_[static_cast<std::size_t>(q)]->solid;
-    return impl_.checker.sweep_hits(solid, pose(p), motion, obstacle, pose(q));
+    if (q == table_) {
+      return motion.z() < -1e-9 * motion.norm() ||
+             impl_.checker.sweep_hits(solid, pose(p), Eigen::Vector3d::Zero(), table_solid_, table_pose_);
+    }
+    return impl_.checker.sweep_hits(solid, pose(p), motion, model_[static_cast<std::size_t>(q)]->solid, pose(q));
   }
   std::vector<int> body_solids(int p, int k) const { return model_[static_cast<std::size_t>(p)]->body_solids[static_cast<std::size_t>(grasp_index(p, k))]; }
 
@@ -358,7 +374,10 @@ class Problem {
   std::vector<std::vector<std::vector<Eigen::Vector3d>>> normals_by_neighbour_;
   std::vector<std::vector<Eigen::Vector3d>> directions_;
   std::vector<std::vector<int>> grasp_order_;
-  std::vector<std::vector<std::optional<Mask>>> part_blockers_;
+  struct Blocking {
+    Mask tested = 0, hit = 0;
+  };
+  std::vector<std::vector<Blocking>> part_blockers_;
   std::map<std::tuple<int, int, int>, Mask> grasp_blockers_;
   std::map<std::pair<int, int>, Mask> grasp_at_pose_;
   std::map<std::tuple<int, int, int, int, int>, bool> held_clash_;
@@ -384,8 +403,12 @@ class Rules {
   // The first free way in for part p in state s, or none.
   std::optional<WayIn> way_in(const State& s, int p) {
     const Mask obstacles = s.placed | bit(problem_.table());
+    // No grasp clear at the pose itself: no direction needs sweeping.
+    bool some_grasp = false;
+    for (int k = 0; k < problem_.grasp_count(p) && !some_grasp; ++k) some_grasp = !(problem_.grasp_blockers_at_pose(p, k) & obstacles);
+    if (!some_grasp) return std::nullopt;
     for (int d = 0; d < static_cast<int>(problem_.directions(p).size()); ++d) {
-      if (problem_.part_blockers(p, d) & obstacles) continue;
+      if (problem_.part_blockers(p, d, obstacles)) continue;
       for (int k = 0; k < problem_.grasp_count(p); ++k) {
         if ((problem_.grasp_blockers_at_pose(p, k) & obstacles) || (problem_.grasp_blockers(p, d, k) & obstacles)) continue;
         bool clear = true;
@@ -436,7 +459,7 @@ class Rules {
     Mask fewest_part = ~Mask{0}, fewest_gripper = ~Mask{0};
     bool clear_somewhere = false;
     for (int d = 0; d < static_cast<int>(problem_.directions(p).size()); ++d) {
-      const Mask hit = problem_.part_blockers(p, d) & obstacles;
+      const Mask hit = problem_.part_blockers(p, d, obstacles);
       if (hit) {
         if (popcount(hit) < popcount(fewest_part)) fewest_part = hit;
         continue;
@@ -639,7 +662,7 @@ BlockingCounts count_blocking(Problem& problem) {
     bool way_in = false;
     for (int d = 0; d < std::min<int>(6, static_cast<int>(problem.directions(p).size())); ++d) {
       ++c.approaches;
-      if (problem.part_blockers(p, d) & others) {
+      if (problem.part_blockers(p, d, others)) {
         ++c.blocked_approaches;
         continue;
       }
@@ -721,7 +744,7 @@ std::optional<std::string> GeneralCellPlanner::check_sequence(const geometry::As
     if (d < 0) return at + "its direction is not one the cell tries";
     if (step.grasp < 0 || step.grasp >= problem.grasp_count(p)) return at + "no such grasp";
     const Mask obstacles = s.placed | bit(problem.table());
-    if (const Mask hit = problem.part_blockers(p, d) & obstacles) return at + "the part hits " + problem.names(hit).front();
+    if (const Mask hit = problem.part_blockers(p, d, obstacles)) return at + "the part hits " + problem.names(hit).front();
     if (const Mask hit = problem.grasp_blockers(p, d, step.grasp) & obstacles) return at + "the gripper hits " + problem.names(hit).front();
     for (const auto& [h, kh] : s.held) {
       if (problem.hits_holding_gripper(p, d, step.grasp, h, kh)) return at + "it hits the gripper holding " + problem.id(h);
