@@ -83,7 +83,7 @@ Command add_explain_command(CLI::App& app) {
   sub->add_option("--planner-runs", o->search.max_planner_runs, "counterfactual budget: designs the planner judges, the given one included")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  sub->add_option("--robot", o->robot, "robot config JSON for the planner (default: the built-in robot)");
+  sub->add_option("--robot", o->robot, "the planner's robot cell: paper (default), general, or a cell file (docs/robot-cells.md)");
   add_geometry_options(sub, o->geometry, true);
   return {sub, [o] {
             // The inputs first: a bad model or design leaves no output folder behind.
@@ -94,7 +94,7 @@ Command add_explain_command(CLI::App& app) {
             options.plan = o->plan;
             options.counterfactual = o->counterfactual ? analysis::CounterfactualSearch::always : analysis::CounterfactualSearch::none;
             options.search = o->search;
-            if (!o->robot.empty()) options.search.robot = graph::read_robot_config(o->robot);
+            if (!o->robot.empty()) options.search.robot = graph::robot_config_named(o->robot);
             geometry::SegmentedMeshCache cache(o->geometry);
             const analysis::DesignExplanation e = analysis::explain_design(model, design, cache, options);
             print_explanation(e);

@@ -64,7 +64,7 @@ Command add_generate_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub->add_option("--out", o->out, "output folder (a rerun with the same options resumes)")->required();
-  sub->add_option("--robot", o->robot, "robot config JSON for the planner (default cell when absent)")->check(CLI::ExistingFile);
+  sub->add_option("--robot", o->robot, "the robot cell that labels the designs: paper (default), general, or a cell file (docs/robot-cells.md)");
   sub->add_option("--catalog", o->catalog,
                   "catalog.json of the parts to compose (the catalog generator; its connectors and fasteners become the robot's "
                   "bracket_types); default: the built-in profiles and their generator")
@@ -93,7 +93,7 @@ Command add_generate_command(CLI::App& app) {
               throw common::InputError("--count", "", "give one count, or one per part count");
             }
             o->dataset.counts = o->counts;
-            if (!o->robot.empty()) o->dataset.robot = graph::read_robot_config(o->robot);
+            if (!o->robot.empty()) o->dataset.robot = graph::robot_config_named(o->robot);
             if (!o->catalog.empty()) samples::use_catalog(o->dataset, common::read_part_catalog(o->catalog));
             std::size_t total = 0;
             for (int c : o->counts) total += static_cast<std::size_t>(c);

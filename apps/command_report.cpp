@@ -38,7 +38,7 @@ Command add_report_command(CLI::App& app) {
   sub->add_option("--out", o->out, "report folder")->required();
   sub->add_flag("--fail-on-infeasible", o->fail_on_infeasible, "exit with code 3 when any design is predicted infeasible, else 5 when any is outside the model's domain (for CI)");
   sub->add_flag("--no-counterfactuals", o->no_counterfactuals, "skip the counterfactual search for infeasible designs");
-  sub->add_option("--robot", o->robot, "robot config JSON for the planner (counterfactuals)");
+  sub->add_option("--robot", o->robot, "the planner's robot cell for counterfactuals: paper (default), general, or a cell file");
   add_geometry_options(sub, o->report.geometry, true);
   return {sub, [o] {
             const auto start = std::chrono::steady_clock::now();
@@ -72,7 +72,7 @@ Command add_report_command(CLI::App& app) {
             analysis::ExplainOptions explain;
             explain.counterfactual = o->no_counterfactuals ? analysis::CounterfactualSearch::none
                                                            : analysis::CounterfactualSearch::if_predicted_infeasible;
-            if (!o->robot.empty()) explain.search.robot = graph::read_robot_config(o->robot);
+            if (!o->robot.empty()) explain.search.robot = graph::robot_config_named(o->robot);
             // Rank 0 makes the staging folder; every rank writes its designs' images into it.
             std::optional<common::StagedFolder> staged;
             if (world.is_root()) {

@@ -129,8 +129,10 @@ class Problem {
       const auto& fasteners = cell_.fastener_types;
       if (!part.type.empty() && std::find(fasteners.begin(), fasteners.end(), part.type) != fasteners.end()) fasteners_ |= bit(p);
     }
-    // Far enough that a part starting there clears every other part (and the table's edge).
-    sweep_length_mm_ = 2.0 * bounds.diagonal().norm() + 10.0;
+    // Far enough that a part starting there clears every other part (and the table's edge), rounded
+    // up to a power of two: designs of about one size then share their swept volumes (a data set
+    // builds each catalog part's sweep along each direction once).
+    sweep_length_mm_ = std::exp2(std::ceil(std::log2(2.0 * bounds.diagonal().norm() + 10.0)));
     table_pose_ = Eigen::Isometry3d::Identity();
     const double reach = sweep_length_mm_ + bounds.diagonal().norm();
     const Eigen::Vector3d table_lo(bounds.min().x() - reach, bounds.min().y() - reach, -reach), table_hi(bounds.max().x() + reach, bounds.max().y() + reach, 0.0);

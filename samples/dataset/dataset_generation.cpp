@@ -262,6 +262,7 @@ common::PartCatalog write_dataset_catalog(const DatasetOptions& options, const s
 
 void use_catalog(DatasetOptions& options, common::PartCatalog catalog) {
   options.robot.bracket_types = catalog.fastening_names();
+  options.robot.general.fastener_types = catalog.fastening_names();
   options.catalog = std::move(catalog);
 }
 
