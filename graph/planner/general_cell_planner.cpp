@@ -250,6 +250,18 @@ class Problem {
     EquilibriumOptions options;
     options.friction = cell_.friction;
     EquilibriumResult result;
+    // Every free part standing on its own on still bodies (the table, fixtures, held parts) with
+    // its centre of mass inside its footprint there, by the tilt's margin: it all stands with no
+    // force between free parts, and no LP is needed (most states of designs laid on a table).
+    const Mask still = bit(table_) | (placed & (fixtures_ | held));
+    bool each_on_its_own = true;
+    for (int p = 0; p < n_ && each_on_its_own; ++p) {
+      if (!bodies[static_cast<std::size_t>(p)].fixed) each_on_its_own = stands_on_its_own(p, still);
+    }
+    if (each_on_its_own) {
+      result.stands = true;
+      return stability_[key] = result;
+    }
     // A free part touching nothing present falls whatever the LP says.
     for (int p = 0; p < n_; ++p) {
       if (!bodies[static_cast<std::size_t>(p)].fixed && !(touching(p) & present)) result.moving.push_back(p);
@@ -276,6 +288,48 @@ class Problem {
     return stability_[key] = result;
   }
 
+  // Does free part p rest on level faces of still bodies (`still`: the table, placed fixtures and
+  // held parts), its centre of mass inside their contact points' hull seen from above by at least
+  // the tilt's lever (height × tan margin)?
+  bool stands_on_its_own(int p, Mask still) const {
+    std::vector<Eigen::Vector2d> footprint;
+    double lowest = 1e300;
+    for (const ContactForcePoint& c : contact_points_) {
+      const int other = c.to == p ? c.from : c.from == p ? c.to : -1;
+      if (other < 0 || !(still & bit(other))) continue;
+      const double up = c.to == p ? c.normal.z() : -c.normal.z();
+      if (up < 0.99985) continue;  // level within 1°
+      footprint.emplace_back(c.point_mm.x(), c.point_mm.y());
+      lowest = std::min(lowest, c.point_mm.z());
+    }
+    if (footprint.size() < 3) return false;
+    const Eigen::Vector3d& com = centre_of_mass_[static_cast<std::size_t>(p)];
+    const double margin = std::max(0.0, com.z() - lowest) * std::tan(cell_.tilt_margin_deg * M_PI / 180.0) + 1e-6;
+    // Inside the convex hull by margin: every hull edge (counter-clockwise) has the point to its left
+    // at least margin away.
+    std::sort(footprint.begin(), footprint.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+    std::vector<Eigen::Vector2d> hull(2 * footprint.size());
+    std::size_t k = 0;
+    auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+    };
+    for (std::size_t i = 0; i < footprint.size(); ++i) {
+      while (k >= 2 && cross(hull[k - 2], hull[k - 1], footprint[i]) <= 0) --k;
+      hull[k++] = footprint[i];
+    }
+    for (std::size_t i = footprint.size() - 1, lower = k + 1; i-- > 0;) {
+      while (k >= lower && cross(hull[k - 2], hull[k - 1], footprint[i]) <= 0) --k;
+      hull[k++] = footprint[i];
+    }
+    hull.resize(k - 1);
+    if (hull.size() < 3) return false;
+    const Eigen::Vector2d c(com.x(), com.y());
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+      const Eigen::Vector2d edge = hull[(i + 1) % hull.size()] - hull[i];
+      if (cross(hull[i], hull[(i + 1) % hull.size()], c) / edge.norm() < margin) return false;
+    }
+    return true;
+  }
   int grasp_index(int p, int k) const { return grasp_order_[static_cast<std::size_t>(p)][static_cast<std::size_t>(k)]; }
   const Eigen::Isometry3d& pose(int p) const { return p == table_ ? table_pose_ : g_.parts[static_cast<std::size_t>(p)].pose; }
 
