@@ -107,5 +107,80 @@ TEST(GeneralCellOnRealAssemblies, TheNotchedBarSlidesDownItsPosts) {
   }
 }
 
+// Every reason in every deepest partial sequence.
+std::vector<graph::BlockedPart> all_reasons(const graph::PlanResult& r) {
+  std::vector<graph::BlockedPart> out;
+  for (const auto& list : r.reasons) out.insert(out.end(), list.begin(), list.end());
+  return out;
+}
+
+// Six ¼ in dowels through a ½ in plate, flush with its top, standing on the table: the dowels first,
+// then the plate lowered over them (a line-to-line fit); with the plate placed first (a fixture) a
+// flush dowel cannot be gripped on its way in.
+TEST(GeneralCellOnRealAssemblies, TheDowelsStandBeforeThePlateGoesOverThem) {
+  test::TemporaryFolder folder;
+  const graph::PlanResult r = plan(imported(folder, "dowel_plate/pins.glb", 1.0));
+  ASSERT_EQ(r.status, graph::PlanStatus::feasible);
+  EXPECT_EQ(r.sequences.size(), 720u);  // the six dowels in any order
+  for (const auto& sequence : r.sequences) EXPECT_EQ(sequence.back(), "sides_1_5_2_4_3");
+}
+
+// A 4 × 4 × 4 voxel puzzle: pieces 3 and 6 hook each other (each can leave the other only along a
+// line the other blocks), so whichever comes second has no straight way in: part_collision.
+TEST(GeneralCellOnRealAssemblies, TheVoxelPuzzlesHookedPiecesHaveNoStraightWayIn) {
+  test::TemporaryFolder folder;
+  const graph::PlanResult r = plan(imported(folder, "voxel_puzzle_9", 1000.0));
+  ASSERT_EQ(r.status, graph::PlanStatus::infeasible);
+  ASSERT_FALSE(r.reasons.empty());
+  for (const auto& b : all_reasons(r)) EXPECT_EQ(b.constraint, graph::Constraint::part_collision) << b.part;
+}
+
+// Three bars joined by cyclic end laps: the last bar would have to come down into one lap and up
+// into the other; only all three sliding at once assemble it.
+TEST(GeneralCellOnRealAssemblies, TheReciprocalHalfLapsLockTheLastBar) {
+  test::TemporaryFolder folder;
+  const graph::PlanResult r = plan(imported(folder, "halflap_triangle", 10.0));
+  ASSERT_EQ(r.status, graph::PlanStatus::infeasible);
+  ASSERT_EQ(r.deepest_partial.size(), 3u);
+  for (const auto& list : r.reasons) {
+    ASSERT_EQ(list.size(), 1u);
+    EXPECT_EQ(list[0].constraint, graph::Constraint::part_collision);
+  }
+}
+
+// Four 2.4 m posts of 0.1 m square timber and two rings of beams lapped onto them: a post alone
+// tips within the 3° margin and every beam rests on posts, so with one arm nothing can go first.
+TEST(GeneralCellOnRealAssemblies, TheTimberFramesPostsDoNotStandAlone) {
+  test::TemporaryFolder folder;
+  const graph::PlanResult r = plan(imported(folder, "timber_frame", 1000.0));
+  ASSERT_EQ(r.status, graph::PlanStatus::infeasible);
+  ASSERT_EQ(r.deepest_partial, (std::vector<std::vector<std::string>>{{}}));
+  for (const auto& b : r.reasons[0]) {
+    const bool post = b.part == "piece5" || b.part == "piece6" || b.part == "piece7" || b.part == "piece8";
+    EXPECT_EQ(b.constraint, post ? graph::Constraint::unstable : graph::Constraint::unsupported) << b.part;
+  }
+}
+
+// The hexagonal peg block laid on its side (up = x): the peg slides in along its axis and rests on
+// the hole's lower flat.
+TEST(GeneralCellOnRealAssemblies, ThePegSlidesIntoTheBlockOnItsSide) {
+  test::TemporaryFolder folder;
+  const graph::PlanResult r = plan(imported(folder, "hex_peg_hole", 1.0, geometry::UpAxis::x));
+  ASSERT_EQ(r.status, graph::PlanStatus::feasible);
+  ASSERT_EQ(r.sequences, (std::vector<std::vector<std::string>>{{"6gon_box_t5mm", "6gon_peg"}}));
+  EXPECT_LT(std::abs(r.steps[0][1].from.z()), 1e-9);  // horizontally
+}
+
+// A block on a 45° slope at friction 0.5 slides off: it would have to be held for good.
+TEST(GeneralCellOnRealAssemblies, ABlockOnASteepSlopeSlidesOff) {
+  test::TemporaryFolder folder;
+  const graph::PlanResult r = plan(imported(folder, "block_on_slope/slider.obj", 1000.0));
+  ASSERT_EQ(r.status, graph::PlanStatus::infeasible);
+  const auto reasons = all_reasons(r);
+  ASSERT_EQ(reasons.size(), 1u);
+  EXPECT_EQ(reasons[0].part, "object_2");
+  EXPECT_EQ(reasons[0].constraint, graph::Constraint::unstable);
+}
+
 }  // namespace
 }  // namespace feasiflow
