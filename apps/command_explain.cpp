@@ -94,7 +94,7 @@ Command add_explain_command(CLI::App& app) {
             options.plan = o->plan;
             options.counterfactual = o->counterfactual ? analysis::CounterfactualSearch::always : analysis::CounterfactualSearch::none;
             options.search = o->search;
-            if (!o->robot.empty()) options.search.robot = graph::robot_config_named(o->robot);
+            options.search.robot = o->robot.empty() ? model.robot : graph::robot_config_named(o->robot);
             geometry::SegmentedMeshCache cache(o->geometry);
             const analysis::DesignExplanation e = analysis::explain_design(model, design, cache, options);
             print_explanation(e);

@@ -159,6 +159,7 @@ Command add_train_flow_command(CLI::App& app) {
                   [](const analysis::LayerCandidate& c) { spdlog::info("{}", analysis::to_string(c)); });
               model.report["provenance"] = {{"data", o->data}, {"encoder", encoder_folder}};
               model.catalog = catalog;
+              model.robot = samples::dataset_robot(o->data);
               model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
                                                         model.flow.score(val_embeddings).log_q);
               if (!backgrounds.empty()) {

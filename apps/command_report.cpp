@@ -72,7 +72,7 @@ Command add_report_command(CLI::App& app) {
             analysis::ExplainOptions explain;
             explain.counterfactual = o->no_counterfactuals ? analysis::CounterfactualSearch::none
                                                            : analysis::CounterfactualSearch::if_predicted_infeasible;
-            if (!o->robot.empty()) explain.search.robot = graph::robot_config_named(o->robot);
+            explain.search.robot = o->robot.empty() ? model.robot : graph::robot_config_named(o->robot);
             // Rank 0 makes the staging folder; every rank writes its designs' images into it.
             std::optional<common::StagedFolder> staged;
             if (world.is_root()) {

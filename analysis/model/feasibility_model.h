@@ -17,7 +17,9 @@
 #include "analysis/baselines/gaussian_likelihood_ratio.h"
 #include "analysis/model/model_domain.h"
 #include "common/part_types.h"
+#include "graph/planner/robot_config.h"
 #include "flow/flow_model.h"
+#include "graph/planner/robot_config.h"
 #include "graph/encoder/grace_model.h"
 
 namespace feasiflow::analysis {
@@ -53,6 +55,9 @@ struct FeasibilityModel {
   // The part catalog of its data set (types, roles, colours; mesh paths as there, not read):
   // its type names are the encoder's part_types().
   common::PartCatalog catalog = common::builtin_part_catalog();
+  // The robot cell its data set was labelled with (models made before cells were recorded: the
+  // paper cell); explain and report check counterfactuals under it unless told otherwise.
+  graph::RobotConfig robot;
 
   // Scores graphs (ids: one per graph) through embedding and flow, each checked against the domain.
   // A design whose log q is not finite is outside the domain, with that reason (never a silent score).
