@@ -83,10 +83,10 @@ std::string graph_to_dot(const AssemblyGraph& graph) {
     out << "  subgraph \"cluster_" << part.id << "\" {\n    label=\"" << part.id
         << (part.type.empty() ? "" : " (" + part.type + ")") << "\";\n";
     out << "    \"" << part.id << "\" [shape=box];\n";
-    for (int s : part.surfaces) {
-      out << "    \"" << surface_name(graph, s) << "\" [shape=ellipse, label=\"s"
-          << (&s - part.surfaces.data()) << "\\n" << static_cast<long>(graph.surfaces[s].area_mm2 + 0.5)
-          << " mm²\"];\n";
+    for (std::size_t k = 0; k < part.surfaces.size(); ++k) {
+      const int s = part.surfaces[k];
+      out << "    \"" << surface_name(graph, s) << "\" [shape=ellipse, label=\"s" << k << "\\n"
+          << static_cast<long>(graph.surfaces[s].area_mm2 + 0.5) << " mm²\"];\n";
       out << "    \"" << surface_name(graph, s) << "\" -- \"" << part.id << "\" [style=dotted];\n";
     }
     out << "  }\n";

@@ -406,7 +406,8 @@ class CompletionSearch {
     if (placed == all_) return true;
     const Mask key = placed | (static_cast<Mask>(first) << n_);  // the first part's index in the top bits
     if (auto it = memo_.find(key); it != memo_.end()) return it->second;
-    if (++visited_ > budget_) throw BudgetExceeded{};
+    if (visited_ >= budget_) throw BudgetExceeded{};  // the budget's states searched, never one more
+    ++visited_;
     bool ok = false;
     for (int p = 0; p < n_ && !ok; ++p) {
       if (!(placed & bit(p)) && rules_.addable(first, placed, p)) ok = completes(first, placed | bit(p));

@@ -586,7 +586,8 @@ class Search {
   const std::vector<Move>& moves(const State& s) {
     auto it = moves_.find(s);
     if (it != moves_.end()) return it->second;
-    if (++visited_ > budget_) throw BudgetExceeded{};
+    if (visited_ >= budget_) throw BudgetExceeded{};
+    ++visited_;
     return moves_.emplace(s, rules_.moves(s)).first->second;
   }
   bool completes(const State& s) {
@@ -759,7 +760,6 @@ PlanResult GeneralCellPlanner::plan(const geometry::AssemblyGeometry& g) {
   } else {
     find_blocking_reasons(problem, rules, start, impl_->robot.state_budget, result);
   }
-  result.states_visited = std::min(result.states_visited, impl_->robot.state_budget);
   stage.set_result(std::string(to_string(result.status)) + ", " + std::to_string(result.states_visited) + " states searched");
   return result;
 }

@@ -32,6 +32,29 @@ TEST(CliPlan, ExitCodesAndJson) {
   EXPECT_EQ(unknown.exit_code, 4);
 }
 
+// Every budget gives a verdict, never a crash: a budget spent while the sequences of a feasible
+// design are listed only cuts the list short (the frame aborted at 400 and 500), and at most the
+// budget's states are searched.
+TEST(CliPlan, EveryBudgetGivesAVerdictOnEverySampleDesign) {
+  for (const char* design : {"frame", "l_joint", "five_parts_buildable", "six_parts_blocked"}) {
+    const auto full = test::run_cli({"plan", test::sample_design(design), "--json"});
+    ASSERT_TRUE(full.exit_code == 0 || full.exit_code == 3) << design << full.err;
+    const std::string verdict = nlohmann::json::parse(full.out)["status"];
+    for (const char* budget : {"1", "8", "50", "300", "400", "500", "600", "5000"}) {
+      const auto r = test::run_cli({"plan", test::sample_design(design), "--json", "--budget", budget});
+      ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3 || r.exit_code == 4) << design << " " << budget << ": " << r.exit_code << r.err;
+      const auto doc = nlohmann::json::parse(r.out);
+      EXPECT_LE(doc["states_visited"].get<long>(), std::stol(budget)) << design << " " << budget;
+      if (r.exit_code != 4) {
+        EXPECT_EQ(doc["status"], verdict) << design << " " << budget;
+      }
+      if (doc["sequences_truncated"] == false && verdict == "feasible" && r.exit_code == 0) {
+        EXPECT_EQ(doc["sequences"].size(), nlohmann::json::parse(full.out)["sequences"].size()) << design << " " << budget;
+      }
+    }
+  }
+}
+
 TEST(CliPlan, BadRobotConfigIsOneLine) {
   test::TemporaryFolder folder;
   test::write_text(folder.path() / "robot.json", "{\"finger_thickness_mm\": \"thick\"}");

@@ -140,6 +140,12 @@ TEST(AssemblyGraph, JsonListsPartsSurfacesContactsAndEdges) {
   EXPECT_NE(dot.find("\"p0/s0\""), std::string::npos);
 }
 
+// The DOT output of the L joint, byte for byte: each part's surfaces labelled s0, s1, … in order
+// (they were once numbered by an address difference, different on every run).
+TEST(AssemblyGraph, DotOutputIsTheKnownFile) {
+  EXPECT_EQ(graph::graph_to_dot(sample_graph("l_joint")), test::read_text(test::source_path("tests/graph/l_joint.dot")));
+}
+
 // The imported GRACE fixture is the L joint: same parts, same contacts.
 TEST(AssemblyGraph, ImportedGraceFixtureGivesTheExpectedGraph) {
   test::TemporaryFolder folder;
