@@ -163,6 +163,20 @@ class Problem {
   int grasp_count(int p) const { return static_cast<int>(grasp_order_[static_cast<std::size_t>(p)].size()); }
   const GraspCandidate& grasp(int p, int k) const { return model_[static_cast<std::size_t>(p)]->grasps[grasp_index(p, k)]; }
 
+  // Does part p, moved a step along direction d, overlap one of the obstacles `among`?
+  bool blocked_at_contact(int p, int d, Mask among) {
+    const int solid = model_[static_cast<std::size_t>(p)]->solid;
+    Eigen::Isometry3d stepped = pose(p);
+    stepped.pretranslate(step_mm() * directions(p)[static_cast<std::size_t>(d)]);
+    for (int q = 0; q <= n_; ++q) {
+      if (q == p || !(among & bit(q))) continue;
+      const int obstacle = q == table_ ? table_solid_ : model_[static_cast<std::size_t>(q)]->solid;
+      if (impl_.checker.sweep_hits(solid, stepped, Eigen::Vector3d::Zero(), obstacle, pose(q))) return true;
+    }
+    return false;
+  }
+  double step_mm() const { return std::max(1.0, 5.0 * impl_.robot.touch_tolerance_mm); }
+
   // Which of the obstacles `among` (parts and the table, bit n) part p hits on its way in from
   // direction d. Each obstacle is tested once: first the part a step along d (one static test on
   // the part's own collision model — most blocked directions are blocked at the contact), then the
@@ -174,7 +188,7 @@ class Problem {
       const Eigen::Vector3d direction = directions(p)[static_cast<std::size_t>(d)];
       const int solid = model_[static_cast<std::size_t>(p)]->solid;
       Eigen::Isometry3d stepped = pose(p);
-      stepped.pretranslate(std::max(1.0, 5.0 * impl_.robot.touch_tolerance_mm) * direction);
+      stepped.pretranslate(step_mm() * direction);
       for (int q = 0; q <= n_; ++q) {
         if (!(unknown & bit(q))) continue;
         const int obstacle = q == table_ ? table_solid_ : model_[static_cast<std::size_t>(q)]->solid;
@@ -710,8 +724,10 @@ void find_blocking_reasons(Problem& problem, Rules& rules, const State& start, l
   }
 }
 
-// The blocking tables' counts over the six axes with every other part placed; grasps are counted as
-// the search tries them, up to the first that is clear.
+// The blocking counts over the six axes with every other part placed, as a heuristic sees them
+// locally (non-directional blocking): an approach is blocked when the part moved a step along it
+// overlaps another part or the table, a grasp when its gripper overlaps one at the pose; grasps
+// counted as the search tries them, up to the first that is clear.
 BlockingCounts count_blocking(Problem& problem) {
   BlockingCounts c;
   for (int p = 0; p < problem.parts(); ++p) {
@@ -719,13 +735,13 @@ BlockingCounts count_blocking(Problem& problem) {
     bool way_in = false;
     for (int d = 0; d < std::min<int>(6, static_cast<int>(problem.directions(p).size())); ++d) {
       ++c.approaches;
-      if (problem.part_blockers(p, d, others)) {
+      if (problem.blocked_at_contact(p, d, others)) {
         ++c.blocked_approaches;
         continue;
       }
       for (int k = 0; k < problem.grasp_count(p); ++k) {
         ++c.grasps;
-        const bool blocked = (problem.grasp_blockers(p, d, k) & others) != 0;
+        const bool blocked = (problem.grasp_blockers_at_pose(p, k) & others) != 0;
         c.blocked_grasps += blocked ? 1 : 0;
         way_in = way_in || !blocked;
         if (!blocked) break;

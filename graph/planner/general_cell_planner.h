@@ -34,8 +34,8 @@ class GeneralCellPlanner {
   // As AssemblyPlanner::check_sequence: every rule above step by step, on straight-path checks made
   // anew for the recorded direction, grasp and held parts (the search's tables unused).
   std::optional<std::string> check_sequence(const geometry::AssemblyGeometry& geometry, const std::vector<PlanStep>& steps);
-  // Counts over the six axis directions with every other part placed (grasps up to the first clear
-  // one, as the search tries them).
+  // Counts over the six axis directions with every other part placed, blocking as seen at the
+  // contacts (a step along the direction, the gripper at the pose; grasps up to the first clear).
   BlockingCounts blocking_counts(const geometry::AssemblyGeometry& geometry);
 
   struct Impl;  // the cell and the collision models of the meshes seen (general_cell_planner.cpp)
