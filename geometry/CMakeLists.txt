@@ -3,6 +3,7 @@ feasiflow_library(geometry
     assembly.cpp
     assembly_checks.cpp
     assembly_geometry.cpp
+    convex_hull.cpp
     import_scene.cpp
     internal/face_adjacency.cpp
     internal/file_bytes.cpp

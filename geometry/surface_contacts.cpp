@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "geometry/convex_hull.h"
 #include "geometry/internal/bit_hash.h"
 
 namespace feasiflow::geometry {
@@ -258,26 +259,6 @@ void for_each_overlap_piece(const Surface& a, const Surface& b, Visit visit) {
       if (overlap.size >= 3) visit(overlap);
     });
   }
-}
-
-// Andrew's monotone chain: the convex hull of points, counter-clockwise, without collinear points.
-std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points) {
-  std::sort(points.begin(), points.end(), [](const auto& p, const auto& q) { return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y()); });
-  const std::size_t n = points.size();
-  if (n < 3) return points;
-  std::vector<Eigen::Vector2d> hull(2 * n);
-  std::size_t k = 0;
-  auto turn = [&](const Eigen::Vector2d& p) { return cross2(hull[k - 1] - hull[k - 2], p - hull[k - 2]); };
-  for (std::size_t i = 0; i < n; ++i) {
-    while (k >= 2 && turn(points[i]) <= 1e-12) --k;
-    hull[k++] = points[i];
-  }
-  for (std::size_t i = n - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && turn(points[i]) <= 1e-12) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);
-  return hull;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "common/input_error.h"
 #include "common/stage_log.h"
+#include "geometry/convex_hull.h"
 #include "geometry/surface_contacts.h"
 #include "geometry/swept_collision.h"
 #include "graph/planner/grasp_candidates.h"
@@ -321,22 +322,11 @@ class Problem {
     const double margin = std::max(0.0, com.z() - lowest) * std::tan(cell_.tilt_margin_deg * M_PI / 180.0) + 1e-6;
     // Inside the convex hull by margin: every hull edge (counter-clockwise) has the point to its left
     // at least margin away.
-    std::sort(footprint.begin(), footprint.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-    std::vector<Eigen::Vector2d> hull(2 * footprint.size());
-    std::size_t k = 0;
+    const std::vector<Eigen::Vector2d> hull = geometry::convex_hull(footprint);
+    if (hull.size() < 3) return false;
     auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
       return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
     };
-    for (std::size_t i = 0; i < footprint.size(); ++i) {
-      while (k >= 2 && cross(hull[k - 2], hull[k - 1], footprint[i]) <= 0) --k;
-      hull[k++] = footprint[i];
-    }
-    for (std::size_t i = footprint.size() - 1, lower = k + 1; i-- > 0;) {
-      while (k >= lower && cross(hull[k - 2], hull[k - 1], footprint[i]) <= 0) --k;
-      hull[k++] = footprint[i];
-    }
-    hull.resize(k - 1);
-    if (hull.size() < 3) return false;
     const Eigen::Vector2d c(com.x(), com.y());
     for (std::size_t i = 0; i < hull.size(); ++i) {
       const Eigen::Vector2d edge = hull[(i + 1) % hull.size()] - hull[i];
