@@ -8,6 +8,8 @@
 #include <deque>
 #include <map>
 #include <set>
+#include <tuple>
+#include <unordered_map>
 
 #include "common/input_error.h"
 #include "common/stage_log.h"
@@ -48,6 +50,65 @@ std::vector<std::pair<geometry::ContactPoint, bool>> spread_points(const std::ve
   return kept;
 }
 
+// The points of one pair of bodies that span its contact wrenches: of points with one normal and
+// friction rule on one plane, only the corners of their hull (a force anywhere inside is a
+// combination of forces at the corners), so touching faces cut into strips give four points, not
+// dozens.
+std::vector<std::pair<geometry::ContactPoint, bool>> hull_corners(const std::vector<std::pair<geometry::ContactPoint, bool>>& points) {
+  using Key = std::tuple<bool, long, long, long, long>;
+  std::map<Key, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& [point, loose_wall] = points[i];
+    const Eigen::Vector3d n = point.normal;
+    groups[{loose_wall, std::lround(n.x() * 1e4), std::lround(n.y() * 1e4), std::lround(n.z() * 1e4),
+            std::lround(n.dot(point.point_mm) * 1e2)}]
+        .push_back(i);
+  }
+  std::vector<std::pair<geometry::ContactPoint, bool>> corners;
+  for (const auto& [key, members] : groups) {
+    const Eigen::Vector3d n = points[members.front()].first.normal;
+    const Eigen::Vector3d helper = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d t1 = n.cross(helper).normalized(), t2 = n.cross(t1);
+    std::vector<Eigen::Vector2d> projected;
+    for (std::size_t i : members) projected.emplace_back(t1.dot(points[i].first.point_mm), t2.dot(points[i].first.point_mm));
+    const std::vector<Eigen::Vector2d> hull = geometry::convex_hull(projected);
+    for (const Eigen::Vector2d& corner : hull) {
+      const auto at = std::find(projected.begin(), projected.end(), corner);
+      corners.push_back(points[members[static_cast<std::size_t>(at - projected.begin())]]);
+    }
+  }
+  return corners;
+}
+
+// The whole input of an equilibrium LP as bytes: the free bodies (index, mass, centre of mass),
+// the contacts and joints that touch one, the gravities and options. Still bodies enter only by
+// their contacts, so a state keeps its key when a part absent from it moves.
+std::string equilibrium_key(const std::vector<RigidBody>& bodies, const std::vector<ContactForcePoint>& contacts,
+                            const std::vector<FastenedJoint>& joints, const std::vector<Eigen::Vector3d>& gravities,
+                            const EquilibriumOptions& options) {
+  std::string key;
+  auto put = [&](const auto& value) { key.append(reinterpret_cast<const char*>(&value), sizeof value); };
+  auto put_vector = [&](const Eigen::Vector3d& v) { put(v.x()), put(v.y()), put(v.z()); };
+  auto is_free = [&](int b) { return !bodies[static_cast<std::size_t>(b)].fixed; };
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    if (bodies[b].fixed) continue;
+    put(b), put(bodies[b].mass), put_vector(bodies[b].centre_of_mass_mm);
+  }
+  put(-1);
+  for (const ContactForcePoint& c : contacts) {
+    if (!is_free(c.from) && !is_free(c.to)) continue;
+    put(c.from), put(c.to), put(c.frictionless), put_vector(c.point_mm), put_vector(c.normal);
+  }
+  put(-1);
+  for (const FastenedJoint& j : joints) {
+    if (is_free(j.a) || is_free(j.b)) put(j.a), put(j.b), put_vector(j.point_mm);
+  }
+  put(-1);
+  for (const Eigen::Vector3d& g : gravities) put_vector(g);
+  put(options.friction), put(options.pyramid_edges), put(options.tolerance);
+  return key;
+}
+
 // A held part and the grasp (index into its ordered grasps) an arm holds it by.
 using Held = std::vector<std::pair<int, int>>;
 
@@ -74,7 +135,20 @@ struct GeneralCellPlanner::Impl {
   geometry::SweptCollisionChecker checker;
   std::map<std::string, MeshModel> models;
 
+  // Equilibria solved for earlier designs, by their LP's whole input: the variants of a design (one
+  // part moved) share most of their states' LPs. Cleared when full, to bound the memory.
+  std::unordered_map<std::string, EquilibriumResult> equilibria;
+
   explicit Impl(RobotConfig r) : robot(std::move(r)), checker(robot.touch_tolerance_mm) {}
+
+  EquilibriumResult equilibrium(const std::vector<RigidBody>& bodies, const std::vector<ContactForcePoint>& contacts,
+                                const std::vector<FastenedJoint>& joints, const std::vector<Eigen::Vector3d>& gravities,
+                                const EquilibriumOptions& options) {
+    std::string key = equilibrium_key(bodies, contacts, joints, gravities, options);
+    if (auto it = equilibria.find(key); it != equilibria.end()) return it->second;
+    if (equilibria.size() >= 20000) equilibria.clear();
+    return equilibria[std::move(key)] = static_equilibrium(bodies, contacts, joints, gravities, options);
+  }
 
   MeshModel& model(const geometry::AssemblyGeometry& g, int p) {
     const geometry::PartGeometry& part = g.parts[static_cast<std::size_t>(p)];
@@ -281,6 +355,12 @@ class Problem {
     for (int p = 0; p < n_; ++p) {
       if (!bodies[static_cast<std::size_t>(p)].fixed && !(touching(p) & present)) result.moving.push_back(p);
     }
+    // A free part that cannot balance even with all it touches held still falls whatever the
+    // others do: a six-row LP, shared by every state with the same neighbours present, settles most
+    // falling states (a beam on one of its two posts) without the whole system's LP.
+    for (int p = 0; p < n_ && result.moving.empty(); ++p) {
+      if (!bodies[static_cast<std::size_t>(p)].fixed && !balances_alone(p, present)) result.moving.push_back(p);
+    }
     if (result.moving.empty()) {
       std::vector<Eigen::Vector3d> gravities{Eigen::Vector3d(0, 0, -1)};
       const double tilt = cell_.tilt_margin_deg * M_PI / 180.0;
@@ -288,19 +368,45 @@ class Problem {
         const double azimuth = M_PI * k / 4.0;
         gravities.emplace_back(std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), -std::cos(tilt));
       }
-      result = static_equilibrium(bodies, contacts, joints, gravities, options);
+      result = impl_.equilibrium(bodies, contacts, joints, gravities, options);
     }
     result.stands = result.moving.empty() && result.stands;
-    // The L1 optimum may spread the imbalance over a chain of parts: name those whose holding
-    // alone would make the rest stand (the pole, not the base it tips off), when there are such.
-    if (!result.stands && result.moving.size() > 1) {
-      std::vector<int> culprits;
-      for (int q : result.moving) {
-        if (stands(placed, held | bit(q)).stands) culprits.push_back(q);
-      }
-      if (!culprits.empty()) result.moving = culprits;
-    }
     return stability_[key] = result;
+  }
+
+  // Can free part p balance under upright gravity on the present bodies it touches, were they all
+  // still? (Necessary for any state with p free; the tolerance is looser than the whole LP's, so
+  // that only a clear imbalance decides here.)
+  bool balances_alone(int p, Mask present) {
+    const auto key = std::make_pair(p, touching(p) & present);
+    if (auto it = balances_alone_.find(key); it != balances_alone_.end()) return it->second;
+    std::vector<RigidBody> bodies(static_cast<std::size_t>(n_ + 1), RigidBody{1.0, Eigen::Vector3d::Zero(), true});
+    bodies[static_cast<std::size_t>(p)] = {mass_[static_cast<std::size_t>(p)], centre_of_mass_[static_cast<std::size_t>(p)], false};
+    std::vector<ContactForcePoint> contacts;
+    for (const ContactForcePoint& c : contact_points_) {
+      if ((c.from == p && (present & bit(c.to))) || (c.to == p && (present & bit(c.from)))) contacts.push_back(c);
+    }
+    std::vector<FastenedJoint> joints;
+    for (const FastenedJoint& j : fastened_) {
+      if ((j.a == p && (present & bit(j.b))) || (j.b == p && (present & bit(j.a)))) joints.push_back(j);
+    }
+    EquilibriumOptions options;
+    options.friction = cell_.friction;
+    options.tolerance = 1e-4;
+    return balances_alone_[key] = impl_.equilibrium(bodies, contacts, joints, {Eigen::Vector3d(0, 0, -1)}, options).stands;
+  }
+
+  // The parts that would move in a state that does not stand. The L1 optimum may spread the
+  // imbalance over a chain of parts: name those whose holding alone would make the rest stand (the
+  // pole, not the base it tips off), when there are such. Only a reason needs this, never the search.
+  std::vector<int> moving_parts(Mask placed, Mask held) {
+    const EquilibriumResult result = stands(placed, held);
+    if (result.stands || result.moving.size() <= 1) return result.moving;
+    std::vector<int> culprits;
+    for (int q : result.moving) {
+      if (stands(placed, held | bit(q)).stands) culprits.push_back(q);
+    }
+    return culprits.empty() ? result.moving : culprits;
   }
 
   // Does free part p rest on level faces of still bodies (`still`: the table, placed fixtures and
@@ -383,7 +489,7 @@ class Problem {
       if (a < n_) touching_[static_cast<std::size_t>(a)] |= bit(b);
       if (b < n_) touching_[static_cast<std::size_t>(b)] |= bit(a);
       const bool fastened = ((fasteners_ & bit(a)) || (fasteners_ & bit(b))) && a < n_ && b < n_;
-      for (const auto& [point, loose_wall] : spread_points(points, 16)) {
+      for (const auto& [point, loose_wall] : spread_points(hull_corners(points), 16)) {
         contact_points_.push_back({a, b, point.point_mm, point.normal, loose_wall});
         if (a < n_) normals_by_neighbour_[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)].push_back(point.normal);
         if (b < n_) normals_by_neighbour_[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)].push_back(-point.normal);
@@ -442,6 +548,7 @@ class Problem {
   std::map<std::pair<int, int>, Mask> grasp_at_pose_;
   std::map<std::tuple<int, int, int, int, int>, bool> held_clash_;
   std::map<std::pair<Mask, Mask>, EquilibriumResult> stability_;
+  std::map<std::pair<int, Mask>, bool> balances_alone_;
 };
 
 // How a part goes in: the direction's and the grasp's indices.
@@ -507,10 +614,9 @@ class Rules {
     if (const std::optional<WayIn> way = way_in(s, p)) {
       const Mask placed = s.placed | bit(p);
       const auto options = held_options(s, p, way->grasp, placed == problem_.all());
-      const EquilibriumResult r = problem_.stands(placed, mask_of(options.back()));
       b.constraint = Constraint::unstable;
       Mask moving = 0;
-      for (int q : r.moving) moving |= bit(q);
+      for (int q : problem_.moving_parts(placed, mask_of(options.back()))) moving |= bit(q);
       b.parts = problem_.names(moving);
       return b;
     }
@@ -747,7 +853,7 @@ BlockingCounts count_blocking(Problem& problem) {
 GeneralCellPlanner::GeneralCellPlanner(RobotConfig robot) : impl_(std::make_unique<Impl>(std::move(robot))) {}
 GeneralCellPlanner::~GeneralCellPlanner() = default;
 
-PlanResult GeneralCellPlanner::plan(const geometry::AssemblyGeometry& g) {
+PlanResult GeneralCellPlanner::plan(const geometry::AssemblyGeometry& g, PlanDetail detail) {
   common::StageLog stage(g.name + ": plan (general cell)", common::StageLog::kPerDesignMinimumMs);
   Problem problem(g, *impl_);
   Rules rules(problem, impl_->robot.general.arms);
@@ -761,9 +867,9 @@ PlanResult GeneralCellPlanner::plan(const geometry::AssemblyGeometry& g) {
   } catch (const BudgetExceeded&) {
     result.status = PlanStatus::unknown;
   }
-  if (result.status == PlanStatus::feasible) {
+  if (detail == PlanDetail::full && result.status == PlanStatus::feasible) {
     list_sequences(problem, search, start, impl_->robot.max_sequences, result);
-  } else {
+  } else if (detail == PlanDetail::full) {
     find_blocking_reasons(problem, rules, start, impl_->robot.state_budget, result);
   }
   stage.set_result(std::string(to_string(result.status)) + ", " + std::to_string(result.states_visited) + " states searched");
@@ -829,10 +935,9 @@ std::optional<std::string> GeneralCellPlanner::check_sequence(const geometry::As
     if (s.placed == problem.all() && !held.empty()) return at + "an arm still holds a part at the end";
     Mask held_mask = 0;
     for (const auto& [h, k] : held) held_mask |= bit(h);
-    const EquilibriumResult r = problem.stands(s.placed, held_mask);
-    if (!r.stands) {
+    if (!problem.stands(s.placed, held_mask).stands) {
       std::vector<std::string> moving;
-      for (int q : r.moving) moving.push_back(problem.id(q));
+      for (int q : problem.moving_parts(s.placed, held_mask)) moving.push_back(problem.id(q));
       return at + "it does not stand (" + fmt::format("{}", fmt::join(moving, ", ")) + " would move)";
     }
     s.held = held;
