@@ -581,8 +581,8 @@ BlockingCounts count_blocking(const BlockingTables& t) {
 
 }  // namespace
 
-PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
-  if (impl_->general) return impl_->general->plan(g);
+PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g, PlanDetail detail) {
+  if (impl_->general) return impl_->general->plan(g, detail);
   common::StageLog stage(g.name + ": plan", common::StageLog::kPerDesignMinimumMs);
   const int n = static_cast<int>(g.parts.size());
   const RobotConfig& robot = impl_->robot;
@@ -604,14 +604,14 @@ PlanResult AssemblyPlanner::plan(const geometry::AssemblyGeometry& g) {
   } catch (const BudgetExceeded&) {
     result.status = PlanStatus::unknown;
   }
-  if (result.status == PlanStatus::feasible) {
+  if (detail == PlanDetail::full && result.status == PlanStatus::feasible) {
     // The verdict stands; a budget spent while listing only cuts the list short.
     try {
       list_sequences(g, tables, grasps, rules, search, robot.max_sequences, result);
     } catch (const BudgetExceeded&) {
       result.sequences_truncated = true;
     }
-  } else {
+  } else if (detail == PlanDetail::full) {
     find_blocking_reasons(g, tables, rules, robot.state_budget, result);
   }
   stage.set_result(std::string(to_string(result.status)) + ", " + std::to_string(result.states_visited) + " states searched");

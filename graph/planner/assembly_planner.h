@@ -83,6 +83,10 @@ struct BlockingCounts {
   int parts_that_cannot_go_last = 0;  // parts with no clear way in once all others are placed
 };
 
+// How much of a plan to make: everything, or the verdict and blocking counts only (no sequences,
+// partial sequences or reasons), for a caller that labels many candidates and keeps few.
+enum class PlanDetail { full, verdict };
+
 struct PlanResult {
   PlanStatus status = PlanStatus::unknown;
   std::vector<std::vector<std::string>> sequences;  // every feasible sequence (up to max_sequences)
@@ -106,7 +110,7 @@ class AssemblyPlanner {
 
   // Plans the assembly. Collision geometry of each mesh is cached across calls (one planner per
   // thread).
-  PlanResult plan(const geometry::AssemblyGeometry& geometry);
+  PlanResult plan(const geometry::AssemblyGeometry& geometry, PlanDetail detail = PlanDetail::full);
 
   // Re-checks a sequence step by step against the geometry of the parts placed before each step
   // (not the pairwise tables of plan()): connectivity, the recorded approach and grasp free of

@@ -30,7 +30,7 @@ class GeneralCellPlanner {
   GeneralCellPlanner& operator=(const GeneralCellPlanner&) = delete;
 
   // As AssemblyPlanner::plan. Collision models and grasps of each mesh are kept across calls.
-  PlanResult plan(const geometry::AssemblyGeometry& geometry);
+  PlanResult plan(const geometry::AssemblyGeometry& geometry, PlanDetail detail);
   // As AssemblyPlanner::check_sequence: every rule above step by step, on straight-path checks made
   // anew for the recorded direction, grasp and held parts (the search's tables unused).
   std::optional<std::string> check_sequence(const geometry::AssemblyGeometry& geometry, const std::vector<PlanStep>& steps);

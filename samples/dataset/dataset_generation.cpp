@@ -184,12 +184,15 @@ std::vector<Outcome> make_pair(const Job& job, const Composer& compose, const st
   const DatasetOptions& options = compose.options;
   const std::vector<bool> is_count = design_statistic_is_count(compose.catalog);
   // A labelled variant: the move that makes it (the design itself is made again for the chosen
-  // pair only) and its plan, which labels it once chosen (an infeasible label's reasons cost).
+  // pair only) and its statistics. Variants are planned for their verdict only; the two chosen are
+  // planned again in full for their labels (sequences, reasons).
   struct Variant {
     int part;
     Eigen::Vector2d translation_mm;
-    graph::PlanResult plan;
     Eigen::RowVectorXd statistics;
+  };
+  auto variant_geometry = [&](const geometry::Assembly& base_with_meshes, int part, const Eigen::Vector2d& translation) {
+    return geometry::derive_assembly_geometry(part < 0 ? base_with_meshes : geometry::moved(base_with_meshes, part, translation), worker.meshes);
   };
   for (int attempt = 0; attempt < options.pair_attempts; ++attempt) {
     const std::uint64_t seed = mix(job.seed ^ mix(static_cast<std::uint64_t>(attempt)));
@@ -201,13 +204,12 @@ std::vector<Outcome> make_pair(const Job& job, const Composer& compose, const st
     std::shuffle(moves.begin(), moves.end(), rng);
     std::vector<Variant> variants[2];  // [feasible], in the shuffled order
     for (const auto& [part, translation] : moves) {
-      const auto geometry = geometry::derive_assembly_geometry(
-          part < 0 ? base_with_meshes : geometry::moved(base_with_meshes, part, translation), worker.meshes);
+      const auto geometry = variant_geometry(base_with_meshes, part, translation);
       if (geometry::contact_components(geometry) != 1 || worker.overlaps.parts_interpenetrate(geometry)) continue;
-      graph::PlanResult plan = worker.planner.plan(geometry);
+      const graph::PlanResult plan = worker.planner.plan(geometry, graph::PlanDetail::verdict);
       if (plan.status == graph::PlanStatus::unknown) continue;
       Eigen::RowVectorXd statistics = design_statistics(geometry, plan.blocking, options.robot.touch_tolerance_mm, compose.catalog);
-      variants[plan.status == graph::PlanStatus::feasible ? 1 : 0].push_back({part, translation, std::move(plan), std::move(statistics)});
+      variants[plan.status == graph::PlanStatus::feasible ? 1 : 0].push_back({part, translation, std::move(statistics)});
     }
     double best = std::numeric_limits<double>::infinity();
     std::size_t best_f = 0, best_i = 0;
@@ -222,7 +224,7 @@ std::vector<Outcome> make_pair(const Job& job, const Composer& compose, const st
     std::vector<geometry::Assembly> pair;
     for (const Variant* chosen : {&variants[1][best_f], &variants[0][best_i]}) {
       pair.push_back(chosen->part < 0 ? base : geometry::moved(base, chosen->part, chosen->translation_mm));
-      pair.back().label = label_of(chosen->plan);
+      pair.back().label = label_of(worker.planner.plan(variant_geometry(base_with_meshes, chosen->part, chosen->translation_mm)));
     }
     if (rng() % 2) std::swap(pair[0], pair[1]);
     pair[0].name = job.ids[0];

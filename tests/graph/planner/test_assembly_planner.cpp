@@ -280,5 +280,36 @@ TEST(AssemblyPlanner, GeneratedDesignsVerify) {
   EXPECT_GT(infeasible, 0);
 }
 
+// A verdict-only plan (what the data set generator asks of its candidate variants) gives the full
+// plan's verdict and blocking counts and nothing else, under either cell, whatever came before.
+TEST(AssemblyPlanner, AVerdictOnlyPlanIsTheFullPlansVerdict) {
+  test::TemporaryFolder folder;
+  samples::write_part_catalog(folder.path() / "parts");
+  geometry::SegmentedMeshCache cache(geometry::contacts_only());
+  for (const char* cell : {"paper", "general"}) {
+    graph::AssemblyPlanner full(graph::robot_config_named(cell)), verdict(graph::robot_config_named(cell));
+    std::set<graph::PlanStatus> seen;
+    for (std::uint64_t seed = 0; seed < 12; ++seed) {
+      geometry::Assembly a = samples::generate_assembly(5 + static_cast<int>(seed % 2), 7100 + seed, "g", "../parts");
+      for (auto& p : a.parts) p.mesh_file = folder.path() / "parts" / samples::catalog_mesh_file_name(p.type);
+      const auto g = geometry::derive_assembly_geometry(a, cache);
+      const graph::PlanResult quick = verdict.plan(g, graph::PlanDetail::verdict), whole = full.plan(g);
+      EXPECT_EQ(quick.status, whole.status) << cell << " seed " << seed;
+      seen.insert(whole.status);
+      const auto counts = [](const graph::BlockingCounts& b) {
+        return std::vector<int>{b.approaches, b.blocked_approaches, b.grasps, b.blocked_grasps, b.parts_that_cannot_go_last};
+      };
+      EXPECT_EQ(counts(quick.blocking), counts(whole.blocking)) << cell << " seed " << seed;
+      EXPECT_TRUE(quick.sequences.empty() && quick.steps.empty() && quick.deepest_partial.empty() && quick.reasons.empty());
+      EXPECT_FALSE(whole.sequences.empty() && whole.deepest_partial.empty()) << cell << " seed " << seed;
+      // The full plan after a verdict-only one of the same design is the full plan.
+      const graph::PlanResult again = verdict.plan(g);
+      EXPECT_EQ(again.sequences, whole.sequences) << cell << " seed " << seed;
+      EXPECT_EQ(again.deepest_partial, whole.deepest_partial) << cell << " seed " << seed;
+    }
+    EXPECT_EQ(seen.size(), 2u) << cell << ": both verdicts among the designs";
+  }
+}
+
 }  // namespace
 }  // namespace feasiflow
