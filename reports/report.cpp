@@ -15,6 +15,7 @@
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/metrics/roc.h"
 #include "common/atomic_file.h"
+#include "common/readable_number.h"
 #include "common/staged_folder.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/grace_features.h"
@@ -188,8 +189,9 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
       counterfactual_html = "<p>Counterfactual: none needed — the planner can assemble the design as it is (the model's verdict is a false alarm).</p>";
     } else {
       counterfactual_html = fmt::format(
-          "<p>Counterfactual: {} move(s), {:.0f} mm in all: {} {} {:.2f} → {:.2f}; planner: <b>{}</b>{}.</p>{}", c.moves.size(),
-          c.total_mm, moves, escape(model.score_name()), c.score_before, c.score_after, escape(analysis::planner_status_name(c)), c.verified ? " (verified)" : "",
+          "<p>Counterfactual: {} move(s), {:.0f} mm in all: {} {} {} → {}; planner: <b>{}</b>{}.</p>{}", c.moves.size(), c.total_mm, moves,
+          escape(model.score_name()), common::readable_number(c.score_before), common::readable_number(c.score_after),
+          escape(analysis::planner_status_name(c)), c.verified ? " (verified)" : "",
           c.moves.empty() ? "" : img(stem + "-counterfactual.png", d.id + " before and after (top view)"));
     }
   }
@@ -360,10 +362,10 @@ ReportSummary finish_report(const analysis::FeasibilityModel& model, const std::
   const std::string html = fmt::format(
       "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>feasiflow report</title><style>{}</style></head><body>"
       "<h1>feasiflow feasibility report</h1><p>{} designs: {} predicted feasible, {} predicted infeasible, {} outside the model's domain "
-      "(δ = {:.2f} on {}).</p>"
+      "(δ = {} on {}).</p>"
       "<p id=\"image-status\">images not checked</p>{}<div class=\"grid\">{}</div>{}{}</body></html>\n",
-      kStyle, designs.size(), summary.predicted_feasible, summary.predicted_infeasible, summary.outside_domain, model.delta,
-      escape(model.score_name()), table, figures,
+      kStyle, designs.size(), summary.predicted_feasible, summary.predicted_infeasible, summary.outside_domain,
+      common::readable_number(model.delta), escape(model.score_name()), table, figures,
       html_sections, kImageCheck);
   common::write_file_atomically(folder / "index.html", html);
   common::write_file_atomically(folder / "summary.json",

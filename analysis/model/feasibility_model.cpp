@@ -17,8 +17,9 @@
 #include "common/file_checksum.h"
 #include "common/input_error.h"
 #include "common/json_file.h"
-#include "common/staged_folder.h"
+#include "common/readable_number.h"
 #include "common/stage_log.h"
+#include "common/staged_folder.h"
 #include "geometry/assembly.h"
 
 namespace feasiflow::analysis {
@@ -101,8 +102,12 @@ std::string verdict_text(const FeasibilityScore& score) {
 
 std::string score_text(const FeasibilityScore& s, const std::string& score_name, double delta) {
   const char* side = s.feasible ? "≥" : "<";
-  if (score_name == "log q") return fmt::format("log q {:.2f} (base {:.2f}, log-det {:.2f}) {} δ {:.2f}", s.log_q, s.base, s.log_det, side, delta);
-  return fmt::format("{} {:.2f} {} δ {:.2f} (log q {:.2f})", score_name, s.score, side, delta, s.log_q);
+  using common::readable_number;
+  if (score_name == "log q") {
+    return fmt::format("log q {} (base {}, log-det {}) {} δ {}", readable_number(s.log_q), readable_number(s.base), readable_number(s.log_det), side,
+                       readable_number(delta));
+  }
+  return fmt::format("{} {} {} δ {} (log q {})", score_name, readable_number(s.score), side, readable_number(delta), readable_number(s.log_q));
 }
 
 namespace {

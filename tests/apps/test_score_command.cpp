@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <regex>
 
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -38,6 +39,15 @@ TEST(ScoreCommand, ReportsLogQWithItsTermsAndSaysWhenADesignIsOutsideTheDomain) 
   EXPECT_NE(doc[0]["out_of_domain"][0].get<std::string>().find("3 parts, trained on 5–6"), std::string::npos) << doc[0].dump();
   const auto text = run_cli({"score", test::sample_design("l_joint"), "--model", test::shipped_model()});
   EXPECT_NE(text.out.find("OUTSIDE THE MODEL'S DOMAIN (3 parts, trained on 5–6)"), std::string::npos) << text.out;
+  // Numbers for people: log q far outside the training range in scientific notation, never as a
+  // run of dozens of digits (the JSON keeps full precision).
+  const auto far = run_cli({"score", test::sample_design("l_joint"), test::sample_design("frame"), test::sample_design("floating_part"), "--model", test::shipped_model()});
+  EXPECT_FALSE(std::regex_search(far.out, std::regex("[0-9]{9}"))) << far.out;
+  for (const auto& s : doc) {
+    if (std::abs(s["log_q"].get<double>()) >= 1e6) {
+      EXPECT_NE(far.out.find("e+"), std::string::npos) << far.out;
+    }
+  }
   // The same designs one at a time give the same numbers (batching changes nothing but the order
   // of float32 sums: a relative 1e-6, a few units in the last place).
   const auto one = nlohmann::json::parse(run_cli({"score", test::sample_design("frame"), "--model", test::shipped_model(), "--json"}).out);

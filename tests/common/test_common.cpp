@@ -11,6 +11,7 @@
 #include "common/json_file.h"
 #include "common/limits.h"
 #include "common/part_types.h"
+#include "common/readable_number.h"
 #include "common/staged_folder.h"
 #include "tests/support/test_support.h"
 
@@ -81,6 +82,21 @@ TEST(PartCatalog, RefusesABadFileNamingTheField) {
 
 // Scores by epoch: the best is epoch 3 (0.9); with patience 2 epochs 4 and 5 do not improve, so
 // training stops after epoch 5 and epoch 6 (which would have been better) never runs.
+TEST(ReadableNumber, FixedAtOrdinaryMagnitudesScientificBeyond) {
+  using common::readable_number;
+  EXPECT_EQ(readable_number(248.0), "248.00");
+  EXPECT_EQ(readable_number(-15.574), "-15.57");
+  EXPECT_EQ(readable_number(0.0), "0.00");
+  EXPECT_EQ(readable_number(999999.0), "999999.00");
+  EXPECT_EQ(readable_number(-2.0765339684383454e32), "-2.08e+32");
+  EXPECT_EQ(readable_number(1e6), "1.00e+06");
+  EXPECT_EQ(readable_number(3.1e-5), "3.10e-05");
+  EXPECT_EQ(readable_number(0.004, 3), "0.004");
+  EXPECT_EQ(readable_number(std::numeric_limits<double>::quiet_NaN()), "nan");
+  EXPECT_EQ(readable_number(-std::numeric_limits<double>::infinity()), "-inf");
+  EXPECT_EQ(readable_number(-std::numeric_limits<double>::max()), "-1.80e+308");
+}
+
 TEST(EarlyStopping, KeepsTheBestEpochAndStopsAfterPatience) {
   const std::vector<double> scores{0.5, 0.7, 0.9, 0.8, 0.85, 0.95};
   std::vector<int> run, best;
