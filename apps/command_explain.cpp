@@ -15,10 +15,12 @@
 #include "analysis/explanations/explain_design.h"
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
+#include "apps/number_checks.h"
 #include "apps/output_folder.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
+#include "common/readable_number.h"
 #include "geometry/assembly.h"
 
 namespace feasiflow::apps {
@@ -54,8 +56,9 @@ void print_explanation(const analysis::DesignExplanation& e) {
   }
   if (e.counterfactual) {
     const analysis::Counterfactual& c = *e.counterfactual;
-    std::cout << fmt::format("counterfactual: {} move(s), {:.0f} mm in all, {} {:.2f} → {:.2f}, planner: {}{}\n", c.moves.size(), c.total_mm,
-                             map.score_name, c.score_before, c.score_after, analysis::planner_status_name(c), c.verified ? " (verified)" : "");
+    std::cout << fmt::format("counterfactual: {} move(s), {:.0f} mm in all, {} {} → {}, planner: {}{}\n", c.moves.size(), c.total_mm,
+                             map.score_name, common::readable_number(c.score_before), common::readable_number(c.score_after),
+                             analysis::planner_status_name(c), c.verified ? " (verified)" : "");
     for (const auto& m : c.moves) std::cout << fmt::format("  move {} by ({:+.0f}, {:+.0f}) mm\n", m.part, m.translation_mm.x(), m.translation_mm.y());
   }
 }
@@ -78,12 +81,12 @@ Command add_explain_command(CLI::App& app) {
   sub->add_flag("--plan", o->plan, "run the planner for its reasons (otherwise the design's label is used when it has one)");
   sub->add_flag("--counterfactual", o->counterfactual, "search part moves that make the design feasible (planner-verified)");
   sub->add_option("--max-displacement", o->search.max_total_mm, "counterfactual budget: total displacement of all moves, mm")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_real())
       ->capture_default_str();
   sub->add_option("--planner-runs", o->search.max_planner_runs, "counterfactual budget: designs the planner judges, the given one included")
-      ->check(CLI::PositiveNumber)
+      ->check(whole_int(1))
       ->capture_default_str();
-  sub->add_option("--robot", o->robot, "the planner's robot cell: paper (default), general, or a cell file (docs/robot-cells.md)");
+  sub->add_option("--robot", o->robot, "the planner's robot cell: paper, general, or a cell file (docs/robot-cells.md); default: the model's");
   add_geometry_options(sub, o->geometry, true);
   return {sub, [o] {
             // The inputs first: a bad model or design leaves no output folder behind.
@@ -124,9 +127,9 @@ Command add_analyse_command(CLI::App& app) {
   sub->add_option("--model", o->model, "feasibility model folder")->required();
   sub->add_option("--out", o->out, "output folder")->required();
   sub->add_option("--split", o->split, "split to analyse (all: every labelled assembly)")->capture_default_str();
-  sub->add_option("--perplexity", o->tsne.perplexity, "t-SNE perplexity")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--iterations", o->tsne.iterations, "t-SNE iterations")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--seed", o->tsne.seed, "t-SNE seed")->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub->add_option("--perplexity", o->tsne.perplexity, "t-SNE perplexity")->check(positive_real())->capture_default_str();
+  sub->add_option("--iterations", o->tsne.iterations, "t-SNE iterations")->check(whole_int(1))->capture_default_str();
+  sub->add_option("--seed", o->tsne.seed, "t-SNE seed")->check(whole_number(0))->capture_default_str();
   return {sub, [o] {
             const std::filesystem::path out = created_output_folder(o->out);
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
@@ -163,8 +166,10 @@ Command add_analyse_command(CLI::App& app) {
             common::write_file_atomically(out / "similarity.json", nlohmann::json{{"input", analysis::to_json(sim_input, true)},
                                                                                     {"latent", analysis::to_json(sim_latent, true)}}.dump() + "\n");
             for (const auto& a : ablation) {
-              std::cout << fmt::format("{:<8} feasible {:9.2f} ± {:6.2f}   infeasible {:9.2f} ± {:6.2f}   overlap {:.2f}   AUROC {:.3f}\n", a.term,
-                                       a.feasible.mean, a.feasible.std_dev, a.infeasible.mean, a.infeasible.std_dev, a.overlap, a.auroc);
+              using common::readable_number;
+              std::cout << fmt::format("{:<8} feasible {:>9} ± {:>6}   infeasible {:>9} ± {:>6}   overlap {:.2f}   AUROC {:.3f}\n", a.term,
+                                       readable_number(a.feasible.mean), readable_number(a.feasible.std_dev), readable_number(a.infeasible.mean),
+                                       readable_number(a.infeasible.std_dev), a.overlap, a.auroc);
             }
             std::cout << fmt::format("cosine similarity, input:  within feasible {:.3f}, within infeasible {:.3f}, between {:.3f}\n",
                                      sim_input.within_feasible, sim_input.within_infeasible, sim_input.between);

@@ -19,10 +19,12 @@
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
 #include "apps/mpi_world.h"
+#include "apps/number_checks.h"
 #include "apps/progress.h"
 #include "common/distributed/training_group.h"
 #include "common/input_error.h"
 #include "common/limits.h"
+#include "graph/planner/robot_config.h"
 
 namespace feasiflow::apps {
 
@@ -30,18 +32,18 @@ namespace {
 
 // Options shared by train-flow and experiment: the flow's shape and its training.
 void add_flow_training_options(CLI::App* sub, flow::FlowConfig& config, flow::FlowTrainingOptions& training, int& threads) {
-  sub->add_option("--hidden", config.hidden, "coupling MLP hidden channels")->check(CLI::Range(1, 4096))->capture_default_str();
+  sub->add_option("--hidden", config.hidden, "coupling MLP hidden channels")->check(whole_int(1, 4096))->capture_default_str();
   sub->add_flag("--act-norm", config.act_norm, "ActNorm before each coupling");
   sub->add_flag("--standardise,!--no-standardise", config.standardise_input,
                 "standardise the flow's input with the training set's mean and std, a fixed first layer (on by default)");
-  sub->add_option("--epochs", training.epochs, "most epochs per flow")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--patience", training.patience, "epochs without a better val AUROC before stopping")->capture_default_str();
-  sub->add_option("--batch-size", training.batch_size, "vectors per step")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--lr", training.learning_rate, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--seed", training.seed, "random seed")->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub->add_option("--epochs", training.epochs, "most epochs per flow")->check(whole_int(1))->capture_default_str();
+  sub->add_option("--patience", training.patience, "epochs without a better val AUROC before stopping")->check(whole_int(1))->capture_default_str();
+  sub->add_option("--batch-size", training.batch_size, "vectors per step")->check(whole_int(1))->capture_default_str();
+  sub->add_option("--lr", training.learning_rate, "Adam learning rate")->check(positive_real())->capture_default_str();
+  sub->add_option("--seed", training.seed, "random seed")->check(whole_number(0))->capture_default_str();
   sub->add_option("--noise", training.input_noise, "training noise, a fraction of each coordinate's std")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub->add_option("--threads", threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(real_number(0.0))->capture_default_str();
+  sub->add_option("--threads", threads, "LibTorch threads (0: its default)")->check(whole_int(0))->capture_default_str();
 }
 
 void log_flow_epochs(flow::FlowTrainingOptions& training) {
@@ -85,19 +87,19 @@ Command add_train_flow_command(CLI::App& app) {
   sub->add_option("--out", o->out, "feasibility model folder to write (model.json, encoder/, flow/)")->required();
   sub->add_option("--base", o->base, "base distribution")->check(CLI::IsMember({"gaussian", "resampled"}))->capture_default_str();
   sub->add_option("--layers", o->layers, "coupling-block counts to try; the best val AUROC wins")
-      ->delimiter(',')->check(CLI::PositiveNumber)->capture_default_str();
+      ->delimiter(',')->check(whole_int(1))->capture_default_str();
   sub->add_option("--embedding", o->embedding, "the flow's input: surface_messages, surface_messages_spread, surface_messages_extremes or part_mean (default: the encoder's own)")
       ->check(CLI::IsMember(graph::grace_embedding_names()));
   sub->add_option("--delta-at-fpr", o->delta_at_fpr,
                   "δ for a target false-positive rate on val (e.g. 0.05: the highest val TPR at most 5 % val FPR) instead of Youden's J")
-      ->check(CLI::Range(1e-6, 0.999999));
+      ->check(real_number(1e-6, 0.999999));
   sub->add_option("--score", o->score,
                   "what δ is a threshold on: log-q (the flow's, the paper's) or near-miss-ratio (log N_feasible − log N_near-miss of the "
                   "embedding, two Gaussians: one on the feasible train designs, one on near-misses of them with one part moved 5–20 mm)")
       ->check(CLI::IsMember({"log-q", "near-miss-ratio"}))
       ->capture_default_str();
   sub->add_option("--near-misses", o->near_misses, "with --score near-miss-ratio: near-miss designs per feasible train design")
-      ->check(CLI::Range(1, 100))
+      ->check(whole_int(1, 100))
       ->capture_default_str();
   add_flow_training_options(sub, o->config, o->training, o->threads);
   return {sub, [o, sub] {
@@ -358,7 +360,7 @@ Command add_evaluate_command(CLI::App& app) {
   sub->add_option("--out", o->out, "folder for table1.md, results.json, scores.csv")->required();
   sub->add_option("--near-misses", o->near_misses,
                   "near-miss designs per feasible train design (one part moved 5–20 mm) for the likelihood-ratio row; 0: no such row")
-      ->check(CLI::Range(0, 100))
+      ->check(whole_int(0, 100))
       ->capture_default_str();
   sub->add_flag("--ensemble", o->ensemble,
                 "a row more: the models' ensemble (each model's scores standardised over the val designs, then averaged; "
@@ -426,7 +428,7 @@ Command add_evaluate_command(CLI::App& app) {
 
 Command add_experiment_command(CLI::App& app) {
   struct Options {
-    std::string out, catalog, embedding = graph::to_string(graph::GraceTrainingOptions().embedding);
+    std::string out, catalog, robot, embedding = graph::to_string(graph::GraceTrainingOptions().embedding);
     std::vector<std::string> ratio_embeddings;
     bool small = false, edge_messages = true, standardise = true, matched_pairs = true, near_miss_ratio = true;
     std::vector<int> parts, counts, gaussian_layers, resampled_layers, ratio_layers;
@@ -442,20 +444,21 @@ Command add_experiment_command(CLI::App& app) {
   table1->add_flag("--small", o->small, "a preset that finishes in minutes: 300 + 150 designs, 8/16- and 4-layer flows");
   table1->add_option("--catalog", o->catalog, "catalog.json of the parts to compose (default: the built-in profiles and their generator)")
       ->check(CLI::ExistingFile);
-  table1->add_option("--parts", o->parts, "part counts (default 5,6)")->delimiter(',')->check(CLI::Range(1, 12));
-  table1->add_option("--counts", o->counts, "designs per part count, e.g. 6036,2865")->delimiter(',')->check(CLI::Range(2, std::numeric_limits<int>::max()));
-  table1->add_option("--gaussian-layers", o->gaussian_layers, "layer counts to try with the Gaussian base")->delimiter(',')->check(CLI::PositiveNumber);
-  table1->add_option("--resampled-layers", o->resampled_layers, "layer counts to try with the resampled base")->delimiter(',')->check(CLI::PositiveNumber);
-  table1->add_option("--grace-epochs", o->grace_epochs, "most GRACE epochs")->check(CLI::PositiveNumber);
+  table1->add_option("--robot", o->robot, "the robot cell that labels the designs: paper (default), general, or a cell file (docs/robot-cells.md)");
+  table1->add_option("--parts", o->parts, "part counts (default 5,6)")->delimiter(',')->check(whole_int(1, 12));
+  table1->add_option("--counts", o->counts, "designs per part count, e.g. 6036,2865")->delimiter(',')->check(whole_int(2));
+  table1->add_option("--gaussian-layers", o->gaussian_layers, "layer counts to try with the Gaussian base")->delimiter(',')->check(whole_int(1));
+  table1->add_option("--resampled-layers", o->resampled_layers, "layer counts to try with the resampled base")->delimiter(',')->check(whole_int(1));
+  table1->add_option("--grace-epochs", o->grace_epochs, "most GRACE epochs")->check(whole_int(1));
   table1->add_option("--grace-trainings", o->grace_trainings,
                      "GRACE trainings (seeds 1, 2, …): near-miss ratio models on each and their ensemble")
-      ->check(CLI::Range(1, 16))
+      ->check(whole_int(1, 16))
       ->capture_default_str();
   table1->add_flag("--near-miss-ratio,!--no-near-miss-ratio", o->near_miss_ratio,
                    "models scored by the near-miss ratio on each GRACE training (default; near_miss_ratio/, …)");
   table1->add_option("--ratio-layers", o->ratio_layers, "layer counts to try for the near-miss ratio models' flows (default 109; 4 with --small)")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+      ->check(whole_int(1));
   table1->add_option("--ratio-embeddings", o->ratio_embeddings,
                      "the near-miss ratio models' inputs, a model on each (default surface_messages_spread,surface_messages_extremes)")
       ->delimiter(',')
@@ -467,12 +470,12 @@ Command add_experiment_command(CLI::App& app) {
       ->capture_default_str();
   table1->add_flag("--standardise,!--no-standardise", o->standardise,
                    "standardise each flow's input with the training set's mean and std (on by default)");
-  table1->add_option("--flow-epochs", o->flow_epochs, "most epochs per flow")->check(CLI::PositiveNumber);
-  table1->add_option("--flow-lr", o->flow_lr, "flow learning rate")->check(CLI::PositiveNumber);
+  table1->add_option("--flow-epochs", o->flow_epochs, "most epochs per flow")->check(whole_int(1));
+  table1->add_option("--flow-lr", o->flow_lr, "flow learning rate")->check(positive_real());
   table1->add_option("--flow-noise", o->flow_noise, "flow training noise, a fraction of each coordinate's std")
-      ->check(CLI::NonNegativeNumber)
+      ->check(real_number(0.0))
       ->capture_default_str();
-  table1->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  table1->add_option("--threads", o->threads, "threads (0: all cores)")->check(whole_int(0));
   table1->add_flag("!--unpaired", o->matched_pairs, "a data set of random designs, not matched pairs (generator version 1)");
   return {sub, [o, table1] {
             analysis::Table1Options options = o->small ? analysis::Table1Options::small() : analysis::Table1Options();
@@ -491,6 +494,7 @@ Command add_experiment_command(CLI::App& app) {
             common::check_limit("designs", designs, "--counts", "", "the designs asked for");
             for (int blocks : o->gaussian_layers) common::check_limit("flow_blocks", blocks, "--gaussian-layers", "", "the flow's block count");
             for (int blocks : o->resampled_layers) common::check_limit("flow_blocks", blocks, "--resampled-layers", "", "the flow's block count");
+            if (!o->robot.empty()) options.dataset.robot = graph::robot_config_named(o->robot);
             if (!o->catalog.empty()) samples::use_catalog(options.dataset, common::read_part_catalog(o->catalog));
             if (!o->gaussian_layers.empty()) options.gaussian_layers = o->gaussian_layers;
             if (!o->resampled_layers.empty()) options.resampled_layers = o->resampled_layers;

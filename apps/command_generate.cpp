@@ -10,6 +10,7 @@
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
 #include "apps/mpi_world.h"
+#include "apps/number_checks.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
@@ -58,10 +59,10 @@ Command add_generate_command(CLI::App& app) {
   sub->add_option("--parts", o->dataset.part_counts, "part counts, e.g. 5,6")->delimiter(',')->capture_default_str();
   sub->add_option("--count", o->counts, "designs per part count: one number for all, or one per part count (6036,2865); "
                                          "matched pairs round it up to even")
-      ->delimiter(',')->check(CLI::PositiveNumber)->required();
+      ->delimiter(',')->check(whole_int(1))->required();
   add_contact_options(sub, o->dataset.contact);
   sub->add_option("--seed", o->dataset.seed, "random seed (the same seed gives the same data set)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(whole_number(0))
       ->capture_default_str();
   sub->add_option("--out", o->out, "output folder (a rerun with the same options resumes)")->required();
   sub->add_option("--robot", o->robot, "the robot cell that labels the designs: paper (default), general, or a cell file (docs/robot-cells.md)");
@@ -70,14 +71,14 @@ Command add_generate_command(CLI::App& app) {
                   "bracket_types); default: the built-in profiles and their generator")
       ->check(CLI::ExistingFile);
   sub->add_option("--threads", o->dataset.threads, "worker threads (0: all cores); the output does not depend on it")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(whole_int(0))->capture_default_str();
   sub->add_flag("!--unpaired", o->dataset.matched_pairs,
                 "random designs, not matched pairs (generator version 1, the earlier data sets: a simple statistic such as "
                 "the total contact area predicts their labels)");
   sub->add_option("--val-fraction", o->dataset.val_fraction, "val designs per class, as a fraction of the smaller class (pairs: of the pairs)")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+      ->check(real_number(0.0, 1.0))->capture_default_str();
   sub->add_option("--test-fraction", o->dataset.test_fraction, "test designs per class, as a fraction of the smaller class (pairs: of the pairs)")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+      ->check(real_number(0.0, 1.0))->capture_default_str();
   return {sub, [o] {
             if (o->dataset.val_fraction + o->dataset.test_fraction > 1.0) {
               throw common::InputError("--val-fraction", "", "val and test fractions add up to more than 1");

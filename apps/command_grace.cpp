@@ -13,9 +13,10 @@
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
 #include "apps/mpi_world.h"
-#include "common/distributed/training_group.h"
+#include "apps/number_checks.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
+#include "common/distributed/training_group.h"
 #include "common/input_error.h"
 #include "geometry/assembly.h"
 #include "graph/encoder/grace_model.h"
@@ -62,11 +63,11 @@ Command add_train_grace_command(CLI::App& app) {
                                                     "(early stopping on the val split's step accuracy).");
   sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--out", o->out, "model folder to write (model.json, grace.pt)")->required();
-  sub->add_option("--epochs", o->training.epochs, "most epochs")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--patience", o->training.patience, "epochs without a better val accuracy before stopping")->capture_default_str();
-  sub->add_option("--batch-size", o->training.batch_size, "states per step")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--lr", o->training.learning_rate, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--hidden", o->training.hidden, "hidden channels (part embedding size)")->check(CLI::Range(1, 4096))->capture_default_str();
+  sub->add_option("--epochs", o->training.epochs, "most epochs")->check(whole_int(1))->capture_default_str();
+  sub->add_option("--patience", o->training.patience, "epochs without a better val accuracy before stopping")->check(whole_int(1))->capture_default_str();
+  sub->add_option("--batch-size", o->training.batch_size, "states per step")->check(whole_int(1))->capture_default_str();
+  sub->add_option("--lr", o->training.learning_rate, "Adam learning rate")->check(positive_real())->capture_default_str();
+  sub->add_option("--hidden", o->training.hidden, "hidden channels (part embedding size)")->check(whole_int(1, 4096))->capture_default_str();
   sub->add_flag("--edge-messages,!--no-edge-messages", o->training.edge_messages,
                 "edge features (distances, contact areas) in the surface layers' messages, not only in their attention; "
                 "on by default; --no-edge-messages: the reference network");
@@ -77,8 +78,8 @@ Command add_train_grace_command(CLI::App& app) {
                   "or part_mean (the reference: the mean of the final part embeddings)")
       ->check(CLI::IsMember(graph::grace_embedding_names()))
       ->capture_default_str();
-  sub->add_option("--seed", o->training.seed, "random seed")->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub->add_option("--threads", o->threads, "LibTorch threads (0: its default)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub->add_option("--seed", o->training.seed, "random seed")->check(whole_number(0))->capture_default_str();
+  sub->add_option("--threads", o->threads, "LibTorch threads (0: its default)")->check(whole_int(0))->capture_default_str();
   return {sub, [o] {
             graph::set_torch_threads(o->threads);
             // Under mpirun the ranks train data-parallel (each its share of every batch) and rank 0 writes the model.
@@ -114,7 +115,7 @@ Command add_sequence_command(CLI::App& app) {
                                                  "next-part probability exceeds the threshold).");
   sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files")->required();
   sub->add_option("--model", o->model, "GRACE model folder")->required();
-  sub->add_option("--threshold", o->threshold, "confidence threshold (default: the model's, 0.87)")->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--threshold", o->threshold, "confidence threshold (default: the model's, 0.87)")->check(real_number(0.0, 1.0));
   sub->add_flag("--json", o->json, "print JSON: per assembly its sequences, step probabilities and score");
   return {sub, [o] {
             const graph::GraceModel model = graph::GraceModel::load(o->model);

@@ -5,6 +5,7 @@
 
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
+#include "apps/number_checks.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/planner/assembly_planner.h"
 
@@ -59,7 +60,7 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--robot", o->robot, "the robot cell: paper, general, or a cell file (samples/data/robots/; docs/robot-cells.md)");
   sub->add_flag("--json", o->json, "print the result as JSON: status, feasible, sequences, steps, reasons");
   sub->add_option("--budget", o->budget, "states to search at most before answering unknown (default: the robot config's)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number(1));
   add_geometry_options(sub, o->geometry, false);
   return {sub, [o] {
             graph::RobotConfig robot = o->robot.empty() ? graph::RobotConfig{} : graph::robot_config_named(o->robot);

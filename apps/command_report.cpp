@@ -38,7 +38,7 @@ Command add_report_command(CLI::App& app) {
   sub->add_option("--out", o->out, "report folder")->required();
   sub->add_flag("--fail-on-infeasible", o->fail_on_infeasible, "exit with code 3 when any design is predicted infeasible, else 5 when any is outside the model's domain (for CI)");
   sub->add_flag("--no-counterfactuals", o->no_counterfactuals, "skip the counterfactual search for infeasible designs");
-  sub->add_option("--robot", o->robot, "the planner's robot cell for counterfactuals: paper (default), general, or a cell file");
+  sub->add_option("--robot", o->robot, "the planner's robot cell for counterfactuals: paper, general, or a cell file; default: the model's");
   add_geometry_options(sub, o->report.geometry, true);
   return {sub, [o] {
             const auto start = std::chrono::steady_clock::now();

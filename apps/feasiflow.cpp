@@ -16,6 +16,7 @@
 #include "apps/mpi_world.h"
 #include "common/input_error.h"
 #include "common/limits.h"
+#include "feasiflow_commit.h"
 
 namespace {
 
@@ -66,6 +67,38 @@ void refuse_empty_and_non_finite_values(const CLI::App& app) {
   }
 }
 
+// Edits (insertions, deletions, substitutions) that turn a into b.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// The first word of the command line that is no option (or an option's value): the command asked
+// for, or empty.
+std::string command_word(int argc, char** argv, int& index) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--limit") {
+      ++i;
+      continue;
+    }
+    if (!arg.empty() && arg[0] == '-') continue;
+    index = i;
+    return arg;
+  }
+  return {};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,8 +106,11 @@ int main(int argc, char** argv) {
       "feasiflow: from an assembly design (meshes + poses) derive its surfaces, contacts and graph, plan it, "
       "and score its feasibility with a normalizing flow trained on feasible designs only.\nRun 'feasiflow <command> --help' for a command's "
       "options."};
+  app.name("feasiflow");
   app.require_subcommand(1);
   app.fallthrough();
+  app.set_version_flag("--version", std::string("feasiflow ") + FEASIFLOW_VERSION + " (commit " + FEASIFLOW_COMMIT + "; " + FEASIFLOW_BUILD_OPTIONS +
+                                        "; vector kernels chosen at run time)");
   bool verbose = false, quiet = false;
   app.add_flag("-v,--verbose", verbose, "log each stage of work with what it found and its time (debug level) to stderr");
   app.add_flag("-q,--quiet", quiet, "log only errors; no progress display");
@@ -95,6 +131,36 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "feasiflow: internal error: " << e.what() << "\n";
     return 1;
+  }
+  // `help` and `help COMMAND` as --help; a word that names no command, with the nearest one.
+  int word_index = 0;
+  const std::string word = command_word(argc, argv, word_index);
+  if (word == "help") {
+    const std::string topic = word_index + 1 < argc ? argv[word_index + 1] : "";
+    const CLI::App* sub = nullptr;
+    for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) sub = s->get_name() == topic ? s : sub;
+    if (!topic.empty() && sub == nullptr) {
+      std::cerr << "feasiflow: error: help: no command " << topic << " ('feasiflow help' lists them)\n";
+      return 2;
+    }
+    std::cout << (sub ? sub->help(app.get_name()) : app.help());
+    return 0;
+  }
+  if (!word.empty()) {
+    std::string nearest;
+    std::size_t best = std::string::npos;
+    bool known = false;
+    for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) {
+      known = known || s->get_name() == word;
+      const std::size_t d = edit_distance(word, s->get_name());
+      if (d < best) best = d, nearest = s->get_name();
+    }
+    if (!known) {
+      std::cerr << "feasiflow: error: no command " << word
+                << (best <= std::max<std::size_t>(2, word.size() / 3) ? " (did you mean " + nearest + "?)" : std::string(" ('feasiflow help' lists them)"))
+                << "\n";
+      return 2;
+    }
   }
   try {
     app.parse(argc, argv);

@@ -34,7 +34,42 @@ TEST(Cli, BadInputIsOneLineAndExitCodeTwo) {
   expect_one_line_error(run_cli({"graph", (folder.path() / "b").string()}), "parts: expected array");
   // CLI11's own refusals are one line too, naming the option.
   expect_one_line_error(run_cli({"graph", test::sample_design("l_joint"), "--format", "svg"}), "--format");
-  expect_one_line_error(run_cli({"generate", "--count", "-5", "--out", "unused"}), "--count: Value -5 not in range");
+  expect_one_line_error(run_cli({"generate", "--count", "-5", "--out", "unused"}), "--count: must be a whole number ≥ 1, not -5");
+}
+
+// Numbers refused in words a person reads (never a range with hundreds of digits), whole numbers
+// as decimal digits that fit; a mistyped command answered with the nearest; help and the version.
+TEST(Cli, NumbersCommandsHelpAndVersionForPeople) {
+  const std::string design = test::sample_design("l_joint");
+  expect_one_line_error(run_cli({"plan", design, "--budget", "0"}), "--budget: must be a whole number ≥ 1, not 0");
+  expect_one_line_error(run_cli({"plan", design, "--budget", "99999999999999999999999"}), "--budget: 99999999999999999999999 is too large");
+  for (const char* count : {"5abc", "0x10", "1e3", "+5", ""}) {
+    const auto r = run_cli({"generate", "--parts", "5", "--count", count, "--out", "unused"});
+    EXPECT_EQ(r.exit_code, 2) << count;
+    EXPECT_NE(r.err.find("--count"), std::string::npos) << r.err;
+  }
+  expect_one_line_error(run_cli({"plan", design, "--max-gap-mm", "-1"}), "--max-gap-mm: must be a number from 0 to 100, not -1");
+  expect_one_line_error(run_cli({"train-flow", "--data", ".", "--encoder", ".", "--out", "unused", "--lr", "0"}), "--lr: must be a number > 0, not 0");
+  for (const auto& r : {run_cli({"plan", design, "--budget", "0"}), run_cli({"generate", "--count", "-5", "--out", "unused"})}) {
+    EXPECT_EQ(r.err.find("0000000000"), std::string::npos) << r.err;
+  }
+
+  expect_one_line_error(run_cli({"grpah", design}), "no command grpah (did you mean graph?)");
+  expect_one_line_error(run_cli({"--quiet", "explian", design}), "did you mean explain?");
+  expect_one_line_error(run_cli({"frobnicate"}), "no command frobnicate ('feasiflow help' lists them)");
+  const auto help = run_cli({"help"});
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* command : {"plan", "score", "report", "experiment"}) EXPECT_NE(help.out.find(command), std::string::npos) << command;
+  const auto plan_help = run_cli({"help", "plan"});
+  EXPECT_EQ(plan_help.exit_code, 0);
+  EXPECT_NE(plan_help.out.find("--budget"), std::string::npos) << plan_help.out;
+  EXPECT_EQ(plan_help.out, run_cli({"plan", "--help"}).out);
+  expect_one_line_error(run_cli({"help", "nope"}), "help: no command nope");
+  const auto version = run_cli({"--version"});
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.out.rfind("feasiflow 0.", 0), 0u) << version.out;
+  EXPECT_NE(version.out.find("commit "), std::string::npos) << version.out;
+  EXPECT_NE(version.out.find("MPI "), std::string::npos) << version.out;
 }
 
 // An --out that is empty, a file, or a place the file system refuses: exit 2 naming it, for a

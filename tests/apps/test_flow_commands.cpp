@@ -392,6 +392,24 @@ TEST_F(FlowCommandsOnAGeneratedSet, AnalyseWritesAblationTsneAndSimilarity) {
 // A user's own catalog end to end: one command makes the data set, GRACE, both flows and Table 1;
 // the model scores that catalog's designs, refuses the paper's parts by name, and the paper's
 // encoder is refused for a flow on this catalog's data set, before any flow is trained.
+// The experiment under the general cell: its data set and every model it trains record that cell
+// (explain and report then check counterfactuals under it); an unknown cell is refused first.
+TEST(Pipeline, Table1UnderTheGeneralCellRecordsItsCell) {
+  test::TemporaryFolder folder;
+  const std::string out = (folder.path() / "run").string();
+  const auto refused = run_cli({"experiment", "table1", "--small", "--robot", "no_such_cell", "--out", out, "--quiet"});
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("no_such_cell"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const auto r = run_cli({"experiment", "table1", "--small", "--robot", "general", "--parts", "5", "--counts", "40", "--grace-epochs", "1",
+                          "--gaussian-layers", "1", "--resampled-layers", "1", "--flow-epochs", "2", "--no-near-miss-ratio", "--out", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(out + "/data/dataset.json"))["robot"]["cell"], "general");
+  for (const char* model : {"/nf_gaussian", "/nf_resampled"}) {
+    EXPECT_EQ(analysis::FeasibilityModel::load(out + model).robot.cell, graph::CellKind::general) << model;
+  }
+}
+
 TEST(Pipeline, ACatalogOfOnesOwnPartsGivesADataSetAModelAndItsTable1) {
   test::TemporaryFolder folder;
   const std::string catalog = (folder.path() / "catalog").string(), out = (folder.path() / "run").string();
