@@ -50,36 +50,6 @@ std::vector<std::pair<geometry::ContactPoint, bool>> spread_points(const std::ve
   return kept;
 }
 
-// The points of one pair of bodies that span its contact wrenches: of points with one normal and
-// friction rule on one plane, only the corners of their hull (a force anywhere inside is a
-// combination of forces at the corners), so touching faces cut into strips give four points, not
-// dozens.
-std::vector<std::pair<geometry::ContactPoint, bool>> hull_corners(const std::vector<std::pair<geometry::ContactPoint, bool>>& points) {
-  using Key = std::tuple<bool, long, long, long, long>;
-  std::map<Key, std::vector<std::size_t>> groups;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const auto& [point, loose_wall] = points[i];
-    const Eigen::Vector3d n = point.normal;
-    groups[{loose_wall, std::lround(n.x() * 1e4), std::lround(n.y() * 1e4), std::lround(n.z() * 1e4),
-            std::lround(n.dot(point.point_mm) * 1e2)}]
-        .push_back(i);
-  }
-  std::vector<std::pair<geometry::ContactPoint, bool>> corners;
-  for (const auto& [key, members] : groups) {
-    const Eigen::Vector3d n = points[members.front()].first.normal;
-    const Eigen::Vector3d helper = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-    const Eigen::Vector3d t1 = n.cross(helper).normalized(), t2 = n.cross(t1);
-    std::vector<Eigen::Vector2d> projected;
-    for (std::size_t i : members) projected.emplace_back(t1.dot(points[i].first.point_mm), t2.dot(points[i].first.point_mm));
-    const std::vector<Eigen::Vector2d> hull = geometry::convex_hull(projected);
-    for (const Eigen::Vector2d& corner : hull) {
-      const auto at = std::find(projected.begin(), projected.end(), corner);
-      corners.push_back(points[members[static_cast<std::size_t>(at - projected.begin())]]);
-    }
-  }
-  return corners;
-}
-
 // The whole input of an equilibrium LP as bytes: the free bodies (index, mass, centre of mass),
 // the contacts and joints that touch one, the gravities and options. Still bodies enter only by
 // their contacts, so a state keeps its key when a part absent from it moves.
@@ -489,7 +459,7 @@ class Problem {
       if (a < n_) touching_[static_cast<std::size_t>(a)] |= bit(b);
       if (b < n_) touching_[static_cast<std::size_t>(b)] |= bit(a);
       const bool fastened = ((fasteners_ & bit(a)) || (fasteners_ & bit(b))) && a < n_ && b < n_;
-      for (const auto& [point, loose_wall] : spread_points(hull_corners(points), 16)) {
+      for (const auto& [point, loose_wall] : spread_points(points, 16)) {
         contact_points_.push_back({a, b, point.point_mm, point.normal, loose_wall});
         if (a < n_) normals_by_neighbour_[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)].push_back(point.normal);
         if (b < n_) normals_by_neighbour_[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)].push_back(-point.normal);
