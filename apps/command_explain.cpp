@@ -16,11 +16,11 @@
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
 #include "apps/number_checks.h"
-#include "apps/output_folder.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "common/readable_number.h"
+#include "common/staged_folder.h"
 #include "geometry/assembly.h"
 
 namespace feasiflow::apps {
@@ -92,7 +92,9 @@ Command add_explain_command(CLI::App& app) {
             // The inputs first: a bad model or design leaves no output folder behind.
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
             const geometry::Assembly design = geometry::read_assembly(o->assembly);
-            const std::filesystem::path out = created_output_folder(o->out);
+            // Written whole or not at all: a design that fails (a missing mesh) leaves no folder.
+            common::StagedFolder staged(o->out, "gradient_map.json", "--out", "feasiflow explain");
+            const std::filesystem::path out = staged.path();
             analysis::ExplainOptions options;
             options.plan = o->plan;
             options.counterfactual = o->counterfactual ? analysis::CounterfactualSearch::always : analysis::CounterfactualSearch::none;
@@ -110,7 +112,8 @@ Command add_explain_command(CLI::App& app) {
               doc["counterfactual"]["assembly"] = "counterfactual/assembly.json";
             }
             common::write_file_atomically(out / "gradient_map.json", doc.dump(2) + "\n");
-            spdlog::info("wrote {}", (out / "gradient_map.json").string());
+            staged.commit();
+            spdlog::info("wrote {}", (std::filesystem::path(o->out) / "gradient_map.json").string());
             return 0;
           }};
 }
@@ -131,8 +134,9 @@ Command add_analyse_command(CLI::App& app) {
   sub->add_option("--iterations", o->tsne.iterations, "t-SNE iterations")->check(whole_int(1))->capture_default_str();
   sub->add_option("--seed", o->tsne.seed, "t-SNE seed")->check(whole_number(0))->capture_default_str();
   return {sub, [o] {
-            const std::filesystem::path out = created_output_folder(o->out);
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+            common::StagedFolder staged(o->out, "ablation.json", "--out", "feasiflow analyse");
+            const std::filesystem::path out = staged.path();
             std::vector<samples::LoadedAssembly> loaded;
             for (auto& a : load_split(o->data, o->split == "all" ? "" : o->split, false)) {
               if (a.row.feasible == "true" || a.row.feasible == "false") loaded.push_back(std::move(a));
@@ -165,6 +169,7 @@ Command add_analyse_command(CLI::App& app) {
             common::write_file_atomically(out / "tsne.json", tsne.dump(2) + "\n");
             common::write_file_atomically(out / "similarity.json", nlohmann::json{{"input", analysis::to_json(sim_input, true)},
                                                                                     {"latent", analysis::to_json(sim_latent, true)}}.dump() + "\n");
+            staged.commit();
             for (const auto& a : ablation) {
               using common::readable_number;
               std::cout << fmt::format("{:<8} feasible {:>9} ± {:>6}   infeasible {:>9} ± {:>6}   overlap {:.2f}   AUROC {:.3f}\n", a.term,

@@ -277,6 +277,14 @@ Composer prepare_folder(const DatasetOptions& options, const std::filesystem::pa
   if (options.part_counts.size() != options.counts.size() || options.part_counts.empty()) {
     throw common::InputError(out.string(), "counts", "one count per part count is needed");
   }
+  // The catalog's shapes, and a design of each part count composed from them, before anything is
+  // written: a catalog that makes no designs (meshes in metres, too few sides to mate) leaves no
+  // folder behind.
+  std::vector<CatalogPartShape> shapes;
+  if (options.catalog) {
+    shapes = catalog_part_shapes(*options.catalog);
+    for (int n : options.part_counts) generate_catalog_assembly(shapes, options.catalog->grid_mm, n, options.seed, "trial", "../parts", options.generator);
+  }
   std::filesystem::create_directories(out);
   const std::filesystem::path description = out / "dataset.json";
   const json wanted = options_json(options);
@@ -289,7 +297,6 @@ Composer prepare_folder(const DatasetOptions& options, const std::filesystem::pa
     common::write_file_atomically(description, wanted.dump(2) + "\n");
   }
   common::PartCatalog catalog = write_dataset_catalog(options, out / "parts");
-  std::vector<CatalogPartShape> shapes = options.catalog ? catalog_part_shapes(catalog) : std::vector<CatalogPartShape>{};
   if (clean_partials) {
     for (const auto& entry : std::filesystem::directory_iterator(out)) {
       if (entry.path().filename().string().rfind(".partial-", 0) == 0) std::filesystem::remove_all(entry.path());

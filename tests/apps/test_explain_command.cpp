@@ -3,6 +3,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
@@ -22,6 +24,19 @@ TEST(ExplainCommand, WritesTheMapAndALoadableCounterfactual) {
     EXPECT_TRUE(plan.exit_code == 0 || plan.exit_code == 3) << plan.err;
     EXPECT_EQ(plan.exit_code == 0, doc["counterfactual"]["verified"].get<bool>());
   }
+}
+
+// A design that fails after its files were read (a mesh missing) leaves no output folder.
+TEST(ExplainCommand, AFailingDesignLeavesNoOutput) {
+  test::TemporaryFolder folder;
+  test::write_text(folder.path() / "a/assembly.json",
+                   "{\"name\": \"x\", \"parts\": [{\"id\": \"p0\", \"mesh\": \"missing.obj\", \"pose\": "
+                   "[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}]}");
+  const std::string out = (folder.path() / "out").string();
+  test::expect_one_line_error(test::run_cli({"explain", (folder.path() / "a").string(), "--model", test::shipped_model(), "--out", out}),
+                              "missing.obj");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  for (const auto& entry : std::filesystem::directory_iterator(folder.path())) EXPECT_EQ(entry.path().filename(), "a");
 }
 
 TEST(ExplainCommand, KeepsTheCounterfactualWithinTheGivenBudget) {

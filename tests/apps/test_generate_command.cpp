@@ -2,7 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 #include "tests/support/test_support.h"
 
@@ -33,6 +35,31 @@ TEST(CliGenerate, RefusesAnAbsurdCountOrARepeatedPartCount) {
   EXPECT_EQ(test::run_cli({"generate", "--parts", "5", "--count", "2000000000", "--out", "unused"}).exit_code, 2);
   test::expect_one_line_error(test::run_cli({"generate", "--parts", "5,5", "--count", "4", "--out", "unused"}), "--parts: 5 is given twice");
   EXPECT_FALSE(std::filesystem::exists("unused"));
+}
+
+// A catalog whose meshes are in metres (every part under a millimetre) composes no design: refused
+// before anything is written.
+TEST(CliGenerate, ACatalogThatMakesNoDesignLeavesNoOutput) {
+  test::TemporaryFolder folder;
+  const auto catalog = folder.path() / "metres";
+  ASSERT_EQ(run_cli({"parts", "--catalog", "flat-pack", "--out", catalog.string(), "--quiet"}).exit_code, 0);
+  for (const auto& entry : std::filesystem::directory_iterator(catalog)) {
+    if (entry.path().extension() != ".obj") continue;
+    std::istringstream in(test::read_text(entry.path()));
+    std::string line, scaled;
+    while (std::getline(in, line)) {
+      double x, y, z;
+      if (line.rfind("v ", 0) == 0 && std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z) == 3) {
+        line = "v " + std::to_string(x / 1000) + " " + std::to_string(y / 1000) + " " + std::to_string(z / 1000);
+      }
+      scaled += line + "\n";
+    }
+    test::write_text(entry.path(), scaled);
+  }
+  const auto out = folder.path() / "data";
+  const auto r = run_cli({"generate", "--catalog", (catalog / "catalog.json").string(), "--parts", "5", "--count", "4", "--out", out.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 // A data set's contact options are part of its description when they are not the defaults.

@@ -57,7 +57,7 @@ TEST(PartCatalog, CommittedCatalogsAreUpToDate) {
     for (const auto& file : samples::write_shipped_catalog(name, folder.path())) {
       const auto committed = committed_folder / file.filename();
       EXPECT_EQ(test::read_text(file), test::read_text(committed))
-          << committed << " is stale: run feasiflow parts --catalog " << name << " --out " << folders.at(name);
+          << committed << " is stale: run feasiflow parts --catalog " << name << " --update --out " << folders.at(name);
     }
     const common::PartCatalog catalog = common::read_part_catalog(committed_folder / "catalog.json");
     EXPECT_EQ(catalog.name, name);
