@@ -88,7 +88,7 @@ Command add_explain_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--robot", o->robot, "the planner's robot cell: paper, general, or a cell file (docs/robot-cells.md); default: the model's");
   add_geometry_options(sub, o->geometry, true);
-  return {sub, [o] {
+  return {sub, [o, sub] {
             // The inputs first: a bad model or design leaves no output folder behind.
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
             const geometry::Assembly design = geometry::read_assembly(o->assembly);
@@ -100,7 +100,7 @@ Command add_explain_command(CLI::App& app) {
             options.counterfactual = o->counterfactual ? analysis::CounterfactualSearch::always : analysis::CounterfactualSearch::none;
             options.search = o->search;
             options.search.robot = o->robot.empty() ? model.robot : graph::robot_config_named(o->robot);
-            geometry::SegmentedMeshCache cache(o->geometry);
+            geometry::SegmentedMeshCache cache(model_geometry(sub, o->geometry, model.geometry));
             const analysis::DesignExplanation e = analysis::explain_design(model, design, cache, options);
             print_explanation(e);
             nlohmann::json doc = analysis::to_json(e);
@@ -138,7 +138,7 @@ Command add_analyse_command(CLI::App& app) {
             common::StagedFolder staged(o->out, "ablation.json", "--out", "feasiflow analyse");
             const std::filesystem::path out = staged.path();
             std::vector<samples::LoadedAssembly> loaded;
-            for (auto& a : load_split(o->data, o->split == "all" ? "" : o->split, false)) {
+            for (auto& a : load_split(o->data, o->split == "all" ? "" : o->split, false, model.geometry)) {
               if (a.row.feasible == "true" || a.row.feasible == "false") loaded.push_back(std::move(a));
             }
             if (loaded.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");

@@ -24,6 +24,7 @@
 #include "common/distributed/training_group.h"
 #include "common/input_error.h"
 #include "common/limits.h"
+#include "geometry/geometry_options_json.h"
 #include "graph/planner/robot_config.h"
 
 namespace feasiflow::apps {
@@ -111,7 +112,9 @@ Command add_train_flow_command(CLI::App& app) {
             // Under mpirun the ranks train every flow data-parallel (each its share of every batch)
             // and rank 0 writes the model.
             const common::TrainingGroup group = launch_training_group();
-            const auto train = load_split(o->data, "train", true), val = load_split(o->data, "val", false);
+            // The geometry options every embedding of the model is made with (the model records them).
+            const geometry::GeometryOptions geometry;
+            const auto train = load_split(o->data, "train", true, geometry), val = load_split(o->data, "val", false, geometry);
             if (train.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
             if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
             const std::vector<bool> val_labels = analysis::feasible_labels(val);
@@ -146,7 +149,7 @@ Command add_train_flow_command(CLI::App& app) {
               std::vector<const graph::GraceModel*> pointers;
               for (const graph::GraceModel& e : encoders) pointers.push_back(&e);
               spdlog::info("embedding up to {} near-misses of each of the {} feasible train designs", o->near_misses, designs.size());
-              backgrounds = analysis::near_miss_embeddings(pointers, designs, o->near_misses, samples::dataset_robot(o->data).touch_tolerance_mm);
+              backgrounds = analysis::near_miss_embeddings(pointers, designs, o->near_misses, samples::dataset_robot(o->data).touch_tolerance_mm, geometry);
               if (backgrounds.front().rows() < 2) throw common::InputError(o->data, "train", "fewer than two near-miss designs could be made of its train designs");
             }
             const auto train_on = [&](std::size_t e) {
@@ -162,6 +165,7 @@ Command add_train_flow_command(CLI::App& app) {
               model.report["provenance"] = {{"data", o->data}, {"encoder", encoder_folder}};
               model.catalog = catalog;
               model.robot = samples::dataset_robot(o->data);
+              model.geometry = geometry;
               model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
                                                         model.flow.score(val_embeddings).log_q);
               if (!backgrounds.empty()) {
@@ -216,7 +220,7 @@ Command add_score_command(CLI::App& app) {
       ->check(CLI::IsMember({"float32", "fp16", "bf16"}))
       ->capture_default_str();
   add_geometry_options(sub, o->geometry, true);
-  return {sub, [o] {
+  return {sub, [o, sub] {
             // Under mpirun each rank scores its block of designs (whole encoder batches, so the
             // numbers are those of one process) and rank 0 prints them all in input order.
             const auto work = [&](const RankShare share) {
@@ -240,7 +244,7 @@ Command add_score_command(CLI::App& app) {
               }
               const std::vector<std::string> mine(o->assemblies.begin() + static_cast<std::ptrdiff_t>(share.begin),
                                                   o->assemblies.begin() + static_cast<std::ptrdiff_t>(share.end));
-              const auto loaded = samples::load_assembly_paths(mine, o->geometry);
+              const auto loaded = samples::load_assembly_paths(mine, model_geometry(sub, o->geometry, models.front().geometry));
               std::vector<analysis::EnsembleScore> scores;
               if (ensemble) {
                 scores = ensemble->score(analysis::graphs_of(loaded), ids_of(loaded));
@@ -380,6 +384,13 @@ Command add_evaluate_command(CLI::App& app) {
             analysis::feasible_labels(rows[2]);
             std::vector<analysis::FeasibilityModel> models;
             for (const auto& m : o->models) models.push_back(analysis::FeasibilityModel::load(m));
+            // The designs' geometry is derived once, with the models' options: they must agree.
+            const geometry::GeometryOptions geometry = models.front().geometry;
+            for (std::size_t m = 1; m < models.size(); ++m) {
+              if (geometry::geometry_options_to_json(models[m].geometry) != geometry::geometry_options_to_json(geometry)) {
+                throw common::InputError(o->models[m], "geometry", "its geometry options differ from " + o->models.front() + "'s: evaluate them apart");
+              }
+            }
             std::vector<const analysis::FeasibilityModel*> pointers;
             for (const auto& m : models) pointers.push_back(&m);
             const graph::RobotConfig robot = samples::dataset_robot(o->data);
@@ -392,12 +403,16 @@ Command add_evaluate_command(CLI::App& app) {
                 const std::vector<samples::ManifestRow> mine(rows[s].begin() + static_cast<std::ptrdiff_t>(share.begin),
                                                              rows[s].begin() + static_cast<std::ptrdiff_t>(share.end));
                 std::unique_ptr<Progress> progress;
-                const auto loaded = samples::load_rows(o->data, mine, [&](std::size_t, std::size_t total) {
-                  if (!progress) progress = std::make_unique<Progress>("loading " + splits[s].first, total);
-                  progress->step();
-                });
+                const auto loaded = samples::load_rows(
+                    o->data, mine,
+                    [&](std::size_t, std::size_t total) {
+                      if (!progress) progress = std::make_unique<Progress>("loading " + splits[s].first, total);
+                      progress->step();
+                    },
+                    geometry);
                 progress.reset();
-                const std::string bytes = analysis::measurements_to_bytes(analysis::measure_designs(pointers, loaded, robot, catalog, s > 0, s == 0 ? o->near_misses : 0));
+                const std::string bytes = analysis::measurements_to_bytes(
+                    analysis::measure_designs(pointers, loaded, robot, catalog, s > 0, s == 0 ? o->near_misses : 0, geometry));
                 blocks.push_back(nlohmann::json::binary(std::vector<std::uint8_t>(bytes.begin(), bytes.end())));
               }
               const std::vector<std::uint8_t> cbor = nlohmann::json::to_cbor(blocks);

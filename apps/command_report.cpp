@@ -40,15 +40,16 @@ Command add_report_command(CLI::App& app) {
   sub->add_flag("--no-counterfactuals", o->no_counterfactuals, "skip the counterfactual search for infeasible designs");
   sub->add_option("--robot", o->robot, "the planner's robot cell for counterfactuals: paper, general, or a cell file; default: the model's");
   add_geometry_options(sub, o->report.geometry, true);
-  return {sub, [o] {
+  return {sub, [o, sub] {
             const auto start = std::chrono::steady_clock::now();
             const MpiWorld& world = MpiWorld::get();
-            const geometry::GeometryOptions& geometry = o->report.geometry;
             const std::filesystem::path target = reports::check_report_folder(o->out);  // before minutes of work
             if (o->assemblies.empty() == o->data.empty()) {
               throw common::InputError("report", "", "give either assembly folders or --data DIR");
             }
             const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+            o->report.geometry = model_geometry(sub, o->report.geometry, model.geometry);
+            const geometry::GeometryOptions& geometry = o->report.geometry;
             std::vector<reports::ReportDesign> designs;
             std::vector<samples::LoadedAssembly> chosen;
             bool evaluate = false;  // Table 1 and the ROC of the data set's classifiers, in the report's last step

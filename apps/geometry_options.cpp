@@ -1,8 +1,13 @@
 #include "apps/geometry_options.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <tuple>
+#include <vector>
+
 #include "apps/number_checks.h"
+#include "common/input_error.h"
 
 namespace feasiflow::apps {
 
@@ -25,6 +30,26 @@ void add_geometry_options(CLI::App* sub, geometry::GeometryOptions& options, boo
       ->check(real_number(0.0, 1e5))->capture_default_str();
   sub->add_option("--spacing-mm", options.distance.sample_spacing_mm, "spacing of the point samples used for surface distances (mm)")
       ->check(real_number(0.1, 1e3))->capture_default_str();
+}
+
+geometry::GeometryOptions model_geometry(const CLI::App* sub, const geometry::GeometryOptions& given, const geometry::GeometryOptions& model) {
+  const std::vector<std::tuple<const char*, double, double>> options{
+      {"--max-gap-mm", given.contact.max_gap_mm, model.contact.max_gap_mm},
+      {"--max-angle-deg", given.contact.max_angle_deg, model.contact.max_angle_deg},
+      {"--max-curved-angle-deg", given.contact.max_curved_angle_deg, model.contact.max_curved_angle_deg},
+      {"--radius-mm", given.distance.radius_mm, model.distance.radius_mm},
+      {"--spacing-mm", given.distance.sample_spacing_mm, model.distance.sample_spacing_mm}};
+  for (const auto& [flag, value, trained] : options) {
+    const CLI::Option* option = sub->get_option_no_throw(flag);
+    if (option != nullptr && option->count() > 0 && value != trained) {
+      throw common::InputError(flag, "", fmt::format("{} differs from the {} the model's embeddings were made with (model.json: geometry); "
+                                                     "its scores mean nothing for other geometry",
+                                                     value, trained));
+    }
+  }
+  geometry::GeometryOptions out = model;
+  out.with_distances = given.with_distances;
+  return out;
 }
 
 void log_geometry_warnings(const geometry::AssemblyGeometry& geometry) {

@@ -15,6 +15,11 @@ void add_contact_options(CLI::App* sub, geometry::ContactOptions& contact);
 // surface-distance options --radius-mm and --spacing-mm.
 void add_geometry_options(CLI::App* sub, geometry::GeometryOptions& options, bool with_distances);
 
+// The geometry a model's designs are derived with: the model's own (model.json "geometry"), with
+// given's with_distances. An option on sub's command line whose value differs from the model's is
+// refused (InputError naming it): a score of geometry made otherwise means nothing.
+geometry::GeometryOptions model_geometry(const CLI::App* sub, const geometry::GeometryOptions& given, const geometry::GeometryOptions& model);
+
 // Prints the geometry's warnings (open meshes…) on the log, one line each.
 void log_geometry_warnings(const geometry::AssemblyGeometry& geometry);
 

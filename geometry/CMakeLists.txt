@@ -4,6 +4,7 @@ feasiflow_library(geometry
     assembly_checks.cpp
     assembly_geometry.cpp
     convex_hull.cpp
+    geometry_options_json.cpp
     import_scene.cpp
     internal/face_adjacency.cpp
     internal/file_bytes.cpp

@@ -343,6 +343,7 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     run["nf_" + flow::to_string(base) + "_seconds"] = seconds_since(stage);
     m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", "data/ of the experiment folder"}};
     m.robot = splits.robot;
+    m.geometry = splits.geometry;
     m.domain = fit_model_domain(graphs_of(splits.train), train_embeddings, val_embeddings, m.flow.score(val_embeddings).log_q);
     m.catalog = model_catalog(splits.catalog);
     m.save(out / ("nf_" + flow::to_string(base)));
@@ -387,6 +388,7 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
       m.domain = fit_model_domain(graphs_of(splits.train), ratio_train, ratio_val, m.flow.score(ratio_val).log_q);
       m.catalog = model_catalog(splits.catalog);
       m.robot = splits.robot;
+      m.geometry = splits.geometry;
       use_near_miss_ratio(m, ratio_train, backgrounds[i], ratio_val, val_labels);
       run[names[i] + "_seconds"] = seconds_since(stage);
       log(fmt::format("  the near-miss ratio: val AUROC {:.4f} (shrinkage {:g})", m.near_miss_ratio->val_auroc(), m.near_miss_ratio->shrinkage()));

@@ -10,6 +10,7 @@
 #include "common/input_error.h"
 #include "common/json_file.h"
 #include "common/staged_folder.h"
+#include "geometry/geometry_options_json.h"
 
 namespace feasiflow::analysis {
 
@@ -42,6 +43,12 @@ EnsembleModel EnsembleModel::fit(std::vector<FeasibilityModel> members, const st
                                  const std::vector<bool>& val_feasible) {
   if (members.size() < 2 || member_names.size() != members.size()) throw std::invalid_argument("EnsembleModel::fit: at least two named members");
   if (val.size() != val_feasible.size() || val.size() != val_ids.size()) throw std::invalid_argument("EnsembleModel::fit: one id and label per val graph");
+  // One design's geometry serves every member: they must have been made with the same.
+  for (std::size_t k = 1; k < members.size(); ++k) {
+    if (geometry::geometry_options_to_json(members[k].geometry) != geometry::geometry_options_to_json(members[0].geometry)) {
+      throw common::InputError(member_names[k], "geometry", "its geometry options differ from " + member_names[0] + "'s");
+    }
+  }
   EnsembleModel e;
   e.members = std::move(members);
   const Eigen::MatrixXd scores = member_scores(e.members, val, val_ids);

@@ -21,6 +21,7 @@
 #include "common/stage_log.h"
 #include "common/staged_folder.h"
 #include "geometry/assembly.h"
+#include "geometry/geometry_options_json.h"
 
 namespace feasiflow::analysis {
 
@@ -143,7 +144,8 @@ void FeasibilityModel::save_description(const std::filesystem::path& folder) con
   nlohmann::json doc = {{"format", kFormat}, {"format_version", kFormatVersion}, {"delta", delta},
                         {"score", near_miss_ratio ? "near_miss_ratio" : "log_q"},
                         {"encoder", "encoder"}, {"flow", "flow"}, {"report", report}, {"files", weight_checksums(folder)},
-                        {"catalog", common::part_catalog_to_json(catalog)}, {"robot", graph::robot_config_to_json(robot)}};
+                        {"catalog", common::part_catalog_to_json(catalog)}, {"robot", graph::robot_config_to_json(robot)},
+                        {"geometry", geometry::geometry_options_to_json(geometry)}};
   if (domain) doc["domain"] = to_json(*domain);
   common::write_file_atomically(folder / "model.json", doc.dump(2) + "\n");
 }
@@ -205,6 +207,7 @@ FeasibilityModel FeasibilityModel::load(const std::filesystem::path& folder) {
   // Models made before catalog files were all of the built-in catalog.
   model.catalog = doc.contains("catalog") ? common::part_catalog_from_json(doc["catalog"], file + ": catalog", {}) : common::builtin_part_catalog();
   if (doc.contains("robot")) model.robot = graph::parse_robot_config(doc["robot"], file + ": robot");
+  if (doc.contains("geometry")) model.geometry = geometry::geometry_options_from_json(doc["geometry"], file);
   if (model.catalog.type_names() != model.encoder.part_types()) {
     throw common::InputError(file, "catalog.types", "differ from the part types the encoder was trained with");
   }

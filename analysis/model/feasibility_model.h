@@ -17,8 +17,8 @@
 #include "analysis/baselines/gaussian_likelihood_ratio.h"
 #include "analysis/model/model_domain.h"
 #include "common/part_types.h"
-#include "graph/planner/robot_config.h"
 #include "flow/flow_model.h"
+#include "geometry/assembly_geometry.h"
 #include "graph/planner/robot_config.h"
 #include "graph/encoder/grace_model.h"
 
@@ -58,6 +58,10 @@ struct FeasibilityModel {
   // The robot cell its data set was labelled with (models made before cells were recorded: the
   // paper cell); explain and report check counterfactuals under it unless told otherwise.
   graph::RobotConfig robot;
+  // The options its embeddings' geometry was made with (contacts, surface distances): score,
+  // explain, report and evaluate derive a design's geometry with them, and refuse other values
+  // given on the command line (models made before this was recorded: the defaults, as all were).
+  geometry::GeometryOptions geometry;
 
   // Scores graphs (ids: one per graph) through embedding and flow, each checked against the domain.
   // A design whose log q is not finite is outside the domain, with that reason (never a silent score).

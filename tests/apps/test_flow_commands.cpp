@@ -407,6 +407,10 @@ TEST(Pipeline, Table1UnderTheGeneralCellRecordsItsCell) {
   EXPECT_EQ(nlohmann::json::parse(test::read_text(out + "/data/dataset.json"))["robot"]["cell"], "general");
   for (const char* model : {"/nf_gaussian", "/nf_resampled"}) {
     EXPECT_EQ(analysis::FeasibilityModel::load(out + model).robot.cell, graph::CellKind::general) << model;
+    // … and the geometry options its embeddings were made with.
+    const auto doc = nlohmann::json::parse(test::read_text(out + model + "/model.json"));
+    EXPECT_EQ(doc["geometry"]["contact"]["max_gap_mm"], 0.5) << model;
+    EXPECT_EQ(doc["geometry"]["distance"]["radius_mm"], 100.0) << model;
   }
 }
 

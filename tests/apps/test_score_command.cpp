@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <regex>
 
 #include <nlohmann/json.hpp>
@@ -81,15 +82,43 @@ TEST(ScoreCommand, SixteenBitFlowWeightsKeepTheVerdicts) {
 
 // The geometry options reach the graph that is scored: counting the floating part's 5 mm gap as a
 // contact changes the design's graph, hence its log q; --verbose logs the stages.
-TEST(ScoreCommand, TakesTheGeometryOptionsAndLogsItsStagesOnVerbose) {
-  const auto score = [](const std::vector<std::string>& extra) {
-    std::vector<std::string> args{"score", test::sample_design("floating_part"), "--model", test::shipped_model(), "--json"};
+// A design is scored with the geometry options the model's embeddings were made with (model.json
+// "geometry"; the defaults for a model made before they were recorded): the same values given are
+// accepted, others refused by name — by score, explain and report alike.
+TEST(ScoreCommand, UsesTheModelsGeometryAndRefusesOtherOptions) {
+  const auto log_q = [](const std::string& model, const std::vector<std::string>& extra) {
+    std::vector<std::string> args{"score", test::sample_design("floating_part"), "--model", model, "--json"};
     args.insert(args.end(), extra.begin(), extra.end());
     const auto r = run_cli(args);
     EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 3 || r.exit_code == 5) << r.err;
     return nlohmann::json::parse(r.out)[0]["log_q"].get<double>();
   };
-  EXPECT_NE(score({}), score({"--max-gap-mm", "20"}));
+  const double as_trained = log_q(test::shipped_model(), {});
+  EXPECT_EQ(log_q(test::shipped_model(), {"--max-gap-mm", "0.5", "--radius-mm", "100", "--spacing-mm", "10"}), as_trained);
+  for (const auto& [flag, value] : std::vector<std::pair<std::string, std::string>>{{"--max-gap-mm", "20"}, {"--radius-mm", "10"}, {"--spacing-mm", "50"}}) {
+    expect_one_line_error(run_cli({"score", test::sample_design("floating_part"), "--model", test::shipped_model(), flag, value}),
+                          flag + ": " + value + " differs from the");
+  }
+  test::TemporaryFolder folder;
+  expect_one_line_error(run_cli({"explain", test::sample_design("floating_part"), "--model", test::shipped_model(), "--radius-mm", "10", "--out",
+                                 (folder.path() / "e").string()}),
+                        "--radius-mm: 10 differs from the 100 the model's embeddings were made with");
+  expect_one_line_error(run_cli({"report", test::sample_design("floating_part"), "--model", test::shipped_model(), "--max-gap-mm", "5", "--out",
+                                 (folder.path() / "r").string()}),
+                        "--max-gap-mm: 5 differs");
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "e"));
+  // A model whose embeddings were made with 20 mm gaps scores with them, without being told.
+  const auto copy = folder.path() / "model";
+  std::filesystem::copy(test::shipped_model(), copy, std::filesystem::copy_options::recursive);
+  auto doc = nlohmann::json::parse(test::read_text(copy / "model.json"));
+  doc["geometry"] = {{"contact", {{"max_gap_mm", 20.0}}}};
+  test::write_text(copy / "model.json", doc.dump());
+  EXPECT_NE(log_q(copy.string(), {}), as_trained);
+  EXPECT_EQ(log_q(copy.string(), {}), log_q(copy.string(), {"--max-gap-mm", "20"}));
+  doc["geometry"] = {{"contact", {{"max_gap_mm", "wide"}}}};
+  test::write_text(copy / "model.json", doc.dump());
+  expect_one_line_error(run_cli({"score", test::sample_design("floating_part"), "--model", copy.string()}), "geometry.contact.max_gap_mm");
+
   EXPECT_EQ(run_cli({"score", test::sample_design("l_joint"), "--model", test::shipped_model(), "--max-gap-mm", "-1"}).exit_code, 2);
   const auto verbose = run_cli({"--verbose", "score", test::sample_design("frame"), "--model", test::shipped_model()});
   EXPECT_NE(verbose.err.find("read and segmented"), std::string::npos) << verbose.err;

@@ -38,6 +38,17 @@ TEST(FeasibilityModel, SaveAndLoadGiveIdenticalScores) {
   }
   EXPECT_EQ(copy.delta, model.delta);
   EXPECT_EQ(copy.domain.has_value(), model.domain.has_value());
+  // The geometry options round-trip (the shipped model, made before they were recorded, has the
+  // defaults).
+  EXPECT_EQ(model.geometry.distance.radius_mm, geometry::GeometryOptions().distance.radius_mm);
+  analysis::FeasibilityModel wide = analysis::FeasibilityModel::load(test::shipped_model());
+  wide.geometry.contact.max_gap_mm = 3.0;
+  wide.geometry.distance.sample_spacing_mm = 7.5;
+  wide.save(folder.path() / "wide");
+  const analysis::FeasibilityModel wide_copy = analysis::FeasibilityModel::load(folder.path() / "wide");
+  EXPECT_EQ(wide_copy.geometry.contact.max_gap_mm, 3.0);
+  EXPECT_EQ(wide_copy.geometry.distance.sample_spacing_mm, 7.5);
+  EXPECT_EQ(wide_copy.geometry.contact.max_angle_deg, geometry::ContactOptions().max_angle_deg);
 }
 
 // A design's embedding and log q are properties of the design, not of how its file lists or names
