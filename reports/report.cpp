@@ -214,22 +214,33 @@ std::string summary_figures(const analysis::FeasibilityModel& model, const Score
                             const ReportOptions& options, const std::filesystem::path& folder) {
   const std::size_t n = s.scores.size();
   std::string figures;
+  // The histograms show the designs inside the model's domain only: one outside has a score that
+  // says nothing (log q of −10¹⁰ beside the others' hundreds), and would squash them into one bar.
+  std::size_t outside = 0;
+  for (const auto& score : s.scores) outside += score.out_of_domain.empty() ? 0 : 1;
   // Labelled designs split by class, or all designs as one group.
   auto by_class = [&](const std::function<void(Series&, std::size_t)>& add) {
     if (!s.both_classes) {
       Series all{"designs", {}, {}, kFeasibleColour};
-      for (std::size_t i = 0; i < n; ++i) add(all, i);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (s.scores[i].out_of_domain.empty()) add(all, i);
+      }
       return std::vector<Series>{all};
     }
     Series f{"feasible", {}, {}, kFeasibleColour}, inf{"infeasible", {}, {}, kInfeasibleColour};
     for (std::size_t i = 0; i < n; ++i) {
-      if (s.labelled[i]) add(s.feasible[i] ? f : inf, i);
+      if (s.labelled[i] && s.scores[i].out_of_domain.empty()) add(s.feasible[i] ? f : inf, i);
     }
     return std::vector<Series>{f, inf};
   };
+  if (outside > 0) {
+    figures += fmt::format("<p class=\"note\">{} of {} designs lie outside the model's domain: the histograms leave them out.</p>", outside, n);
+  }
   auto terms = [&](const Eigen::VectorXd& v, const std::string& name, const std::string& file, std::optional<double> marker) {
+    if (outside == n) return;  // nothing inside the domain to show
     const auto series = by_class([&](Series& g, std::size_t i) { g.values.push_back(v(static_cast<Eigen::Index>(i))); });
-    write_png(histogram_plot(series, {s.both_classes ? name + " by class" : name, name, "density"}, 30, marker, marker ? "δ" : ""), folder / file);
+    const std::string title = (s.both_classes ? name + " by class" : name) + (outside > 0 ? fmt::format(" ({} outside the domain left out)", outside) : "");
+    write_png(histogram_plot(series, {title, name, "density"}, 30, marker, marker ? "δ" : ""), folder / file);
     figures += img(file, name + " histogram");
   };
   if (model.near_miss_ratio) {

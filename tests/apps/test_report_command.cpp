@@ -88,6 +88,28 @@ TEST(ReportCommand, DesignNamesNeverLeaveTheReportFolder) {
 
 // A report replaces an earlier one whole (no stale image survives) and refuses an --out that is a
 // file or a folder of other files before any work.
+// The histograms show the designs inside the model's domain: those outside (log q down to −10¹⁰)
+// are counted beside them, never stretching the axis; with none inside there is no histogram.
+TEST(ReportCommand, HistogramsLeaveOutTheDesignsOutsideTheDomain) {
+  test::TemporaryFolder folder;
+  const auto report = [&](const std::vector<std::string>& designs, const std::string& out) {
+    std::vector<std::string> args{"report"};
+    for (const auto& d : designs) args.push_back(test::sample_design(d));
+    args.insert(args.end(), {"--model", test::shipped_model(), "--out", (folder.path() / out).string(), "--no-counterfactuals", "--quiet"});
+    const auto r = test::run_cli(args);
+    EXPECT_TRUE(r.exit_code == 0) << r.err;
+    return test::read_text(folder.path() / out / "index.html");
+  };
+  const std::string mixed = report({"five_parts_buildable", "five_parts_blocked", "l_joint", "frame"}, "mixed");
+  EXPECT_NE(mixed.find("2 of 4 designs lie outside the model's domain: the histograms leave them out."), std::string::npos) << mixed;
+  EXPECT_TRUE(std::filesystem::exists(folder.path() / "mixed" / "log_q.png"));
+  const std::string outside = report({"l_joint", "frame"}, "outside");
+  EXPECT_NE(outside.find("2 of 2 designs lie outside"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "outside" / "log_q.png"));
+  const std::string inside = report({"five_parts_buildable"}, "inside");
+  EXPECT_EQ(inside.find("outside the model's domain: the histograms"), std::string::npos);
+}
+
 TEST(ReportCommand, ReplacesAnEarlierReportAndRefusesOtherFolders) {
   test::TemporaryFolder folder;
   const auto out = folder.path() / "report";
@@ -165,7 +187,10 @@ TEST(ReportCommand, EveryImageLoadsInChromium) {
   const std::filesystem::path out = folder.path() / "report";
   const auto r = test::run_cli({"report", test::source_path("samples/data/assemblies/l_joint").string(),
                                 test::source_path("samples/data/assemblies/frame").string(),
-                                test::source_path("samples/data/assemblies/floating_part").string(), "--model",
+                                test::source_path("samples/data/assemblies/floating_part").string(),
+                                test::source_path("samples/data/assemblies/five_parts_buildable").string(),
+                                test::source_path("samples/data/assemblies/five_parts_blocked").string(),
+                                test::source_path("samples/data/assemblies/six_parts_buildable").string(), "--model",
                                 test::shipped_model(), "--out", out.string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string chromium = "chromium --headless=new --no-sandbox --disable-gpu --hide-scrollbars ";
@@ -175,7 +200,7 @@ TEST(ReportCommand, EveryImageLoadsInChromium) {
   const std::string page = test::read_text(dom);
   std::smatch m;
   ASSERT_TRUE(std::regex_search(page, m, std::regex("data-images=\"(\\d+)\" data-broken=\"(\\d+)\""))) << page.substr(0, 400);
-  EXPECT_GE(std::stoi(m[1]), 9);  // 3 summary histograms + 2 per design at least
+  EXPECT_GE(std::stoi(m[1]), 11);  // 3 summary histograms (of the design inside the domain) + 2 per design at least
   EXPECT_EQ(std::stoi(m[2]), 0);
   ASSERT_EQ(std::system((chromium + "--window-size=1280,1600 --screenshot='" + shot + "' '" + url + "' > /dev/null 2>&1").c_str()), 0);
   const reports::Image screenshot = reports::read_png(shot);
