@@ -19,6 +19,7 @@
 #include "apps/progress.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
+#include "common/output_schema.h"
 #include "common/readable_number.h"
 #include "common/staged_folder.h"
 #include "geometry/assembly.h"
@@ -104,6 +105,8 @@ Command add_explain_command(CLI::App& app) {
             const analysis::DesignExplanation e = analysis::explain_design(model, design, cache, options);
             print_explanation(e);
             nlohmann::json doc = analysis::to_json(e);
+            doc["design"] = design.name;
+            doc["path"] = o->assembly;
             if (e.counterfactual && !e.counterfactual->moves.empty()) {
               const std::filesystem::path folder = out / "counterfactual";
               std::filesystem::create_directories(folder);
@@ -111,7 +114,7 @@ Command add_explain_command(CLI::App& app) {
                                             geometry::assembly_to_json(relocated(e.counterfactual->design, folder)).dump(2) + "\n");
               doc["counterfactual"]["assembly"] = "counterfactual/assembly.json";
             }
-            common::write_file_atomically(out / "gradient_map.json", doc.dump(2) + "\n");
+            common::write_file_atomically(out / "gradient_map.json", common::with_schema("gradient_map", doc).dump(2) + "\n");
             staged.commit();
             spdlog::info("wrote {}", (std::filesystem::path(o->out) / "gradient_map.json").string());
             return 0;
@@ -162,13 +165,16 @@ Command add_analyse_command(CLI::App& app) {
                                          {"input", {{"points", points(map_input)}, {"trustworthiness_k10", k >= 1 ? analysis::trustworthiness(x, map_input, k) : 0.0}}},
                                          {"latent", {{"points", points(map_latent)}, {"trustworthiness_k10", k >= 1 ? analysis::trustworthiness(s.latent, map_latent, k) : 0.0}}}};
             const auto sim_input = analysis::cosine_similarity(x, feasible), sim_latent = analysis::cosine_similarity(s.latent, feasible);
-            common::write_file_atomically(out / "ablation.json", nlohmann::json{{"assemblies", ids}, {"log_q", v(s.log_q)}, {"base", v(s.base)},
-                                                                                  {"log_det", v(s.log_det)},
-                                                                                  {"delta", model.near_miss_ratio ? nlohmann::json() : nlohmann::json(model.delta)},
-                                                                                  {"terms", analysis::to_json(ablation)}}.dump(2) + "\n");
-            common::write_file_atomically(out / "tsne.json", tsne.dump(2) + "\n");
-            common::write_file_atomically(out / "similarity.json", nlohmann::json{{"input", analysis::to_json(sim_input, true)},
-                                                                                    {"latent", analysis::to_json(sim_latent, true)}}.dump() + "\n");
+            common::write_file_atomically(out / "ablation.json",
+                                          common::with_schema("ablation", {{"assemblies", ids}, {"log_q", v(s.log_q)}, {"base", v(s.base)},
+                                                                           {"log_det", v(s.log_det)},
+                                                                           {"delta", model.near_miss_ratio ? nlohmann::json() : nlohmann::json(model.delta)},
+                                                                           {"terms", analysis::to_json(ablation)}})
+                                                  .dump(2) + "\n");
+            common::write_file_atomically(out / "tsne.json", common::with_schema("tsne", tsne).dump(2) + "\n");
+            common::write_file_atomically(out / "similarity.json", common::with_schema("similarity", {{"input", analysis::to_json(sim_input, true)},
+                                                                                                    {"latent", analysis::to_json(sim_latent, true)}})
+                                                                       .dump() + "\n");
             staged.commit();
             for (const auto& a : ablation) {
               using common::readable_number;

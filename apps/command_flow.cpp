@@ -24,6 +24,7 @@
 #include "common/distributed/training_group.h"
 #include "common/input_error.h"
 #include "common/limits.h"
+#include "common/output_schema.h"
 #include "geometry/geometry_options_json.h"
 #include "graph/planner/robot_config.h"
 
@@ -256,11 +257,15 @@ Command add_score_command(CLI::App& app) {
               nlohmann::json rows = nlohmann::json::array();
               for (std::size_t i = 0; i < loaded.size(); ++i) {
                 const auto& s = scores[i].combined;
-                nlohmann::json row = {{"assembly", loaded[i].row.id}, {"score", s.score}, {"score_name", score_name}, {"log_q", s.log_q},
-                                      {"base", s.base}, {"log_det", s.log_det}, {"delta", delta}, {"feasible", s.feasible},
+                // A design is named by its assembly.json name and the path it was given as; the
+                // verdict is null outside the domain, where the score says nothing.
+                const bool named_twice = std::count_if(loaded.begin(), loaded.end(), [&](const auto& a) { return a.row.id == loaded[i].row.id; }) > 1;
+                const std::string name = named_twice ? loaded[i].row.id + " (" + mine[i] + ")" : loaded[i].row.id;
+                nlohmann::json row = {{"design", loaded[i].row.id}, {"path", mine[i]}, {"score", s.score}, {"score_name", score_name},
+                                      {"log_q", s.log_q}, {"base", s.base}, {"log_det", s.log_det}, {"delta", delta},
+                                      {"feasible", s.out_of_domain.empty() ? nlohmann::json(s.feasible) : nlohmann::json()},
                                       {"status", analysis::status(s)}, {"out_of_domain", s.out_of_domain},
-                                      {"text", fmt::format("{}: {}: {}", loaded[i].row.id, analysis::score_text(s, score_name, delta),
-                                                           analysis::verdict_text(s))}};
+                                      {"text", fmt::format("{}: {}: {}", name, analysis::score_text(s, score_name, delta), analysis::verdict_text(s))}};
                 if (ensemble) row["member_scores"] = scores[i].member_scores;
                 rows.push_back(std::move(row));
               }
@@ -283,7 +288,7 @@ Command add_score_command(CLI::App& app) {
                   out.push_back(std::move(row));
                 }
               }
-              if (o->json) std::cout << out.dump(2) << "\n";
+              if (o->json) std::cout << common::with_schema("score", {{"model", o->model}, {"designs", out}}).dump(2) << "\n";
               if (!has_domain) spdlog::warn("{}: the model records no domain (made before domains): designs unlike its training ones are not flagged", o->model);
               return any_infeasible ? 3 : any_outside ? 5 : 0;
             };

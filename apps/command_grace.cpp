@@ -18,6 +18,7 @@
 #include "common/atomic_file.h"
 #include "common/distributed/training_group.h"
 #include "common/input_error.h"
+#include "common/output_schema.h"
 #include "geometry/assembly.h"
 #include "graph/encoder/grace_model.h"
 #include "samples/dataset/dataset_reading.h"
@@ -109,6 +110,7 @@ Command add_sequence_command(CLI::App& app) {
     std::string model;
     double threshold = -1.0;
     bool json = false;
+    geometry::GeometryOptions geometry;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("sequence", "Predict assembly sequences with a trained GRACE model (walk the parts whose "
@@ -116,17 +118,20 @@ Command add_sequence_command(CLI::App& app) {
   sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files")->required();
   sub->add_option("--model", o->model, "GRACE model folder")->required();
   sub->add_option("--threshold", o->threshold, "confidence threshold (default: the model's, 0.87)")->check(real_number(0.0, 1.0));
-  sub->add_flag("--json", o->json, "print JSON: per assembly its sequences, step probabilities and score");
+  sub->add_flag("--json", o->json, "print JSON (docs/formats.md, schema feasiflow.sequence): per design its sequences, step probabilities and score");
+  add_geometry_options(sub, o->geometry, true);
   return {sub, [o] {
             const graph::GraceModel model = graph::GraceModel::load(o->model);
             nlohmann::json out = nlohmann::json::array();
-            for (const auto& a : samples::load_assembly_paths(o->assemblies)) {
+            const auto loaded = samples::load_assembly_paths(o->assemblies, o->geometry);
+            for (std::size_t i = 0; i < loaded.size(); ++i) {
+              const samples::LoadedAssembly& a = loaded[i];
               const graph::SequencingResult r = model.sequence(a.graph, o->threshold);
               nlohmann::json sequences = nlohmann::json::array();
               for (const auto& s : r.sequences) {
                 sequences.push_back({{"parts", s.parts}, {"step_probabilities", s.step_probabilities}, {"probability", s.probability}});
               }
-              out.push_back({{"assembly", a.row.id}, {"feasibility_score", r.feasibility_score}, {"sequences", sequences}});
+              out.push_back({{"design", a.row.id}, {"path", o->assemblies[i]}, {"feasibility_score", r.feasibility_score}, {"sequences", sequences}});
               if (!o->json) {
                 std::cout << fmt::format("{}: score {:.3f}, {} sequences\n", a.row.id, r.feasibility_score, r.sequences.size());
                 for (std::size_t i = 0; i < r.sequences.size() && i < 5; ++i) {
@@ -134,7 +139,7 @@ Command add_sequence_command(CLI::App& app) {
                 }
               }
             }
-            if (o->json) std::cout << out.dump(2) << "\n";
+            if (o->json) std::cout << common::with_schema("sequence", {{"model", o->model}, {"designs", out}}).dump(2) << "\n";
             return 0;
           }};
 }

@@ -6,6 +6,7 @@
 
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
+#include "common/output_schema.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/assembly_graph.h"
 #include "graph/graph_output.h"
@@ -59,7 +60,7 @@ Command add_graph_command(CLI::App& app) {
             const graph::AssemblyGraph g = graph::build_assembly_graph(geometry);
             spdlog::debug("{}: {} parts, {} surfaces, {} surface edges", g.name, g.parts.size(),
                           g.surfaces.size(), g.surface_edges.size());
-            if (o->format == "json") std::cout << graph::graph_to_json(g).dump(2) << "\n";
+            if (o->format == "json") std::cout << common::with_schema("graph", graph::graph_to_json(g)).dump(2) << "\n";
             else if (o->format == "dot") std::cout << graph::graph_to_dot(g);
             else std::cout << graph_as_text(g);
             return 0;

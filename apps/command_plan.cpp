@@ -1,11 +1,15 @@
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
 #include "apps/number_checks.h"
+#include "common/output_schema.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/planner/assembly_planner.h"
 
@@ -14,7 +18,7 @@ namespace feasiflow::apps {
 namespace {
 
 struct PlanOptions {
-  std::string assembly;
+  std::vector<std::string> assemblies;
   std::string robot;
   bool json = false;
   long budget = 0;
@@ -54,30 +58,42 @@ void print_text(const std::string& name, const graph::PlanResult& r) {
 Command add_plan_command(CLI::App& app) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* sub = app.add_subcommand(
-      "plan", "Search every assembly sequence of a design with the robot model (the feasibility oracle). "
-              "Exit code 0: feasible, 3: infeasible, 4: unknown (state budget spent), 2: bad input.");
-  sub->add_option("assembly", o->assembly, "assembly folder or its assembly.json")->required();
-  sub->add_option("--robot", o->robot, "the robot cell: paper, general, or a cell file (samples/data/robots/; docs/robot-cells.md)");
-  sub->add_flag("--json", o->json, "print the result as JSON: status, feasible, sequences, steps, reasons");
-  sub->add_option("--budget", o->budget, "states to search at most before answering unknown (default: the robot config's)")
+      "plan", "Search every assembly sequence of each design with the robot model (the feasibility oracle). "
+              "Exit code 0: all feasible, 3: any infeasible, else 4: any unknown (state budget spent), 2: bad input.");
+  sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files")->required();
+  sub->add_option("--robot", o->robot, "the robot cell: paper (default), general, or a cell file (samples/data/robots/; docs/robot-cells.md)");
+  sub->add_flag("--json", o->json, "print JSON (docs/formats.md, schema feasiflow.plan): per design its name, path, status, feasible, sequences, steps, reasons");
+  sub->add_option("--budget", o->budget, "states to search at most per design before answering unknown (default: the robot cell's)")
       ->check(whole_number(1));
   add_geometry_options(sub, o->geometry, false);
   return {sub, [o] {
             graph::RobotConfig robot = o->robot.empty() ? graph::RobotConfig{} : graph::robot_config_named(o->robot);
             if (o->budget > 0) robot.state_budget = o->budget;
-            const geometry::Assembly assembly = geometry::read_assembly(o->assembly);
-            const geometry::AssemblyGeometry geometry = geometry::derive_assembly_geometry(assembly, o->geometry);
-            log_geometry_warnings(geometry);
+            // Every design read first: a bad one is reported before any verdict is printed.
+            std::vector<geometry::Assembly> assemblies;
+            for (const std::string& path : o->assemblies) assemblies.push_back(geometry::read_assembly(path));
             graph::AssemblyPlanner planner(robot);
-            const graph::PlanResult result = planner.plan(geometry);
-            if (o->json) std::cout << graph::plan_to_json(result).dump(2) << "\n";
-            else print_text(assembly.name, result);
-            switch (result.status) {
-              case graph::PlanStatus::feasible: return 0;
-              case graph::PlanStatus::infeasible: return 3;
-              case graph::PlanStatus::unknown: break;
+            nlohmann::json designs = nlohmann::json::array();
+            bool any_infeasible = false, any_unknown = false;
+            for (std::size_t i = 0; i < assemblies.size(); ++i) {
+              const geometry::AssemblyGeometry geometry = geometry::derive_assembly_geometry(assemblies[i], o->geometry);
+              log_geometry_warnings(geometry);
+              const graph::PlanResult result = planner.plan(geometry);
+              any_infeasible = any_infeasible || result.status == graph::PlanStatus::infeasible;
+              any_unknown = any_unknown || result.status == graph::PlanStatus::unknown;
+              if (o->json) {
+                nlohmann::json d = graph::plan_to_json(result);
+                d["design"] = assemblies[i].name;
+                d["path"] = o->assemblies[i];
+                designs.push_back(std::move(d));
+                continue;
+              }
+              // Two designs of one name are told apart by their paths.
+              const bool named_twice = std::count_if(assemblies.begin(), assemblies.end(), [&](const auto& a) { return a.name == assemblies[i].name; }) > 1;
+              print_text(named_twice ? assemblies[i].name + " (" + o->assemblies[i] + ")" : assemblies[i].name, result);
             }
-            return 4;
+            if (o->json) std::cout << common::with_schema("plan", {{"robot", graph::robot_config_to_json(robot)}, {"designs", designs}}).dump(2) << "\n";
+            return any_infeasible ? 3 : any_unknown ? 4 : 0;
           }};
 }
 

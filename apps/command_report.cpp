@@ -60,11 +60,11 @@ Command add_report_command(CLI::App& app) {
               chosen = load_split(o->data, o->split, false, geometry);
               if (chosen.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
               evaluate = has_train_val && o->split == "test";
-              for (const auto& a : chosen) designs.push_back({a.row.id, a.assembly, {}});
+              for (const auto& a : chosen) designs.push_back({a.row.id, (std::filesystem::path(o->data) / a.row.id).string(), a.assembly, {}});
             } else {
               for (const auto& path : o->assemblies) {
                 geometry::Assembly a = geometry::read_assembly(path);
-                designs.push_back({a.name, std::move(a), {}});
+                designs.push_back({a.name, path, std::move(a), {}});
               }
             }
             const reports::ScoredDesigns scored = reports::score_designs(model, designs, o->report);

@@ -15,6 +15,7 @@
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/metrics/roc.h"
 #include "common/atomic_file.h"
+#include "common/output_schema.h"
 #include "common/readable_number.h"
 #include "common/staged_folder.h"
 #include "geometry/assembly_geometry.h"
@@ -145,9 +146,10 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
   write_png(side_by_side({render_assembly(geometry, gradient_view), colour_bar(sensitivity, "sensitivity", gradient_view.height)}),
             folder / (stem + "-gradient.png"));
 
-  nlohmann::json entry = {{"id", d.id}, {"n_parts", d.assembly.parts.size()}, {"score", s.score}, {"score_name", model.score_name()},
-                          {"log_q", s.log_q}, {"base", s.base},
-                          {"log_det", s.log_det}, {"delta", model.delta}, {"predicted_feasible", s.feasible},
+  // The keys of score --json for the same things (docs/formats.md): no verdict outside the domain.
+  nlohmann::json entry = {{"design", d.id}, {"path", d.path}, {"n_parts", d.assembly.parts.size()}, {"score", s.score},
+                          {"score_name", model.score_name()}, {"log_q", s.log_q}, {"base", s.base}, {"log_det", s.log_det}, {"delta", model.delta},
+                          {"feasible", s.out_of_domain.empty() ? nlohmann::json(s.feasible) : nlohmann::json()},
                           {"status", analysis::status(s)}, {"out_of_domain", s.out_of_domain},
                           {"explanation", analysis::to_json(e)}, {"images", {stem + ".png", stem + "-gradient.png"}}};
   if (scored.labelled[i]) entry["label_feasible"] = scored.feasible[i];
@@ -380,12 +382,12 @@ ReportSummary finish_report(const analysis::FeasibilityModel& model, const std::
       html_sections, kImageCheck);
   common::write_file_atomically(folder / "index.html", html);
   common::write_file_atomically(folder / "summary.json",
-                                nlohmann::json{{"designs", summary_designs}, {"score", model.near_miss_ratio ? "near_miss_ratio" : "log_q"},
+                                common::with_schema("report_summary", {{"designs", summary_designs}, {"score", model.near_miss_ratio ? "near_miss_ratio" : "log_q"},
                                                {"delta", model.delta},
                                                {"predicted_feasible", summary.predicted_feasible},
                                                {"predicted_infeasible", summary.predicted_infeasible},
                                                {"outside_domain", summary.outside_domain},
-                                               {"evaluation", evaluation ? analysis::evaluation_metrics(*evaluation) : nlohmann::json()}}
+                                               {"evaluation", evaluation ? analysis::evaluation_metrics(*evaluation) : nlohmann::json()}})
                                     .dump(2) + "\n");
   return summary;
 }

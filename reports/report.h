@@ -23,7 +23,8 @@
 namespace feasiflow::reports {
 
 struct ReportDesign {
-  std::string id;
+  std::string id;                           // its name (assembly.json) or data set id
+  std::string path;                         // its folder as given (or in the data set)
   geometry::Assembly assembly;              // its label, when present, gives the class
   analysis::DesignExplanation explanation;  // of assembly, by analysis::explain_design
 };

@@ -87,6 +87,7 @@ feasiflow_test(test_apps
     apps/test_graph_command.cpp
     apps/test_import_grace_command.cpp
     apps/test_import_scene_command.cpp
+    apps/test_output_schema.cpp
     apps/test_parts_command.cpp
     apps/test_plan_command.cpp
     apps/test_report_command.cpp

@@ -9,6 +9,7 @@
 #include "analysis/baselines/logistic_regression.h"
 #include "analysis/metrics/roc.h"
 #include "common/atomic_file.h"
+#include "common/output_schema.h"
 #include "geometry/assembly.h"
 #include "geometry/assembly_geometry.h"
 #include "samples/dataset/dataset_reading.h"
@@ -139,7 +140,7 @@ std::optional<DifficultyReport> write_difficulty_report(
   const LabelledStatistics val = statistics("val"), test = statistics("test");
   if (!both_classes(val.feasible) || !both_classes(test.feasible)) return std::nullopt;
   DifficultyReport report = difficulty_report(val, test);
-  common::write_file_atomically(data / "difficulty.json", to_json(report).dump(2) + "\n");
+  common::write_file_atomically(data / "difficulty.json", common::with_schema("difficulty", to_json(report)).dump(2) + "\n");
   return report;
 }
 

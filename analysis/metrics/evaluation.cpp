@@ -10,6 +10,7 @@
 #include "analysis/metrics/roc.h"
 #include "analysis/metrics/threshold.h"
 #include "common/atomic_file.h"
+#include "common/output_schema.h"
 #include "geometry/assembly.h"
 
 namespace feasiflow::analysis {
@@ -162,7 +163,7 @@ void write_evaluation(const Evaluation& e, const nlohmann::json& extra, const st
   std::filesystem::create_directories(folder);
   common::write_file_atomically(folder / "scores.csv", csv);
   common::write_file_atomically(folder / "results.json",
-                                  nlohmann::json{{"classifiers", metrics}, {"test_assemblies", e.rows.size()}, {"run", extra}}.dump(2) + "\n");
+                                common::with_schema("evaluation", {{"classifiers", metrics}, {"test_assemblies", e.rows.size()}, {"run", extra}}).dump(2) + "\n");
   common::write_file_atomically(folder / "table1.md", table1_markdown(e, metrics));
 }
 

@@ -58,7 +58,7 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowKeepsTheBestLayerCount) {
   }
   const auto scored = run_cli(args);
   ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3) << scored.err;
-  for (const auto& s : nlohmann::json::parse(scored.out)) {
+  for (const auto& s : nlohmann::json::parse(scored.out)["designs"]) {
     EXPECT_EQ(s["status"], s["feasible"].get<bool>() ? "feasible" : "infeasible") << s.dump();
   }
 }
@@ -100,7 +100,7 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowWithTheNearMissRatioScoresByIt) {
   }
   const auto scored = run_cli(args);
   ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3) << scored.err;
-  const auto rows = nlohmann::json::parse(scored.out);
+  const auto rows = nlohmann::json::parse(scored.out)["designs"];
   ASSERT_FALSE(rows.empty());
   for (const auto& s : rows) {
     EXPECT_EQ(s["score_name"], "near-miss ratio");
@@ -154,7 +154,7 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowOnTheSpreadEmbeddingFitsTwiceTheVal
   }
   const auto scored = run_cli({"score", design, "--model", out, "--json", "--quiet"});
   ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3) << scored.err;
-  EXPECT_EQ(nlohmann::json::parse(scored.out)[0]["score_name"], "near-miss ratio");
+  EXPECT_EQ(nlohmann::json::parse(scored.out)["designs"][0]["score_name"], "near-miss ratio");
   const auto explained = run_cli({"explain", design, "--model", out, "--out", (folder_->path() / "explain_spread").string(), "--quiet"});
   ASSERT_EQ(explained.exit_code, 0) << explained.err;
   const auto map = nlohmann::json::parse(test::read_text(folder_->path() / "explain_spread/gradient_map.json"));
@@ -253,14 +253,18 @@ TEST_F(FlowCommandsOnAGeneratedSet, EvaluateEnsembleAveragesTheModelsStandardise
   }
   const auto scored = run_cli(args);
   ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3 || scored.exit_code == 5) << scored.err;
-  const auto rows = nlohmann::json::parse(scored.out);
+  const auto rows = nlohmann::json::parse(scored.out)["designs"];
   ASSERT_EQ(rows.size(), designs);
   for (const auto& s : rows) {
-    const std::string id = s["assembly"];
+    const std::string id = s["design"];
     ASSERT_TRUE(row_score.count(id)) << id;
     EXPECT_NEAR(s["score"].get<double>(), row_score[id], 1e-9 * (1.0 + std::abs(row_score[id]))) << id;
     EXPECT_EQ(s["delta"].get<double>(), ensemble["threshold"].get<double>()) << id;
-    EXPECT_EQ(s["feasible"].get<bool>(), s["score"].get<double>() >= s["delta"].get<double>()) << id;
+    if (s["status"] == "out_of_domain") {
+      EXPECT_TRUE(s["feasible"].is_null()) << id;
+    } else {
+      EXPECT_EQ(s["feasible"].get<bool>(), s["score"].get<double>() >= s["delta"].get<double>()) << id;
+    }
     EXPECT_EQ(s["member_scores"].size(), 2u) << id;
   }
   expect_one_line_error(run_cli({"explain", test::sample_design("l_joint"), "--model", model, "--out", (folder_->path() / "explained").string()}),
@@ -309,7 +313,7 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowOnTwoRanksTrainsTheModelOfOneProces
     args.insert(args.end(), designs.begin(), designs.end());
     const auto r = run_cli(args);
     ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
-    scored.push_back(nlohmann::json::parse(r.out));
+    scored.push_back(nlohmann::json::parse(r.out)["designs"]);
   }
   ASSERT_EQ(scored[0].size(), designs.size());
   ASSERT_EQ(scored[1].size(), designs.size());
@@ -492,7 +496,7 @@ TEST(Pipeline, ACatalogOfOnesOwnPartsGivesADataSetAModelAndItsTable1) {
   }
   const auto scored = run_cli(args);
   ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3) << scored.err;
-  for (const auto& s : nlohmann::json::parse(scored.out)) EXPECT_NE(s["status"], "out_of_domain") << s.dump();
+  for (const auto& s : nlohmann::json::parse(scored.out)["designs"]) EXPECT_NE(s["status"], "out_of_domain") << s.dump();
 
   const auto foreign = run_cli({"score", test::sample_design("l_joint"), "--model", out + "/nf_gaussian", "--json", "--quiet"});
   EXPECT_EQ(foreign.exit_code, 5) << foreign.err;

@@ -86,8 +86,10 @@ TEST(CliGrace, TrainSequenceEmbed) {
 
   const auto sequenced = test::run_cli({"sequence", test::sample_design("l_joint"), "--model", model, "--json", "--threshold", "0"});
   ASSERT_EQ(sequenced.exit_code, 0) << sequenced.err;
-  const auto s = nlohmann::json::parse(sequenced.out);
-  EXPECT_EQ(s[0]["assembly"], "l_joint");
+  const auto doc = nlohmann::json::parse(sequenced.out);
+  EXPECT_EQ(doc["schema"], "feasiflow.sequence");
+  const auto& s = doc["designs"];
+  EXPECT_EQ(s[0]["design"], "l_joint");
   EXPECT_EQ(s[0]["sequences"].size(), 6u);  // threshold 0: every order of 3 parts
 
   const auto csv = folder.path() / "e.csv";

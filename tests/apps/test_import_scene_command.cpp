@@ -56,7 +56,7 @@ Pairs numbered_pairs(const std::string& prefix, const std::vector<std::pair<int,
 void expect_verdict_with_reasons(const std::string& folder, std::size_t parts) {
   const auto r = test::run_cli({"plan", folder, "--json"});
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.exit_code << r.err;
-  const auto plan = nlohmann::json::parse(r.out);
+  const auto plan = nlohmann::json::parse(r.out).at("designs").at(0);
   if (r.exit_code == 0) return;
   const std::set<std::string> known{"below_table", "no_grasp", "not_connected", "part_collision", "gripper_collision", "finger_hits_table",
                                     "holding_limit"};
@@ -77,7 +77,7 @@ void expect_verdict_with_reasons(const std::string& folder, std::size_t parts) {
 void expect_scored(const std::string& folder) {
   const auto r = test::run_cli({"score", folder, "--model", test::shipped_model(), "--json"});
   ASSERT_EQ(r.exit_code, 5) << r.err;
-  const auto scores = nlohmann::json::parse(r.out);
+  const auto scores = nlohmann::json::parse(r.out).at("designs");
   ASSERT_EQ(scores.size(), 1u);
   EXPECT_EQ(scores[0].at("status"), "out_of_domain");
   const auto& log_q = scores[0].at("log_q");

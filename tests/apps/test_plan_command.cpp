@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
@@ -20,16 +22,46 @@ namespace {
 TEST(CliPlan, ExitCodesAndJson) {
   const auto feasible = test::run_cli({"plan", test::sample_design("l_joint"), "--json"});
   ASSERT_EQ(feasible.exit_code, 0) << feasible.err;
-  const auto doc = nlohmann::json::parse(feasible.out);
+  const auto out = nlohmann::json::parse(feasible.out);
+  EXPECT_EQ(out["schema"], "feasiflow.plan");
+  ASSERT_EQ(out["designs"].size(), 1u);
+  const auto& doc = out["designs"][0];
+  EXPECT_EQ(doc["design"], "l_joint");
+  EXPECT_EQ(doc["path"], test::sample_design("l_joint"));
   EXPECT_EQ(doc["feasible"], true);
   EXPECT_EQ(doc["sequences"].size(), 4u);
   EXPECT_EQ(doc["steps"][0][0]["approach"], "top");
   EXPECT_TRUE(doc.contains("reasons"));
   const auto infeasible = test::run_cli({"plan", test::sample_design("floating_part"), "--json"});
   EXPECT_EQ(infeasible.exit_code, 3);
-  EXPECT_EQ(nlohmann::json::parse(infeasible.out)["reasons"]["blocked"][0][0]["constraint"], "not_connected");
+  EXPECT_EQ(nlohmann::json::parse(infeasible.out)["designs"][0]["reasons"]["blocked"][0][0]["constraint"], "not_connected");
   const auto unknown = test::run_cli({"plan", test::sample_design("frame"), "--budget", "3"});
   EXPECT_EQ(unknown.exit_code, 4);
+  const auto unknown_json = nlohmann::json::parse(test::run_cli({"plan", test::sample_design("frame"), "--budget", "3", "--json"}).out);
+  EXPECT_TRUE(unknown_json["designs"][0]["feasible"].is_null());
+  EXPECT_EQ(unknown_json["designs"][0]["status"], "unknown");
+}
+
+// Several designs in one run, like score: each its verdict in order, the exit code the worst
+// (infeasible over unknown over feasible); two of one name told apart by their paths.
+TEST(CliPlan, TakesManyDesigns) {
+  const auto r = test::run_cli({"plan", test::sample_design("l_joint"), test::sample_design("floating_part"), test::sample_design("frame"),
+                                "--budget", "50", "--json"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  const auto doc = nlohmann::json::parse(r.out)["designs"];
+  ASSERT_EQ(doc.size(), 3u);
+  EXPECT_EQ(doc[1]["design"], "floating_part");
+  EXPECT_EQ(doc[1]["status"], "infeasible");
+  EXPECT_EQ(doc[2]["status"], "unknown");
+  EXPECT_EQ(test::run_cli({"plan", test::sample_design("l_joint"), test::sample_design("frame"), "--budget", "50"}).exit_code, 4);
+  test::TemporaryFolder folder;
+  std::filesystem::copy(test::source_path("samples/data/parts"), folder.path() / "parts", std::filesystem::copy_options::recursive);
+  auto design = nlohmann::json::parse(test::read_text(test::source_path("samples/data/assemblies/l_joint/assembly.json")));
+  test::write_text(folder.path() / "a/copy/assembly.json", design.dump());
+  const auto text = test::run_cli({"plan", test::sample_design("l_joint"), (folder.path() / "a/copy").string()});
+  EXPECT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("l_joint (" + (folder.path() / "a/copy").string() + "): feasible"), std::string::npos) << text.out;
+  expect_one_line_error(test::run_cli({"plan", test::sample_design("l_joint"), (folder.path() / "none").string()}), "none");
 }
 
 // Every budget gives a verdict, never a crash: a budget spent while the sequences of a feasible
@@ -39,17 +71,17 @@ TEST(CliPlan, EveryBudgetGivesAVerdictOnEverySampleDesign) {
   for (const char* design : {"frame", "l_joint", "five_parts_buildable", "six_parts_blocked"}) {
     const auto full = test::run_cli({"plan", test::sample_design(design), "--json"});
     ASSERT_TRUE(full.exit_code == 0 || full.exit_code == 3) << design << full.err;
-    const std::string verdict = nlohmann::json::parse(full.out)["status"];
+    const std::string verdict = nlohmann::json::parse(full.out)["designs"][0]["status"];
     for (const char* budget : {"1", "8", "50", "300", "400", "500", "600", "5000"}) {
       const auto r = test::run_cli({"plan", test::sample_design(design), "--json", "--budget", budget});
       ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3 || r.exit_code == 4) << design << " " << budget << ": " << r.exit_code << r.err;
-      const auto doc = nlohmann::json::parse(r.out);
+      const auto doc = nlohmann::json::parse(r.out)["designs"][0];
       EXPECT_LE(doc["states_visited"].get<long>(), std::stol(budget)) << design << " " << budget;
       if (r.exit_code != 4) {
         EXPECT_EQ(doc["status"], verdict) << design << " " << budget;
       }
       if (doc["sequences_truncated"] == false && verdict == "feasible" && r.exit_code == 0) {
-        EXPECT_EQ(doc["sequences"].size(), nlohmann::json::parse(full.out)["sequences"].size()) << design << " " << budget;
+        EXPECT_EQ(doc["sequences"].size(), nlohmann::json::parse(full.out)["designs"][0]["sequences"].size()) << design << " " << budget;
       }
     }
   }

@@ -28,14 +28,19 @@ using test::run_cli;
 TEST(ScoreCommand, ReportsLogQWithItsTermsAndSaysWhenADesignIsOutsideTheDomain) {
   const auto r = run_cli({"score", test::sample_design("l_joint"), test::sample_design("frame"), test::sample_design("floating_part"), "--model", test::shipped_model(), "--json"});
   EXPECT_EQ(r.exit_code, 5) << r.err;
-  const auto doc = nlohmann::json::parse(r.out);
+  const auto out = nlohmann::json::parse(r.out);
+  EXPECT_EQ(out["schema"], "feasiflow.score");
+  EXPECT_EQ(out["schema_version"], 1);
+  const auto& doc = out["designs"];
   ASSERT_EQ(doc.size(), 3u);
   const auto model = nlohmann::json::parse(test::read_text(test::shipped_model() + "/model.json"));
   for (const auto& s : doc) {
     EXPECT_NEAR(s["log_q"].get<double>(), s["base"].get<double>() + s["log_det"].get<double>(), 1e-3);
     EXPECT_EQ(s["delta"].get<double>(), model["delta"].get<double>());
-    EXPECT_EQ(s["feasible"].get<bool>(), s["log_q"].get<double>() >= s["delta"].get<double>());
+    // Outside the domain there is no verdict: null, with the status saying why.
+    EXPECT_TRUE(s["feasible"].is_null()) << s.dump();
     EXPECT_EQ(s["status"], "out_of_domain");
+    EXPECT_EQ(s["path"].get<std::string>().find(s["design"].get<std::string>()) != std::string::npos, true) << s.dump();
   }
   EXPECT_NE(doc[0]["out_of_domain"][0].get<std::string>().find("3 parts, trained on 5–6"), std::string::npos) << doc[0].dump();
   const auto text = run_cli({"score", test::sample_design("l_joint"), "--model", test::shipped_model()});
@@ -51,7 +56,7 @@ TEST(ScoreCommand, ReportsLogQWithItsTermsAndSaysWhenADesignIsOutsideTheDomain) 
   }
   // The same designs one at a time give the same numbers (batching changes nothing but the order
   // of float32 sums: a relative 1e-6, a few units in the last place).
-  const auto one = nlohmann::json::parse(run_cli({"score", test::sample_design("frame"), "--model", test::shipped_model(), "--json"}).out);
+  const auto one = nlohmann::json::parse(run_cli({"score", test::sample_design("frame"), "--model", test::shipped_model(), "--json"}).out)["designs"];
   const double log_q = doc[1]["log_q"].get<double>();
   EXPECT_NEAR(one[0]["log_q"].get<double>(), log_q, 1e-5 * std::max(1.0, std::abs(log_q)));
 }
@@ -64,7 +69,7 @@ TEST(ScoreCommand, SixteenBitFlowWeightsKeepTheVerdicts) {
     const auto r = run_cli({"score", test::sample_design("l_joint"), test::sample_design("frame"), "--model", test::shipped_model(), "--json",
                             "--flow-weights", weights});
     EXPECT_EQ(r.exit_code, 5) << r.err;
-    return nlohmann::json::parse(r.out);
+    return nlohmann::json::parse(r.out)["designs"];
   };
   const auto exact = score("float32");
   for (const auto& [weights, tolerance] : {std::pair{"fp16", 0.05}, std::pair{"bf16", 0.3}}) {
@@ -91,7 +96,7 @@ TEST(ScoreCommand, UsesTheModelsGeometryAndRefusesOtherOptions) {
     args.insert(args.end(), extra.begin(), extra.end());
     const auto r = run_cli(args);
     EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 3 || r.exit_code == 5) << r.err;
-    return nlohmann::json::parse(r.out)[0]["log_q"].get<double>();
+    return nlohmann::json::parse(r.out)["designs"][0]["log_q"].get<double>();
   };
   const double as_trained = log_q(test::shipped_model(), {});
   EXPECT_EQ(log_q(test::shipped_model(), {"--max-gap-mm", "0.5", "--radius-mm", "100", "--spacing-mm", "10"}), as_trained);

@@ -25,7 +25,7 @@ example = {}
 for line in open(sys.argv[1]):
     name, _, log_q, _, delta, verdict = line.split()
     example[name] = (float(log_q), verdict == "feasible")
-cli = {d["assembly"]: (d["score"], d["feasible"]) for d in json.load(open(sys.argv[2]))}
+cli = {d["design"]: (d["score"], d["score"] >= d["delta"]) for d in json.load(open(sys.argv[2]))["designs"]}
 assert example.keys() == cli.keys() and len(cli) == len(glob.glob(sys.argv[3] + "/assemblies/*/")), (example, cli)
 for name, (log_q, feasible) in cli.items():
     assert abs(example[name][0] - log_q) <= 1e-4 * max(1.0, abs(log_q)), (name, example[name], log_q)
