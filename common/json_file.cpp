@@ -1,6 +1,9 @@
 #include "common/json_file.h"
 
 #include <fstream>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "common/input_error.h"
 
@@ -9,8 +12,37 @@ namespace feasiflow::common {
 nlohmann::json read_json_file(const std::filesystem::path& file, const std::string& what) {
   std::ifstream in(file);
   if (!in) throw InputError(file.string(), "", "cannot open " + what);
+  // A key given twice in one object is refused: the parser would keep the last silently, and a
+  // hand-edited file would mean something other than what one of its lines says.
+  std::vector<std::set<std::string>> keys;
+  std::vector<std::string> path;
+  const nlohmann::json::parser_callback_t refuse_duplicates = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    switch (event) {
+      case nlohmann::json::parse_event_t::object_start:
+        keys.emplace_back();
+        break;
+      case nlohmann::json::parse_event_t::key: {
+        const std::string key = parsed.get<std::string>();
+        if (!keys.back().insert(key).second) {
+          std::string field;  // the keys of the objects around this one
+          for (std::size_t depth = 0; depth + 1 < keys.size() && depth < path.size(); ++depth) field += path[depth] + ".";
+          throw InputError(file.string(), field + key, "given twice in one object");
+        }
+        path.resize(keys.size() - 1);
+        path.push_back(key);
+        break;
+      }
+      case nlohmann::json::parse_event_t::object_end:
+        keys.pop_back();
+        path.resize(keys.size());
+        break;
+      default:
+        break;
+    }
+    return true;
+  };
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(in, refuse_duplicates);
   } catch (const nlohmann::json::exception& e) {  // syntax errors and numbers out of range
     throw InputError(file.string(), "", std::string("invalid JSON: ") + e.what());
   }

@@ -89,6 +89,17 @@ std::vector<std::string> parse_sequence(const json& value, const std::set<std::s
   return sequence;
 }
 
+// A design's name and its part ids name files, report sections and graph nodes: never empty, and
+// no path separator or control character (a NUL ends the name for every C library below).
+void check_name(const std::string& value, const std::string& file, const std::string& field, const std::string& what) {
+  if (value.empty()) throw InputError(file, field, what + " is empty");
+  for (const unsigned char c : value) {
+    if (c < 0x20 || c == 0x7f || c == '/' || c == '\\') {
+      throw InputError(file, field, what + " holds '/', '\\' or a control character: use letters, digits, '-', '_', '.'");
+    }
+  }
+}
+
 }  // namespace
 
 Assembly parse_assembly(const json& doc, const std::filesystem::path& path) {
@@ -97,6 +108,7 @@ Assembly parse_assembly(const json& doc, const std::filesystem::path& path) {
   check_keys(doc, {"name", "units", "table_z", "parts", "label"}, file, "");
   Assembly assembly;
   assembly.name = require(doc, "name", json::value_t::string, file, "").get<std::string>();
+  check_name(assembly.name, file, "name", "the design's name");
   if (doc.contains("units")) {
     assembly.units = require(doc, "units", json::value_t::string, file, "").get<std::string>();
     if (assembly.units == "mm") assembly.mesh_scale_to_mm = 1.0;
@@ -121,7 +133,7 @@ Assembly parse_assembly(const json& doc, const std::filesystem::path& path) {
     check_keys(p, {"id", "type", "mesh", "pose", "fixture"}, file, where);
     AssemblyPart part;
     part.id = require(p, "id", json::value_t::string, file, where).get<std::string>();
-    if (part.id.empty()) throw InputError(file, where + "id", "empty part id");
+    check_name(part.id, file, where + "id", "a part id");
     if (!ids.insert(part.id).second) throw InputError(file, where + "id", "duplicate part id '" + part.id + "'");
     if (p.contains("type")) part.type = require(p, "type", json::value_t::string, file, where).get<std::string>();
     if (p.contains("fixture")) part.fixture = require(p, "fixture", json::value_t::boolean, file, where).get<bool>();

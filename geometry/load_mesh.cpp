@@ -445,10 +445,14 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
   const unsigned steps = aiProcess_ValidateDataStructure | aiProcess_Triangulate | (pretransform ? static_cast<unsigned>(aiProcess_PreTransformVertices) : 0u) |
                          aiProcess_SortByPType | aiProcess_JoinIdenticalVertices;
   const std::optional<std::string> repaired = repaired_bytes(file, extension);
+  // Nothing left once the lines that are no OBJ statement are dropped: a text file by that name.
+  if (repaired && repaired->find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw InputError(name, "", "not a mesh: no line of it is an OBJ statement (v, f, …)");
+  }
   const aiScene* scene = repaired ? importer.ReadFileFromMemory(repaired->data(), repaired->size(), steps, extension.substr(1).c_str())
                                   : importer.ReadFile(name, steps);
   if (scene == nullptr || scene->mNumMeshes == 0) {
-    throw InputError(name, "", std::string("cannot read mesh: ") +
+    throw InputError(name, "", "cannot read it as a mesh (" + (extension.empty() ? std::string("no extension") : extension.substr(1)) + "): " +
                                    (scene == nullptr ? importer.GetErrorString() : "no meshes"));
   }
   return scene;

@@ -68,11 +68,17 @@ TEST(ReportCommand, DesignNamesNeverLeaveTheReportFolder) {
     const auto design = folder.path() / "a" / copy;
     std::filesystem::create_directories(design);
     auto doc = nlohmann::json::parse(test::read_text(test::source_path("samples/data/assemblies/l_joint/assembly.json")));
-    doc["name"] = "../../x";
+    doc["name"] = "..";
     test::write_text(design / "assembly.json", doc.dump());
     args.push_back(design.string());
   }
   const auto out = folder.path() / "a" / "b" / "report";
+  // A name with a path separator is refused when the design is read.
+  auto climbing = nlohmann::json::parse(test::read_text(folder.path() / "a" / "one" / "assembly.json"));
+  climbing["name"] = "../../x";
+  test::write_text(folder.path() / "climbing" / "assembly.json", climbing.dump());
+  test::expect_one_line_error(test::run_cli({"report", (folder.path() / "climbing").string(), "--model", test::shipped_model(), "--out", out.string()}),
+                              "name: the design's name holds '/'");
   args.insert(args.end(), {"--model", test::shipped_model(), "--out", out.string(), "--no-counterfactuals", "--quiet"});
   const auto r = test::run_cli(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -82,12 +88,12 @@ TEST(ReportCommand, DesignNamesNeverLeaveTheReportFolder) {
     EXPECT_EQ(entry.path().string().rfind(out.string(), 0), 0u) << entry.path();
     images.insert(std::filesystem::relative(entry.path(), out).string());
   }
-  EXPECT_EQ(images.count("designs/_._.._x.png"), 1u);
-  EXPECT_EQ(images.count("designs/_._.._x-2.png"), 1u);
+  // The two designs named ".." get an image each, inside the report's designs/ folder.
+  std::size_t design_images = 0;
+  for (const std::string& image : images) design_images += image.rfind("designs/", 0) == 0 && image.find("gradient") == std::string::npos ? 1 : 0;
+  EXPECT_EQ(design_images, 2u) << images.size();
 }
 
-// A report replaces an earlier one whole (no stale image survives) and refuses an --out that is a
-// file or a folder of other files before any work.
 // The histograms show the designs inside the model's domain: those outside (log q down to −10¹⁰)
 // are counted beside them, never stretching the axis; with none inside there is no histogram.
 TEST(ReportCommand, HistogramsLeaveOutTheDesignsOutsideTheDomain) {
@@ -110,6 +116,8 @@ TEST(ReportCommand, HistogramsLeaveOutTheDesignsOutsideTheDomain) {
   EXPECT_EQ(inside.find("outside the model's domain: the histograms"), std::string::npos);
 }
 
+// A report replaces an earlier one whole (no stale image survives) and refuses an --out that is a
+// file or a folder of other files before any work.
 TEST(ReportCommand, ReplacesAnEarlierReportAndRefusesOtherFolders) {
   test::TemporaryFolder folder;
   const auto out = folder.path() / "report";

@@ -219,6 +219,22 @@ TEST(JsonFile, ErrorsNameTheFileAndTheField) {
   test::write_text(file, "{not json");
   EXPECT_THROW(common::read_json_file(file, "a model"), common::InputError);
   EXPECT_THROW(common::read_json_file(folder.path() / "none.json", "a model"), common::InputError);
+  // A key given twice in one object is refused by its path (the parser would keep the last one);
+  // the same key in two objects is not a repeat.
+  for (const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"delta": 1, "delta": 2})", "delta"}, {R"({"robot": {"arms": 1, "cell": "general", "arms": 2}})", "robot.arms"},
+           {R"({"parts": [{"id": "a"}, {"id": "b", "mesh": "m", "id": "c"}]})", "parts.id"}}) {
+    test::write_text(file, text);
+    try {
+      common::read_json_file(file, "a model");
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const common::InputError& e) {
+      EXPECT_EQ(e.field(), field) << text;
+      EXPECT_NE(std::string(e.what()).find("given twice"), std::string::npos) << e.what();
+    }
+  }
+  test::write_text(file, R"({"parts": [{"id": "a"}, {"id": "b"}], "id": "top", "nested": {"id": 1}})");
+  EXPECT_EQ(common::read_json_file(file, "a model")["parts"][1]["id"], "b");
 }
 
 }  // namespace

@@ -81,6 +81,22 @@ TEST(Assembly, RejectsDuplicatePartIds) {
             "parts[1].id");
 }
 
+// Names and ids that would break a file name, a report section or a C string are refused.
+TEST(Assembly, RejectsEmptyIdsAndNamesWithSeparatorsOrControlCharacters) {
+  test::TemporaryFolder folder;
+  const auto p = test::pose_json(0, 0, 0, 0);
+  EXPECT_EQ(error_field(write_assembly(folder, "[" + cube_part("", p) + "]")), "parts[0].id");
+  EXPECT_EQ(error_field(write_assembly(folder, "[" + cube_part("a/b", p) + "]")), "parts[0].id");
+  EXPECT_EQ(error_field(write_assembly(folder, "[" + cube_part("a\\u0000b", p) + "]")), "parts[0].id");
+  const auto file = folder.path() / "a/assembly.json";
+  for (const char* name : {"", "../x", "a\\\\b", "tab\\there"}) {
+    test::write_text(file, std::string("{\"name\": \"") + name + "\", \"parts\": [" + cube_part("a", p) + "]}");
+    EXPECT_EQ(error_field(file), "name") << name;
+  }
+  test::write_text(file, "{\"name\": \"ok-1.5_x\", \"parts\": [" + cube_part("a", p) + "]}");
+  EXPECT_EQ(geometry::read_assembly(file).name, "ok-1.5_x");
+}
+
 TEST(Assembly, RejectsNonRigidPose) {
   test::TemporaryFolder folder;
   EXPECT_EQ(error_field(write_assembly(folder, "[" + cube_part("a", "[[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]") + "]")),

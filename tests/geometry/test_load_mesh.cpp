@@ -84,6 +84,18 @@ TEST(LoadMesh, CorruptFileIsRejected) {
   EXPECT_THROW(load_mesh(folder.path() / "broken.ply"), InputError);
 }
 
+// A text file named .obj is refused in the project's words, never assimp's ("Invalid parameters
+// passed to ReadFileFromMemory()").
+TEST(LoadMesh, ATextFileNamedObjIsNotAMesh) {
+  test::TemporaryFolder folder;
+  test::write_text(folder.path() / "notes.obj", "these are my notes\nnot a mesh\n");
+  const auto e = refusal(folder.path() / "notes.obj");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->file(), (folder.path() / "notes.obj").string());
+  EXPECT_NE(std::string(e->what()).find("not a mesh"), std::string::npos) << e->what();
+  EXPECT_EQ(std::string(e->what()).find("ReadFileFromMemory"), std::string::npos) << e->what();
+}
+
 TEST(LoadMesh, NanCoordinateIsRejected) {
   test::TemporaryFolder folder;
   test::write_text(folder.path() / "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
