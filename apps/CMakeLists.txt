@@ -9,7 +9,8 @@ add_library(feasiflow_model_commands MODULE
   command_report.cpp
   geometry_options.cpp
   mpi_world.cpp
-  number_checks.cpp)
+  number_checks.cpp
+  switch_option.cpp)
 target_link_libraries(feasiflow_model_commands PRIVATE feasiflow::reports feasiflow::catalog feasiflow::distributed CLI11::CLI11 spdlog::spdlog)
 if(FEASIFLOW_MPI)
   target_link_libraries(feasiflow_model_commands PRIVATE MPI::MPI_CXX)

@@ -132,7 +132,9 @@ Command add_analyse_command(CLI::App& app) {
   sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--model", o->model, "feasibility model folder")->required();
   sub->add_option("--out", o->out, "output folder")->required();
-  sub->add_option("--split", o->split, "split to analyse (all: every labelled assembly)")->capture_default_str();
+  sub->add_option("--split", o->split, "split to analyse (all: every labelled assembly)")
+      ->check(CLI::IsMember({"train", "val", "test", "all"}))
+      ->capture_default_str();
   sub->add_option("--perplexity", o->tsne.perplexity, "t-SNE perplexity")->check(positive_real())->capture_default_str();
   sub->add_option("--iterations", o->tsne.iterations, "t-SNE iterations")->check(whole_int(1))->capture_default_str();
   sub->add_option("--seed", o->tsne.seed, "t-SNE seed")->check(whole_number(0))->capture_default_str();

@@ -21,6 +21,7 @@
 #include "apps/mpi_world.h"
 #include "apps/number_checks.h"
 #include "apps/progress.h"
+#include "apps/switch_option.h"
 #include "common/distributed/training_group.h"
 #include "common/input_error.h"
 #include "common/limits.h"
@@ -36,8 +37,8 @@ namespace {
 void add_flow_training_options(CLI::App* sub, flow::FlowConfig& config, flow::FlowTrainingOptions& training, int& threads) {
   sub->add_option("--hidden", config.hidden, "coupling MLP hidden channels")->check(whole_int(1, 4096))->capture_default_str();
   sub->add_flag("--act-norm", config.act_norm, "ActNorm before each coupling");
-  sub->add_flag("--standardise,!--no-standardise", config.standardise_input,
-                "standardise the flow's input with the training set's mean and std, a fixed first layer (on by default)");
+  add_switch(sub, "standardise", config.standardise_input, "standardise the flow's input with the training set's mean and std, a fixed first layer",
+             "the flow sees the embedding as it is");
   sub->add_option("--epochs", training.epochs, "most epochs per flow")->check(whole_int(1))->capture_default_str();
   sub->add_option("--patience", training.patience, "epochs without a better val AUROC before stopping")->check(whole_int(1))->capture_default_str();
   sub->add_option("--batch-size", training.batch_size, "vectors per step")->check(whole_int(1))->capture_default_str();
@@ -466,16 +467,30 @@ Command add_experiment_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   table1->add_option("--robot", o->robot, "the robot cell that labels the designs: paper (default), general, or a cell file (docs/robot-cells.md)");
   table1->add_option("--parts", o->parts, "part counts (default 5,6)")->delimiter(',')->check(whole_int(1, 12));
-  table1->add_option("--counts", o->counts, "designs per part count, e.g. 6036,2865")->delimiter(',')->check(whole_int(2));
-  table1->add_option("--gaussian-layers", o->gaussian_layers, "layer counts to try with the Gaussian base")->delimiter(',')->check(whole_int(1));
-  table1->add_option("--resampled-layers", o->resampled_layers, "layer counts to try with the resampled base")->delimiter(',')->check(whole_int(1));
-  table1->add_option("--grace-epochs", o->grace_epochs, "most GRACE epochs")->check(whole_int(1));
+  // The defaults are the preset's: the paper's size, or --small.
+  const analysis::Table1Options paper, small = analysis::Table1Options::small();
+  table1->add_option("--counts", o->counts, fmt::format("designs per part count (default {}; {} with --small)", fmt::join(paper.dataset.counts, ","),
+                                                        fmt::join(small.dataset.counts, ",")))
+      ->delimiter(',')
+      ->check(whole_int(2));
+  table1->add_option("--gaussian-layers", o->gaussian_layers,
+                     fmt::format("layer counts to try with the Gaussian base (default {}; {} with --small)", fmt::join(paper.gaussian_layers, ","),
+                                 fmt::join(small.gaussian_layers, ",")))
+      ->delimiter(',')
+      ->check(whole_int(1));
+  table1->add_option("--resampled-layers", o->resampled_layers,
+                     fmt::format("layer counts to try with the resampled base (default {}; {} with --small)", fmt::join(paper.resampled_layers, ","),
+                                 fmt::join(small.resampled_layers, ",")))
+      ->delimiter(',')
+      ->check(whole_int(1));
+  table1->add_option("--grace-epochs", o->grace_epochs, fmt::format("most GRACE epochs (default {}; {} with --small)", paper.grace.epochs, small.grace.epochs))
+      ->check(whole_int(1));
   table1->add_option("--grace-trainings", o->grace_trainings,
                      "GRACE trainings (seeds 1, 2, …): near-miss ratio models on each and their ensemble")
       ->check(whole_int(1, 16))
       ->capture_default_str();
-  table1->add_flag("--near-miss-ratio,!--no-near-miss-ratio", o->near_miss_ratio,
-                   "models scored by the near-miss ratio on each GRACE training (default; near_miss_ratio/, …)");
+  add_switch(table1, "near-miss-ratio", o->near_miss_ratio, "models scored by the near-miss ratio on each GRACE training (near_miss_ratio/, …)",
+             "no near-miss ratio models (nor their ensemble)");
   table1->add_option("--ratio-layers", o->ratio_layers, "layer counts to try for the near-miss ratio models' flows (default 109; 4 with --small)")
       ->delimiter(',')
       ->check(whole_int(1));
@@ -483,20 +498,23 @@ Command add_experiment_command(CLI::App& app) {
                      "the near-miss ratio models' inputs, a model on each (default surface_messages_spread,surface_messages_extremes)")
       ->delimiter(',')
       ->check(CLI::IsMember(graph::grace_embedding_names()));
-  table1->add_flag("--edge-messages,!--no-edge-messages", o->edge_messages,
-                   "GRACE with edge features in the surface layers' messages (default; --no-edge-messages: the reference network)");
+  add_switch(table1, "edge-messages", o->edge_messages, "GRACE with edge features in the surface layers' messages", "the reference GRACE network");
   table1->add_option("--embedding", o->embedding, "the flows' input: surface_messages, surface_messages_spread, surface_messages_extremes or part_mean (the reference)")
       ->check(CLI::IsMember(graph::grace_embedding_names()))
       ->capture_default_str();
-  table1->add_flag("--standardise,!--no-standardise", o->standardise,
-                   "standardise each flow's input with the training set's mean and std (on by default)");
-  table1->add_option("--flow-epochs", o->flow_epochs, "most epochs per flow")->check(whole_int(1));
-  table1->add_option("--flow-lr", o->flow_lr, "flow learning rate")->check(positive_real());
+  add_switch(table1, "standardise", o->standardise, "standardise each flow's input with the training set's mean and std",
+             "the flows see the embeddings as they are");
+  table1->add_option("--flow-epochs", o->flow_epochs,
+                     fmt::format("most epochs per flow (default {}; {} with --small)", paper.flow_training.epochs, small.flow_training.epochs))
+      ->check(whole_int(1));
+  table1->add_option("--flow-lr", o->flow_lr,
+                     fmt::format("flow learning rate (default {:g}; {:g} with --small)", paper.flow_training.learning_rate, small.flow_training.learning_rate))
+      ->check(positive_real());
   table1->add_option("--flow-noise", o->flow_noise, "flow training noise, a fraction of each coordinate's std")
       ->check(real_number(0.0))
       ->capture_default_str();
-  table1->add_option("--threads", o->threads, "threads (0: all cores)")->check(whole_int(0));
-  table1->add_flag("!--unpaired", o->matched_pairs, "a data set of random designs, not matched pairs (generator version 1)");
+  table1->add_option("--threads", o->threads, "threads (0: all cores)")->check(whole_int(0))->capture_default_str();
+  add_off_flag(table1, "unpaired", o->matched_pairs, "a data set of random designs, not matched pairs (generator version 1)");
   return {sub, [o, table1] {
             analysis::Table1Options options = o->small ? analysis::Table1Options::small() : analysis::Table1Options();
             if (!o->parts.empty()) {

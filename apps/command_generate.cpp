@@ -12,6 +12,7 @@
 #include "apps/mpi_world.h"
 #include "apps/number_checks.h"
 #include "apps/progress.h"
+#include "apps/switch_option.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "common/limits.h"
@@ -72,7 +73,7 @@ Command add_generate_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--threads", o->dataset.threads, "worker threads (0: all cores); the output does not depend on it")
       ->check(whole_int(0))->capture_default_str();
-  sub->add_flag("!--unpaired", o->dataset.matched_pairs,
+  add_off_flag(sub, "unpaired", o->dataset.matched_pairs,
                 "random designs, not matched pairs (generator version 1, the earlier data sets: a simple statistic such as "
                 "the total contact area predicts their labels)");
   sub->add_option("--val-fraction", o->dataset.val_fraction, "val designs per class, as a fraction of the smaller class (pairs: of the pairs)")

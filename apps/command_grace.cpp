@@ -15,6 +15,7 @@
 #include "apps/mpi_world.h"
 #include "apps/number_checks.h"
 #include "apps/progress.h"
+#include "apps/switch_option.h"
 #include "common/atomic_file.h"
 #include "common/distributed/training_group.h"
 #include "common/input_error.h"
@@ -69,9 +70,8 @@ Command add_train_grace_command(CLI::App& app) {
   sub->add_option("--batch-size", o->training.batch_size, "states per step")->check(whole_int(1))->capture_default_str();
   sub->add_option("--lr", o->training.learning_rate, "Adam learning rate")->check(positive_real())->capture_default_str();
   sub->add_option("--hidden", o->training.hidden, "hidden channels (part embedding size)")->check(whole_int(1, 4096))->capture_default_str();
-  sub->add_flag("--edge-messages,!--no-edge-messages", o->training.edge_messages,
-                "edge features (distances, contact areas) in the surface layers' messages, not only in their attention; "
-                "on by default; --no-edge-messages: the reference network");
+  add_switch(sub, "edge-messages", o->training.edge_messages,
+             "edge features (distances, contact areas) in the surface layers' messages, not only in their attention", "the reference network");
   sub->add_option("--embedding", o->embedding,
                   "what the model embeds a design as: surface_messages (the mean of the last surface layer's output before its "
                   "instance norm), surface_messages_spread (that mean and the same values' standard deviation over the surfaces), "
@@ -156,7 +156,7 @@ Command add_embed_command(CLI::App& app) {
   sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--model", o->model, "GRACE model folder")->required();
   sub->add_option("--out", o->out, "output: FILE.csv (id, n_parts, feasible, split, e0…) or FILE.npy (with FILE.ids.csv)")->required();
-  sub->add_option("--split", o->split, "only this split (default: all)");
+  sub->add_option("--split", o->split, "only this split (default: all)")->check(CLI::IsMember({"train", "val", "test", "unused"}));
   add_geometry_options(sub, o->geometry, true);
   return {sub, [o] {
             const std::filesystem::path out(o->out);

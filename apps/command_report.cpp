@@ -33,7 +33,7 @@ Command add_report_command(CLI::App& app) {
   sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files");
   sub->add_option("--data", o->data, "a data set instead: its --split (with ROC and Table 1 when it has train and val splits)")
       ->check(CLI::ExistingDirectory);
-  sub->add_option("--split", o->split, "the data set split to report")->capture_default_str();
+  sub->add_option("--split", o->split, "the data set split to report")->check(CLI::IsMember({"train", "val", "test"}))->capture_default_str();
   sub->add_option("--model", o->model, "feasibility model folder")->required();
   sub->add_option("--out", o->out, "report folder")->required();
   sub->add_flag("--fail-on-infeasible", o->fail_on_infeasible, "exit with code 3 when any design is predicted infeasible, else 5 when any is outside the model's domain (for CI)");

@@ -72,6 +72,28 @@ TEST(Cli, NumbersCommandsHelpAndVersionForPeople) {
   EXPECT_NE(version.out.find("MPI "), std::string::npos) << version.out;
 }
 
+// --help tells the truth: an on/off setting as --x and --no-x, the default named (never CLI11's
+// "{false}" beside a setting that is on), the preset's defaults given, the values of a --split.
+TEST(Cli, HelpNamesDefaultsAndValues) {
+  for (const std::vector<std::string>& command : {std::vector<std::string>{"experiment", "table1", "--help"}, {"train-grace", "--help"},
+                                                 {"train-flow", "--help"}, {"generate", "--help"}, {"analyse", "--help"}, {"report", "--help"}}) {
+    const auto r = run_cli(command);
+    EXPECT_EQ(r.exit_code, 0) << command[0];
+    EXPECT_EQ(r.out.find("{false}"), std::string::npos) << command[0] << ":\n" << r.out;
+  }
+  const auto table1 = run_cli({"experiment", "table1", "--help"}).out;
+  for (const char* text : {"(the default)", "--no-edge-messages", "designs per part count (default 6036,2865", "most GRACE epochs (default"}) {
+    EXPECT_NE(table1.find(text), std::string::npos) << text;
+  }
+  EXPECT_NE(run_cli({"analyse", "--help"}).out.find("{train,val,test,all}"), std::string::npos);
+  expect_one_line_error(run_cli({"analyse", "--data", test::source_path("samples/data").string(), "--model", test::shipped_model(), "--out", "unused",
+                                 "--split", "tset"}),
+                        "--split");
+  expect_one_line_error(run_cli({"report", "--data", test::source_path("samples/data").string(), "--model", test::shipped_model(), "--out", "unused",
+                                 "--split", "all"}),
+                        "--split");
+}
+
 // An --out that is empty, a file, or a place the file system refuses: exit 2 naming it, for a
 // command writing a folder (report) and one writing a file in it (explain).
 TEST(Cli, UnusableOutIsBadInput) {
