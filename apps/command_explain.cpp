@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <set>
@@ -148,6 +149,11 @@ Command add_analyse_command(CLI::App& app) {
             }
             if (loaded.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
             const std::vector<bool> feasible = analysis::feasible_labels(loaded);
+            if (std::count(feasible.begin(), feasible.end(), true) == 0 || std::count(feasible.begin(), feasible.end(), false) == 0) {
+              throw common::InputError(o->data + "/manifest.csv", "split",
+                                       "the " + o->split + " split holds " + (feasible.front() ? "feasible" : "infeasible") +
+                                           " designs only: the ablation and the similarities compare the two classes");
+            }
             const Eigen::MatrixXd x = model.embed(analysis::graphs_of(loaded));
             const flow::FlowScores s = model.flow.score(x);
             if (!s.log_q.allFinite()) throw std::runtime_error("non-finite log q in the split");

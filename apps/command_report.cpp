@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -59,7 +60,13 @@ Command add_report_command(CLI::App& app) {
                                          std::any_of(manifest.begin(), manifest.end(), [](const auto& r) { return r.split == "val"; });
               chosen = load_split(o->data, o->split, false, geometry);
               if (chosen.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
-              evaluate = has_train_val && o->split == "test";
+              // Table 1 and the ROC compare the classes: a test split of one class gets neither.
+              const bool both_classes = std::any_of(chosen.begin(), chosen.end(), [](const auto& a) { return a.row.feasible == "true"; }) &&
+                                        std::any_of(chosen.begin(), chosen.end(), [](const auto& a) { return a.row.feasible == "false"; });
+              evaluate = has_train_val && o->split == "test" && both_classes;
+              if (has_train_val && o->split == "test" && !both_classes) {
+                spdlog::warn("{}: the test split holds one class only: no Table 1 or ROC in the report", o->data);
+              }
               for (const auto& a : chosen) designs.push_back({a.row.id, (std::filesystem::path(o->data) / a.row.id).string(), a.assembly, {}});
             } else {
               for (const auto& path : o->assemblies) {

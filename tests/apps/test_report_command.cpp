@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <regex>
 #include <set>
+#include <sstream>
 
 #include "geometry/assembly_geometry.h"
 #include "reports/colours.h"
@@ -114,6 +115,32 @@ TEST(ReportCommand, HistogramsLeaveOutTheDesignsOutsideTheDomain) {
   EXPECT_FALSE(std::filesystem::exists(folder.path() / "outside" / "log_q.png"));
   const std::string inside = report({"five_parts_buildable"}, "inside");
   EXPECT_EQ(inside.find("outside the model's domain: the histograms"), std::string::npos);
+}
+
+// A test split of one class (a hand-edited manifest, a tiny data set): report leaves out what
+// compares the classes (Table 1, ROC), analyse refuses by name, evaluate gives no AUROC — never an
+// internal error.
+TEST(ReportCommand, ATestSplitOfOneClassIsNoInternalError) {
+  test::TemporaryFolder folder;
+  const std::string data = (folder.path() / "data").string();
+  ASSERT_EQ(test::run_cli({"generate", "--parts", "5", "--count", "30", "--seed", "4", "--out", data, "--quiet"}).exit_code, 0);
+  std::istringstream in(test::read_text(data + "/manifest.csv"));
+  std::string line, edited;
+  while (std::getline(in, line)) {
+    const bool infeasible_test = line.find(",false,") != std::string::npos && line.size() > 5 && line.substr(line.size() - 5) == ",test";
+    edited += (infeasible_test ? line.substr(0, line.size() - 5) + ",unused" : line) + "\n";
+  }
+  test::write_text(data + "/manifest.csv", edited);
+  const auto report = test::run_cli({"report", "--data", data, "--model", test::shipped_model(), "--out", (folder.path() / "r").string(),
+                                     "--no-counterfactuals"});
+  EXPECT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_NE(report.err.find("one class only"), std::string::npos) << report.err;
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "r" / "roc.png"));
+  test::expect_one_line_error(test::run_cli({"analyse", "--data", data, "--model", test::shipped_model(), "--out", (folder.path() / "a").string()}),
+                              "split: the test split holds feasible designs only");
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / "a"));
+  EXPECT_EQ(test::run_cli({"evaluate", "--data", data, "--model", test::shipped_model(), "--near-misses", "0", "--out", (folder.path() / "e").string(),
+                           "--quiet"}).exit_code, 0);
 }
 
 // A report replaces an earlier one whole (no stale image survives) and refuses an --out that is a
