@@ -17,6 +17,7 @@
 #include <random>
 
 #include "common/atomic_file.h"
+#include "common/folder_lock.h"
 #include "common/input_error.h"
 #include "common/json_file.h"
 #include "geometry/assembly_checks.h"
@@ -381,6 +382,8 @@ void generate_dataset_share(const DatasetOptions& options, const std::filesystem
 DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesystem::path& out,
                                 const std::function<void(std::size_t, std::size_t)>& progress) {
   const auto start = std::chrono::steady_clock::now();
+  // Alone in the folder: it removes half-written designs as an interrupted run's leftovers.
+  const common::FolderLock lock(out, "feasiflow generate");
   const Composer compose = prepare_folder(options, out, true);
   const std::vector<Job> jobs = make_jobs(options);
   std::vector<std::size_t> all(jobs.size());

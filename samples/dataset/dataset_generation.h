@@ -67,7 +67,8 @@ struct DatasetSummary {
 };
 
 // Writes the data set into out (created if needed). progress(done, total) counts designs and is
-// called after each design or pair, from any thread. Throws InputError when out holds a data set made with other options.
+// called after each design or pair, from any thread. Throws InputError when out holds a data set made with other options,
+// or when another process is generating into out (common::FolderLock).
 DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesystem::path& out,
                                 const std::function<void(std::size_t, std::size_t)>& progress = {});
 

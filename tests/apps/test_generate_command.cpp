@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "common/folder_lock.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
@@ -60,6 +61,20 @@ TEST(CliGenerate, ACatalogThatMakesNoDesignLeavesNoOutput) {
   const auto r = run_cli({"generate", "--catalog", (catalog / "catalog.json").string(), "--parts", "5", "--count", "4", "--out", out.string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// A second generate into a folder that one is writing into is refused at once (it would remove
+// the first one's half-written designs); once the first is done, the folder is free again.
+TEST(CliGenerate, ASecondRunIntoTheSameFolderIsRefused) {
+  test::TemporaryFolder folder;
+  const auto out = folder.path() / "data";
+  {
+    const common::FolderLock running(out, "feasiflow generate");
+    expect_one_line_error(run_cli({"generate", "--parts", "5", "--count", "4", "--out", out.string()}),
+                          "another feasiflow generate is writing into it");
+  }
+  EXPECT_EQ(run_cli({"generate", "--parts", "5", "--count", "4", "--out", out.string(), "--quiet"}).exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(folder.path() / ".data.lock"));
 }
 
 // A data set's contact options are part of its description when they are not the defaults.
