@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "tests/support/test_support.h"
@@ -43,6 +44,30 @@ TEST(Cli, PartsRefusesAFolderOfOtherFilesAndUpdatesOnlyWhenAsked) {
   ASSERT_EQ(run_cli({"parts", "--update", "--out", again.string(), "--quiet"}).exit_code, 0);
   EXPECT_EQ(test::read_text(again / "robot.json"), "{}");
   EXPECT_EQ(test::read_text(again / "profile_200.obj"), test::read_text(test::source_path("samples/data/parts/profile_200.obj")));
+}
+
+// parts check measures a catalog and tries designs of it: a shipped one is usable; one whose meshes
+// are in metres is refused, naming the type and saying why.
+TEST(Cli, PartsCheckTellsAUsableCatalogFromOneInMetres) {
+  const auto good = run_cli({"parts", "check", test::source_path("samples/data/catalogs/flat-pack/catalog.json").string(), "--designs", "3"});
+  EXPECT_EQ(good.exit_code, 0) << good.err;
+  EXPECT_NE(good.out.find("side_panel_400       member     400 × 18 × 200 mm"), std::string::npos) << good.out;
+  EXPECT_NE(good.out.find("designs of 5 parts: 3 of 3 composed, 3 of them hold together"), std::string::npos) << good.out;
+  EXPECT_NE(good.out.find("usable"), std::string::npos);
+
+  test::TemporaryFolder folder;
+  test::export_mesh(test::box_mesh({0, 0, 0}, {0.4, 0.018, 0.2}), folder.path() / "panel.obj", "obj");
+  test::export_mesh(test::box_mesh({0, 0, 0}, {0.03, 0.03, 0.03}), folder.path() / "block.obj", "obj");
+  test::write_text(folder.path() / "catalog.json", R"({"format": "feasiflow-catalog", "format_version": 1, "name": "mine", "grid_mm": 50,
+    "types": [{"name": "panel", "mesh": "panel.obj", "role": "member"}, {"name": "block", "mesh": "block.obj", "role": "connector"}]})");
+  const auto bad = run_cli({"parts", "check", (folder.path() / "catalog.json").string(), "--parts", "3", "--designs", "2"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("problem: panel: 0.4 mm at its longest — its mesh is not in millimetres (metres?)"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("no design of 3 parts composes"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.err.find("catalog.json: panel: 0.4 mm at its longest"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  expect_one_line_error(run_cli({"parts", "check", (folder.path() / "none.json").string()}), "none.json");
+  expect_one_line_error(run_cli({"parts"}), "--out: is required");
 }
 
 }  // namespace
