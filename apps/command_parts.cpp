@@ -30,7 +30,8 @@ struct PartsOptions {
 int check_catalog_command(const PartsOptions& o) {
   const common::PartCatalog catalog = common::read_part_catalog(o.check_catalog);
   const samples::CatalogCheck check = samples::check_catalog(catalog, o.check_parts, o.check_designs);
-  std::cout << fmt::format("catalog {} ({}): {} types, grid {} mm\n", catalog.name, o.check_catalog, catalog.types.size(), catalog.grid_mm);
+  std::cout << fmt::format("catalog {} ({}): {} types, meshes in {}, grid {} mm\n", catalog.name, o.check_catalog, catalog.types.size(), catalog.units,
+                           catalog.grid_mm);
   for (const samples::CatalogPartShape& s : check.shapes) {
     const Eigen::Vector3d size = s.box.sizes();
     const auto flat = std::count_if(s.side_coverage.begin(), s.side_coverage.end(), [](double c) { return c >= 0.5; });

@@ -98,7 +98,9 @@ nlohmann::json part_catalog_to_json(const PartCatalog& catalog) {
     }
     types.push_back(j);
   }
-  return {{"format", kFormat}, {"format_version", kFormatVersion}, {"name", catalog.name}, {"grid_mm", catalog.grid_mm}, {"types", types}};
+  nlohmann::json doc = {{"format", kFormat}, {"format_version", kFormatVersion}, {"name", catalog.name}, {"grid_mm", catalog.grid_mm}, {"types", types}};
+  if (catalog.units != "mm") doc["units"] = catalog.units;  // catalogs in mm read as before
+  return doc;
 }
 
 PartCatalog part_catalog_from_json(const nlohmann::json& doc, const std::string& file, const std::filesystem::path& folder) {
@@ -120,6 +122,15 @@ PartCatalog part_catalog_from_json(const nlohmann::json& doc, const std::string&
       throw InputError(file, "grid_mm", "must be a number in [0.1, 1000]");
     }
     c.grid_mm = doc["grid_mm"].get<double>();
+  }
+  if (doc.contains("units")) {
+    const nlohmann::json& units = doc["units"];
+    const std::string u = units.is_string() ? units.get<std::string>() : "";
+    if (u == "mm") c.mesh_scale_to_mm = 1.0;
+    else if (u == "cm") c.mesh_scale_to_mm = 10.0;
+    else if (u == "m") c.mesh_scale_to_mm = 1000.0;
+    else throw InputError(file, "units", "expected \"mm\", \"cm\" or \"m\" (the unit of its meshes' coordinates)");
+    c.units = u;
   }
   if (!doc.contains("types") || !doc["types"].is_array() || doc["types"].empty() || doc["types"].size() > kMaxTypes) {
     throw InputError(file, "types", "must be a list of 1 to " + std::to_string(kMaxTypes) + " part types");

@@ -43,6 +43,10 @@ struct PartCatalog {
   std::vector<PartType> types;      // in type-id order (the encoder's one-hot columns)
   std::filesystem::path folder;     // where the mesh paths start (the catalog file's folder)
   double grid_mm = 20.0;            // the generator's step along a mating face
+  // The unit of the mesh files' coordinates, as in assembly.json: "mm" (the default), "cm" or "m".
+  // A data set holds its catalog's meshes in mm (converted when copied).
+  std::string units = "mm";
+  double mesh_scale_to_mm = 1.0;
 
   std::vector<std::string> type_names() const;
   // The type called name, or nullptr.

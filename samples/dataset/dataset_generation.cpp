@@ -22,6 +22,8 @@
 #include "common/json_file.h"
 #include "geometry/assembly_checks.h"
 #include "geometry/assembly_geometry.h"
+#include "geometry/load_mesh.h"
+#include "geometry/write_obj.h"
 #include "graph/planner/assembly_planner.h"
 #include "samples/catalog/part_catalog.h"
 #include "samples/dataset/design_statistics.h"
@@ -248,10 +250,16 @@ common::PartCatalog write_dataset_catalog(const DatasetOptions& options, const s
   std::filesystem::create_directories(parts);
   common::PartCatalog copied = *options.catalog;
   copied.folder = parts;
+  copied.units = "mm";  // meshes in another unit are converted as they are copied
+  copied.mesh_scale_to_mm = 1.0;
   for (common::PartType& t : copied.types) {
     const std::filesystem::path from = options.catalog->mesh_file(t);
-    t.mesh = from.filename().string();
-    if (std::filesystem::weakly_canonical(from) != std::filesystem::weakly_canonical(parts / t.mesh)) {
+    t.mesh = dataset_mesh_name(*options.catalog, t);
+    if (options.catalog->mesh_scale_to_mm != 1.0) {
+      geometry::TriangleMesh mesh = geometry::load_mesh(from);
+      mesh.vertices_mm *= options.catalog->mesh_scale_to_mm;
+      geometry::write_obj(mesh, parts / t.mesh, "feasiflow: " + from.filename().string() + " in mm (catalog units: " + options.catalog->units + ")");
+    } else if (std::filesystem::weakly_canonical(from) != std::filesystem::weakly_canonical(parts / t.mesh)) {
       std::ifstream in(from, std::ios::binary);
       if (!in) throw common::InputError(from.string(), "", "cannot read the catalog's mesh");
       common::write_file_atomically(parts / t.mesh, std::string(std::istreambuf_iterator<char>(in), {}));
@@ -281,10 +289,9 @@ Composer prepare_folder(const DatasetOptions& options, const std::filesystem::pa
   // The catalog's shapes, and a design of each part count composed from them, before anything is
   // written: a catalog that makes no designs (meshes in metres, too few sides to mate) leaves no
   // folder behind.
-  std::vector<CatalogPartShape> shapes;
   if (options.catalog) {
-    shapes = catalog_part_shapes(*options.catalog);
-    for (int n : options.part_counts) generate_catalog_assembly(shapes, options.catalog->grid_mm, n, options.seed, "trial", "../parts", options.generator);
+    const std::vector<CatalogPartShape> trial = catalog_part_shapes(*options.catalog);
+    for (int n : options.part_counts) generate_catalog_assembly(trial, options.catalog->grid_mm, n, options.seed, "trial", "../parts", options.generator);
   }
   std::filesystem::create_directories(out);
   const std::filesystem::path description = out / "dataset.json";
@@ -298,6 +305,8 @@ Composer prepare_folder(const DatasetOptions& options, const std::filesystem::pa
     common::write_file_atomically(description, wanted.dump(2) + "\n");
   }
   common::PartCatalog catalog = write_dataset_catalog(options, out / "parts");
+  // The designs' shapes from the meshes as the data set holds them (in mm).
+  std::vector<CatalogPartShape> shapes = options.catalog ? catalog_part_shapes(catalog) : std::vector<CatalogPartShape>{};
   if (clean_partials) {
     for (const auto& entry : std::filesystem::directory_iterator(out)) {
       if (entry.path().filename().string().rfind(".partial-", 0) == 0) std::filesystem::remove_all(entry.path());

@@ -16,7 +16,7 @@ CatalogCheck check_catalog(const common::PartCatalog& catalog, const std::vector
   for (const CatalogPartShape& s : check.shapes) {
     const Eigen::Vector3d size = s.box.sizes();
     if (size.maxCoeff() < 1.0) {
-      check.problems.push_back(fmt::format("{}: {:.3g} mm at its longest — its mesh is not in millimetres (metres?)", s.type, size.maxCoeff()));
+      check.problems.push_back(fmt::format("{}: {:.3g} mm at its longest — its mesh is not in millimetres (metres? say \"units\": \"m\" in catalog.json)", s.type, size.maxCoeff()));
     } else if (size.maxCoeff() > 20000.0) {
       check.problems.push_back(fmt::format("{}: {:.3g} m at its longest — its mesh is not in millimetres", s.type, size.maxCoeff() / 1000.0));
     }
@@ -33,6 +33,7 @@ CatalogCheck check_catalog(const common::PartCatalog& catalog, const std::vector
       try {
         geometry::Assembly a = generate_catalog_assembly(check.shapes, catalog.grid_mm, n, static_cast<std::uint64_t>(seed), "check", "");
         for (auto& part : a.parts) part.mesh_file = catalog.mesh_file(*catalog.find(part.type));
+        a.mesh_scale_to_mm = catalog.mesh_scale_to_mm;  // the catalog's own meshes, in its units; the poses are in mm
         ++c.composed;
         if (geometry::contact_components(geometry::derive_assembly_geometry(a, meshes)) == 1) ++c.connected;
       } catch (const common::InputError& e) {

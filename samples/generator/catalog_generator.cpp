@@ -290,14 +290,20 @@ class CatalogBuilder {
 
 }  // namespace
 
+std::string dataset_mesh_name(const common::PartCatalog& catalog, const common::PartType& type) {
+  const std::filesystem::path mesh = std::filesystem::path(type.mesh).filename();
+  return catalog.mesh_scale_to_mm == 1.0 ? mesh.string() : mesh.stem().string() + ".mm.obj";
+}
+
 std::vector<CatalogPartShape> catalog_part_shapes(const common::PartCatalog& catalog) {
   std::vector<CatalogPartShape> shapes;
   for (const common::PartType& t : catalog.types) {
-    const geometry::TriangleMesh mesh = geometry::load_mesh(catalog.mesh_file(t));
+    geometry::TriangleMesh mesh = geometry::load_mesh(catalog.mesh_file(t));
+    mesh.vertices_mm *= catalog.mesh_scale_to_mm;
     CatalogPartShape s;
     s.type = t.name;
     s.role = t.role;
-    s.mesh_file_name = std::filesystem::path(t.mesh).filename().string();
+    s.mesh_file_name = dataset_mesh_name(catalog, t);
     for (Eigen::Index v = 0; v < mesh.vertices_mm.rows(); ++v) s.box.extend(Eigen::Vector3d(mesh.vertices_mm.row(v).transpose()));
     s.side_coverage = side_coverage(mesh, s.box);
     shapes.push_back(s);

@@ -36,9 +36,14 @@ struct CatalogPartShape {
   std::array<double, 6> side_coverage{};
 };
 
-// The shapes of the catalog's types, each mesh read once (load_mesh). Throws InputError naming the
-// catalog's mesh for a mesh that cannot be read, and when the catalog has no member type.
+// The shapes of the catalog's types in mm (its meshes scaled by its units), each mesh read once
+// (load_mesh). Throws InputError naming the catalog's mesh for a mesh that cannot be read, and when
+// the catalog has no member type.
 std::vector<CatalogPartShape> catalog_part_shapes(const common::PartCatalog& catalog);
+
+// The file name of a type's mesh in a data set's parts/ folder: its own, or for a catalog whose
+// meshes are not in mm "<stem>.mm.obj", the mesh converted to mm.
+std::string dataset_mesh_name(const common::PartCatalog& catalog, const common::PartType& type);
 
 // Inputs: the shapes (catalog_part_shapes), the grid step grid_mm (PartCatalog::grid_mm), n_parts ≥ 1,
 // seed (the same seed gives the same design), mesh_folder_ref (the path from the assembly folder to

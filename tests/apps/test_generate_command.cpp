@@ -2,11 +2,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 
 #include "common/folder_lock.h"
+#include "geometry/load_mesh.h"
 #include "tests/support/test_support.h"
 
 namespace feasiflow {
@@ -51,7 +53,10 @@ TEST(CliGenerate, ACatalogThatMakesNoDesignLeavesNoOutput) {
     while (std::getline(in, line)) {
       double x, y, z;
       if (line.rfind("v ", 0) == 0 && std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z) == 3) {
-        line = "v " + std::to_string(x / 1000) + " " + std::to_string(y / 1000) + " " + std::to_string(z / 1000);
+        std::ostringstream v;
+        v.precision(17);
+        v << "v " << x / 1000 << " " << y / 1000 << " " << z / 1000;
+        line = v.str();
       }
       scaled += line + "\n";
     }
@@ -61,6 +66,23 @@ TEST(CliGenerate, ACatalogThatMakesNoDesignLeavesNoOutput) {
   const auto r = run_cli({"generate", "--catalog", (catalog / "catalog.json").string(), "--parts", "5", "--count", "4", "--out", out.string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
+  // Said in the catalog ("units": "m"), the same meshes make designs; the data set holds them in mm.
+  auto doc = nlohmann::json::parse(test::read_text(catalog / "catalog.json"));
+  doc["units"] = "m";
+  test::write_text(catalog / "catalog.json", doc.dump());
+  const auto metres = run_cli({"generate", "--catalog", (catalog / "catalog.json").string(), "--parts", "5", "--count", "12", "--seed", "3", "--out",
+                               out.string(), "--quiet"});
+  ASSERT_EQ(metres.exit_code, 0) << metres.err;
+  const auto copied = nlohmann::json::parse(test::read_text(out / "parts" / "catalog.json"));
+  EXPECT_FALSE(copied.contains("units"));
+  EXPECT_EQ(copied["types"][0]["mesh"], "side_panel_400.mm.obj");
+  const auto panel = geometry::load_mesh(out / "parts" / "side_panel_400.mm.obj");
+  EXPECT_NEAR(panel.vertices_mm.col(0).maxCoeff() - panel.vertices_mm.col(0).minCoeff(), 400.0, 1e-6);
+  // The same designs as of the catalog in mm (the meshes equal to 1e-12 mm).
+  const auto mm = run_cli({"generate", "--catalog", test::source_path("samples/data/catalogs/flat-pack/catalog.json").string(), "--parts", "5",
+                           "--count", "12", "--seed", "3", "--out", (folder.path() / "mm").string(), "--quiet"});
+  ASSERT_EQ(mm.exit_code, 0) << mm.err;
+  EXPECT_EQ(test::read_text(out / "manifest.csv"), test::read_text(folder.path() / "mm" / "manifest.csv"));
 }
 
 // A second generate into a folder that one is writing into is refused at once (it would remove

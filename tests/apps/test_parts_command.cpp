@@ -62,11 +62,16 @@ TEST(Cli, PartsCheckTellsAUsableCatalogFromOneInMetres) {
     "types": [{"name": "panel", "mesh": "panel.obj", "role": "member"}, {"name": "block", "mesh": "block.obj", "role": "connector"}]})");
   const auto bad = run_cli({"parts", "check", (folder.path() / "catalog.json").string(), "--parts", "3", "--designs", "2"});
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.out.find("problem: panel: 0.4 mm at its longest — its mesh is not in millimetres (metres?)"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("problem: panel: 0.4 mm at its longest — its mesh is not in millimetres (metres?"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("no design of 3 parts composes"), std::string::npos) << bad.out;
   EXPECT_NE(bad.err.find("catalog.json: panel: 0.4 mm at its longest"), std::string::npos) << bad.err;
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
   expect_one_line_error(run_cli({"parts", "check", (folder.path() / "none.json").string()}), "none.json");
+  // Said in the catalog, the same meshes are measured in metres: 400 mm panels.
+  test::write_text(folder.path() / "catalog.json", R"({"format": "feasiflow-catalog", "format_version": 1, "name": "mine", "grid_mm": 50, "units": "m",
+    "types": [{"name": "panel", "mesh": "panel.obj", "role": "member"}, {"name": "block", "mesh": "block.obj", "role": "connector"}]})");
+  const auto metres = run_cli({"parts", "check", (folder.path() / "catalog.json").string(), "--parts", "3", "--designs", "2"});
+  EXPECT_NE(metres.out.find("panel                member     400 × 18 × 200 mm"), std::string::npos) << metres.out << metres.err;
   expect_one_line_error(run_cli({"parts"}), "--out: is required");
 }
 

@@ -56,6 +56,26 @@ TEST(PartCatalog, RoundTripsThroughItsFileAndResolvesMeshesBesideIt) {
   EXPECT_EQ(read.names_with_role(common::PartRole::base), std::vector<std::string>{"base_plate"});
 }
 
+// A catalog's meshes may be in cm or m, as an assembly's: the scale to mm is read, written back
+// only when not mm (catalogs in mm read and write as before), and any other unit refused by name.
+TEST(PartCatalog, UnitsOfItsMeshes) {
+  common::PartCatalog c = common::builtin_part_catalog();
+  EXPECT_FALSE(common::part_catalog_to_json(c).contains("units"));
+  c.units = "m";
+  auto doc = common::part_catalog_to_json(c);
+  EXPECT_EQ(doc["units"], "m");
+  const common::PartCatalog back = common::part_catalog_from_json(doc, "catalog.json", {});
+  EXPECT_EQ(back.mesh_scale_to_mm, 1000.0);
+  EXPECT_EQ(common::part_catalog_from_json(common::part_catalog_to_json(common::builtin_part_catalog()), "c", {}).mesh_scale_to_mm, 1.0);
+  doc["units"] = "inch";
+  try {
+    common::part_catalog_from_json(doc, "catalog.json", {});
+    ADD_FAILURE() << "accepted inches";
+  } catch (const common::InputError& e) {
+    EXPECT_EQ(e.field(), "units");
+  }
+}
+
 TEST(PartCatalog, RefusesABadFileNamingTheField) {
   test::TemporaryFolder folder;
   test::write_text(folder.path() / "beam.stl", "x");
