@@ -106,6 +106,7 @@ Command add_train_flow_command(CLI::App& app) {
       ->capture_default_str();
   add_flow_training_options(sub, o->config, o->training, o->threads);
   return {sub, [o, sub] {
+            analysis::FeasibilityModel::check_folder(o->out, "--out");
             graph::set_torch_threads(o->threads);
             for (int blocks : o->layers) common::check_limit("flow_blocks", blocks, "--layers", "", "the flow's block count");
             if (o->score != "near-miss-ratio" && sub->count("--near-misses") > 0) {
@@ -338,6 +339,7 @@ Command add_ensemble_command(CLI::App& app) {
   sub->add_option("--out", o->out, "the ensemble's folder (ensemble.json, member_<k>/)")->required();
   return {sub, [o] {
             if (o->models.size() < 2) throw common::InputError("--model", "", "an ensemble needs at least two models");
+            analysis::EnsembleModel::check_folder(o->out, "--out");
             const auto val = load_split(o->data, "val", false);
             if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
             const std::vector<bool> labels = analysis::feasible_labels(val);

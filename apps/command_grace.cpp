@@ -82,6 +82,7 @@ Command add_train_grace_command(CLI::App& app) {
   sub->add_option("--seed", o->training.seed, "random seed")->check(whole_number(0))->capture_default_str();
   sub->add_option("--threads", o->threads, "LibTorch threads (0: its default)")->check(whole_int(0))->capture_default_str();
   return {sub, [o] {
+            graph::GraceModel::check_folder(o->out, "--out");
             graph::set_torch_threads(o->threads);
             // Under mpirun the ranks train data-parallel (each its share of every batch) and rank 0 writes the model.
             const common::TrainingGroup group = launch_training_group();

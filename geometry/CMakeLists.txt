@@ -11,6 +11,8 @@ feasiflow_library(geometry
     internal/gltf_file.cpp
     internal/planar_regions.cpp
     load_mesh.cpp
+    match_catalog_types.cpp
+    rigid_mesh_fit.cpp
     surface.cpp
     segment_surfaces.cpp
     surface_contacts.cpp

@@ -195,8 +195,11 @@ void write_imported_scene(const ImportedScene& scene, const std::filesystem::pat
   for (std::size_t i = 0; i < scene.assembly.parts.size(); ++i) {
     const int m = scene.mesh_of_part[i];
     if (!written.insert(m).second) continue;
-    write_obj(scene.meshes[static_cast<std::size_t>(m)], folder / scene.assembly.parts[i].mesh_ref,
-              "part " + scene.assembly.parts[i].id + " of " + scene.assembly.name + " (mm, part frame), imported by feasiflow import-scene");
+    const AssemblyPart& part = scene.assembly.parts[i];
+    std::filesystem::create_directories((folder / part.mesh_ref).parent_path());
+    write_obj(scene.meshes[static_cast<std::size_t>(m)], folder / part.mesh_ref,
+              (part.type.empty() ? "part " + part.id : "catalog type " + part.type) + " of " + scene.assembly.name +
+                  " (mm, part frame), imported by feasiflow import-scene");
   }
   Assembly assembly = scene.assembly;
   for (AssemblyPart& part : assembly.parts) part.mesh_file = folder / part.mesh_ref;

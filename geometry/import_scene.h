@@ -38,8 +38,9 @@ ImportedScene import_scene(const std::filesystem::path& path, const std::string&
 // Is path a glTF/GLB file, or a folder whose mesh files are all glTF/GLB? (glTF's unit is the metre.)
 bool holds_only_gltf(const std::filesystem::path& path);
 
-// Writes scene to folder: meshes/<part id>.obj (shared meshes once) and assembly.json, which
-// read_assembly reads back into scene.assembly.
+// Writes scene to folder: each part's mesh at its mesh_ref (meshes/<part id>.obj, or
+// meshes/catalog/<type>.obj after match_catalog_types; shared meshes once) and assembly.json,
+// which read_assembly reads back into scene.assembly.
 void write_imported_scene(const ImportedScene& scene, const std::filesystem::path& folder);
 
 }  // namespace feasiflow::geometry

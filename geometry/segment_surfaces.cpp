@@ -1,26 +1,16 @@
 #include "geometry/segment_surfaces.h"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "geometry/internal/face_adjacency.h"
 #include "geometry/internal/planar_regions.h"
+#include "geometry/internal/triangle_tree.h"
 
 namespace feasiflow::geometry {
 
 namespace {
 
-// Visibility is an estimate over many rays: plain double arithmetic is enough and much faster than
-// exact predicates on rays that graze faces.
-using RayKernel = CGAL::Simple_cartesian<double>;
-using RayTriangles = std::vector<RayKernel::Triangle_3>;
-using AabbPrimitive = CGAL::AABB_triangle_primitive<RayKernel, RayTriangles::const_iterator>;
-using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<RayKernel, AabbPrimitive>>;
 
 struct Region {
   Eigen::Vector3d normal;
@@ -56,7 +46,7 @@ Eigen::Vector3d region_normal(const TriangleMesh& mesh, const std::vector<std::s
 
 // Whether at least min_visible_fraction of the rays (start point, unit direction) leave the part.
 bool mostly_visible(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& rays, double lift_mm,
-                    const AabbTree& tree, const SurfaceSegmentationOptions& options) {
+                    const internal::TriangleTree& tree, const SurfaceSegmentationOptions& options) {
   const auto count = static_cast<std::ptrdiff_t>(rays.size());
   const auto needed = static_cast<std::ptrdiff_t>(std::ceil(options.min_visible_fraction * static_cast<double>(count)));
   std::ptrdiff_t visible = 0;
@@ -65,14 +55,14 @@ bool mostly_visible(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d
     if (visible + (count - i) < needed) return false;
     const auto& [point, direction] = rays[static_cast<std::size_t>(i)];
     const Eigen::Vector3d start = point + lift_mm * direction;
-    const RayKernel::Ray_3 ray(RayKernel::Point_3(start.x(), start.y(), start.z()),
-                               RayKernel::Vector_3(direction.x(), direction.y(), direction.z()));
+    const internal::TreeKernel::Ray_3 ray(internal::TreeKernel::Point_3(start.x(), start.y(), start.z()),
+                                          internal::TreeKernel::Vector_3(direction.x(), direction.y(), direction.z()));
     if (!tree.do_intersect(ray)) ++visible;
   }
   return visible >= needed;
 }
 
-bool is_exterior(const Surface& region, const AabbTree& tree, const SurfaceSegmentationOptions& options) {
+bool is_exterior(const Surface& region, const internal::TriangleTree& tree, const SurfaceSegmentationOptions& options) {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> rays;
   if (region.curved) {
     // From facet centroids along each facet's own normal, every k-th facet to bound the ray count.
@@ -191,16 +181,16 @@ SegmentedSurfaces segment_surfaces(const TriangleMesh& mesh, const SurfaceSegmen
   const std::vector<std::vector<std::size_t>> grown =
       grow_planar_regions(mesh, adjacency, options.max_plane_distance_mm, options.max_normal_angle_deg);
 
-  RayTriangles triangles;
+  internal::TreeTriangles triangles;
   triangles.reserve(static_cast<std::size_t>(mesh.faces.rows()));
   for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
     auto point = [&](int k) {
       const Eigen::Vector3d p = corner(mesh, static_cast<std::size_t>(f), k);
-      return RayKernel::Point_3(p.x(), p.y(), p.z());
+      return internal::TreeKernel::Point_3(p.x(), p.y(), p.z());
     };
     triangles.emplace_back(point(0), point(1), point(2));
   }
-  const AabbTree tree(triangles.begin(), triangles.end());
+  const internal::TriangleTree tree(triangles.begin(), triangles.end());
 
   // Planar regions that are not tessellation crumbs (tested before the costly visibility rays),
   // exterior or interior by what their sample points see; the crumbs' faces are free for patches.

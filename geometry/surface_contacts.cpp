@@ -1,10 +1,5 @@
 #include "geometry/surface_contacts.h"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,6 +11,7 @@
 
 #include "geometry/convex_hull.h"
 #include "geometry/internal/bit_hash.h"
+#include "geometry/internal/triangle_tree.h"
 
 namespace feasiflow::geometry {
 
@@ -149,27 +145,20 @@ class TriangleGrid {
   unsigned query_ = 0;
 };
 
-
 // The facets of a surface with a closest-point tree over them, for contacts with a curved patch.
-// Plain double arithmetic: distances to within a tolerance, no exact predicates needed.
-using FacetKernel = CGAL::Simple_cartesian<double>;
-using FacetTriangles = std::vector<FacetKernel::Triangle_3>;
-using FacetPrimitive = CGAL::AABB_triangle_primitive<FacetKernel, FacetTriangles::const_iterator>;
-using FacetTree = CGAL::AABB_tree<CGAL::AABB_traits<FacetKernel, FacetPrimitive>>;
-
 struct Facets {
-  FacetTriangles triangles;
+  internal::TreeTriangles triangles;
   std::vector<Eigen::Vector3d> centroid, unit_normal;
   std::vector<double> area_mm2;
   std::vector<Eigen::Index> triangle;  // the surface's triangle each facet is
-  FacetTree tree;
+  internal::TriangleTree tree;
 
   explicit Facets(const Surface& s) {
     for (Eigen::Index t = 0; t < s.triangles_mm.rows() / 3; ++t) {
       const Eigen::Vector3d a = s.triangles_mm.row(3 * t), b = s.triangles_mm.row(3 * t + 1), c = s.triangles_mm.row(3 * t + 2);
       const Eigen::Vector3d n = (b - a).cross(c - a);
       if (!(n.norm() > 0.0)) continue;
-      auto point = [](const Eigen::Vector3d& p) { return FacetKernel::Point_3(p.x(), p.y(), p.z()); };
+      auto point = [](const Eigen::Vector3d& p) { return internal::TreeKernel::Point_3(p.x(), p.y(), p.z()); };
       triangles.emplace_back(point(a), point(b), point(c));
       centroid.push_back((a + b + c) / 3.0);
       unit_normal.push_back(n.normalized());
@@ -211,7 +200,7 @@ void for_each_touching_facet(const Facets& from, const std::vector<std::pair<std
   const double cos_tolerance = std::cos(options.max_curved_angle_deg * M_PI / 180.0);
   for (std::size_t f = 0; f < from.centroid.size(); ++f) {
     const Eigen::Vector3d& c = from.centroid[f];
-    const FacetKernel::Point_3 query(c.x(), c.y(), c.z());
+    const internal::TreeKernel::Point_3 query(c.x(), c.y(), c.z());
     double best_distance = options.max_gap_mm, best_gap = 0.0;
     std::size_t best = candidates.size();
     for (std::size_t k = 0; k < candidates.size(); ++k) {

@@ -34,6 +34,7 @@ feasiflow_test(test_geometry
     geometry/test_cad_joints.cpp
     geometry/test_import_scene.cpp
     geometry/test_load_mesh.cpp
+    geometry/test_rigid_mesh_fit.cpp
     geometry/test_segment_surfaces.cpp
     geometry/test_surface_contacts.cpp
     geometry/test_swept_collision.cpp
@@ -80,6 +81,7 @@ feasiflow_test(test_reports SOURCES reports/test_render_and_plots.cpp LIBRARIES 
 feasiflow_test(test_apps
   SOURCES
     apps/test_cli.cpp
+    apps/test_documented_commands.cpp
     apps/test_explain_command.cpp
     apps/test_flow_commands.cpp
     apps/test_generate_command.cpp

@@ -301,7 +301,8 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     const std::string name = "grace" + suffix(k);
     encoder_folders.push_back(out / name);
     // A training finished by an earlier run of the same settings on this data set (data/ refuses
-    // other options) is kept, as complete designs are; one that does not load is trained again.
+    // other options) is kept, as complete designs are; one that does not load is trained again (the
+    // new one replaces the folder whole: weights and description of two trainings never pair up).
     if (std::filesystem::exists(out / name / "model.json")) {
       try {
         if (graph::GraceModel::load(out / name).trained_as(grace, train.size())) {
@@ -311,8 +312,6 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
       } catch (const common::InputError& e) {
         log(fmt::format("training {}/ again: {}", name, e.what()));
       }
-      // Its description goes first: weights and description of two trainings never pair up.
-      std::filesystem::remove(out / name / "model.json");
     }
     log(fmt::format("training GRACE on {} feasible assemblies (seed {}) into {}", splits.train.size(), grace.seed, name));
     stage = std::chrono::steady_clock::now();

@@ -17,6 +17,7 @@ namespace feasiflow::analysis {
 namespace {
 
 constexpr const char* kFile = "ensemble.json";
+constexpr const char* kKind = "feasibility ensemble";
 constexpr const char* kFormat = "feasiflow-ensemble-model";
 constexpr int kFormatVersion = 1;
 
@@ -88,8 +89,12 @@ std::vector<EnsembleScore> EnsembleModel::score(const std::vector<graph::GraceGr
 
 std::string EnsembleModel::score_name() const { return fmt::format("ensemble of {} standardised scores", members.size()); }
 
+void EnsembleModel::check_folder(const std::filesystem::path& folder, const std::string& field) {
+  common::checked_folder_target(folder, kFile, field, kKind);
+}
+
 void EnsembleModel::save(const std::filesystem::path& folder) const {
-  common::StagedFolder staged(folder, kFile, "", "feasibility ensemble");
+  common::StagedFolder staged(folder, kFile, "", kKind);
   nlohmann::json names = nlohmann::json::array();
   for (std::size_t k = 0; k < members.size(); ++k) {
     members[k].save(staged.path() / member_folder(k));

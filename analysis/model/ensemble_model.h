@@ -41,6 +41,8 @@ struct EnsembleModel {
   // folder, with its checksums), written whole or not at all; an earlier ensemble there is replaced,
   // a folder of other files refused (common::InputError).
   void save(const std::filesystem::path& folder) const;
+  // Throws what save(folder) would for the folder, naming field (checked before the fit).
+  static void check_folder(const std::filesystem::path& folder, const std::string& field);
   static EnsembleModel load(const std::filesystem::path& folder);
   // Whether folder holds an ensemble (ensemble.json), not a single model.
   static bool is_ensemble(const std::filesystem::path& folder);

@@ -29,6 +29,8 @@ namespace {
 
 constexpr const char* kFormat = "feasiflow-model";
 constexpr const char* kNearMissRatioFile = "near_miss_ratio.json";
+constexpr const char* kModelFile = "model.json";
+constexpr const char* kModelKind = "feasibility model";
 constexpr int kFormatVersion = 1;
 
 std::vector<double> as_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
@@ -129,10 +131,14 @@ nlohmann::json weight_checksums(const std::filesystem::path& folder) {
 
 }  // namespace
 
+void FeasibilityModel::check_folder(const std::filesystem::path& folder, const std::string& field) {
+  common::checked_folder_target(folder, kModelFile, field, kModelKind);
+}
+
 void FeasibilityModel::save(const std::filesystem::path& folder) const {
   // Written whole: a save killed mid-way leaves the previous model (or none), never a new flow
   // beside an old δ.
-  common::StagedFolder staged(folder, "model.json", "", "feasibility model");
+  common::StagedFolder staged(folder, kModelFile, "", kModelKind);
   encoder.save(staged.path() / "encoder");
   flow.save(staged.path() / "flow");
   if (near_miss_ratio) common::write_file_atomically(staged.path() / kNearMissRatioFile, near_miss_ratio->to_json().dump() + "\n");

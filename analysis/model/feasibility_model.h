@@ -84,6 +84,9 @@ struct FeasibilityModel {
   // earlier model there; a folder of other files is refused (common::InputError). Loading refuses
   // weight files whose checksum differs, naming the file.
   void save(const std::filesystem::path& folder) const;
+  // Throws what save(folder) would for the folder (a file, or a folder of other files), naming
+  // field: checked before a training, so that hours of it do not end in that error.
+  static void check_folder(const std::filesystem::path& folder, const std::string& field);
   // Rewrites model.json only (δ, report, domain, the checksums of the weights as they are).
   void save_description(const std::filesystem::path& folder) const;
   static FeasibilityModel load(const std::filesystem::path& folder);

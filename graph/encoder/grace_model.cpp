@@ -20,6 +20,7 @@
 #include "common/input_error.h"
 #include "common/internal/scoped_torch_seed.h"
 #include "common/json_file.h"
+#include "common/staged_folder.h"
 #include "geometry/assembly.h"
 #include "graph/encoder/grace_network.h"
 
@@ -29,6 +30,7 @@ namespace {
 
 constexpr const char* kFormat = "feasiflow-grace";
 constexpr int kFormatVersion = 1;
+constexpr const char* kKind = "GRACE model";
 
 // A training state: graph index, placed flags, valid next parts.
 struct State {
@@ -261,8 +263,12 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
   return model;
 }
 
+void GraceModel::check_folder(const std::filesystem::path& folder, const std::string& field) {
+  common::checked_folder_target(folder, "model.json", field, kKind);
+}
+
 void GraceModel::save(const std::filesystem::path& folder) const {
-  std::filesystem::create_directories(folder);
+  common::StagedFolder staged(folder, "model.json", "", kKind);
   const nlohmann::json doc = {{"format", kFormat},
                               {"format_version", kFormatVersion},
                               {"config", {{"hidden", impl_->config.hidden}, {"surface_layers", impl_->config.surface_layers},
@@ -278,8 +284,9 @@ void GraceModel::save(const std::filesystem::path& folder) const {
                               {"versions", {{"libtorch", TORCH_VERSION}}}};
   std::stringstream weights;
   torch::save(impl_->encoder, weights);
-  common::write_file_atomically(folder / "grace.pt", weights.str());
-  common::write_file_atomically(folder / "model.json", doc.dump(2) + "\n");
+  common::write_file_atomically(staged.path() / "grace.pt", weights.str());
+  common::write_file_atomically(staged.path() / "model.json", doc.dump(2) + "\n");
+  staged.commit();
 }
 
 GraceModel GraceModel::load(const std::filesystem::path& folder) {

@@ -117,8 +117,11 @@ class GraceModel {
 
   // Folder: model.json (config, feature names, normalisation, threshold, training figures,
   // versions) and grace.pt (weights). load() checks model.json against this code's features and
-  // sizes and throws InputError naming the file and field on any mismatch.
+  // sizes and throws InputError naming the file and field on any mismatch. Written whole or not at
+  // all (common::StagedFolder): an earlier model there is replaced, a folder of other files refused.
   void save(const std::filesystem::path& folder) const;
+  // Throws what save(folder) would for the folder, naming field: checked before a training.
+  static void check_folder(const std::filesystem::path& folder, const std::string& field);
   static GraceModel load(const std::filesystem::path& folder);
 
   // Probability that each part can be assembled next, for each state (placed flags per part).

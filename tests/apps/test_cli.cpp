@@ -113,6 +113,23 @@ TEST(Cli, UnusableOutIsBadInput) {
   }
 }
 
+
+// The trainings check --out before they start: a folder of other files is refused at once (exit 2),
+// not after the training, and left as it was.
+TEST(Cli, TrainingsRefuseAnOutOfOtherFilesBeforeTraining) {
+  test::TemporaryFolder folder;
+  const std::filesystem::path taken = folder.path() / "taken";
+  test::write_text(taken / "notes.txt", "mine");
+  const std::string data = test::source_path("samples/data/assemblies").string(), model = test::shipped_model();
+  for (const std::vector<std::string>& command :
+       {std::vector<std::string>{"train-grace", "--data", data}, std::vector<std::string>{"train-flow", "--data", data, "--encoder", model + "/encoder"},
+        std::vector<std::string>{"ensemble", "--data", data, "--model", model, "--model", model}}) {
+    auto args = command;
+    args.insert(args.end(), {"--out", taken.string()});
+    expect_one_line_error(run_cli(args), "taken: --out: holds files that are no");
+  }
+  EXPECT_EQ(test::files_of(taken), (std::map<std::string, std::string>{{"notes.txt", "mine"}}));
+}
 // A range check lets NaN through (it compares false): every option refuses a non-finite number.
 TEST(Cli, RefusesNonFiniteNumbersForEveryOption) {
   expect_one_line_error(run_cli({"graph", test::sample_design("l_joint"), "--spacing-mm", "nan"}), "--spacing-mm: nan is not a finite number");

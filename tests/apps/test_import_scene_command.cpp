@@ -166,5 +166,27 @@ TEST(ImportSceneCommand, RefusesAnOutputFolderThatIsNotEmpty) {
                               "--out");
 }
 
+// With --catalog, the parts of another catalog match none: each is named with how near it came, the
+// design is written with its own meshes and no types; a tolerance of 0 is refused.
+TEST(ImportSceneCommand, PartsOfAnotherCatalogMatchNoneAndSaySo) {
+  test::TemporaryFolder tmp;
+  const std::string bench = test::source_path("examples/own-parts/bench.obj").string(), out = (tmp.path() / "bench").string();
+  const auto r = test::run_cli({"import-scene", bench, "--units", "m", "--up", "y", "--catalog", test::source_path("samples/data/parts/catalog.json").string(),
+                                "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("0 of 5 parts matched a type of catalog"), std::string::npos) << r.err;
+  for (const std::string part : {"wall_left", "wall_right", "top", "block_left", "block_right"}) {
+    EXPECT_NE(r.err.find("part " + part + " matches no catalog type"), std::string::npos) << r.err;
+  }
+  const auto doc = nlohmann::json::parse(test::read_text(out + "/assembly.json"));
+  for (const auto& part : doc.at("parts")) {
+    EXPECT_FALSE(part.contains("type") && !part["type"].get<std::string>().empty()) << part.dump();
+    EXPECT_EQ(part.at("mesh").get<std::string>().rfind("meshes/catalog/", 0), std::string::npos) << part.dump();
+  }
+  test::expect_one_line_error(test::run_cli({"import-scene", bench, "--catalog", test::source_path("examples/own-parts/catalog.json").string(),
+                                             "--match-tolerance-mm", "0", "--out", (tmp.path() / "other").string()}),
+                              "--match-tolerance-mm");
+}
+
 }  // namespace
 }  // namespace feasiflow
