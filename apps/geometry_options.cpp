@@ -8,28 +8,39 @@
 
 #include "apps/number_checks.h"
 #include "common/input_error.h"
+#include "geometry/geometry_options_json.h"
 
 namespace feasiflow::apps {
+
+namespace {
+
+// The check of a geometry option: the range model.json's geometry takes too.
+CLI::Validator range_of(const std::string& key) {
+  const geometry::GeometryOptionRange r = geometry::geometry_option_range(key);
+  return real_number(r.min, r.max);
+}
+
+}  // namespace
 
 void add_contact_options(CLI::App* sub, geometry::ContactOptions& contact) {
   sub->add_option("--max-gap-mm", contact.max_gap_mm,
                   "largest gap of a contact (mm); raise it to count clearance fits as contacts")
-      ->check(real_number(0.0, 100.0))->capture_default_str();
+      ->check(range_of("max_gap_mm"))->capture_default_str();
   sub->add_option("--max-angle-deg", contact.max_angle_deg,
                   "largest deviation from anti-parallel normals of a contact between planar faces (degrees)")
-      ->check(real_number(0.0, 90.0))->capture_default_str();
+      ->check(range_of("max_angle_deg"))->capture_default_str();
   sub->add_option("--max-curved-angle-deg", contact.max_curved_angle_deg,
                   "the same between the facets of a curved patch and what it touches: about a tessellation step (degrees)")
-      ->check(real_number(0.0, 90.0))->capture_default_str();
+      ->check(range_of("max_curved_angle_deg"))->capture_default_str();
 }
 
 void add_geometry_options(CLI::App* sub, geometry::GeometryOptions& options, bool with_distances) {
   add_contact_options(sub, options.contact);
   if (!with_distances) return;
   sub->add_option("--radius-mm", options.distance.radius_mm, "surface pairs farther apart than this get no distance edge (mm)")
-      ->check(real_number(0.0, 1e5))->capture_default_str();
+      ->check(range_of("radius_mm"))->capture_default_str();
   sub->add_option("--spacing-mm", options.distance.sample_spacing_mm, "spacing of the point samples used for surface distances (mm)")
-      ->check(real_number(0.1, 1e3))->capture_default_str();
+      ->check(range_of("sample_spacing_mm"))->capture_default_str();
 }
 
 geometry::GeometryOptions model_geometry(const CLI::App* sub, const geometry::GeometryOptions& given, const geometry::GeometryOptions& model) {

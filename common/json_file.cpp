@@ -11,6 +11,8 @@ namespace feasiflow::common {
 
 nlohmann::json read_json_file(const std::filesystem::path& file, const std::string& what) {
   std::ifstream in(file);
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw InputError(file.string(), "", "is a folder, not " + what);
   if (!in) throw InputError(file.string(), "", "cannot open " + what);
   // A key given twice in one object is refused: the parser would keep the last silently, and a
   // hand-edited file would mean something other than what one of its lines says.
@@ -44,7 +46,15 @@ nlohmann::json read_json_file(const std::filesystem::path& file, const std::stri
   try {
     return nlohmann::json::parse(in, refuse_duplicates);
   } catch (const nlohmann::json::exception& e) {  // syntax errors and numbers out of range
-    throw InputError(file.string(), "", std::string("invalid JSON: ") + e.what());
+    // The library's words without its exception id: "[json.exception.parse_error.101] parse error
+    // at line 2, column 1: …" becomes "invalid JSON at line 2, column 1: …".
+    std::string reason = e.what();
+    if (const auto id_end = reason.find("] "); reason.rfind("[json.exception.", 0) == 0 && id_end != std::string::npos) {
+      reason = reason.substr(id_end + 2);
+    }
+    const std::string parse_error = "parse error at ";
+    if (reason.rfind(parse_error, 0) == 0) throw InputError(file.string(), "", "invalid JSON at " + reason.substr(parse_error.size()));
+    throw InputError(file.string(), "", "invalid JSON: " + reason);
   }
 }
 

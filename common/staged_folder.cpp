@@ -15,6 +15,13 @@ std::filesystem::path checked_folder_target(const std::filesystem::path& target,
   if (target.empty()) throw InputError("", field, "is empty: name a folder");
   std::filesystem::path absolute = std::filesystem::absolute(target).lexically_normal();
   if (absolute.filename().empty()) absolute = absolute.parent_path();
+  // The nearest existing folder above must be a folder: a path under a file names no place.
+  for (std::filesystem::path above = absolute.parent_path(); !above.empty() && above != above.root_path(); above = above.parent_path()) {
+    std::error_code ec;
+    if (!std::filesystem::exists(above, ec)) continue;
+    if (!std::filesystem::is_directory(above, ec)) throw InputError(target.string(), field, "lies under " + above.string() + ", a file");
+    break;
+  }
   if (std::filesystem::exists(absolute)) {
     if (!std::filesystem::is_directory(absolute)) throw InputError(target.string(), field, "is a file, not a " + kind + " folder");
     if (!std::filesystem::is_empty(absolute) && !std::filesystem::exists(absolute / marker)) {

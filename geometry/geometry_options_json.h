@@ -16,7 +16,16 @@ namespace feasiflow::geometry {
 nlohmann::json geometry_options_to_json(const GeometryOptions& options);
 
 // Reads what geometry_options_to_json writes; a key absent keeps its default. Throws
-// InputError(file, "geometry.<group>.<key>", …) for a value that is not a finite number ≥ 0.
+// InputError(file, "geometry.<group>.<key>", …) for an unknown group or key and for a value that
+// is not a number in its range (geometry_option_range).
 GeometryOptions geometry_options_from_json(const nlohmann::json& doc, const std::string& file);
+
+struct GeometryOptionRange {
+  double min = 0.0, max = 0.0;
+};
+
+// The values an option takes, by its key ("max_gap_mm", "radius_mm"…): the same for model.json
+// and the CLI.
+GeometryOptionRange geometry_option_range(const std::string& key);
 
 }  // namespace feasiflow::geometry

@@ -9,6 +9,7 @@
 #include <minizip/unzip.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <functional>
 #include <array>
@@ -425,14 +426,24 @@ std::optional<std::string> repaired_bytes(const std::filesystem::path& file, con
   return std::nullopt;
 }
 
+// assimp's reason without the file's name, which the error names already ("Failed to determine STL
+// storage representation for f.stl." → "failed to determine STL storage representation").
+std::string assimp_reason(std::string reason, const std::string& name) {
+  for (const std::string& repeat : {" for " + name, " in " + name, name}) {
+    for (std::size_t at; (at = reason.find(repeat)) != std::string::npos;) reason.erase(at, repeat.size());
+  }
+  while (!reason.empty() && (reason.back() == '.' || reason.back() == ' ' || reason.back() == '\n')) reason.pop_back();
+  if (!reason.empty()) reason[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(reason[0])));
+  return reason.empty() ? "assimp gives no reason" : reason;
+}
+
 }  // namespace
 
 const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesystem::path& file, bool pretransform) {
   const std::string name = file.string();
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    throw InputError(name, "", "mesh file not found");
-  }
+  if (std::filesystem::is_directory(file, ec)) throw InputError(name, "", "is a folder, not a mesh file");
+  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(name, "", "mesh file not found");
   const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(file, ec));
   common::check_limit("mesh_file_mb", (bytes + (1 << 20) - 1) >> 20, name, "", "the file's size in MiB");
   const std::string extension = lower_case_extension(file);
@@ -453,7 +464,7 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
                                   : importer.ReadFile(name, steps);
   if (scene == nullptr || scene->mNumMeshes == 0) {
     throw InputError(name, "", "cannot read it as a mesh (" + (extension.empty() ? std::string("no extension") : extension.substr(1)) + "): " +
-                                   (scene == nullptr ? importer.GetErrorString() : "no meshes"));
+                                   (scene == nullptr ? assimp_reason(importer.GetErrorString(), name) : "no meshes"));
   }
   return scene;
 }

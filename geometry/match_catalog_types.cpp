@@ -20,6 +20,9 @@ TriangleMesh mirrored(TriangleMesh mesh) {
   return mesh;
 }
 
+// A fit this close is the type's mesh: no other start needs trying.
+constexpr double kGoodEnough = 0.1;  // of the tolerance
+
 bool has_area(const TriangleMesh& mesh) { return surface_area(mesh) > 0.0; }
 
 struct TypeShape {
@@ -56,7 +59,7 @@ std::vector<CatalogTypeMatch> match_catalog_types(ImportedScene& scene, const co
     }
     const RigidShape shape(scene.meshes[m]);
     for (std::size_t t = 0; t < types.size(); ++t) {
-      const RigidFit fit = fit_rigidly(shape, types[t].shape);
+      const RigidFit fit = fit_rigidly(shape, types[t].shape, kGoodEnough * tolerance_mm);
       if (fit.deviation_mm < result.match.deviation_mm) {
         result.match.deviation_mm = fit.deviation_mm;
         result.match.nearest_type = catalog.types[t].name;
@@ -72,7 +75,7 @@ std::vector<CatalogTypeMatch> match_catalog_types(ImportedScene& scene, const co
       // Not a type itself: perhaps one's mirror image (a left part where the catalog has the right).
       for (std::size_t t = 0; t < types.size() && !result.match.mirror_image; ++t) {
         if (!types[t].mirror) types[t].mirror.emplace(mirrored(types[t].mesh));
-        const RigidFit fit = fit_rigidly(shape, *types[t].mirror);
+        const RigidFit fit = fit_rigidly(shape, *types[t].mirror, kGoodEnough * tolerance_mm);
         if (fit.deviation_mm <= tolerance_mm) {
           result.match.mirror_image = true;
           result.match.nearest_type = catalog.types[t].name;

@@ -19,7 +19,9 @@ namespace {
 
 constexpr int kSurfaceSamples = 1500;  // besides the vertices: enough to see a missing hole or chamfer
 constexpr int kMaxVertexSamples = 4000;
-constexpr int kCoarseSamples = 64;     // to rank the starts
+constexpr int kFirstSamples = 16;      // to rank every start…
+constexpr int kCoarseSamples = 64;     // …and the best kRankedStarts of them again
+constexpr int kRankedStarts = 64;
 constexpr int kFitSamples = 400;       // for the closest-point iterations
 constexpr int kRefinedStarts = 8;
 constexpr int kMaxIterations = 40;
@@ -129,7 +131,7 @@ struct RigidShape::Impl {
   internal::TreeTriangles triangles;
   internal::TriangleTree tree;
   std::vector<Eigen::Vector3d> samples;  // vertices (at most kMaxVertexSamples), then surface points
-  std::vector<Eigen::Vector3d> fit_samples, coarse_samples;
+  std::vector<Eigen::Vector3d> fit_samples, coarse_samples, first_samples;
   double area_mm2 = 0.0;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Vector3d rms_extent_mm = Eigen::Vector3d::Zero();  // per principal axis, ascending
@@ -193,6 +195,7 @@ RigidShape::RigidShape(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>(
   const std::vector<Eigen::Vector3d> surface(s.samples.end() - kSurfaceSamples, s.samples.end());
   s.fit_samples = evenly_chosen(surface, kFitSamples);
   s.coarse_samples = evenly_chosen(surface, kCoarseSamples);
+  s.first_samples = evenly_chosen(surface, kFirstSamples);
 }
 
 RigidShape::~RigidShape() = default;
@@ -201,7 +204,7 @@ RigidShape& RigidShape::operator=(RigidShape&&) noexcept = default;
 
 double RigidShape::area_mm2() const { return impl_->area_mm2; }
 
-RigidFit fit_rigidly(const RigidShape& mesh_shape, const RigidShape& reference_shape) {
+RigidFit fit_rigidly(const RigidShape& mesh_shape, const RigidShape& reference_shape, double good_enough_mm) {
   const RigidShape::Impl& m = *mesh_shape.impl_;
   const RigidShape::Impl& r = *reference_shape.impl_;
   RigidFit best;
@@ -234,14 +237,22 @@ RigidFit fit_rigidly(const RigidShape& mesh_shape, const RigidShape& reference_s
       Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
       t.linear() = m.axes * s * q * r.axes.transpose();
       t.translation() = m.centroid - t.linear() * r.centroid;
-      double sum = 0.0;
-      for (const Eigen::Vector3d& p : r.coarse_samples) sum += m.squared_distance(t * p);
-      starts.emplace_back(sum, t);
+      starts.emplace_back(0.0, t);
     }
   }
-  const std::size_t refined = std::min<std::size_t>(kRefinedStarts, starts.size());
-  std::partial_sort(starts.begin(), starts.begin() + static_cast<std::ptrdiff_t>(refined), starts.end(),
-                    [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Ranked by mean squared distance on few samples, the best of them again on more.
+  const auto rank = [&](const std::vector<Eigen::Vector3d>& samples, std::size_t keep) {
+    for (auto& [sum, t] : starts) {
+      sum = 0.0;
+      for (const Eigen::Vector3d& p : samples) sum += m.squared_distance(t * p);
+    }
+    keep = std::min(keep, starts.size());
+    std::partial_sort(starts.begin(), starts.begin() + static_cast<std::ptrdiff_t>(keep), starts.end(),
+                      [](const auto& a, const auto& b) { return a.first < b.first; });
+    starts.resize(keep);
+  };
+  if (starts.size() > kRankedStarts) rank(r.first_samples, kRankedStarts);
+  rank(r.coarse_samples, kRefinedStarts);
 
   // Point-to-point steps find the basin from a start up to half a step away; point-to-plane steps
   // then converge fast where point-to-point would creep along flat faces.
@@ -255,7 +266,7 @@ RigidFit fit_rigidly(const RigidShape& mesh_shape, const RigidShape& reference_s
     }
     return sum;
   };
-  for (std::size_t k = 0; k < refined; ++k) {
+  for (std::size_t k = 0; k < starts.size() && !(best.deviation_mm <= good_enough_mm); ++k) {
     Eigen::Isometry3d t = starts[k].second;
     double error = squared_error(t);
     for (const auto step : {&point_to_point_step, &point_to_plane_step}) {

@@ -33,15 +33,17 @@ class RigidShape {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  friend RigidFit fit_rigidly(const RigidShape& mesh, const RigidShape& reference);
+  friend RigidFit fit_rigidly(const RigidShape& mesh, const RigidShape& reference, double good_enough_mm);
 };
 
-// Inputs: mesh and reference, prepared shapes (mm).
+// Inputs: mesh and reference, prepared shapes (mm); good_enough_mm, a deviation at which to stop
+// looking for a closer fit (0: look at every start).
 // Output: the proper rigid motion (rotation det +1, no mirror, no scale) that brings reference
 // closest to mesh, and its deviation. Found by aligning principal axes (every signed permutation;
-// turns in 15° steps about the axes whose moments are within 5 % of each other, so that square
-// sections, cubes and turned parts are tried at every angle), ranking the starts by mean squared
-// distance and refining the best by iterative closest points (point to plane).
-RigidFit fit_rigidly(const RigidShape& mesh, const RigidShape& reference);
+// turns in 15° steps about the axes whose moments are within 5 % of each other, and rotations
+// spread over all of them where all three are, so that square sections, cubes and turned parts
+// are tried at every angle), ranking the starts by mean squared distance and refining the best
+// eight by iterative closest points (point to point, then point to plane).
+RigidFit fit_rigidly(const RigidShape& mesh, const RigidShape& reference, double good_enough_mm = 0.0);
 
 }  // namespace feasiflow::geometry

@@ -32,6 +32,7 @@ feasiflow_test(test_geometry
     geometry/test_assembly.cpp
     geometry/test_assembly_checks.cpp
     geometry/test_cad_joints.cpp
+    geometry/test_geometry_options_json.cpp
     geometry/test_import_scene.cpp
     geometry/test_load_mesh.cpp
     geometry/test_rigid_mesh_fit.cpp

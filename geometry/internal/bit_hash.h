@@ -1,18 +1,20 @@
 // BitHash: a hash of values by their exact bits, for the memos that key answers by poses bit for
-// bit (swept collisions, surface contacts). FNV-1a's step with a shift, so that the low bits an
-// unordered_map uses depend on every input bit.
+// bit (swept collisions, surface contacts). FNV-1a's step on whole 64-bit words, then a shift, so
+// that the low bits an unordered_map uses depend on every input bit.
 #pragma once
 
 #include <cstdint>
 #include <cstring>
 
+#include "common/fnv1a.h"
+
 namespace feasiflow::geometry::internal {
 
 struct BitHash {
-  std::uint64_t value = 1469598103934665603ULL;
+  std::uint64_t value = common::kFnv1aOffsetBasis;
 
   void add(std::uint64_t bits) {
-    value = (value ^ bits) * 1099511628211ULL;
+    value = common::fnv1a_step(value, bits);
     value ^= value >> 29;
   }
   void add(double v) {

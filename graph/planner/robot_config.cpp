@@ -238,6 +238,11 @@ RobotConfig robot_config_named(const std::string& name_or_file) {
     c.cell = CellKind::general;
     return c;
   }
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(name_or_file, ec)) {
+    throw common::InputError(name_or_file, "--robot", std::string(std::filesystem::is_directory(name_or_file, ec) ? "is a folder" : "no such file") +
+                                                          ": give paper, general or a robot.json");
+  }
   return read_robot_config(name_or_file);
 }
 

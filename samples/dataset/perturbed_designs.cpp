@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <random>
 
+#include "common/fnv1a.h"
 #include "geometry/assembly_checks.h"
 #include "graph/assembly_graph.h"
 #include "samples/generator/part_moves.h"
@@ -14,12 +15,9 @@ namespace feasiflow::samples {
 
 namespace {
 
-// FNV-1a: a name's share of its seed, the same on every machine.
-std::uint64_t name_hash(const std::string& name) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const unsigned char c : name) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
+// A name's share of its seed, the same on every machine: FNV-1a's steps from the basis the seeds
+// were first made with.
+std::uint64_t name_hash(const std::string& name) { return common::fnv1a(name, common::kFnv1aTruncatedOffsetBasis); }
 
 }  // namespace
 

@@ -114,6 +114,28 @@ TEST(Cli, UnusableOutIsBadInput) {
 }
 
 
+// What a library says of bad input, said in the project's words: the file, the field, the reason,
+// no exception ids, no file named twice, no internal staging paths.
+TEST(Cli, LibraryErrorsAreSaidInOwnWords) {
+  test::TemporaryFolder folder;
+  const std::filesystem::path design = folder.path() / "design";
+  std::filesystem::copy(test::sample_design("l_joint"), design);
+  test::write_text(design / "assembly.json", "{\"name\": \"x\",\n");
+  expect_one_line_error(run_cli({"graph", design.string()}), "assembly.json: invalid JSON at line 2, column 1: syntax error");
+  EXPECT_EQ(run_cli({"graph", design.string()}).err.find("json.exception"), std::string::npos);
+  test::write_text(folder.path() / "noise.stl", std::string(3000, '\x1e'));
+  const auto stl = run_cli({"import-scene", (folder.path() / "noise.stl").string(), "--out", (folder.path() / "out").string()});
+  expect_one_line_error(stl, "noise.stl: cannot read it as a mesh (stl): ");
+  EXPECT_EQ(stl.err.find("noise.stl"), stl.err.rfind("noise.stl")) << stl.err;  // named once
+  expect_one_line_error(run_cli({"plan", test::sample_design("l_joint"), "--robot", "bogus"}),
+                        "bogus: --robot: no such file: give paper, general or a robot.json");
+  expect_one_line_error(run_cli({"plan", test::sample_design("l_joint"), "--robot", folder.path().string()}), "--robot: is a folder: give paper");
+  const std::string under_a_file = (folder.path() / "noise.stl" / "report").string();
+  const auto report = run_cli({"report", test::sample_design("l_joint"), "--model", test::shipped_model(), "--out", under_a_file});
+  expect_one_line_error(report, "report: --out: lies under " + (folder.path() / "noise.stl").string() + ", a file");
+  EXPECT_EQ(report.err.find(".partial"), std::string::npos) << report.err;
+}
+
 // The trainings check --out before they start: a folder of other files is refused at once (exit 2),
 // not after the training, and left as it was.
 TEST(Cli, TrainingsRefuseAnOutOfOtherFilesBeforeTraining) {

@@ -7,6 +7,8 @@
 
 #include "common/atomic_file.h"
 #include "common/early_stopping.h"
+#include "common/file_checksum.h"
+#include "common/fnv1a.h"
 #include "common/input_error.h"
 #include "common/json_file.h"
 #include "common/limits.h"
@@ -102,6 +104,17 @@ TEST(PartCatalog, RefusesABadFileNamingTheField) {
 
 // Scores by epoch: the best is epoch 3 (0.9); with patience 2 epochs 4 and 5 do not improve, so
 // training stops after epoch 5 and epoch 6 (which would have been better) never runs.
+// The published FNV-1a test vectors (the hash of "", "a" and "foobar"), and the checksum of a file
+// of those bytes.
+TEST(Fnv1a, GivesThePublishedHashes) {
+  EXPECT_EQ(common::fnv1a(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(common::fnv1a("a"), 0xaf63dc4c8601ec8cULL);
+  EXPECT_EQ(common::fnv1a("foobar"), 0x85944171f73967e8ULL);
+  test::TemporaryFolder folder;
+  test::write_text(folder.path() / "f", "foobar");
+  EXPECT_EQ(common::file_checksum(folder.path() / "f"), "fnv1a64:85944171f73967e8");
+}
+
 TEST(ReadableNumber, FixedAtOrdinaryMagnitudesScientificBeyond) {
   using common::readable_number;
   EXPECT_EQ(readable_number(248.0), "248.00");
