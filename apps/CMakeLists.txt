@@ -7,6 +7,7 @@ add_library(feasiflow_model_commands MODULE
   command_generate.cpp
   command_grace.cpp
   command_report.cpp
+  design_names.cpp
   geometry_options.cpp
   mpi_world.cpp
   number_checks.cpp
@@ -25,6 +26,7 @@ add_executable(feasiflow
   command_import_scene.cpp
   command_parts.cpp
   command_plan.cpp
+  design_names.cpp
   geometry_options.cpp
   number_checks.cpp)
 add_executable(feasiflow::feasiflow ALIAS feasiflow)

@@ -12,7 +12,7 @@
 #include "analysis/discussion/cosine_similarity.h"
 #include "analysis/discussion/likelihood_ablation.h"
 #include "analysis/discussion/tsne.h"
-#include "analysis/experiment/table1_experiment.h"
+#include "analysis/model/feasibility_model.h"
 #include "analysis/explanations/explain_design.h"
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
@@ -148,13 +148,13 @@ Command add_analyse_command(CLI::App& app) {
               if (a.row.feasible == "true" || a.row.feasible == "false") loaded.push_back(std::move(a));
             }
             if (loaded.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no " + o->split + " assemblies");
-            const std::vector<bool> feasible = analysis::feasible_labels(loaded);
+            const std::vector<bool> feasible = samples::feasible_labels(loaded);
             if (std::count(feasible.begin(), feasible.end(), true) == 0 || std::count(feasible.begin(), feasible.end(), false) == 0) {
               throw common::InputError(o->data + "/manifest.csv", "split",
                                        "the " + o->split + " split holds " + (feasible.front() ? "feasible" : "infeasible") +
                                            " designs only: the ablation and the similarities compare the two classes");
             }
-            const Eigen::MatrixXd x = model.embed(analysis::graphs_of(loaded));
+            const Eigen::MatrixXd x = model.embed(samples::graphs_of(loaded));
             const flow::FlowScores s = model.flow.score(x);
             if (!s.log_q.allFinite()) throw std::runtime_error("non-finite log q in the split");
             auto v = [](const Eigen::VectorXd& e) { return std::vector<double>(e.data(), e.data() + e.size()); };

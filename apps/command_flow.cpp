@@ -17,6 +17,7 @@
 #include "analysis/model/feasibility_model.h"
 #include "analysis/model/near_miss_background.h"
 #include "apps/commands.h"
+#include "apps/design_names.h"
 #include "apps/geometry_options.h"
 #include "apps/mpi_world.h"
 #include "apps/number_checks.h"
@@ -120,7 +121,7 @@ Command add_train_flow_command(CLI::App& app) {
             const auto train = load_split(o->data, "train", true, geometry), val = load_split(o->data, "val", false, geometry);
             if (train.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
             if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
-            const std::vector<bool> val_labels = analysis::feasible_labels(val);
+            const std::vector<bool> val_labels = samples::feasible_labels(val);
             o->config.base = flow::flow_base_from_string(o->base);
             log_flow_epochs(o->training);
             o->training.group = &group;
@@ -158,8 +159,8 @@ Command add_train_flow_command(CLI::App& app) {
             const auto train_on = [&](std::size_t e) {
               const std::string& encoder_folder = o->encoders[e];
               graph::GraceModel& encoder = encoders[e];
-              const Eigen::MatrixXd train_embeddings = encoder.embed(analysis::graphs_of(train));
-              Eigen::MatrixXd val_embeddings = encoder.embed(analysis::graphs_of(val));
+              const Eigen::MatrixXd train_embeddings = encoder.embed(samples::graphs_of(train));
+              Eigen::MatrixXd val_embeddings = encoder.embed(samples::graphs_of(val));
               spdlog::info("training flows ({} base) on {} {} embeddings of {}, validating on {}", o->base, train.size(),
                            graph::to_string(encoder.embedding()), encoder_folder, val.size());
               analysis::FeasibilityModel model = analysis::train_feasibility_model(
@@ -169,7 +170,7 @@ Command add_train_flow_command(CLI::App& app) {
               model.catalog = catalog;
               model.robot = samples::dataset_robot(o->data);
               model.geometry = geometry;
-              model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
+              model.domain = analysis::fit_model_domain(samples::graphs_of(train), train_embeddings, val_embeddings,
                                                         model.flow.score(val_embeddings).log_q);
               if (!backgrounds.empty()) {
                 analysis::use_near_miss_ratio(model, train_embeddings, backgrounds[e], val_embeddings, val_labels);
@@ -250,19 +251,19 @@ Command add_score_command(CLI::App& app) {
               const auto loaded = samples::load_assembly_paths(mine, model_geometry(sub, o->geometry, models.front().geometry));
               std::vector<analysis::EnsembleScore> scores;
               if (ensemble) {
-                scores = ensemble->score(analysis::graphs_of(loaded), ids_of(loaded));
+                scores = ensemble->score(samples::graphs_of(loaded), ids_of(loaded));
               } else {
-                for (analysis::FeasibilityScore& s : single.front().score(analysis::graphs_of(loaded), ids_of(loaded))) scores.push_back({std::move(s), {}});
+                for (analysis::FeasibilityScore& s : single.front().score(samples::graphs_of(loaded), ids_of(loaded))) scores.push_back({std::move(s), {}});
               }
               const std::string score_name = ensemble ? ensemble->score_name() : single.front().score_name();
               const double delta = ensemble ? ensemble->delta : single.front().delta;
               nlohmann::json rows = nlohmann::json::array();
+              const std::vector<std::string> names = design_display_names(ids_of(loaded), mine);
               for (std::size_t i = 0; i < loaded.size(); ++i) {
                 const auto& s = scores[i].combined;
                 // A design is named by its assembly.json name and the path it was given as; the
                 // verdict is null outside the domain, where the score says nothing.
-                const bool named_twice = std::count_if(loaded.begin(), loaded.end(), [&](const auto& a) { return a.row.id == loaded[i].row.id; }) > 1;
-                const std::string name = named_twice ? loaded[i].row.id + " (" + mine[i] + ")" : loaded[i].row.id;
+                const std::string& name = names[i];
                 nlohmann::json row = {{"design", loaded[i].row.id}, {"path", mine[i]}, {"score", s.score}, {"score_name", score_name},
                                       {"log_q", s.log_q}, {"base", s.base}, {"log_det", s.log_det}, {"delta", delta},
                                       {"feasible", s.out_of_domain.empty() ? nlohmann::json(s.feasible) : nlohmann::json()},
@@ -313,8 +314,8 @@ Command add_fit_domain_command(CLI::App& app) {
             const auto train = load_split(o->data, "train", true), val = load_split(o->data, "val", false);
             if (train.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
             if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
-            const Eigen::MatrixXd train_embeddings = model.embed(analysis::graphs_of(train)), val_embeddings = model.embed(analysis::graphs_of(val));
-            model.domain = analysis::fit_model_domain(analysis::graphs_of(train), train_embeddings, val_embeddings,
+            const Eigen::MatrixXd train_embeddings = model.embed(samples::graphs_of(train)), val_embeddings = model.embed(samples::graphs_of(val));
+            model.domain = analysis::fit_model_domain(samples::graphs_of(train), train_embeddings, val_embeddings,
                                                       model.flow.score(val_embeddings).log_q);
             model.save_description(o->model);
             const analysis::ModelDomain& d = *model.domain;
@@ -342,13 +343,13 @@ Command add_ensemble_command(CLI::App& app) {
             analysis::EnsembleModel::check_folder(o->out, "--out");
             const auto val = load_split(o->data, "val", false);
             if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
-            const std::vector<bool> labels = analysis::feasible_labels(val);
+            const std::vector<bool> labels = samples::feasible_labels(val);
             if (std::count(labels.begin(), labels.end(), true) == 0 || std::count(labels.begin(), labels.end(), false) == 0) {
               throw common::InputError(o->data + "/manifest.csv", "feasible", "the val split needs feasible and infeasible designs for δ");
             }
             std::vector<analysis::FeasibilityModel> members;
             for (const std::string& m : o->models) members.push_back(analysis::FeasibilityModel::load(m));
-            const analysis::EnsembleModel e = analysis::EnsembleModel::fit(std::move(members), o->models, analysis::graphs_of(val), ids_of(val), labels);
+            const analysis::EnsembleModel e = analysis::EnsembleModel::fit(std::move(members), o->models, samples::graphs_of(val), ids_of(val), labels);
             e.save(o->out);
             spdlog::info("the ensemble of {} models: val AUROC {:.4f}; δ = {:.3f} (Youden: val TPR {:.3f}, FPR {:.3f}); wrote {}", o->models.size(),
                          e.report["val_auroc"].get<double>(), e.delta, e.report["delta"]["val_tpr"].get<double>(),
@@ -388,14 +389,14 @@ Command add_evaluate_command(CLI::App& app) {
               rows.push_back(samples::manifest_rows(o->data, split, feasible_only));
               if (rows.back().empty()) throw common::InputError(o->data + "/manifest.csv", "split", "a train, val and test split are needed");
             }
-            analysis::feasible_labels(rows[1]);  // a design without a label: refused before any work
-            analysis::feasible_labels(rows[2]);
+            samples::feasible_labels(rows[1]);  // a design without a label: refused before any work
+            samples::feasible_labels(rows[2]);
             std::vector<analysis::FeasibilityModel> models;
             for (const auto& m : o->models) models.push_back(analysis::FeasibilityModel::load(m));
             // The designs' geometry is derived once, with the models' options: they must agree.
             const geometry::GeometryOptions geometry = models.front().geometry;
             for (std::size_t m = 1; m < models.size(); ++m) {
-              if (geometry::geometry_options_to_json(models[m].geometry) != geometry::geometry_options_to_json(geometry)) {
+              if (!geometry::same_geometry_options(models[m].geometry, geometry)) {
                 throw common::InputError(o->models[m], "geometry", "its geometry options differ from " + o->models.front() + "'s: evaluate them apart");
               }
             }

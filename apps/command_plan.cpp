@@ -1,12 +1,12 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/design_names.h"
 #include "apps/geometry_options.h"
 #include "apps/number_checks.h"
 #include "common/output_schema.h"
@@ -72,6 +72,10 @@ Command add_plan_command(CLI::App& app) {
             // Every design read first: a bad one is reported before any verdict is printed.
             std::vector<geometry::Assembly> assemblies;
             for (const std::string& path : o->assemblies) assemblies.push_back(geometry::read_assembly(path));
+            std::vector<std::string> names;
+            for (const geometry::Assembly& a : assemblies) names.push_back(a.name);
+            // Two designs of one name are told apart by their paths.
+            const std::vector<std::string> shown = design_display_names(names, o->assemblies);
             graph::AssemblyPlanner planner(robot);
             nlohmann::json designs = nlohmann::json::array();
             bool any_infeasible = false, any_unknown = false;
@@ -88,9 +92,7 @@ Command add_plan_command(CLI::App& app) {
                 designs.push_back(std::move(d));
                 continue;
               }
-              // Two designs of one name are told apart by their paths.
-              const bool named_twice = std::count_if(assemblies.begin(), assemblies.end(), [&](const auto& a) { return a.name == assemblies[i].name; }) > 1;
-              print_text(named_twice ? assemblies[i].name + " (" + o->assemblies[i] + ")" : assemblies[i].name, result);
+              print_text(shown[i], result);
             }
             if (o->json) std::cout << common::with_schema("plan", {{"robot", graph::robot_config_to_json(robot)}, {"designs", designs}}).dump(2) << "\n";
             return any_infeasible ? 3 : any_unknown ? 4 : 0;

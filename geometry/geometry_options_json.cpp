@@ -43,6 +43,17 @@ nlohmann::json geometry_options_to_json(const GeometryOptions& options) {
   return doc;
 }
 
+bool same_geometry_options(const GeometryOptions& a, const GeometryOptions& b) {
+  GeometryOptions copy_a = a, copy_b = b;
+  const auto fields_a = fields(copy_a), fields_b = fields(copy_b);
+  for (std::size_t g = 0; g < fields_a.size(); ++g) {
+    for (std::size_t k = 0; k < fields_a[g].second.size(); ++k) {
+      if (*fields_a[g].second[k].value != *fields_b[g].second[k].value) return false;
+    }
+  }
+  return true;
+}
+
 GeometryOptionRange geometry_option_range(const std::string& key) {
   GeometryOptions options;
   for (const auto& [group, values] : fields(options)) {
@@ -57,11 +68,16 @@ GeometryOptions geometry_options_from_json(const nlohmann::json& doc, const std:
   GeometryOptions options;
   if (!doc.is_object()) throw common::InputError(file, "geometry", "must be an object");
   auto known = fields(options);
-  for (const auto& [group, g] : doc.items()) {
+  // Keys as named variables, not structured bindings: lambdas cannot capture those in C++17.
+  for (const auto& group_item : doc.items()) {
+    const std::string group = group_item.key();
+    const nlohmann::json& g = group_item.value();
     const auto in = std::find_if(known.begin(), known.end(), [&](const auto& k) { return k.first == group; });
     if (in == known.end()) throw common::InputError(file, "geometry." + group, "unknown field (contact or distance)");
     if (!g.is_object()) throw common::InputError(file, "geometry." + group, "must be an object");
-    for (const auto& [key, value] : g.items()) {
+    for (const auto& key_item : g.items()) {
+      const std::string key = key_item.key();
+      const nlohmann::json& value = key_item.value();
       const std::string field = "geometry." + group + "." + key;
       const auto f = std::find_if(in->second.begin(), in->second.end(), [&](const Field& x) { return x.key == key; });
       if (f == in->second.end()) throw common::InputError(file, field, "unknown field");

@@ -20,6 +20,9 @@ nlohmann::json geometry_options_to_json(const GeometryOptions& options);
 // is not a number in its range (geometry_option_range).
 GeometryOptions geometry_options_from_json(const nlohmann::json& doc, const std::string& file);
 
+// Whether a and b make the same geometry: every recorded option equal.
+bool same_geometry_options(const GeometryOptions& a, const GeometryOptions& b);
+
 struct GeometryOptionRange {
   double min = 0.0, max = 0.0;
 };

@@ -12,7 +12,8 @@
 
 #include "analysis/discussion/cosine_similarity.h"
 #include "analysis/discussion/tsne.h"
-#include "analysis/experiment/table1_experiment.h"
+#include "analysis/metrics/evaluation.h"
+#include "analysis/model/feasibility_model.h"
 #include "analysis/metrics/roc.h"
 #include "common/atomic_file.h"
 #include "common/output_schema.h"

@@ -51,45 +51,6 @@ DatasetSplits load_splits(const std::filesystem::path& data,
   return s;
 }
 
-std::vector<graph::GraceGraph> graphs_of(const std::vector<samples::LoadedAssembly>& assemblies) {
-  std::vector<graph::GraceGraph> out;
-  for (const auto& a : assemblies) out.push_back(a.graph);
-  return out;
-}
-
-std::vector<bool> feasible_labels(const std::vector<samples::ManifestRow>& rows) {
-  std::vector<bool> out;
-  for (const auto& r : rows) {
-    if (r.feasible != "true" && r.feasible != "false") {
-      throw common::InputError(r.id, "feasible", "the evaluation needs a label (true or false), got '" + r.feasible + "'");
-    }
-    out.push_back(r.feasible == "true");
-  }
-  return out;
-}
-
-std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& assemblies) {
-  std::vector<samples::ManifestRow> rows;
-  for (const auto& a : assemblies) rows.push_back(a.row);
-  return feasible_labels(rows);
-}
-
-std::string classifier_name(const FeasibilityModel& model) {
-  // The embedding is named where it is not the default, so that models on two embeddings stay apart.
-  const graph::GraceEmbedding embedding = model.encoder.embedding();
-  const bool named = embedding != graph::GraceEmbedding::surface_messages;
-  if (model.near_miss_ratio) {
-    return fmt::format("Feasibility model scored by its near-miss ratio (Gaussians on GRACE {}embeddings)", named ? graph::to_string(embedding) + " " : "");
-  }
-  const auto& c = model.flow.config();
-  return fmt::format("GRACE + NF, {} base, {} layers{}", c.base == flow::FlowBase::resampled ? "resampled" : "Gaussian", c.blocks,
-                     named ? ", " + graph::to_string(embedding) + " embedding" : "");
-}
-
-std::string classifier_column(const FeasibilityModel& model) {
-  return model.near_miss_ratio ? "model_near_miss_ratio" : "nf_" + flow::to_string(model.flow.config().base);
-}
-
 namespace {
 
 // The rows a learned model must beat: the best single design statistic (chosen on val, no
@@ -160,7 +121,7 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
     throw common::InputError("train split", "", std::to_string(train.rows.size()) + " feasible designs: the baselines need at least 2");
   }
   Evaluation e;
-  const std::vector<bool> test_labels = feasible_labels(test.rows), val_labels = feasible_labels(val.rows);
+  const std::vector<bool> test_labels = samples::feasible_labels(test.rows), val_labels = samples::feasible_labels(val.rows);
   if (std::count(val_labels.begin(), val_labels.end(), true) == 0 || std::count(val_labels.begin(), val_labels.end(), false) == 0) {
     throw common::InputError("val split", "", "needs feasible and infeasible designs (the baselines choose their settings by val AUROC)");
   }
@@ -326,8 +287,8 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
   };
   const graph::GraceModel encoder = load_encoder(out / "grace", options.grace.embedding);
 
-  const Eigen::MatrixXd train_embeddings = encoder.embed(graphs_of(splits.train)), val_embeddings = encoder.embed(graphs_of(splits.val));
-  const std::vector<bool> val_labels = feasible_labels(splits.val);
+  const Eigen::MatrixXd train_embeddings = encoder.embed(samples::graphs_of(splits.train)), val_embeddings = encoder.embed(samples::graphs_of(splits.val));
+  const std::vector<bool> val_labels = samples::feasible_labels(splits.val);
   std::vector<FeasibilityModel> models;
   for (const flow::FlowBase base : {flow::FlowBase::gaussian, flow::FlowBase::resampled}) {
     const std::vector<int>& layers = base == flow::FlowBase::gaussian ? options.gaussian_layers : options.resampled_layers;
@@ -343,7 +304,7 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", "data/ of the experiment folder"}};
     m.robot = splits.robot;
     m.geometry = splits.geometry;
-    m.domain = fit_model_domain(graphs_of(splits.train), train_embeddings, val_embeddings, m.flow.score(val_embeddings).log_q);
+    m.domain = fit_model_domain(samples::graphs_of(splits.train), train_embeddings, val_embeddings, m.flow.score(val_embeddings).log_q);
     m.catalog = model_catalog(splits.catalog);
     m.save(out / ("nf_" + flow::to_string(base)));
     models.push_back(std::move(m));
@@ -377,14 +338,14 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
       const std::string encoder_name = encoder_folders[trainings[i]].filename().string(), embedding = graph::to_string(encoders[i].embedding());
       log(fmt::format("training {}: the near-miss ratio on {} ({} embeddings, layers {})", names[i], encoder_name, embedding,
                       fmt::join(options.ratio_layers, ",")));
-      const Eigen::MatrixXd ratio_train = encoders[i].embed(graphs_of(splits.train)), ratio_val = encoders[i].embed(graphs_of(splits.val));
+      const Eigen::MatrixXd ratio_train = encoders[i].embed(samples::graphs_of(splits.train)), ratio_val = encoders[i].embed(samples::graphs_of(splits.val));
       stage = std::chrono::steady_clock::now();
       FeasibilityModel m = train_feasibility_model(std::move(encoders[i]), ratio_train, ratio_val, val_labels, options.flow,
                                                    options.ratio_layers, options.ratio_flow_training,
                                                    [&](const LayerCandidate& c) { log("  " + to_string(c)); });
       m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", "data/ of the experiment folder"},
                                 {"encoder", encoder_name + "/ of the experiment folder"}};
-      m.domain = fit_model_domain(graphs_of(splits.train), ratio_train, ratio_val, m.flow.score(ratio_val).log_q);
+      m.domain = fit_model_domain(samples::graphs_of(splits.train), ratio_train, ratio_val, m.flow.score(ratio_val).log_q);
       m.catalog = model_catalog(splits.catalog);
       m.robot = splits.robot;
       m.geometry = splits.geometry;

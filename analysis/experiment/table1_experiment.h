@@ -33,10 +33,6 @@ struct DatasetSplits {
 DatasetSplits load_splits(const std::filesystem::path& data,
                           const std::function<void(const std::string&, std::size_t, std::size_t)>& progress = {});
 
-std::vector<graph::GraceGraph> graphs_of(const std::vector<samples::LoadedAssembly>& assemblies);
-std::vector<bool> feasible_labels(const std::vector<samples::LoadedAssembly>& assemblies);
-std::vector<bool> feasible_labels(const std::vector<samples::ManifestRow>& rows);
-
 // Scores the test split with each model (each through its own encoder), OC-SVM and the other
 // one-class baselines on the first model's embeddings (ν, γ, k, λ chosen on val; with
 // background_variants > 0 also the likelihood ratio against that many near-misses of each feasible
@@ -62,13 +58,6 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
 // model_rows ≥ 2 rows within e, each with its val scores (std::invalid_argument otherwise); a
 // member whose val scores have no spread is refused (common::InputError naming it).
 void add_model_ensemble(Evaluation& e, std::size_t first_row, std::size_t model_rows);
-
-// The display name and scores.csv column of a feasibility model ("GRACE + NF, Gaussian base, 749
-// layers", "nf_gaussian"; a model scored by its near-miss ratio: "model_near_miss_ratio"). The name
-// says the embedding where it is not surface_messages; evaluate numbers a repeated name and column
-// ("… (2)", nf_gaussian_2).
-std::string classifier_name(const FeasibilityModel& model);
-std::string classifier_column(const FeasibilityModel& model);
 
 struct Table1Options {
   samples::DatasetOptions dataset;  // default: the paper's sizes, 6036 five-part + 2865 six-part

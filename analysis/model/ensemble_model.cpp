@@ -46,7 +46,7 @@ EnsembleModel EnsembleModel::fit(std::vector<FeasibilityModel> members, const st
   if (val.size() != val_feasible.size() || val.size() != val_ids.size()) throw std::invalid_argument("EnsembleModel::fit: one id and label per val graph");
   // One design's geometry serves every member: they must have been made with the same.
   for (std::size_t k = 1; k < members.size(); ++k) {
-    if (geometry::geometry_options_to_json(members[k].geometry) != geometry::geometry_options_to_json(members[0].geometry)) {
+    if (!geometry::same_geometry_options(members[k].geometry, members[0].geometry)) {
       throw common::InputError(member_names[k], "geometry", "its geometry options differ from " + member_names[0] + "'s");
     }
   }

@@ -318,4 +318,20 @@ void use_near_miss_ratio(FeasibilityModel& model, const Eigen::MatrixXd& train, 
   model.report["at_5_percent_fpr"] = {{"threshold", at_5.threshold}, {"val_tpr", at_5.true_positive_rate}, {"val_fpr", at_5.false_positive_rate}};
 }
 
+std::string classifier_name(const FeasibilityModel& model) {
+  // The embedding is named where it is not the default, so that models on two embeddings stay apart.
+  const graph::GraceEmbedding embedding = model.encoder.embedding();
+  const bool named = embedding != graph::GraceEmbedding::surface_messages;
+  if (model.near_miss_ratio) {
+    return fmt::format("Feasibility model scored by its near-miss ratio (Gaussians on GRACE {}embeddings)", named ? graph::to_string(embedding) + " " : "");
+  }
+  const auto& c = model.flow.config();
+  return fmt::format("GRACE + NF, {} base, {} layers{}", c.base == flow::FlowBase::resampled ? "resampled" : "Gaussian", c.blocks,
+                     named ? ", " + graph::to_string(embedding) + " embedding" : "");
+}
+
+std::string classifier_column(const FeasibilityModel& model) {
+  return model.near_miss_ratio ? "model_near_miss_ratio" : "nf_" + flow::to_string(model.flow.config().base);
+}
+
 }  // namespace feasiflow::analysis

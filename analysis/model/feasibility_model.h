@@ -92,6 +92,13 @@ struct FeasibilityModel {
   static FeasibilityModel load(const std::filesystem::path& folder);
 };
 
+// The display name and scores.csv column of a feasibility model ("GRACE + NF, Gaussian base, 749
+// layers", "nf_gaussian"; a model scored by its near-miss ratio: "model_near_miss_ratio"). The name
+// says the embedding where it is not surface_messages; evaluate numbers a repeated name and column
+// ("… (2)", nf_gaussian_2).
+std::string classifier_name(const FeasibilityModel& model);
+std::string classifier_column(const FeasibilityModel& model);
+
 // A data set's catalog as a model keeps it: types, roles and colours, no folder.
 common::PartCatalog model_catalog(const common::PartCatalog& dataset_catalog);
 

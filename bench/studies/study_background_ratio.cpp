@@ -49,9 +49,9 @@ int main(int argc, char** argv) {
   const int k = argc > 3 ? std::atoi(argv[3]) : 4, blocks = argc > 4 ? std::atoi(argv[4]) : 109, epochs = argc > 5 ? std::atoi(argv[5]) : 60;
   const analysis::DatasetSplits splits = analysis::load_splits(argv[1]);
   const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(argv[2]);
-  const std::vector<bool> val_labels = analysis::feasible_labels(splits.val), test_labels = analysis::feasible_labels(splits.test);
-  const Eigen::MatrixXd train = model.embed(analysis::graphs_of(splits.train)), val = model.embed(analysis::graphs_of(splits.val)),
-                        test = model.embed(analysis::graphs_of(splits.test));
+  const std::vector<bool> val_labels = samples::feasible_labels(splits.val), test_labels = samples::feasible_labels(splits.test);
+  const Eigen::MatrixXd train = model.embed(samples::graphs_of(splits.train)), val = model.embed(samples::graphs_of(splits.val)),
+                        test = model.embed(samples::graphs_of(splits.test));
   std::vector<samples::LoadedAssembly> val_feasible;
   for (const auto& a : splits.val) {
     if (a.row.feasible == "true") val_feasible.push_back(a);
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
     Eigen::VectorXd val_score(val.rows()), test_score(test.rows());
     for (int n : counts) {
       const auto train_n = of_parts(splits.train, n);
-      const auto ratio = analysis::GaussianLikelihoodRatio::fit(model.embed(analysis::graphs_of(train_n)),
+      const auto ratio = analysis::GaussianLikelihoodRatio::fit(model.embed(samples::graphs_of(train_n)),
                                                                 model.embed(near_misses(train_n, k, splits.robot.touch_tolerance_mm, 1)), shrinkage);
       const Eigen::VectorXd v = ratio.score(val), t = ratio.score(test);
       for (Eigen::Index i = 0; i < val.rows(); ++i) {

@@ -78,9 +78,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: not a near-miss ratio model\n", argv[2]);
     return 2;
   }
-  const std::vector<bool> val_labels = analysis::feasible_labels(splits.val), test_labels = analysis::feasible_labels(splits.test);
-  const Eigen::VectorXd r_val = model.near_miss_ratio->score(model.embed(analysis::graphs_of(splits.val)));
-  const Eigen::VectorXd r_test = model.near_miss_ratio->score(model.embed(analysis::graphs_of(splits.test)));
+  const std::vector<bool> val_labels = samples::feasible_labels(splits.val), test_labels = samples::feasible_labels(splits.test);
+  const Eigen::VectorXd r_val = model.near_miss_ratio->score(model.embed(samples::graphs_of(splits.val)));
+  const Eigen::VectorXd r_test = model.near_miss_ratio->score(model.embed(samples::graphs_of(splits.test)));
   const auto m_val = move_ratios(model, splits.val, k, splits.robot.touch_tolerance_mm);
   const auto m_test = move_ratios(model, splits.test, k, splits.robot.touch_tolerance_mm);
   std::printf("| score | val AUROC | test 5 parts | test 6 parts | test all |\n| --- | --- | --- | --- | --- |\n");

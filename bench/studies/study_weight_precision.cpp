@@ -42,9 +42,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: scored by its near-miss ratio, whose δ is not on log q: give a model scored by log q\n", argv[2]);
     return 2;
   }
-  const std::vector<bool> test_labels = analysis::feasible_labels(splits.test);
+  const std::vector<bool> test_labels = samples::feasible_labels(splits.test);
   Eigen::MatrixXd x(static_cast<Eigen::Index>(splits.val.size() + splits.test.size()), model.flow.config().dim);
-  x << model.embed(analysis::graphs_of(splits.val)), model.embed(analysis::graphs_of(splits.test));
+  x << model.embed(samples::graphs_of(splits.val)), model.embed(samples::graphs_of(splits.test));
   const Eigen::Index n_test = static_cast<Eigen::Index>(splits.test.size());
   std::printf("%d blocks, %s base; %zu val + %zu test designs; δ %.4f\n\n", model.flow.config().blocks,
               flow::to_string(model.flow.config().base).c_str(), splits.val.size(), splits.test.size(), model.delta);

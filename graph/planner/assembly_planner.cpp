@@ -1,6 +1,7 @@
 #include "graph/planner/assembly_planner.h"
 
 #include <algorithm>
+#include <array>
 #include <bitset>
 #include <cmath>
 #include <deque>
@@ -217,20 +218,33 @@ std::string to_string(Approach approach) {
   return "fixture";
 }
 
-std::string to_string(Constraint constraint) {
-  switch (constraint) {
-    case Constraint::below_table: return "below_table";
-    case Constraint::no_grasp: return "no_grasp";
-    case Constraint::not_connected: return "not_connected";
-    case Constraint::part_collision: return "part_collision";
-    case Constraint::gripper_collision: return "gripper_collision";
-    case Constraint::finger_hits_table: return "finger_hits_table";
-    case Constraint::holding_limit: return "holding_limit";
-    case Constraint::unsupported: return "unsupported";
-    case Constraint::unstable: break;
+namespace {
+
+// Every constraint and its name, in the enum's order: the one table both directions read.
+constexpr std::array<std::pair<Constraint, const char*>, 9> kConstraintNames{{
+    {Constraint::below_table, "below_table"},
+    {Constraint::no_grasp, "no_grasp"},
+    {Constraint::not_connected, "not_connected"},
+    {Constraint::part_collision, "part_collision"},
+    {Constraint::gripper_collision, "gripper_collision"},
+    {Constraint::finger_hits_table, "finger_hits_table"},
+    {Constraint::holding_limit, "holding_limit"},
+    {Constraint::unsupported, "unsupported"},
+    {Constraint::unstable, "unstable"},
+}};
+
+constexpr bool names_every_constraint_in_order() {
+  for (std::size_t i = 0; i < kConstraintNames.size(); ++i) {
+    if (static_cast<std::size_t>(kConstraintNames[i].first) != i) return false;
   }
-  return "unstable";
+  return static_cast<std::size_t>(Constraint::unstable) + 1 == kConstraintNames.size();
 }
+// A constraint added to the enum and not here would drop out of every diagnosis by name.
+static_assert(names_every_constraint_in_order(), "kConstraintNames must list every Constraint, in order");
+
+}  // namespace
+
+std::string to_string(Constraint constraint) { return kConstraintNames[static_cast<std::size_t>(constraint)].second; }
 
 std::string approach_text(const PlanStep& step) {
   if (step.approach != Approach::direction) return to_string(step.approach);
@@ -243,9 +257,8 @@ std::string approach_text(const PlanStep& step) {
 }
 
 std::optional<Constraint> constraint_from_string(const std::string& name) {
-  for (Constraint c : {Constraint::below_table, Constraint::no_grasp, Constraint::not_connected, Constraint::part_collision, Constraint::gripper_collision,
-                       Constraint::finger_hits_table, Constraint::holding_limit, Constraint::unsupported, Constraint::unstable}) {
-    if (to_string(c) == name) return c;
+  for (const auto& [constraint, constraint_name] : kConstraintNames) {
+    if (name == constraint_name) return constraint;
   }
   return std::nullopt;
 }

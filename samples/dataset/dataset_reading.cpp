@@ -164,4 +164,27 @@ std::vector<LoadedAssembly> load_assembly_paths(const std::vector<std::string>& 
   return out;
 }
 
+std::vector<graph::GraceGraph> graphs_of(const std::vector<LoadedAssembly>& assemblies) {
+  std::vector<graph::GraceGraph> out;
+  for (const auto& a : assemblies) out.push_back(a.graph);
+  return out;
+}
+
+std::vector<bool> feasible_labels(const std::vector<ManifestRow>& rows) {
+  std::vector<bool> out;
+  for (const auto& r : rows) {
+    if (r.feasible != "true" && r.feasible != "false") {
+      throw common::InputError(r.id, "feasible", "the evaluation needs a label (true or false), got '" + r.feasible + "'");
+    }
+    out.push_back(r.feasible == "true");
+  }
+  return out;
+}
+
+std::vector<bool> feasible_labels(const std::vector<LoadedAssembly>& assemblies) {
+  std::vector<ManifestRow> rows;
+  for (const auto& a : assemblies) rows.push_back(a.row);
+  return feasible_labels(rows);
+}
+
 }  // namespace feasiflow::samples

@@ -39,6 +39,12 @@ struct LoadedAssembly {
   graph::GraceGraph graph;
 };
 
+// The graphs of assemblies, in order.
+std::vector<graph::GraceGraph> graphs_of(const std::vector<LoadedAssembly>& assemblies);
+// Their labels; common::InputError naming the design for one without a true/false label.
+std::vector<bool> feasible_labels(const std::vector<LoadedAssembly>& assemblies);
+std::vector<bool> feasible_labels(const std::vector<ManifestRow>& rows);
+
 // The assemblies of one split (all splits when split is empty), geometry derived with options and
 // one shared mesh cache; feasible_only keeps those labelled feasible. progress(done, total) after each.
 std::vector<LoadedAssembly> load_assemblies(const std::filesystem::path& data, const std::string& split, bool feasible_only,

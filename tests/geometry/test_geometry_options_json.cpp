@@ -17,6 +17,10 @@ TEST(GeometryOptionsJson, RoundTripsEveryOption) {
   options.distance.max_samples_per_surface = 300;
   const nlohmann::json doc = geometry::geometry_options_to_json(options);
   EXPECT_EQ(geometry::geometry_options_to_json(geometry::geometry_options_from_json(doc, "model.json")), doc);
+  EXPECT_TRUE(geometry::same_geometry_options(geometry::geometry_options_from_json(doc, "model.json"), options));
+  geometry::GeometryOptions other = options;
+  other.distance.max_samples_per_surface = 301;
+  EXPECT_FALSE(geometry::same_geometry_options(other, options));
 }
 
 // A key in the wrong place or misspelt would be taken as absent and the default used silently.
