@@ -72,7 +72,7 @@ Command add_train_flow_command(CLI::App& app) {
   struct Options {
     std::string data, out, base = "gaussian", embedding;
     std::vector<std::string> encoders;
-    std::vector<int> layers{109, 200, 400, 749};
+    std::vector<int> layers = analysis::paper_layer_grid();
     flow::FlowConfig config;
     flow::FlowTrainingOptions training = analysis::feasibility_flow_training();
     int threads = 0;

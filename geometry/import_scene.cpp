@@ -109,20 +109,7 @@ ImportedScene import_file(const std::filesystem::path& file, const SceneImportOp
     if (mesh_index < 0) {
       std::vector<std::array<double, 3>> points;
       std::vector<std::array<std::size_t, 3>> triangles;
-      for (const unsigned m : node.meshes) {
-        const aiMesh* mesh = scene->mMeshes[m];
-        const std::size_t base = points.size();
-        for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-          const aiVector3D& p = mesh->mVertices[v];
-          const Eigen::Vector3d q = options.scale_to_mm * (in_part * Eigen::Vector3d(p.x, p.y, p.z));
-          if (!q.allFinite()) throw InputError(file.string(), field + ", vertex " + std::to_string(v), "coordinate is NaN or Inf");
-          points.push_back({q.x(), q.y(), q.z()});
-        }
-        for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-          const aiFace& face = mesh->mFaces[f];
-          if (face.mNumIndices == 3) triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
-        }
-      }
+      for (const unsigned m : node.meshes) append_assimp_mesh(*scene->mMeshes[m], options.scale_to_mm * in_part, file, field, points, triangles);
       mesh_index = static_cast<int>(out.meshes.size());
       out.meshes.push_back(mesh_from_soup(std::move(points), std::move(triangles), file, field));
       if (rigid) rigid_mesh[node.meshes] = mesh_index;

@@ -469,6 +469,21 @@ const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesyst
   return scene;
 }
 
+void append_assimp_mesh(const aiMesh& mesh, const Eigen::Matrix3d& linear_to_mm, const std::filesystem::path& file, const std::string& field,
+                        std::vector<std::array<double, 3>>& points, std::vector<std::array<std::size_t, 3>>& triangles) {
+  const std::size_t base = points.size();
+  for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+    const aiVector3D& p = mesh.mVertices[v];
+    const Eigen::Vector3d q = linear_to_mm * Eigen::Vector3d(p.x, p.y, p.z);
+    if (!q.allFinite()) throw InputError(file.string(), (field.empty() ? "" : field + ", ") + "vertex " + std::to_string(v), "coordinate is NaN or Inf");
+    points.push_back({q.x(), q.y(), q.z()});
+  }
+  for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+    const aiFace& face = mesh.mFaces[f];
+    if (face.mNumIndices == 3) triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+  }
+}
+
 TriangleMesh mesh_from_soup(std::vector<std::array<double, 3>> xyz, std::vector<std::array<std::size_t, 3>> triangles,
                             const std::filesystem::path& file, const std::string& field) {
   if (triangles.empty()) throw InputError(file.string(), field, "mesh has no triangles");
@@ -512,26 +527,12 @@ TriangleMesh mesh_from_soup(std::vector<std::array<double, 3>> xyz, std::vector<
 }
 
 TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
-  const std::string name = file.string();
   Assimp::Importer importer;
   const aiScene* scene = read_assimp_scene(importer, file, true);
   std::vector<std::array<double, 3>> points;
   std::vector<std::array<std::size_t, 3>> triangles;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
-    const std::size_t base = points.size();
-    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-      const aiVector3D& p = mesh->mVertices[v];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-        throw InputError(name, "vertex " + std::to_string(v), "coordinate is NaN or Inf");
-      }
-      points.push_back({scale * p.x, scale * p.y, scale * p.z});
-    }
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
-    }
+    append_assimp_mesh(*scene->mMeshes[m], scale * Eigen::Matrix3d::Identity(), file, "", points, triangles);
   }
   return mesh_from_soup(std::move(points), std::move(triangles), file, "");
 }

@@ -64,7 +64,7 @@ struct Table1Options {
   graph::GraceTrainingOptions grace;
   flow::FlowConfig flow;
   flow::FlowTrainingOptions flow_training;
-  std::vector<int> gaussian_layers{109, 200, 400, 749};
+  std::vector<int> gaussian_layers = paper_layer_grid();
   std::vector<int> resampled_layers{109};
   // Beyond the paper: models scored by the near-miss ratio (train-flow --score near-miss-ratio),
   // one on each of ratio_embeddings for each of grace_trainings GRACE trainings (seeds grace.seed,

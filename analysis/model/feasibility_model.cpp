@@ -318,6 +318,11 @@ void use_near_miss_ratio(FeasibilityModel& model, const Eigen::MatrixXd& train, 
   model.report["at_5_percent_fpr"] = {{"threshold", at_5.threshold}, {"val_tpr", at_5.true_positive_rate}, {"val_fpr", at_5.false_positive_rate}};
 }
 
+const std::vector<int>& paper_layer_grid() {
+  static const std::vector<int> grid{109, 200, 400, 749};
+  return grid;
+}
+
 std::string classifier_name(const FeasibilityModel& model) {
   // The embedding is named where it is not the default, so that models on two embeddings stay apart.
   const graph::GraceEmbedding embedding = model.encoder.embedding();

@@ -117,6 +117,9 @@ struct LayerCandidate {
 // raised the 6-part test AUROC (docs/decisions/flow-training-noise.md).
 flow::FlowTrainingOptions feasibility_flow_training();
 
+// The coupling-block counts the paper searches (its Table 1's Gaussian-base flows): 109, 200, 400, 749.
+const std::vector<int>& paper_layer_grid();
+
 // "<blocks> layers: val AUROC <auroc> (best epoch <e>, <seconds> s)", with the divergence or
 // failure if any.
 std::string to_string(const LayerCandidate& candidate);

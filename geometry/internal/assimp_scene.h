@@ -4,6 +4,7 @@
 
 #include <assimp/scene.h>
 
+#include <Eigen/Core>
 #include <array>
 #include <assimp/Importer.hpp>
 #include <filesystem>
@@ -19,6 +20,13 @@ namespace feasiflow::geometry {
 // long as importer. Throws InputError naming the file when it is missing or unreadable, or holds no
 // mesh.
 const aiScene* read_assimp_scene(Assimp::Importer& importer, const std::filesystem::path& file, bool pretransform);
+
+// Appends mesh's vertices, each mapped by linear_to_mm (file coordinates to mm: a scale, perhaps
+// with a node's scale, shear or mirror), to points and its triangles (faces of three corners) to
+// triangles, their indices shifted past the points already there. Throws InputError(file,
+// "<field>, vertex <v>") for a coordinate that is NaN or Inf (field may be empty).
+void append_assimp_mesh(const aiMesh& mesh, const Eigen::Matrix3d& linear_to_mm, const std::filesystem::path& file, const std::string& field,
+                        std::vector<std::array<double, 3>>& points, std::vector<std::array<std::size_t, 3>>& triangles);
 
 // A triangle soup (mm) as a clean mesh: duplicate points merged, degenerate faces dropped (CGAL
 // polygon-soup repair), faces oriented consistently and, when the mesh is closed, outward. Throws

@@ -19,11 +19,13 @@ TEST(ExplainCommand, WritesTheMapAndALoadableCounterfactual) {
   const auto doc = nlohmann::json::parse(test::read_text(folder.path() / "gradient_map.json"));
   EXPECT_EQ(doc["parts"].size(), 4u);
   EXPECT_TRUE(doc.contains("diagnosis"));
-  if (doc["counterfactual"].contains("assembly")) {
-    const auto plan = test::run_cli({"plan", (folder.path() / "counterfactual").string()});
-    EXPECT_TRUE(plan.exit_code == 0 || plan.exit_code == 3) << plan.err;
-    EXPECT_EQ(plan.exit_code == 0, doc["counterfactual"]["verified"].get<bool>());
-  }
+  // The search always ends on a design (the best it scored); the planner's verdict on the written
+  // copy is the one the map records.
+  ASSERT_TRUE(doc["counterfactual"].contains("assembly")) << doc["counterfactual"].dump();
+  const auto plan = test::run_cli({"plan", (folder.path() / "counterfactual").string()});
+  ASSERT_TRUE(plan.exit_code == 0 || plan.exit_code == 3) << plan.err;
+  EXPECT_EQ(plan.exit_code == 0, doc["counterfactual"]["verified"].get<bool>());
+  EXPECT_EQ(plan.exit_code == 0 ? "feasible" : "infeasible", doc["counterfactual"]["planner"].get<std::string>());
 }
 
 // A design that fails after its files were read (a mesh missing) leaves no output folder.

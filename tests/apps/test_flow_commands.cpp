@@ -58,7 +58,10 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowKeepsTheBestLayerCount) {
   }
   const auto scored = run_cli(args);
   ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3) << scored.err;
-  for (const auto& s : nlohmann::json::parse(scored.out)["designs"]) {
+  // The document bound first: a range-for over a member of a temporary would dangle.
+  const nlohmann::json scored_doc = nlohmann::json::parse(scored.out);
+  ASSERT_FALSE(scored_doc["designs"].empty());
+  for (const auto& s : scored_doc["designs"]) {
     EXPECT_EQ(s["status"], s["feasible"].get<bool>() ? "feasible" : "infeasible") << s.dump();
   }
 }
@@ -73,7 +76,31 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowSetsDeltaForATargetFalsePositiveRat
   EXPECT_EQ(doc["report"]["delta"]["method"], "val_fpr");
   EXPECT_EQ(doc["report"]["delta"]["target_fpr"].get<double>(), 0.05);
   EXPECT_LE(doc["report"]["delta"]["val_fpr"].get<double>(), 0.05);
-  EXPECT_EQ(doc["delta"].get<double>(), doc["report"]["delta"]["value"].get<double>());
+  // The rates recomputed from the val designs' scores as `score` gives them, against δ.
+  std::vector<std::string> args{"score", "--model", out, "--json", "--quiet"};
+  std::map<std::string, bool> label;
+  for (const auto& row : samples::read_manifest(data())) {
+    if (row.split != "val") continue;
+    args.push_back(data() + "/" + row.id);
+    label[row.id] = row.feasible == "true";
+  }
+  const auto scored = run_cli(args);
+  ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3 || scored.exit_code == 5) << scored.err;
+  const double delta = doc["delta"].get<double>();
+  int positives = 0, negatives = 0, true_positives = 0, false_positives = 0;
+  // The document bound first: a range-for over a member of a temporary would dangle.
+  const nlohmann::json scored_doc = nlohmann::json::parse(scored.out);
+  ASSERT_FALSE(scored_doc["designs"].empty());
+  for (const auto& s : scored_doc["designs"]) {
+    ASSERT_TRUE(s["score"].is_number()) << s.dump();
+    const bool accepted = s["score"].get<double>() >= delta;
+    (label.at(s["design"].get<std::string>()) ? positives : negatives) += 1;
+    (label.at(s["design"].get<std::string>()) ? true_positives : false_positives) += accepted ? 1 : 0;
+  }
+  ASSERT_GT(positives, 0);
+  ASSERT_GT(negatives, 0);
+  EXPECT_NEAR(doc["report"]["delta"]["val_fpr"].get<double>(), static_cast<double>(false_positives) / negatives, 1e-9);
+  EXPECT_NEAR(doc["report"]["delta"]["val_tpr"].get<double>(), static_cast<double>(true_positives) / positives, 1e-9);
   EXPECT_EQ(run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--delta-at-fpr", "1.5",
                      "--out", out + "_bad"}).exit_code, 2);
 }
@@ -496,7 +523,9 @@ TEST(Pipeline, ACatalogOfOnesOwnPartsGivesADataSetAModelAndItsTable1) {
   }
   const auto scored = run_cli(args);
   ASSERT_TRUE(scored.exit_code == 0 || scored.exit_code == 3) << scored.err;
-  for (const auto& s : nlohmann::json::parse(scored.out)["designs"]) EXPECT_NE(s["status"], "out_of_domain") << s.dump();
+  const nlohmann::json scored_doc = nlohmann::json::parse(scored.out);
+  ASSERT_FALSE(scored_doc["designs"].empty());
+  for (const auto& s : scored_doc["designs"]) EXPECT_NE(s["status"], "out_of_domain") << s.dump();
 
   const auto foreign = run_cli({"score", test::sample_design("l_joint"), "--model", out + "/nf_gaussian", "--json", "--quiet"});
   EXPECT_EQ(foreign.exit_code, 5) << foreign.err;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <regex>
 
@@ -40,6 +42,39 @@ TEST(Render, DeterministicShadedViews) {
   std::size_t reddish = 0;
   for (std::size_t p = 0; p + 2 < r.rgb.size(); p += 3) reddish += r.rgb[p] > 60 && r.rgb[p + 1] < 30 && r.rgb[p + 2] < 30;
   EXPECT_GT(reddish, r.rgb.size() / 3 / 50);
+}
+
+// The median column of the pixels drawn exactly in colour (the bars' outlines), or -1 for none.
+int median_column_of(const reports::Image& image, const reports::Colour& colour) {
+  std::vector<int> columns;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const std::size_t p = 3 * (static_cast<std::size_t>(y) * image.width + x);
+      if (image.rgb[p] == colour.r && image.rgb[p + 1] == colour.g && image.rgb[p + 2] == colour.b) columns.push_back(x);
+    }
+  }
+  if (columns.empty()) return -1;
+  std::nth_element(columns.begin(), columns.begin() + columns.size() / 2, columns.end());
+  return columns[columns.size() / 2];
+}
+
+// The histogram puts each class where its values are: the feasible values (1–3) left of the
+// infeasible ones (3–5), and the other way round when they are swapped.
+TEST(Plots, AHistogramPutsEachClassAtItsValues) {
+  const reports::Series feasible{"feasible", {1, 1.5, 2, 2, 2.5, 3}, {}, reports::kFeasibleColour},
+      infeasible{"infeasible", {3, 4, 4, 4.5, 5}, {}, reports::kInfeasibleColour};
+  const reports::Image plot = reports::histogram_plot({feasible, infeasible}, {"t", "x", "y"}, 10, 3.0, "δ");
+  const int left = median_column_of(plot, reports::palette(reports::kFeasibleColour));
+  const int right = median_column_of(plot, reports::palette(reports::kInfeasibleColour));
+  ASSERT_GE(left, 0);
+  ASSERT_GE(right, 0);
+  EXPECT_LT(left, right);
+  // Swapped values, swapped places.
+  const reports::Image swapped = reports::histogram_plot({{"feasible", infeasible.values, {}, reports::kFeasibleColour},
+                                                          {"infeasible", feasible.values, {}, reports::kInfeasibleColour}},
+                                                         {"t", "x", "y"}, 10, 3.0, "δ");
+  EXPECT_GT(median_column_of(swapped, reports::palette(reports::kFeasibleColour)),
+            median_column_of(swapped, reports::palette(reports::kInfeasibleColour)));
 }
 
 TEST(Plots, EveryKindDrawsSomething) {
