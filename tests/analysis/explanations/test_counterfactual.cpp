@@ -46,18 +46,19 @@ TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
       // Both ask the planner about the design as given, then within the same budget of runs.
       EXPECT_GE(c.planner_runs, 1);
       EXPECT_LE(c.planner_runs, options.max_planner_runs);
-      // Unless the planner accepted a design on the way, the search returns the best it saw.
-      if (!random && !c.verified) {
+      // The frame is buildable as given: no move. The floating part stays unbuildable within three
+      // moves of 60 mm in all under the shipped model, and the search returns the best it saw.
+      const bool buildable = std::string(name) == "frame";
+      EXPECT_EQ(c.verified, buildable);
+      EXPECT_EQ(c.moves.empty(), buildable);
+      if (!random) {
         EXPECT_GE(c.score_after, c.score_before);
       }
       // The verdict is the planner's on the changed design.
-      if (c.planner_status) {
-        graph::AssemblyPlanner planner(options.robot);
-        EXPECT_EQ(planner.plan(changed).status, *c.planner_status);
-        EXPECT_EQ(c.verified, *c.planner_status == graph::PlanStatus::feasible);
-      } else {
-        EXPECT_FALSE(c.verified);
-      }
+      ASSERT_TRUE(c.planner_status.has_value());
+      graph::AssemblyPlanner planner(options.robot);
+      EXPECT_EQ(planner.plan(changed).status, *c.planner_status);
+      EXPECT_EQ(c.verified, *c.planner_status == graph::PlanStatus::feasible);
     }
   }
 }
@@ -105,11 +106,10 @@ TEST(Counterfactual, ASmallerPlannerBudgetJudgesAPrefixOfTheSameDesigns) {
     const analysis::Counterfactual two = search(2), seven = search(7);
     EXPECT_EQ(two.designs_scored, seven.designs_scored);
     EXPECT_EQ(two.planner_runs, 2);
-    if (two.verified) {
-      EXPECT_TRUE(seven.verified);
-      EXPECT_EQ(seven.planner_runs, 2);
-      EXPECT_NEAR(seven.total_mm, two.total_mm, 1e-9);
-    } else if (!random) {
+    // Under the shipped model neither walk reaches a buildable design of this one (the first test).
+    EXPECT_FALSE(two.verified);
+    EXPECT_FALSE(seven.verified);
+    if (!random) {
       // Two runs judge the walk's design of highest log q, and more runs go on to lower ones.
       EXPECT_GT(two.score_after, two.score_before);
       EXPECT_EQ(two.planner_status, graph::PlanStatus::infeasible);
