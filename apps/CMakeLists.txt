@@ -2,12 +2,21 @@
 # them runs (apps/commands.h), so that graph, plan and import start in a tenth of a second.
 add_library(feasiflow_model_commands MODULE
   model_commands.cpp
+  command_analyse.cpp
+  command_embed.cpp
+  command_ensemble.cpp
+  command_evaluate.cpp
+  command_experiment.cpp
   command_explain.cpp
-  command_flow.cpp
+  command_fit_domain.cpp
   command_generate.cpp
-  command_grace.cpp
   command_report.cpp
+  command_score.cpp
+  command_sequence.cpp
+  command_train_flow.cpp
+  command_train_grace.cpp
   design_names.cpp
+  flow_options.cpp
   geometry_options.cpp
   mpi_world.cpp
   number_checks.cpp

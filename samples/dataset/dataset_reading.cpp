@@ -187,4 +187,10 @@ std::vector<bool> feasible_labels(const std::vector<LoadedAssembly>& assemblies)
   return feasible_labels(rows);
 }
 
+std::vector<std::string> ids_of(const std::vector<LoadedAssembly>& assemblies) {
+  std::vector<std::string> ids;
+  for (const auto& a : assemblies) ids.push_back(a.row.id);
+  return ids;
+}
+
 }  // namespace feasiflow::samples

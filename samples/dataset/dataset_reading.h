@@ -39,6 +39,8 @@ struct LoadedAssembly {
   graph::GraceGraph graph;
 };
 
+// The ids (manifest ids) of assemblies, in order.
+std::vector<std::string> ids_of(const std::vector<LoadedAssembly>& assemblies);
 // The graphs of assemblies, in order.
 std::vector<graph::GraceGraph> graphs_of(const std::vector<LoadedAssembly>& assemblies);
 // Their labels; common::InputError naming the design for one without a true/false label.
