@@ -27,6 +27,7 @@ feasiflow_library(analysis
     metrics/threshold.cpp
     model/ensemble_model.cpp
     model/feasibility_model.cpp
+    model/feasibility_scorer.cpp
     model/model_domain.cpp
     model/near_miss_background.cpp
   HEADERS baselines discussion experiment explanations metrics model

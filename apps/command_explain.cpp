@@ -6,7 +6,7 @@
 #include <iostream>
 #include <memory>
 
-#include "analysis/model/feasibility_model.h"
+#include "analysis/model/feasibility_scorer.h"
 #include "analysis/explanations/explain_design.h"
 #include "apps/commands.h"
 #include "apps/geometry_options.h"
@@ -70,7 +70,7 @@ Command add_explain_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("explain", "Explain a design's score: ∂score (log q or the near-miss ratio) per part, surface and contact and per part translation "
                                                 "(gradient_map.json); the planner's reasons beside the parts it blames; a counterfactual.");
   sub->add_option("assembly", o->assembly, "assembly folder or assembly.json")->required();
-  sub->add_option("--model", o->model, "feasibility model folder")->required();
+  sub->add_option("--model", o->model, "feasibility model folder, or an ensemble's (from ensemble)")->required();
   sub->add_option("--out", o->out, "folder for gradient_map.json (and counterfactual/)")->required();
   sub->add_flag("--plan", o->plan, "run the planner for its reasons (otherwise the design's label is used when it has one)");
   sub->add_flag("--counterfactual", o->counterfactual, "search part moves that make the design feasible (planner-verified)");
@@ -84,7 +84,8 @@ Command add_explain_command(CLI::App& app) {
   add_geometry_options(sub, o->geometry, true);
   return {sub, [o, sub] {
             // The inputs first: a bad model or design leaves no output folder behind.
-            const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+            // A model or an ensemble: the map and the search take any scorer.
+            const std::unique_ptr<analysis::FeasibilityScorer> model = analysis::load_feasibility_scorer(o->model);
             const geometry::Assembly design = geometry::read_assembly(o->assembly);
             // Written whole or not at all: a design that fails (a missing mesh) leaves no folder.
             common::StagedFolder staged(o->out, "gradient_map.json", "--out", "feasiflow explain");
@@ -93,9 +94,9 @@ Command add_explain_command(CLI::App& app) {
             options.plan = o->plan;
             options.counterfactual = o->counterfactual ? analysis::CounterfactualSearch::always : analysis::CounterfactualSearch::none;
             options.search = o->search;
-            options.search.robot = o->robot.empty() ? model.robot : graph::robot_config_named(o->robot);
-            geometry::SegmentedMeshCache cache(model_geometry(sub, o->geometry, model.geometry));
-            const analysis::DesignExplanation e = analysis::explain_design(model, design, cache, options);
+            options.search.robot = o->robot.empty() ? model->robot_cell() : graph::robot_config_named(o->robot);
+            geometry::SegmentedMeshCache cache(model_geometry(sub, o->geometry, model->geometry_options()));
+            const analysis::DesignExplanation e = analysis::explain_design(*model, design, cache, options);
             print_explanation(e);
             nlohmann::json doc = analysis::to_json(e);
             doc["design"] = design.name;

@@ -8,8 +8,7 @@
 #include <memory>
 #include <optional>
 
-#include "analysis/model/ensemble_model.h"
-#include "analysis/model/feasibility_model.h"
+#include "analysis/model/feasibility_scorer.h"
 #include "apps/commands.h"
 #include "apps/design_names.h"
 #include "apps/geometry_options.h"
@@ -46,38 +45,24 @@ Command add_score_command(CLI::App& app) {
             // numbers are those of one process) and rank 0 prints them all in input order.
             const auto work = [&](const RankShare share) {
               // One model, or an ensemble of several (ensemble.json): its members' scores beside.
-              std::vector<analysis::FeasibilityModel> single;
-              std::optional<analysis::EnsembleModel> ensemble;
-              if (analysis::EnsembleModel::is_ensemble(o->model)) {
-                ensemble = analysis::EnsembleModel::load(o->model);
-              } else {
-                single.push_back(analysis::FeasibilityModel::load(o->model));
-              }
-              std::vector<analysis::FeasibilityModel>& models = ensemble ? ensemble->members : single;
+              const std::unique_ptr<analysis::FeasibilityScorer> model = analysis::load_feasibility_scorer(o->model);
               if (o->flow_weights != "float32") {
-                for (analysis::FeasibilityModel& model : models) {
-                  try {
-                    model.flow.set_inference_precision(o->flow_weights == "fp16" ? flow::WeightPrecision::float16 : flow::WeightPrecision::bfloat16);
-                  } catch (const std::invalid_argument&) {
-                    throw common::InputError(o->model, "--flow-weights", "a weight of the flow does not fit " + o->flow_weights + " (use bf16)");
-                  }
+                try {
+                  model->set_flow_precision(o->flow_weights == "fp16" ? flow::WeightPrecision::float16 : flow::WeightPrecision::bfloat16);
+                } catch (const std::invalid_argument&) {
+                  throw common::InputError(o->model, "--flow-weights", "a weight of the flow does not fit " + o->flow_weights + " (use bf16)");
                 }
               }
               const std::vector<std::string> mine(o->assemblies.begin() + static_cast<std::ptrdiff_t>(share.begin),
                                                   o->assemblies.begin() + static_cast<std::ptrdiff_t>(share.end));
-              const auto loaded = samples::load_assembly_paths(mine, model_geometry(sub, o->geometry, models.front().geometry));
-              std::vector<analysis::EnsembleScore> scores;
-              if (ensemble) {
-                scores = ensemble->score(samples::graphs_of(loaded), samples::ids_of(loaded));
-              } else {
-                for (analysis::FeasibilityScore& s : single.front().score(samples::graphs_of(loaded), samples::ids_of(loaded))) scores.push_back({std::move(s), {}});
-              }
-              const std::string score_name = ensemble ? ensemble->score_name() : single.front().score_name();
-              const double delta = ensemble ? ensemble->delta : single.front().delta;
+              const auto loaded = samples::load_assembly_paths(mine, model_geometry(sub, o->geometry, model->geometry_options()));
+              const std::vector<analysis::FeasibilityScore> scores = model->score(samples::graphs_of(loaded), samples::ids_of(loaded));
+              const std::string score_name = model->score_name();
+              const double delta = model->threshold();
               nlohmann::json rows = nlohmann::json::array();
               const std::vector<std::string> names = design_display_names(samples::ids_of(loaded), mine);
               for (std::size_t i = 0; i < loaded.size(); ++i) {
-                const auto& s = scores[i].combined;
+                const analysis::FeasibilityScore& s = scores[i];
                 // A design is named by its assembly.json name and the path it was given as; the
                 // verdict is null outside the domain, where the score says nothing.
                 const std::string& name = names[i];
@@ -86,12 +71,10 @@ Command add_score_command(CLI::App& app) {
                                       {"feasible", s.out_of_domain.empty() ? nlohmann::json(s.feasible) : nlohmann::json()},
                                       {"status", analysis::status(s)}, {"out_of_domain", s.out_of_domain},
                                       {"text", fmt::format("{}: {}: {}", name, analysis::score_text(s, score_name, delta), analysis::verdict_text(s))}};
-                if (ensemble) row["member_scores"] = scores[i].member_scores;
+                if (!s.member_scores.empty()) row["member_scores"] = s.member_scores;
                 rows.push_back(std::move(row));
               }
-              bool has_domain = true;
-              for (const analysis::FeasibilityModel& model : models) has_domain = has_domain && model.domain.has_value();
-              return nlohmann::json{{"rows", rows}, {"has_domain", has_domain}}.dump();
+              return nlohmann::json{{"rows", rows}, {"has_domain", model->has_domain()}}.dump();
             };
             const auto finish = [&](const std::vector<std::string>& ranks) {
               nlohmann::json out = nlohmann::json::array();

@@ -75,6 +75,7 @@ feasiflow_test(test_analysis
     analysis/metrics/test_roc.cpp
     analysis/metrics/test_threshold.cpp
     analysis/model/test_feasibility_model.cpp
+    analysis/model/test_feasibility_scorer.cpp
     analysis/model/test_model_domain.cpp
     analysis/model/test_near_miss_background.cpp
   LIBRARIES feasiflow::analysis feasiflow::catalog feasiflow::generator)

@@ -30,7 +30,7 @@ struct Evaluated {
 
 // With `from` and moved_part, design is `from`'s with that part moved: only its distances are
 // measured again.
-Evaluated evaluate(const FeasibilityModel& model, geometry::Assembly design, geometry::SegmentedMeshCache& cache,
+Evaluated evaluate(const FeasibilityScorer& model, geometry::Assembly design, geometry::SegmentedMeshCache& cache,
                    geometry::InterpenetrationChecker& overlaps, int max_components, int& scored, const Evaluated* from = nullptr,
                    int moved_part = -1) {
   Evaluated e;
@@ -84,7 +84,7 @@ enum class JudgingOrder {
 // The planner's verdict may not need every move of the walk: drops, one at a time in order, each
 // move without which the planner still accepts the design — a smaller change to make. Counts the
 // designs scored and the planner runs it takes.
-Reached without_unneeded_moves(const FeasibilityModel& model, const geometry::Assembly& assembly, Reached accepted, int max_components,
+Reached without_unneeded_moves(const FeasibilityScorer& model, const geometry::Assembly& assembly, Reached accepted, int max_components,
                                geometry::SegmentedMeshCache& cache, geometry::InterpenetrationChecker& overlaps,
                                const CounterfactualOptions& options, Counterfactual& c) {
   for (std::size_t m = 0; m < accepted.moves.size();) {
@@ -116,13 +116,13 @@ Reached without_unneeded_moves(const FeasibilityModel& model, const geometry::As
 // flow's false alarm, needs no change), then — while runs are left — the walk's designs in the
 // order given, stopping at the first it accepts; then the moves the accepted design does not need
 // are dropped.
-Counterfactual judge_walk(const std::string& method, const FeasibilityModel& model, const geometry::Assembly& assembly,
+Counterfactual judge_walk(const std::string& method, const FeasibilityScorer& model, const geometry::Assembly& assembly,
                           geometry::SegmentedMeshCache& cache, geometry::InterpenetrationChecker& overlaps,
                           const CounterfactualOptions& options, const WalkFrom& walk_from, JudgingOrder judging) {
   const auto began = Clock::now();
   Counterfactual c;
   c.method = method;
-  c.delta = model.delta;
+  c.delta = model.threshold();
   std::vector<Reached> walk{{evaluate(model, assembly, cache, overlaps, static_cast<int>(assembly.parts.size()),
                                       c.designs_scored),
                              {},
@@ -176,18 +176,17 @@ Counterfactual judge_walk(const std::string& method, const FeasibilityModel& mod
 
 }  // namespace
 
-std::optional<double> candidate_score(const FeasibilityModel& model, const geometry::AssemblyGeometry& geometry, int max_components,
+std::optional<double> candidate_score(const FeasibilityScorer& model, const geometry::AssemblyGeometry& geometry, int max_components,
                                       geometry::InterpenetrationChecker& overlaps) {
   if (geometry::contact_components(geometry) > max_components || overlaps.parts_interpenetrate(geometry)) return std::nullopt;
   // A flow of many layers can overflow far from its training data: a design it cannot score (log q
   // not finite, so no verdict) is no candidate.
-  const Eigen::MatrixXd embedding = model.embed({graph::make_grace_graph(graph::build_assembly_graph(geometry))});
-  const FeasibilityScore s = model.verdicts(embedding, model.flow.score(embedding), {""})[0];
+  const FeasibilityScore s = model.score({graph::make_grace_graph(graph::build_assembly_graph(geometry))}, {""}, DomainCheck::off)[0];
   if (!s.out_of_domain.empty() || !std::isfinite(s.score)) return std::nullopt;
   return s.score;
 }
 
-Counterfactual search_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
+Counterfactual search_counterfactual(const FeasibilityScorer& model, const geometry::Assembly& assembly,
                                      geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options) {
   // One checker for the search: each mesh's collision model is built once, not per candidate.
   geometry::InterpenetrationChecker overlaps(options.robot.touch_tolerance_mm);
@@ -260,7 +259,7 @@ Counterfactual search_counterfactual(const FeasibilityModel& model, const geomet
   return judge_walk("gradient", model, assembly, cache, overlaps, options, walk_from, JudgingOrder::highest_score);
 }
 
-Counterfactual random_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
+Counterfactual random_counterfactual(const FeasibilityScorer& model, const geometry::Assembly& assembly,
                                      geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options) {
   // One checker for the search: each mesh's collision model is built once, not per candidate.
   geometry::InterpenetrationChecker overlaps(options.robot.touch_tolerance_mm);

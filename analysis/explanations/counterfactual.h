@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/model/feasibility_model.h"
+#include "analysis/model/feasibility_scorer.h"
 #include "geometry/assembly.h"
 #include "geometry/assembly_checks.h"
 #include "geometry/assembly_geometry.h"
@@ -62,17 +62,17 @@ struct Counterfactual {
   geometry::Assembly design;          // the changed design
 };
 
-Counterfactual search_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
+Counterfactual search_counterfactual(const FeasibilityScorer& model, const geometry::Assembly& assembly,
                                      geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options = {});
 
-Counterfactual random_counterfactual(const FeasibilityModel& model, const geometry::Assembly& assembly,
+Counterfactual random_counterfactual(const FeasibilityScorer& model, const geometry::Assembly& assembly,
                                      geometry::SegmentedMeshCache& cache, const CounterfactualOptions& options = {});
 
 // The model's score of a changed design, or nothing when the searches may not move to it: its parts
 // interpenetrate, they fall into more than max_components groups of touching parts (a move may not
 // break the structure apart), or the flow cannot score it (log q not finite: no verdict). overlaps holds the
 // touching tolerance and keeps its collision models across the candidates of one search.
-std::optional<double> candidate_score(const FeasibilityModel& model, const geometry::AssemblyGeometry& geometry, int max_components,
+std::optional<double> candidate_score(const FeasibilityScorer& model, const geometry::AssemblyGeometry& geometry, int max_components,
                                       geometry::InterpenetrationChecker& overlaps);
 
 // The planner's verdict as written in the JSON form: "feasible", "infeasible", "unknown", "not run".

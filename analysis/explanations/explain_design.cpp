@@ -4,7 +4,7 @@
 
 namespace feasiflow::analysis {
 
-DesignExplanation explain_design(const FeasibilityModel& model, const geometry::Assembly& design, geometry::SegmentedMeshCache& cache,
+DesignExplanation explain_design(const FeasibilityScorer& model, const geometry::Assembly& design, geometry::SegmentedMeshCache& cache,
                                  const ExplainOptions& options) {
   DesignExplanation e;
   e.design = design.name;

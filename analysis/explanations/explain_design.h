@@ -12,7 +12,7 @@
 #include "analysis/explanations/counterfactual.h"
 #include "analysis/explanations/diagnosis.h"
 #include "analysis/explanations/gradient_map.h"
-#include "analysis/model/feasibility_model.h"
+#include "analysis/model/feasibility_scorer.h"
 #include "geometry/assembly.h"
 #include "geometry/assembly_geometry.h"
 #include "graph/planner/assembly_planner.h"
@@ -46,7 +46,7 @@ struct DesignExplanation {
   std::optional<Counterfactual> counterfactual;    // when one was searched
 };
 
-DesignExplanation explain_design(const FeasibilityModel& model, const geometry::Assembly& design, geometry::SegmentedMeshCache& cache,
+DesignExplanation explain_design(const FeasibilityScorer& model, const geometry::Assembly& design, geometry::SegmentedMeshCache& cache,
                                  const ExplainOptions& options);
 
 // The gradient map's JSON (to_json(GradientMap)) with "assembly", "planner" ({"status", "from"}),

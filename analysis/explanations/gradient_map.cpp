@@ -35,19 +35,16 @@ std::vector<FeatureDerivative> derivatives(const Eigen::RowVectorXd& gradient, c
 
 }  // namespace
 
-GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly& assembly, geometry::SegmentedMeshCache& cache,
+GradientMap gradient_map(const FeasibilityScorer& model, const geometry::Assembly& assembly, geometry::SegmentedMeshCache& cache,
                          const GradientMapOptions& options) {
   const geometry::AssemblyGeometry geometry = geometry::derive_assembly_geometry(assembly, cache);
   const graph::GraceGraph graph = graph::make_grace_graph(graph::build_assembly_graph(geometry));
   GradientMap map;
-  map.delta = model.delta;
+  map.delta = model.threshold();
   map.score_name = model.score_name();
-  const Eigen::MatrixXd embedding = model.encoder.embed({graph});
-  map.score = model.verdicts(embedding, model.flow.score(embedding), {assembly.name})[0];
-  model.check_domain(map.score, graph, embedding.row(0));
-  const Eigen::VectorXd d_score_d_embedding = model.feasibility_score_gradient(embedding).row(0).transpose();
-  const graph::GraceFeatureGradient g = model.encoder.embedding_gradient(graph, d_score_d_embedding);
-  const graph::FeatureNormalisation& n = model.encoder.normalisation();
+  map.score = model.score({graph}, {assembly.name})[0];
+  const graph::GraceFeatureGradient g = model.score_feature_gradient(graph);
+  const graph::FeatureNormalisation& n = model.feature_normalisation();
   const auto surface_names = graph::surface_feature_names(), part_names = graph::part_feature_names(),
              edge_names = graph::grace_edge_feature_names();
 

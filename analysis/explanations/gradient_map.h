@@ -1,5 +1,5 @@
-// Gradient maps: ∂score/∂(input geometry) of a design — the model's score, log q or its near-miss
-// ratio (FeasibilityModel::feasibility_score_gradient) — through the GRACE encoder down to the
+// Gradient maps: ∂score/∂(input geometry) of a design — any scorer's score: log q, the near-miss
+// ratio or an ensemble's (FeasibilityScorer::score_feature_gradient) — through the GRACE encoder down to the
 // graph's continuous features, aggregated per surface, per contact (part pair) and per part; and
 // ∂score/∂(part translation in the table plane), the features being functions of the part poses.
 // A positive derivative says that increasing the quantity raises the score, i.e. makes the design
@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/model/feasibility_model.h"
+#include "analysis/model/feasibility_scorer.h"
 #include "geometry/assembly.h"
 #include "geometry/assembly_geometry.h"
 
@@ -55,7 +55,7 @@ struct PartAttribution {
 
 struct GradientMap {
   FeasibilityScore score;
-  std::string score_name;  // what the score is: "log q" or "near-miss ratio" (FeasibilityModel::score_name)
+  std::string score_name;  // what the score is: "log q" or "near-miss ratio" (FeasibilityScorer::score_name)
   double delta = 0.0;
   std::vector<SurfaceAttribution> surfaces;
   std::vector<ContactAttribution> contacts;
@@ -67,7 +67,7 @@ struct GradientMapOptions {
   double step_mm = 0.5;        // h of the central differences
 };
 
-GradientMap gradient_map(const FeasibilityModel& model, const geometry::Assembly& assembly, geometry::SegmentedMeshCache& cache,
+GradientMap gradient_map(const FeasibilityScorer& model, const geometry::Assembly& assembly, geometry::SegmentedMeshCache& cache,
                          const GradientMapOptions& options = {});
 
 // Part indices by decreasing sensitivity: the parts the map blames most first.

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "analysis/metrics/roc.h"
@@ -27,10 +28,11 @@ std::vector<double> as_vector(const Eigen::VectorXd& v) { return {v.data(), v.da
 
 // The members' scores of graphs ([n, m]) and each member's FeasibilityScore.
 Eigen::MatrixXd member_scores(const std::vector<FeasibilityModel>& members, const std::vector<graph::GraceGraph>& graphs,
-                              const std::vector<std::string>& ids, std::vector<std::vector<FeasibilityScore>>* each = nullptr) {
+                              const std::vector<std::string>& ids, DomainCheck check = DomainCheck::on,
+                              std::vector<std::vector<FeasibilityScore>>* each = nullptr) {
   Eigen::MatrixXd scores(static_cast<Eigen::Index>(graphs.size()), static_cast<Eigen::Index>(members.size()));
   for (std::size_t k = 0; k < members.size(); ++k) {
-    std::vector<FeasibilityScore> s = members[k].score(graphs, ids);
+    std::vector<FeasibilityScore> s = members[k].score(graphs, ids, check);
     for (std::size_t i = 0; i < s.size(); ++i) scores(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = s[i].score;
     if (each != nullptr) each->push_back(std::move(s));
   }
@@ -68,23 +70,49 @@ EnsembleModel EnsembleModel::fit(std::vector<FeasibilityModel> members, const st
   return e;
 }
 
-std::vector<EnsembleScore> EnsembleModel::score(const std::vector<graph::GraceGraph>& graphs, const std::vector<std::string>& ids) const {
+std::vector<FeasibilityScore> EnsembleModel::score(const std::vector<graph::GraceGraph>& graphs, const std::vector<std::string>& ids,
+                                                   DomainCheck check) const {
   std::vector<std::vector<FeasibilityScore>> each;
-  const Eigen::MatrixXd scores = member_scores(members, graphs, ids, &each);
+  const Eigen::MatrixXd scores = member_scores(members, graphs, ids, check, &each);
   const Eigen::VectorXd combined = standardisation.score(scores);
-  std::vector<EnsembleScore> out(graphs.size());
+  std::vector<FeasibilityScore> out(graphs.size());
   for (std::size_t i = 0; i < graphs.size(); ++i) {
-    EnsembleScore& s = out[i];
-    s.combined = each.front()[i];
-    s.combined.score = combined(static_cast<Eigen::Index>(i));
-    s.combined.out_of_domain.clear();
+    FeasibilityScore& s = out[i];
+    s = each.front()[i];
+    s.score = combined(static_cast<Eigen::Index>(i));
+    s.out_of_domain.clear();
     for (std::size_t k = 0; k < members.size(); ++k) {
       s.member_scores.push_back(each[k][i].score);
-      for (const std::string& reason : each[k][i].out_of_domain) s.combined.out_of_domain.push_back(fmt::format("member {}: {}", k, reason));
+      for (const std::string& reason : each[k][i].out_of_domain) s.out_of_domain.push_back(fmt::format("member {}: {}", k, reason));
     }
-    s.combined.feasible = s.combined.score >= delta;
+    s.feasible = s.score >= delta;
   }
   return out;
+}
+
+graph::GraceFeatureGradient EnsembleModel::score_feature_gradient(const graph::GraceGraph& graph) const {
+  const Eigen::RowVectorXd std_dev = standardisation.std_dev();
+  graph::GraceFeatureGradient sum;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    const double weight = 1.0 / (std_dev(static_cast<Eigen::Index>(k)) * static_cast<double>(members.size()));
+    const graph::GraceFeatureGradient g = members[k].score_feature_gradient(graph);
+    if (k == 0) {
+      sum = {weight * g.surface, weight * g.part, weight * g.edge};
+    } else {
+      sum.surface += weight * g.surface;
+      sum.part += weight * g.part;
+      sum.edge += weight * g.edge;
+    }
+  }
+  return sum;
+}
+
+bool EnsembleModel::has_domain() const {
+  return std::all_of(members.begin(), members.end(), [](const FeasibilityModel& m) { return m.has_domain(); });
+}
+
+void EnsembleModel::set_flow_precision(flow::WeightPrecision precision) {
+  for (FeasibilityModel& m : members) m.set_flow_precision(precision);
 }
 
 std::string EnsembleModel::score_name() const { return fmt::format("ensemble of {} standardised scores", members.size()); }

@@ -15,12 +15,7 @@
 
 namespace feasiflow::analysis {
 
-struct EnsembleScore {
-  FeasibilityScore combined;          // score: the mean of standardised scores; log_q, base, log_det: the first member's
-  std::vector<double> member_scores;  // each member's own score, in member order
-};
-
-struct EnsembleModel {
+struct EnsembleModel : FeasibilityScorer {
   std::vector<FeasibilityModel> members;
   ScoreEnsemble standardisation;
   double delta = 0.0;
@@ -32,10 +27,24 @@ struct EnsembleModel {
   static EnsembleModel fit(std::vector<FeasibilityModel> members, const std::vector<std::string>& member_names,
                            const std::vector<graph::GraceGraph>& val, const std::vector<std::string>& val_ids, const std::vector<bool>& val_feasible);
 
-  // Scores graphs (ids: one per graph): every member's score, their standardised mean against δ.
-  std::vector<EnsembleScore> score(const std::vector<graph::GraceGraph>& graphs, const std::vector<std::string>& ids) const;
+  // Scores graphs (ids: one per graph): score is the members' standardised mean against δ,
+  // member_scores their own; log_q, base and log_det are the first member's. A design outside any
+  // member's domain is outside the ensemble's.
+  std::vector<FeasibilityScore> score(const std::vector<graph::GraceGraph>& graphs, const std::vector<std::string>& ids,
+                                      DomainCheck check = DomainCheck::on) const override;
+  // The members' feature gradients, each divided by the member's val standard deviation and their
+  // count: the gradient of the standardised mean.
+  graph::GraceFeatureGradient score_feature_gradient(const graph::GraceGraph& graph) const override;
   // "ensemble of <m> standardised scores"
-  std::string score_name() const;
+  std::string score_name() const override;
+  double threshold() const override { return delta; }
+  // The first member's (fit checks that the members share geometry options; they come from one data set).
+  const common::PartCatalog& part_catalog() const override { return members.front().catalog; }
+  const graph::RobotConfig& robot_cell() const override { return members.front().robot; }
+  const geometry::GeometryOptions& geometry_options() const override { return members.front().geometry; }
+  const graph::FeatureNormalisation& feature_normalisation() const override { return members.front().feature_normalisation(); }
+  bool has_domain() const override;
+  void set_flow_precision(flow::WeightPrecision precision) override;
 
   // Folder: ensemble.json (δ, the val statistics, report) and member_<k>/ (each a FeasibilityModel
   // folder, with its checksums), written whole or not at all; an earlier ensemble there is replaced,

@@ -40,14 +40,21 @@ constexpr const char* kNoDensityReason = "log q is not finite: the flow gives th
 }  // namespace
 
 std::vector<FeasibilityScore> FeasibilityModel::score(const std::vector<graph::GraceGraph>& graphs,
-                                                      const std::vector<std::string>& ids) const {
+                                                      const std::vector<std::string>& ids, DomainCheck check) const {
   if (graphs.empty()) return {};
   common::StageLog stage("scored " + std::to_string(graphs.size()) + " designs: GRACE embedding and " + score_name(),
                          common::StageLog::kPerDesignMinimumMs);
   const Eigen::MatrixXd embeddings = encoder.embed(graphs);
   std::vector<FeasibilityScore> out = verdicts(embeddings, flow.score(embeddings), ids);
-  for (std::size_t i = 0; i < out.size(); ++i) check_domain(out[i], graphs[i], embeddings.row(static_cast<Eigen::Index>(i)));
+  if (check == DomainCheck::on) {
+    for (std::size_t i = 0; i < out.size(); ++i) check_domain(out[i], graphs[i], embeddings.row(static_cast<Eigen::Index>(i)));
+  }
   return out;
+}
+
+graph::GraceFeatureGradient FeasibilityModel::score_feature_gradient(const graph::GraceGraph& graph) const {
+  const Eigen::MatrixXd embedding = encoder.embed({graph});
+  return encoder.embedding_gradient(graph, feasibility_score_gradient(embedding).row(0).transpose());
 }
 
 void FeasibilityModel::check_domain(FeasibilityScore& score, const graph::GraceGraph& graph, const Eigen::RowVectorXd& embedding) const {
@@ -78,7 +85,7 @@ std::vector<FeasibilityScore> FeasibilityModel::verdicts(const Eigen::MatrixXd& 
   std::vector<FeasibilityScore> out(static_cast<std::size_t>(s.log_q.size()));
   for (std::size_t i = 0; i < out.size(); ++i) {
     const auto r = static_cast<Eigen::Index>(i);
-    out[i] = {scores(r), s.log_q(r), s.base(r), s.log_det(r), scores(r) >= delta, {}};
+    out[i] = {scores(r), s.log_q(r), s.base(r), s.log_det(r), scores(r) >= delta, {}, {}};
     // A design so far from the training designs that the flow gives it no density has no verdict.
     if (!std::isfinite(s.log_q(r))) out[i].out_of_domain.push_back(kNoDensityReason);
   }

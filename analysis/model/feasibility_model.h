@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "analysis/baselines/gaussian_likelihood_ratio.h"
+#include "analysis/model/feasibility_score.h"
+#include "analysis/model/feasibility_scorer.h"
 #include "analysis/model/model_domain.h"
 #include "common/part_types.h"
 #include "flow/flow_model.h"
@@ -24,26 +26,7 @@
 
 namespace feasiflow::analysis {
 
-struct FeasibilityScore {
-  double score = 0.0;    // the model's score, compared with δ: log q or the near-miss ratio (FeasibilityModel::score_name)
-  double log_q = 0.0;    // log q(embedding), nats
-  double base = 0.0;     // its base-distribution term
-  double log_det = 0.0;  // its log|det J| term
-  bool feasible = false; // score ≥ δ
-  // Why the design is outside the model's domain (empty: inside, or a model without a domain):
-  // then its score says nothing and the design has no verdict.
-  std::vector<std::string> out_of_domain;
-};
-
-// "feasible", "infeasible" or "out_of_domain": the status the CLI and the report give a design.
-std::string status(const FeasibilityScore& score);
-// The same for a reader: "feasible", "INFEASIBLE", "OUTSIDE THE MODEL'S DOMAIN (<reasons>)".
-std::string verdict_text(const FeasibilityScore& score);
-// The score against δ for a reader: "log q -12.34 (base -50.10, log-det 37.76) ≥ δ -20.00", or for
-// a model scored by its near-miss ratio "near-miss ratio 3.21 ≥ δ 1.05 (log q -12.34)".
-std::string score_text(const FeasibilityScore& score, const std::string& score_name, double delta);
-
-struct FeasibilityModel {
+struct FeasibilityModel : FeasibilityScorer {
   graph::GraceModel encoder;
   flow::FlowModel flow;
   double delta = 0.0;     // threshold on the score
@@ -63,9 +46,20 @@ struct FeasibilityModel {
   // given on the command line (models made before this was recorded: the defaults, as all were).
   geometry::GeometryOptions geometry;
 
-  // Scores graphs (ids: one per graph) through embedding and flow, each checked against the domain.
-  // A design whose log q is not finite is outside the domain, with that reason (never a silent score).
-  std::vector<FeasibilityScore> score(const std::vector<graph::GraceGraph>& graphs, const std::vector<std::string>& ids) const;
+  // Scores graphs (ids: one per graph) through embedding and flow, each checked against the domain
+  // unless told not to. A design whose log q is not finite is outside the domain, with that reason
+  // (never a silent score).
+  std::vector<FeasibilityScore> score(const std::vector<graph::GraceGraph>& graphs, const std::vector<std::string>& ids,
+                                      DomainCheck check = DomainCheck::on) const override;
+  // The score's gradient through the flow (or the ratio) and the encoder to the raw features.
+  graph::GraceFeatureGradient score_feature_gradient(const graph::GraceGraph& graph) const override;
+  const graph::FeatureNormalisation& feature_normalisation() const override { return encoder.normalisation(); }
+  double threshold() const override { return delta; }
+  const common::PartCatalog& part_catalog() const override { return catalog; }
+  const graph::RobotConfig& robot_cell() const override { return robot; }
+  const geometry::GeometryOptions& geometry_options() const override { return geometry; }
+  bool has_domain() const override { return domain.has_value(); }
+  void set_flow_precision(flow::WeightPrecision precision) override { flow.set_inference_precision(precision); }
   // The same for already embedded designs ([n, d]) and the flow's scores of them, without the domain
   // check (but a log q that is not finite still makes a design outside the domain).
   std::vector<FeasibilityScore> verdicts(const Eigen::MatrixXd& embeddings, const flow::FlowScores& scores,
@@ -74,7 +68,7 @@ struct FeasibilityModel {
   Eigen::VectorXd feasibility_score(const Eigen::MatrixXd& embeddings) const;
   Eigen::MatrixXd feasibility_score_gradient(const Eigen::MatrixXd& embeddings) const;
   // What the score is: "log q" or "near-miss ratio".
-  std::string score_name() const { return near_miss_ratio ? "near-miss ratio" : "log q"; }
+  std::string score_name() const override { return near_miss_ratio ? "near-miss ratio" : "log q"; }
   Eigen::MatrixXd embed(const std::vector<graph::GraceGraph>& graphs) const { return encoder.embed(graphs); }
   // Sets score.out_of_domain for the design of graph and embedding (nothing without a domain).
   void check_domain(FeasibilityScore& score, const graph::GraceGraph& graph, const Eigen::RowVectorXd& embedding) const;

@@ -294,9 +294,18 @@ TEST_F(FlowCommandsOnAGeneratedSet, EvaluateEnsembleAveragesTheModelsStandardise
     }
     EXPECT_EQ(s["member_scores"].size(), 2u) << id;
   }
-  expect_one_line_error(run_cli({"explain", test::sample_design("l_joint"), "--model", model, "--out", (folder_->path() / "explained").string()}),
+  // explain takes the ensemble as it takes one model: its map states the ensemble's score.
+  const std::string explained = (folder_->path() / "explained").string();
+  const auto explain = run_cli({"explain", test::sample_design("five_parts_buildable"), "--model", model, "--out", explained, "--quiet"});
+  ASSERT_EQ(explain.exit_code, 0) << explain.err;
+  const nlohmann::json map = nlohmann::json::parse(test::read_text(explained + "/gradient_map.json"));
+  const auto one = run_cli({"score", test::sample_design("five_parts_buildable"), "--model", model, "--json", "--quiet"});
+  const nlohmann::json one_doc = nlohmann::json::parse(one.out);
+  EXPECT_EQ(map["score_name"], "ensemble of 2 standardised scores");
+  EXPECT_NEAR(map["score"].get<double>(), one_doc["designs"][0]["score"].get<double>(), 1e-9);
+  // The report, whose histograms are a flow's terms, still takes one model.
+  expect_one_line_error(run_cli({"report", test::sample_design("l_joint"), "--model", model, "--out", (folder_->path() / "reported").string()}),
                         "ensemble.json");
-  EXPECT_FALSE(std::filesystem::exists(folder_->path() / "explained"));
   expect_one_line_error(run_cli({"ensemble", "--data", data(), "--model", second, "--out", (folder_->path() / "one").string()}), "--model");
   EXPECT_FALSE(std::filesystem::exists(folder_->path() / "one"));
 }

@@ -7,6 +7,7 @@
 #include "analysis/explanations/counterfactual.h"
 #include "analysis/explanations/diagnosis.h"
 #include "analysis/explanations/gradient_map.h"
+#include "analysis/model/feasibility_model.h"
 #include "geometry/assembly_checks.h"
 #include "graph/grace_features.h"
 #include "graph/planner/assembly_planner.h"
