@@ -16,6 +16,7 @@
 #include "analysis/baselines/mahalanobis_distance.h"
 #include "analysis/baselines/score_ensemble.h"
 #include "analysis/baselines/supervised_svm.h"
+#include "analysis/model/ensemble_model.h"
 #include "analysis/metrics/roc.h"
 #include "analysis/metrics/threshold.h"
 #include "common/input_error.h"
@@ -311,6 +312,7 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
   }
   if (models.empty()) throw std::invalid_argument("no flow to train: both layer lists are empty");
   const std::size_t paper_models = models.size();
+  std::vector<std::string> ratio_folders;  // the ratio models' folders, for their ensemble
   if (!options.ratio_layers.empty() && !options.ratio_embeddings.empty()) {
     // One ratio model per embedding and GRACE training: near_miss_ratio<suffix>/ on the first
     // embedding, near_miss_ratio_<embedding><suffix>/ on the others.
@@ -353,6 +355,7 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
       run[names[i] + "_seconds"] = seconds_since(stage);
       log(fmt::format("  the near-miss ratio: val AUROC {:.4f} (shrinkage {:g})", m.near_miss_ratio->val_auroc(), m.near_miss_ratio->shrinkage()));
       m.save(out / names[i]);
+      ratio_folders.push_back(names[i]);
       models.push_back(std::move(m));
     }
   }
@@ -363,6 +366,12 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
   if (models.size() - paper_models >= 2) {
     try {
       add_model_ensemble(evaluation, paper_models, models.size() - paper_models);
+      // The same ensemble as a model that score and explain take (ensemble/), fitted on the same
+      // val designs; its members are the saved ratio models, read back.
+      std::vector<FeasibilityModel> members;
+      for (const std::string& folder : ratio_folders) members.push_back(FeasibilityModel::load(out / folder));
+      EnsembleModel::fit(std::move(members), ratio_folders, samples::graphs_of(splits.val), samples::ids_of(splits.val), val_labels)
+          .save(out / "ensemble");
     } catch (const common::InputError& e) {
       // A ratio model that scores every val design alike leaves the table without the ensemble's row.
       log(fmt::format("no ensemble row: {}", e.what()));

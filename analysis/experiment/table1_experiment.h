@@ -70,8 +70,8 @@ struct Table1Options {
   // one on each of ratio_embeddings for each of grace_trainings GRACE trainings (seeds grace.seed,
   // grace.seed + 1, …; the paper's flows are on the first), each with a flow (for log q and the
   // domain) of ratio_layers blocks trained with ratio_flow_training; with two or more such
-  // models, their ensemble (add_model_ensemble; left out, with a log line, when a member scores
-  // every val design alike). Empty ratio_layers or ratio_embeddings: none. The default pair of
+  // models, their ensemble (add_model_ensemble, and as a model in ensemble/ that score and explain
+  // take; left out, with a log line, when a member scores every val design alike). Empty ratio_layers or ratio_embeddings: none. The default pair of
   // embeddings made the best ensemble on val at the paper's size (docs/results/table1.md).
   int grace_trainings = 1;
   std::vector<int> ratio_layers{109};

@@ -498,6 +498,16 @@ TEST(Pipeline, ACatalogOfOnesOwnPartsGivesADataSetAModelAndItsTable1) {
   EXPECT_EQ(classifiers[5]["column"], "model_near_miss_ratio_4");
   EXPECT_EQ(classifiers[6]["column"], "model_ensemble");
   EXPECT_EQ(classifiers[6]["details"]["members"].size(), 4u);
+  // The same ensemble as a model (ensemble/): the row's val statistics and δ, and score takes it.
+  const auto ensemble = nlohmann::json::parse(test::read_text(out + "/ensemble/ensemble.json"));
+  ASSERT_EQ(ensemble["val_mean"].size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const double row_mean = classifiers[6]["details"]["val_mean"][k].get<double>();
+    EXPECT_NEAR(ensemble["val_mean"][k].get<double>(), row_mean, 1e-9 * (1.0 + std::abs(row_mean))) << k;
+  }
+  EXPECT_NEAR(ensemble["delta"].get<double>(), classifiers[6]["threshold"].get<double>(), 1e-9);
+  const auto scored_by_ensemble = run_cli({"score", test::sample_design("five_parts_buildable"), "--model", out + "/ensemble", "--quiet"});
+  EXPECT_NE(scored_by_ensemble.out.find("ensemble of 4 standardised scores"), std::string::npos) << scored_by_ensemble.out << scored_by_ensemble.err;
   // Run again with three trainings and the reference embedding for the flows: the two finished
   // trainings are kept (their flows on the embedding asked for) and the third is trained; then one
   // whose description no longer loads is trained again.
