@@ -14,8 +14,7 @@ namespace feasiflow {
 namespace {
 
 graph::AssemblyGraph sample_graph(const std::string& name) {
-  const auto assembly = geometry::read_assembly(test::source_path("samples/data/assemblies/" + name));
-  return graph::build_assembly_graph(geometry::derive_assembly_geometry(assembly));
+  return graph::build_assembly_graph(test::sample_geometry(name));
 }
 
 // Contacts as "part/part:area" strings, sorted, rounded to 0.01 mm².

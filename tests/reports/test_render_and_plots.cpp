@@ -14,10 +14,6 @@
 namespace feasiflow {
 namespace {
 
-geometry::AssemblyGeometry sample_geometry(const std::string& name) {
-  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)));
-}
-
 // Fraction of pixels that are not the background white.
 double ink(const reports::Image& image) {
   std::size_t coloured = 0;
@@ -26,7 +22,7 @@ double ink(const reports::Image& image) {
 }
 
 TEST(Render, DeterministicShadedViews) {
-  const auto geometry = sample_geometry("l_joint");
+  const auto geometry = test::sample_geometry("l_joint");
   const reports::Image a = reports::render_assembly(geometry), b = reports::render_assembly(geometry);
   EXPECT_EQ(a.width, 480);
   EXPECT_EQ(a.rgb, b.rgb);  // the same pixels for the same scene

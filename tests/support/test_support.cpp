@@ -204,6 +204,8 @@ std::filesystem::path source_path(const std::string& relative) {
 }
 
 std::string sample_design(const std::string& name) { return source_path("samples/data/assemblies/" + name).string(); }
+geometry::Assembly sample_assembly(const std::string& name) { return geometry::read_assembly(sample_design(name)); }
+geometry::AssemblyGeometry sample_geometry(const std::string& name) { return geometry::derive_assembly_geometry(sample_assembly(name)); }
 std::string shipped_model() { return source_path("samples/data/model").string(); }
 
 }  // namespace feasiflow::test

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "geometry/assembly.h"
+#include "geometry/assembly_geometry.h"
 #include "geometry/triangle_mesh.h"
 
 namespace feasiflow::test {
@@ -73,6 +75,9 @@ std::filesystem::path source_path(const std::string& relative);
 
 // The shipped sample design samples/data/assemblies/<name> and the shipped model samples/data/model.
 std::string sample_design(const std::string& name);
+// That design read, and its geometry derived with the default options.
+geometry::Assembly sample_assembly(const std::string& name);
+geometry::AssemblyGeometry sample_geometry(const std::string& name);
 std::string shipped_model();
 
 }  // namespace feasiflow::test

@@ -20,8 +20,6 @@ const analysis::FeasibilityModel& model() {
   return m;
 }
 
-geometry::Assembly sample(const std::string& name) { return geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)); }
-
 double log_q(const geometry::Assembly& a, geometry::SegmentedMeshCache& cache) {
   return model().score({graph::grace_graph_of_assembly(a, cache)}, {a.name})[0].log_q;
 }
@@ -29,7 +27,7 @@ double log_q(const geometry::Assembly& a, geometry::SegmentedMeshCache& cache) {
 TEST(Counterfactual, MovesStayWithinBudgetAndTheVerdictIsThePlanners) {
   geometry::SegmentedMeshCache cache;
   for (const char* name : {"floating_part", "frame"}) {
-    const geometry::Assembly design = sample(name);
+    const geometry::Assembly design = test::sample_assembly(name);
     analysis::CounterfactualOptions options;
     options.max_moves = 3;
     options.max_total_mm = 60;
@@ -76,12 +74,12 @@ TEST(Counterfactual, TheDesignAsGivenIsJudgedFirst) {
                     : analysis::search_counterfactual(model(), design, cache, options);
     };
     options.max_planner_runs = 7;
-    const analysis::Counterfactual frame = search(sample("frame"));
+    const analysis::Counterfactual frame = search(test::sample_assembly("frame"));
     EXPECT_TRUE(frame.verified);
     EXPECT_TRUE(frame.moves.empty());
     EXPECT_EQ(frame.planner_runs, 1);
     options.max_planner_runs = 1;
-    const analysis::Counterfactual floating = search(sample("floating_part"));
+    const analysis::Counterfactual floating = search(test::sample_assembly("floating_part"));
     EXPECT_FALSE(floating.verified);
     EXPECT_EQ(floating.planner_status, graph::PlanStatus::infeasible);
     EXPECT_TRUE(floating.moves.empty());
@@ -95,7 +93,7 @@ TEST(Counterfactual, TheDesignAsGivenIsJudgedFirst) {
 // stopping at the first it accepts: a smaller budget of runs sees a prefix of the same verdicts.
 TEST(Counterfactual, ASmallerPlannerBudgetJudgesAPrefixOfTheSameDesigns) {
   geometry::SegmentedMeshCache cache;
-  const geometry::Assembly design = sample("floating_part");
+  const geometry::Assembly design = test::sample_assembly("floating_part");
   for (const bool random : {false, true}) {
     SCOPED_TRACE(random ? "random" : "gradient");
     analysis::CounterfactualOptions options;
@@ -127,7 +125,7 @@ TEST(Counterfactual, ASmallerPlannerBudgetJudgesAPrefixOfTheSameDesigns) {
 // keeps only moves the planner needs: without any one of them it rejects the design.
 TEST(Counterfactual, AVerifiedCounterfactualKeepsOnlyTheMovesThePlannerNeeds) {
   geometry::SegmentedMeshCache cache;
-  const geometry::Assembly pulled = geometry::moved(sample("l_joint"), 0, {0, -40});
+  const geometry::Assembly pulled = geometry::moved(test::sample_assembly("l_joint"), 0, {0, -40});
   graph::AssemblyPlanner planner{graph::RobotConfig{}};
   const auto buildable = [&](const geometry::Assembly& design) {
     return planner.plan(geometry::derive_assembly_geometry(design, cache)).status == graph::PlanStatus::feasible;

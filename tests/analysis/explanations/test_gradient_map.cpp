@@ -21,8 +21,6 @@ const analysis::FeasibilityModel& model() {
   return m;
 }
 
-geometry::Assembly sample(const std::string& name) { return geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)); }
-
 double log_q(const geometry::Assembly& a, geometry::SegmentedMeshCache& cache) {
   return model().score({graph::grace_graph_of_assembly(a, cache)}, {a.name})[0].log_q;
 }
@@ -32,7 +30,7 @@ double log_q(const geometry::Assembly& a, geometry::SegmentedMeshCache& cache) {
 
 TEST(GradientMap, FeatureGradientMatchesFiniteDifferences) {
   geometry::SegmentedMeshCache cache;
-  const graph::GraceGraph g = graph::grace_graph_of_assembly(sample("frame"), cache);
+  const graph::GraceGraph g = graph::grace_graph_of_assembly(test::sample_assembly("frame"), cache);
   const Eigen::VectorXd weight = model().flow.log_q_gradient(model().encoder.embed({g})).row(0).transpose();
   const graph::GraceFeatureGradient gradient = model().encoder.embedding_gradient(g, weight);
   const auto names = graph::grace_edge_feature_names();
@@ -66,7 +64,7 @@ TEST(GradientMap, FeatureGradientMatchesFiniteDifferences) {
 // sign of each clear component and each magnitude within 25 %.
 void expect_translation_gradient_predicts_the_score(const analysis::FeasibilityModel& m) {
   geometry::SegmentedMeshCache cache;
-  const geometry::Assembly design = sample("l_joint");
+  const geometry::Assembly design = test::sample_assembly("l_joint");
   const auto score = [&](const geometry::Assembly& a) { return m.score({graph::grace_graph_of_assembly(a, cache)}, {a.name})[0].score; };
   const analysis::GradientMap map = analysis::gradient_map(m, design, cache);
   ASSERT_EQ(map.parts.size(), design.parts.size());
@@ -94,7 +92,7 @@ void expect_translation_gradient_predicts_the_score(const analysis::FeasibilityM
 
 TEST(GradientMap, TranslationGradientPredictsTheChangeOfLogQ) {
   geometry::SegmentedMeshCache cache;
-  const geometry::Assembly design = sample("l_joint");
+  const geometry::Assembly design = test::sample_assembly("l_joint");
   EXPECT_NEAR(analysis::gradient_map(model(), design, cache, {false, 0.5}).score.log_q, log_q(design, cache), 1e-9);
   expect_translation_gradient_predicts_the_score(model());
 }
@@ -105,7 +103,7 @@ TEST(GradientMap, TranslationGradientPredictsTheChangeOfLogQ) {
 TEST(GradientMap, ANearMissRatioModelIsExplainedByTheRatiosGradient) {
   geometry::SegmentedMeshCache cache;
   analysis::FeasibilityModel m = analysis::FeasibilityModel::load(test::source_path("samples/data/model"));
-  const Eigen::RowVectorXd centre = m.embed({graph::grace_graph_of_assembly(sample("l_joint"), cache)}).row(0);
+  const Eigen::RowVectorXd centre = m.embed({graph::grace_graph_of_assembly(test::sample_assembly("l_joint"), cache)}).row(0);
   std::mt19937 rng(2);
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::RowVectorXd shift(centre.size());
@@ -123,7 +121,7 @@ TEST(GradientMap, ANearMissRatioModelIsExplainedByTheRatiosGradient) {
 
 TEST(GradientMap, AggregatesCoverEveryPartSurfaceAndPartPair) {
   geometry::SegmentedMeshCache cache;
-  const geometry::Assembly l_joint = sample("l_joint");
+  const geometry::Assembly l_joint = test::sample_assembly("l_joint");
   const analysis::GradientMap map = analysis::gradient_map(model(), l_joint, cache, {false, 0.5});
   const graph::GraceGraph g = graph::grace_graph_of_assembly(l_joint, cache);
   EXPECT_EQ(map.surfaces.size(), static_cast<std::size_t>(g.surface_features.rows()));

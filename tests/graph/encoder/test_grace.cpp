@@ -72,12 +72,8 @@ TEST(GATv2, EdgeMessagesMatchValuesWorkedOutByHand) {
   EXPECT_NEAR(out[1][0].item<double>(), 2.0, 1e-6);
 }
 
-geometry::AssemblyGeometry sample_geometry(const std::string& name) {
-  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)));
-}
-
 graph::GraceGraph sample_graph(const std::string& name) {
-  return graph::make_grace_graph(graph::build_assembly_graph(sample_geometry(name)));
+  return graph::make_grace_graph(graph::build_assembly_graph(test::sample_geometry(name)));
 }
 
 // Central differences of f at x (double tensors) against its autograd gradient.

@@ -33,10 +33,6 @@ geometry::AssemblyGeometry catalog_assembly(const test::TemporaryFolder& folder,
   return geometry::derive_assembly_geometry(geometry::read_assembly(folder.path() / "a"));
 }
 
-geometry::AssemblyGeometry sample(const std::string& name) {
-  return geometry::derive_assembly_geometry(geometry::read_assembly(test::source_path("samples/data/assemblies/" + name)));
-}
-
 // Every returned sequence passes the independent step-by-step check.
 void expect_sequences_verified(graph::AssemblyPlanner& planner, const geometry::AssemblyGeometry& g,
                                const graph::PlanResult& r) {
@@ -60,7 +56,7 @@ const graph::BlockedPart* reason_for(const graph::PlanResult& r, const std::stri
 // faces, so it cannot go in once both profiles are there (a finger would be inside a profile).
 // Every other order works: p0 b0 p1, p1 b0 p0, b0 p0 p1, b0 p1 p0.
 TEST(AssemblyPlanner, LJointHasTheFourSequencesWorkedOutByHand) {
-  const auto g = sample("l_joint");
+  const auto g = test::sample_geometry("l_joint");
   graph::AssemblyPlanner planner(graph::RobotConfig{});
   const graph::PlanResult r = planner.plan(g);
   ASSERT_EQ(r.status, graph::PlanStatus::feasible);
@@ -76,7 +72,7 @@ TEST(AssemblyPlanner, LJointHasTheFourSequencesWorkedOutByHand) {
 // placed (a finger would be inside a profile). Every order obeying them, and no other, is a
 // sequence: 256 of the 8! orders.
 TEST(AssemblyPlanner, FrameHasExactlyTheSequencesItsRulesAllow) {
-  const auto g = sample("frame");
+  const auto g = test::sample_geometry("frame");
   graph::AssemblyPlanner planner(graph::RobotConfig{});
   const graph::PlanResult r = planner.plan(g);
   ASSERT_EQ(r.status, graph::PlanStatus::feasible);
@@ -111,7 +107,7 @@ TEST(AssemblyPlanner, FrameHasExactlyTheSequencesItsRulesAllow) {
 
 TEST(AssemblyPlanner, FloatingPartIsNotConnected) {
   graph::AssemblyPlanner planner(graph::RobotConfig{});
-  const graph::PlanResult r = planner.plan(sample("floating_part"));
+  const graph::PlanResult r = planner.plan(test::sample_geometry("floating_part"));
   ASSERT_EQ(r.status, graph::PlanStatus::infeasible);
   EXPECT_EQ(r.deepest_partial.front().size(), 3u);
   const auto* b = reason_for(r, "p2");
@@ -221,7 +217,7 @@ TEST(AssemblyPlanner, PartUnderABridgeSlidesInAlongItsAxis) {
 }
 
 TEST(AssemblyPlanner, IndependentCheckRejectsAnInvalidSequence) {
-  const auto g = sample("l_joint");
+  const auto g = test::sample_geometry("l_joint");
   graph::AssemblyPlanner planner(graph::RobotConfig{});
   const graph::PlanResult r = planner.plan(g);
   std::vector<graph::PlanStep> steps = r.steps.front();  // p0 b0 p1
@@ -235,7 +231,7 @@ TEST(AssemblyPlanner, BudgetGivesUnknown) {
   graph::RobotConfig robot;
   robot.state_budget = 2;
   graph::AssemblyPlanner planner(robot);
-  EXPECT_EQ(planner.plan(sample("frame")).status, graph::PlanStatus::unknown);
+  EXPECT_EQ(planner.plan(test::sample_geometry("frame")).status, graph::PlanStatus::unknown);
 }
 
 }  // namespace
