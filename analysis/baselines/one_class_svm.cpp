@@ -5,9 +5,9 @@
 
 #include <stdexcept>
 
+#include "analysis/baselines/internal/best_on_val.h"
 #include "analysis/baselines/internal/opencv_matrix.h"
 #include "analysis/baselines/standardiser.h"
-#include "analysis/metrics/roc.h"
 
 namespace feasiflow::analysis {
 
@@ -60,23 +60,17 @@ OneClassSvm OneClassSvm::fit(const Eigen::MatrixXd& train, double nu, double gam
 
 OneClassSvm OneClassSvm::fit_on_grid(const Eigen::MatrixXd& train, const Eigen::MatrixXd& val, const std::vector<bool>& val_positive,
                                      const OneClassSvmGrid& grid) {
-  OneClassSvm best;
-  double best_auroc = -1.0;
-  const double d = static_cast<double>(train.cols());
+  // ν the outer loop, γ's factor the inner (the first of equal val AUROCs is kept).
+  std::vector<std::pair<double, double>> nu_and_factor;
   for (double nu : grid.nu) {
-    for (double factor : grid.gamma_factor) {
-      OneClassSvm candidate = fit(train, nu, factor / d);
-      const Eigen::VectorXd s = candidate.score(val);
-      const double a = auroc(std::vector<double>(s.data(), s.data() + s.size()), val_positive);
-      if (a > best_auroc) {
-        best_auroc = a;
-        best = std::move(candidate);
-        best.impl_->choice.val_auroc = a;
-      }
-    }
+    for (double factor : grid.gamma_factor) nu_and_factor.emplace_back(nu, factor);
   }
+  const double d = static_cast<double>(train.cols());
+  auto [best, best_auroc] = internal::best_on_val<OneClassSvm>(
+      nu_and_factor, [&](const std::pair<double, double>& p) { return fit(train, p.first, p.second / d); }, val, val_positive);
   if (best_auroc < 0) throw std::invalid_argument("one-class SVM: empty parameter grid");
-  return best;
+  best.impl_->choice.val_auroc = best_auroc;
+  return std::move(best);
 }
 
 Eigen::VectorXd OneClassSvm::score(const Eigen::MatrixXd& x) const {
