@@ -3,6 +3,7 @@
 // caller does (FlowModel::score).
 #include "flow/fused_flow.h"
 
+#include "flow/internal/fused_inverse_layer.h"
 #include "flow/internal/fused_kernels.h"
 
 #include <tbb/parallel_for.h>
@@ -104,58 +105,19 @@ void FusedFlow::block(const float* x_rows, int n, float* log_q, float* base, flo
 
   const float slope = weights_.negative_slope;
   for (std::size_t index = weights_.layers.size(); index-- > 0;) {
-    const FusedLayer& layer = weights_.layers[index];
-    switch (layer.kind) {
-      case FusedLayer::Kind::swap: {
-        // Inverse of (a, b) → (b, a) with |a| = d1: the last d1 rows move to the front.
-        const int d2 = d - layer.passive;
-        std::rotate(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(d2) * B, x.end());
-        break;
+    kernels::inverse_layer(weights_.layers[index], d, B, x, ld.data(), p.data(), nullptr, [&](const float* passive, float* out) {
+      switch (precision_) {
+        case WeightPrecision::float32:
+          coupling_mlp<kernels::Float32>(index, passive, B, h1.data(), h2.data(), out);
+          break;
+        case WeightPrecision::bfloat16:
+          coupling_mlp<kernels::BFloat16>(index, passive, B, h1.data(), h2.data(), out);
+          break;
+        case WeightPrecision::float16:
+          coupling_mlp<kernels::Float16>(index, passive, B, h1.data(), h2.data(), out);
+          break;
       }
-      case FusedLayer::Kind::act_norm:
-      case FusedLayer::Kind::standardise:
-        for (int i = 0; i < d; ++i) {
-          const float loc = layer.loc[i], inv = std::exp(-layer.log_scale[i]);
-          float* row = x.data() + static_cast<std::size_t>(i) * B;
-          for (int b = 0; b < B; ++b) row[b] = (row[b] - loc) * inv;
-          for (int b = 0; b < B; ++b) ld[b] -= layer.log_scale[i];
-        }
-        break;
-      case FusedLayer::Kind::affine_coupling: {
-        const int d1 = layer.passive, d2 = d - d1;
-        switch (precision_) {
-          case WeightPrecision::float32:
-            coupling_mlp<kernels::Float32>(index, x.data(), B, h1.data(), h2.data(), p.data());
-            break;
-          case WeightPrecision::bfloat16:
-            coupling_mlp<kernels::BFloat16>(index, x.data(), B, h1.data(), h2.data(), p.data());
-            break;
-          case WeightPrecision::float16:
-            coupling_mlp<kernels::Float16>(index, x.data(), B, h1.data(), h2.data(), p.data());
-            break;
-        }
-        // Rows i of shift, raw log-scale and the active half are contiguous over (i, b): one flat
-        // loop each, so that even a single sample vectorises (exp included).
-        const float c = layer.scale_clamp, inv_c = c > 0.0f ? 1.0f / c : 0.0f;
-        const std::size_t count = static_cast<std::size_t>(d2) * B;
-        const float* shift = p.data();
-        float* raw = p.data() + count;
-        float* active = x.data() + static_cast<std::size_t>(d1) * B;
-        if (c > 0.0f) {
-          for (std::size_t j = 0; j < count; ++j) raw[j] = c * std::tanh(raw[j] * inv_c);
-        }
-        for (std::size_t j = 0; j < count; ++j) active[j] = (active[j] - shift[j]) * std::exp(-raw[j]);
-        if (B == 1) {
-          float sum = 0.0f;
-          for (std::size_t j = 0; j < count; ++j) sum += raw[j];
-          ld[0] -= sum;
-        } else {
-          for (int i = 0; i < d2; ++i)
-            for (int b = 0; b < B; ++b) ld[b] -= raw[static_cast<std::size_t>(i) * B + b];
-        }
-        break;
-      }
-    }
+    });
   }
 
   const double log_2pi = std::log(2.0 * M_PI);

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "flow/fused_flow.h"
+#include "flow/internal/fused_inverse_layer.h"
 #include "flow/internal/fused_kernels.h"
 
 namespace feasiflow::flow {
@@ -103,49 +104,27 @@ double FusedFlowTrainer::compute_gradients(const float* x_rows, int n, const Bas
     for (std::size_t li = weights_.layers.size(); li-- > 0;) {
       const FusedLayer& layer = weights_.layers[li];
       LayerCache& cache = k.caches[li];
-      switch (layer.kind) {
-        case FusedLayer::Kind::swap:
-          std::rotate(k.x.begin(), k.x.begin() + static_cast<std::ptrdiff_t>(size(d - layer.passive)), k.x.end());
-          break;
-        case FusedLayer::Kind::act_norm:
-        case FusedLayer::Kind::standardise:
-          for (int i = 0; i < d; ++i) {
-            const float loc = layer.loc[i], inv = std::exp(-layer.log_scale[i]);
-            for (int b = 0; b < B; ++b) k.x[size(i) + b] = (k.x[size(i) + b] - loc) * inv;
-            for (int b = 0; b < B; ++b) k.ld[b] -= layer.log_scale[i];
-          }
-          if (layer.kind == FusedLayer::Kind::act_norm) cache.out = k.x;  // for its parameters' gradients
-          break;
-        case FusedLayer::Kind::affine_coupling: {
-          const int d1 = layer.passive, d2 = d - d1;
-          cache.passive.assign(k.x.begin(), k.x.begin() + static_cast<std::ptrdiff_t>(size(d1)));
-          cache.h1.resize(size(layer.mlp[0].out));
-          cache.h2.resize(size(layer.mlp[1].out));
-          kernels::linear(layer.mlp[0], cache.passive.data(), B, cache.h1.data());
-          kernels::leaky_relu(cache.h1.data(), cache.h1.size(), slope);
-          kernels::linear(layer.mlp[1], cache.h1.data(), B, cache.h2.data());
-          kernels::leaky_relu(cache.h2.data(), cache.h2.size(), slope);
-          kernels::linear(layer.mlp[2], cache.h2.data(), B, p.data());
-          cache.tanh_raw.resize(size(d2));
-          cache.inverse_scale.resize(size(d2));
-          cache.active_out.resize(size(d2));
-          const float c = layer.scale_clamp;
-          for (int i = 0; i < d2; ++i) {
-            for (int b = 0; b < B; ++b) {
-              const float raw = p[size(d2 + i) + b];
-              const float t = c > 0.0f ? std::tanh(raw / c) : raw;
-              const float s = c > 0.0f ? c * t : raw;
-              const float e = std::exp(-s);
-              float& v = k.x[size(d1 + i) + b];
-              v = (v - p[size(i) + b]) * e;
-              k.ld[b] -= s;
-              cache.tanh_raw[size(i) + b] = t;
-              cache.inverse_scale[size(i) + b] = e;
-              cache.active_out[size(i) + b] = v;
-            }
-          }
-          break;
-        }
+      const int d1 = layer.passive, d2 = d - d1;
+      if (layer.kind == FusedLayer::Kind::affine_coupling) {
+        cache.passive.assign(k.x.begin(), k.x.begin() + static_cast<std::ptrdiff_t>(size(d1)));
+        cache.h1.resize(size(layer.mlp[0].out));
+        cache.h2.resize(size(layer.mlp[1].out));
+        cache.inverse_scale.resize(size(d2));
+      }
+      kernels::inverse_layer(layer, d, B, k.x, k.ld.data(), p.data(), cache.inverse_scale.data(), [&](const float* passive, float* out) {
+        kernels::linear(layer.mlp[0], passive, B, cache.h1.data());
+        kernels::leaky_relu(cache.h1.data(), cache.h1.size(), slope);
+        kernels::linear(layer.mlp[1], cache.h1.data(), B, cache.h2.data());
+        kernels::leaky_relu(cache.h2.data(), cache.h2.size(), slope);
+        kernels::linear(layer.mlp[2], cache.h2.data(), B, out);
+      });
+      if (layer.kind == FusedLayer::Kind::act_norm) cache.out = k.x;  // for its parameters' gradients
+      if (layer.kind == FusedLayer::Kind::affine_coupling) {
+        // The backward pass needs tanh(raw / c) = s / c (the clamp's derivative) and the output.
+        const float c = layer.scale_clamp, inv_c = c > 0.0f ? 1.0f / c : 1.0f;
+        cache.tanh_raw.assign(p.begin() + static_cast<std::ptrdiff_t>(size(d2)), p.begin() + static_cast<std::ptrdiff_t>(size(2 * d2)));
+        for (float& t : cache.tanh_raw) t *= inv_c;
+        cache.active_out.assign(k.x.begin() + static_cast<std::ptrdiff_t>(size(d1)), k.x.end());
       }
     }
   });
