@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "common/atomic_file.h"
+#include "common/column_standardiser.h"
 #include "common/distributed/training_group.h"
 #include "common/early_stopping.h"
 #include "common/input_error.h"
@@ -86,16 +87,10 @@ NormalizingFlow build(const FlowConfig& c, const Eigen::RowVectorXd& mean, const
   return make_real_nvp(c.dim, c.blocks, c.hidden, c.act_norm, c.scale_clamp, base, standardise);
 }
 
-// Per-coordinate mean and standard deviation of the training rows; a constant coordinate keeps
-// scale 1 (it has no spread to divide by).
+// Per-coordinate mean and standard deviation of the training rows (common::ColumnStandardiser's rule).
 std::pair<Eigen::RowVectorXd, Eigen::RowVectorXd> standardisation_of(const Eigen::MatrixXd& train) {
-  const Eigen::RowVectorXd mean = train.colwise().mean();
-  Eigen::RowVectorXd sd = Eigen::RowVectorXd::Ones(train.cols());
-  for (Eigen::Index c = 0; c < train.cols(); ++c) {
-    const double s = std::sqrt((train.col(c).array() - mean(c)).square().mean());
-    if (s > 0) sd(c) = s;
-  }
-  return {mean, sd};
+  const common::ColumnStandardiser s = common::ColumnStandardiser::fit(train);
+  return {s.mean, s.std_dev};
 }
 
 // Whether every gradient the optimiser holds is finite (one reduction, one read back).

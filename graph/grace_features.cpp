@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/column_standardiser.h"
 
 namespace feasiflow::graph {
 
@@ -23,24 +24,18 @@ std::vector<std::string> with_types(std::vector<std::string> names, const std::v
   return names;
 }
 
+// The continuous columns standardised by common::ColumnStandardiser's rule; the others (one-hot
+// types, flags) kept as they are (mean 0, deviation 1).
 void fit(const std::vector<Eigen::MatrixXd>& blocks, const std::vector<bool>& is_continuous, Eigen::RowVectorXd& mean,
          Eigen::RowVectorXd& std) {
   const auto cols = static_cast<Eigen::Index>(is_continuous.size());
+  const common::ColumnStandardiser fitted = common::ColumnStandardiser::fit(blocks, cols);
   mean = Eigen::RowVectorXd::Zero(cols);
   std = Eigen::RowVectorXd::Ones(cols);
-  Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(cols), sum_sq = Eigen::RowVectorXd::Zero(cols);
-  double count = 0;
-  for (const auto& b : blocks) {
-    sum += b.colwise().sum();
-    sum_sq += b.array().square().matrix().colwise().sum();
-    count += static_cast<double>(b.rows());
-  }
-  if (count == 0) return;
   for (Eigen::Index c = 0; c < cols; ++c) {
     if (!is_continuous[static_cast<std::size_t>(c)]) continue;
-    mean[c] = sum[c] / count;
-    const double var = std::max(sum_sq[c] / count - mean[c] * mean[c], 0.0);
-    std[c] = var > 1e-12 ? std::sqrt(var) : 1.0;
+    mean[c] = fitted.mean[c];
+    std[c] = fitted.std_dev[c];
   }
 }
 

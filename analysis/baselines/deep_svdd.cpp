@@ -29,7 +29,7 @@ DeepSvdd DeepSvdd::fit(const Eigen::MatrixXd& train, const DeepSvddOptions& opti
   }
   const common::ScopedTorchSeed seeded(options.seed);
   DeepSvdd model;
-  model.standardiser_ = Standardiser::fit(train);
+  model.standardiser_ = common::ColumnStandardiser::fit(train);
   const torch::Tensor x = as_tensor(model.standardiser_.apply(train));
   model.network_ = std::make_shared<Network>();
   Network& net = *model.network_;

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "analysis/baselines/standardiser.h"
+#include "common/column_standardiser.h"
 
 namespace feasiflow::analysis {
 
@@ -35,7 +35,7 @@ class DeepSvdd {
 
  private:
   struct Network;
-  Standardiser standardiser_;
+  common::ColumnStandardiser standardiser_;
   std::shared_ptr<Network> network_;
   double train_objective_ = 0.0;
 };

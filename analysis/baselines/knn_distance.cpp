@@ -4,14 +4,14 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "analysis/baselines/internal/best_on_val.h"
+#include "analysis/internal/best_on_val.h"
 
 namespace feasiflow::analysis {
 
 KnnDistance KnnDistance::fit(const Eigen::MatrixXd& train, int k) {
   if (train.rows() < 1 || k < 1) throw std::invalid_argument("k-NN distance: needs training vectors and k ≥ 1");
   KnnDistance m;
-  m.standardiser_ = Standardiser::fit(train);
+  m.standardiser_ = common::ColumnStandardiser::fit(train);
   m.train_ = m.standardiser_.apply(train);
   m.k_ = std::min<int>(k, static_cast<int>(train.rows()));
   return m;

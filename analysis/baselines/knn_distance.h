@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "analysis/baselines/standardiser.h"
+#include "common/column_standardiser.h"
 
 namespace feasiflow::analysis {
 
@@ -24,7 +24,7 @@ class KnnDistance {
   double val_auroc() const { return val_auroc_; }
 
  private:
-  Standardiser standardiser_;
+  common::ColumnStandardiser standardiser_;
   Eigen::MatrixXd train_;  // standardised
   int k_ = 1;
   double val_auroc_ = 0.0;

@@ -5,14 +5,14 @@
 
 #include <stdexcept>
 
-#include "analysis/baselines/internal/best_on_val.h"
+#include "analysis/internal/best_on_val.h"
 #include "analysis/baselines/internal/opencv_matrix.h"
-#include "analysis/baselines/standardiser.h"
+#include "common/column_standardiser.h"
 
 namespace feasiflow::analysis {
 
 struct OneClassSvm::Impl {
-  Standardiser standardiser;
+  common::ColumnStandardiser standardiser;
   cv::Ptr<cv::ml::SVM> svm;
   double orientation = 1.0;  // makes higher mean "inside"
   OneClassSvmChoice choice;
@@ -39,7 +39,7 @@ OneClassSvm OneClassSvm::fit(const Eigen::MatrixXd& train, double nu, double gam
   if (train.rows() < 2) throw std::invalid_argument("one-class SVM: needs at least two training vectors");
   OneClassSvm model;
   Impl& m = *model.impl_;
-  m.standardiser = Standardiser::fit(train);
+  m.standardiser = common::ColumnStandardiser::fit(train);
   m.svm = cv::ml::SVM::create();
   m.svm->setType(cv::ml::SVM::ONE_CLASS);
   m.svm->setKernel(cv::ml::SVM::RBF);

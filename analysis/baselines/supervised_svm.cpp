@@ -7,12 +7,12 @@
 #include <stdexcept>
 
 #include "analysis/baselines/internal/opencv_matrix.h"
-#include "analysis/baselines/standardiser.h"
+#include "common/column_standardiser.h"
 
 namespace feasiflow::analysis {
 
 struct SupervisedSvm::Impl {
-  Standardiser standardiser;
+  common::ColumnStandardiser standardiser;
   cv::Ptr<cv::ml::SVM> svm;
   double orientation = 1.0;  // makes higher mean "positive"
 };
@@ -29,7 +29,7 @@ SupervisedSvm SupervisedSvm::fit(const Eigen::MatrixXd& x, const std::vector<boo
   }
   SupervisedSvm model;
   Impl& m = *model.impl_;
-  m.standardiser = Standardiser::fit(x);
+  m.standardiser = common::ColumnStandardiser::fit(x);
   m.svm = cv::ml::SVM::create();
   m.svm->setType(cv::ml::SVM::C_SVC);
   m.svm->setKernel(cv::ml::SVM::RBF);

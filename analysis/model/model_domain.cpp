@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "common/column_standardiser.h"
 #include "common/input_error.h"
 
 namespace feasiflow::analysis {
@@ -50,11 +51,9 @@ ModelDomain fit_model_domain(const std::vector<graph::GraceGraph>& train_graphs,
   d.part_types.assign(types.begin(), types.end());
   d.val_log_q_min = val_log_q.minCoeff();
   d.val_log_q_median = median(val_log_q);
-  d.embedding_mean = train_embeddings.colwise().mean();
-  d.embedding_std = ((train_embeddings.rowwise() - d.embedding_mean).array().square().colwise().sum() /
-                     static_cast<double>(train_embeddings.rows() - 1))
-                        .sqrt()
-                        .max(1e-9);
+  const common::ColumnStandardiser standardiser = common::ColumnStandardiser::fit(train_embeddings);
+  d.embedding_mean = standardiser.mean;
+  d.embedding_std = standardiser.std_dev;
   for (Eigen::Index i = 0; i < val_embeddings.rows(); ++i) {
     d.val_embedding_distance_max = std::max(d.val_embedding_distance_max, embedding_distance(d, val_embeddings.row(i)));
   }

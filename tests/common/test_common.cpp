@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <thread>
 #include <vector>
 
 #include "common/atomic_file.h"
+#include "common/column_standardiser.h"
 #include "common/early_stopping.h"
 #include "common/file_checksum.h"
 #include "common/fnv1a.h"
@@ -113,6 +115,35 @@ TEST(Fnv1a, GivesThePublishedHashes) {
   test::TemporaryFolder folder;
   test::write_text(folder.path() / "f", "foobar");
   EXPECT_EQ(common::file_checksum(folder.path() / "f"), "fnv1a64:85944171f73967e8");
+}
+
+// The one standardisation rule: population deviation; a column without spread (relative to its
+// magnitude) keeps scale 1 and is marked; blocks fit as their rows together; no rows: 0 and 1.
+TEST(ColumnStandardiser, MeanPopulationDeviationAndScaleOneWithoutSpread) {
+  Eigen::MatrixXd rows(4, 3);
+  rows << 1, 5, 1e6,  //
+      3, 5, 1e6,      //
+      5, 5, 1e6,      //
+      7, 5, 1e6 + 1e-7;
+  const common::ColumnStandardiser s = common::ColumnStandardiser::fit(rows);
+  EXPECT_DOUBLE_EQ(s.mean(0), 4.0);
+  EXPECT_DOUBLE_EQ(s.std_dev(0), std::sqrt(5.0));  // deviations ±1, ±3: (1 + 9 + 1 + 9) / 4
+  EXPECT_DOUBLE_EQ(s.mean(1), 5.0);
+  EXPECT_EQ(s.std_dev(1), 1.0);
+  EXPECT_EQ(s.std_dev(2), 1.0);  // a spread of 4e-8 on a magnitude of 1e6 is none
+  EXPECT_EQ(s.without_spread, (std::vector<bool>{false, true, true}));
+  const Eigen::MatrixXd z = s.apply(rows);
+  EXPECT_DOUBLE_EQ(z(3, 0), 3.0 / std::sqrt(5.0));
+  EXPECT_DOUBLE_EQ(z(0, 1), 0.0);
+  EXPECT_NEAR(z(3, 2), 7.5e-8, 1e-9);
+
+  const common::ColumnStandardiser blocks = common::ColumnStandardiser::fit({rows.topRows(1), rows.bottomRows(3)}, 3);
+  EXPECT_TRUE(blocks.mean.isApprox(s.mean, 1e-15));
+  EXPECT_TRUE(blocks.std_dev.isApprox(s.std_dev, 1e-15));
+  const common::ColumnStandardiser none = common::ColumnStandardiser::fit(std::vector<Eigen::MatrixXd>{}, 2);
+  EXPECT_EQ(none.mean, Eigen::RowVectorXd::Zero(2));
+  EXPECT_EQ(none.std_dev, Eigen::RowVectorXd::Ones(2));
+  EXPECT_THROW(s.apply(Eigen::MatrixXd::Zero(1, 2)), std::invalid_argument);
 }
 
 TEST(ReadableNumber, FixedAtOrdinaryMagnitudesScientificBeyond) {

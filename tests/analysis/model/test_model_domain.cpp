@@ -48,10 +48,11 @@ TEST(ModelDomain, RecordsWhatTheModelWasTrainedOn) {
   EXPECT_DOUBLE_EQ(d.max_part_length_mm, 300);
   EXPECT_DOUBLE_EQ(d.val_log_q_min, 10);
   EXPECT_DOUBLE_EQ(d.val_log_q_median, 40);
-  // Training values ±1 have mean 0 and sample std √(4/3); the farthest validation design (1, 1)
-  // is at RMS z-score √(3/4).
-  EXPECT_NEAR(d.embedding_std(0), std::sqrt(4.0 / 3.0), 1e-12);
-  EXPECT_NEAR(d.val_embedding_distance_max, std::sqrt(0.75), 1e-12);
+  // Training values ±1 have mean 0 and (population) standard deviation 1, the one standardisation
+  // rule; the farthest validation design (1, 1) is at RMS z-score 1.
+  EXPECT_NEAR(d.embedding_mean(0), 0.0, 1e-12);
+  EXPECT_NEAR(d.embedding_std(0), 1.0, 1e-12);
+  EXPECT_NEAR(d.val_embedding_distance_max, 1.0, 1e-12);
 }
 
 TEST(ModelDomain, EachRuleNamesWhatIsOutside) {
