@@ -5,13 +5,10 @@ feasiflow_library(analysis
     baselines/boosted_trees.cpp
     baselines/deep_svdd.cpp
     baselines/difficulty.cpp
-    baselines/gaussian_likelihood_ratio.cpp
     baselines/isolation_forest.cpp
     baselines/knn_distance.cpp
     baselines/logistic_regression.cpp
-    baselines/mahalanobis_distance.cpp
     baselines/one_class_svm.cpp
-    baselines/score_ensemble.cpp
     baselines/supervised_svm.cpp
     discussion/cosine_similarity.cpp
     discussion/likelihood_ablation.cpp
@@ -27,9 +24,14 @@ feasiflow_library(analysis
     metrics/threshold.cpp
     model/ensemble_model.cpp
     model/feasibility_model.cpp
+    model/feasibility_score.cpp
     model/feasibility_scorer.cpp
+    model/gaussian_likelihood_ratio.cpp
+    model/mahalanobis_distance.cpp
     model/model_domain.cpp
+    model/model_training.cpp
     model/near_miss_background.cpp
+    model/score_ensemble.cpp
   HEADERS baselines discussion experiment explanations metrics model
   PUBLIC feasiflow::flow feasiflow::encoder feasiflow::planner feasiflow::dataset
   PRIVATE opencv_core opencv_ml fmt::fmt)

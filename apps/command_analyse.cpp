@@ -11,6 +11,7 @@
 #include "analysis/discussion/likelihood_ablation.h"
 #include "analysis/discussion/tsne.h"
 #include "analysis/model/feasibility_model.h"
+#include "analysis/model/feasibility_scorer.h"
 #include "apps/commands.h"
 #include "apps/number_checks.h"
 #include "apps/progress.h"
@@ -31,7 +32,7 @@ Command add_analyse_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("analyse", "The paper's discussion on a data set split: likelihood ablation (ablation.json), t-SNE of "
                                                 "the flow's input and latent space (tsne.json), cosine-similarity matrices (similarity.json).");
   sub->add_option("--data", o->data, "data set folder (manifest.csv)")->required()->check(CLI::ExistingDirectory);
-  sub->add_option("--model", o->model, "feasibility model folder")->required();
+  sub->add_option("--model", o->model, "feasibility model folder, or an ensemble's (its first member's flow is analysed)")->required();
   sub->add_option("--out", o->out, "output folder")->required();
   sub->add_option("--split", o->split, "split to analyse (all: every labelled assembly)")
       ->check(CLI::IsMember({"train", "val", "test", "all"}))
@@ -40,7 +41,10 @@ Command add_analyse_command(CLI::App& app) {
   sub->add_option("--iterations", o->tsne.iterations, "t-SNE iterations")->check(whole_int(1))->capture_default_str();
   sub->add_option("--seed", o->tsne.seed, "t-SNE seed")->check(whole_number(0))->capture_default_str();
   return {sub, [o] {
-            const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
+            // The discussion's views are of a flow: an ensemble's first member's (its other members alike).
+            const std::unique_ptr<analysis::FeasibilityScorer> scorer = analysis::load_feasibility_scorer(o->model);
+            const analysis::FeasibilityModel& model = *scorer->models().front();
+            if (scorer->models().size() > 1) spdlog::info("{}: an ensemble of {}: the views of its first member's flow", o->model, scorer->models().size());
             common::StagedFolder staged(o->out, "ablation.json", "--out", "feasiflow analyse");
             const std::filesystem::path out = staged.path();
             std::vector<samples::LoadedAssembly> loaded;
@@ -76,7 +80,7 @@ Command add_analyse_command(CLI::App& app) {
             common::write_file_atomically(out / "ablation.json",
                                           common::with_schema("ablation", {{"assemblies", ids}, {"log_q", v(s.log_q)}, {"base", v(s.base)},
                                                                            {"log_det", v(s.log_det)},
-                                                                           {"delta", model.near_miss_ratio ? nlohmann::json() : nlohmann::json(model.delta)},
+                                                                           {"delta", scorer->score_kind() == analysis::ScoreKind::log_q ? nlohmann::json(model.delta) : nlohmann::json()},
                                                                            {"terms", analysis::to_json(ablation)}})
                                                   .dump(2) + "\n");
             common::write_file_atomically(out / "tsne.json", common::with_schema("tsne", tsne).dump(2) + "\n");

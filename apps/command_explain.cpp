@@ -33,7 +33,7 @@ geometry::Assembly relocated(geometry::Assembly design, const std::filesystem::p
 // counterfactual's moves.
 void print_explanation(const analysis::DesignExplanation& e) {
   const analysis::GradientMap& map = e.map;
-  std::cout << fmt::format("{}: {}: {}\n", e.design, analysis::score_text(map.score, map.score_name, map.delta), analysis::verdict_text(map.score));
+  std::cout << fmt::format("{}: {}: {}\n", e.design, analysis::score_text(map.score, map.score_kind, map.score_name, map.delta), analysis::verdict_text(map.score));
   std::cout << fmt::format("parts by blame (sensitivity: |Δ{0}| per σ of each feature; ∂{0}/∂x, ∂y per mm):\n", map.score_name);
   for (int p : analysis::parts_by_sensitivity(map)) {
     const auto& a = map.parts[static_cast<std::size_t>(p)];

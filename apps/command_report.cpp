@@ -30,12 +30,12 @@ Command add_report_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("report", "Write an HTML report (index.html, summary.json, PNGs) of designs scored by a feasibility "
-                                               "model: renders, the score (log q or the near-miss ratio) against δ, gradient maps, counterfactuals, plots.");
+                                               "model or ensemble: renders, the score (log q, the near-miss ratio or an ensemble's) against δ, gradient maps, counterfactuals, plots.");
   sub->add_option("assemblies", o->assemblies, "assembly folders or assembly.json files");
   sub->add_option("--data", o->data, "a data set instead: its --split (with ROC and Table 1 when it has train and val splits)")
       ->check(CLI::ExistingDirectory);
   sub->add_option("--split", o->split, "the data set split to report")->check(CLI::IsMember({"train", "val", "test"}))->capture_default_str();
-  sub->add_option("--model", o->model, "feasibility model folder")->required();
+  sub->add_option("--model", o->model, "feasibility model folder, or an ensemble's (from ensemble)")->required();
   sub->add_option("--out", o->out, "report folder")->required();
   sub->add_flag("--fail-on-infeasible", o->fail_on_infeasible, "exit with code 3 when any design is predicted infeasible, else 5 when any is outside the model's domain (for CI)");
   sub->add_flag("--no-counterfactuals", o->no_counterfactuals, "skip the counterfactual search for infeasible designs");
@@ -48,8 +48,10 @@ Command add_report_command(CLI::App& app) {
             if (o->assemblies.empty() == o->data.empty()) {
               throw common::InputError("report", "", "give either assembly folders or --data DIR");
             }
-            const analysis::FeasibilityModel model = analysis::FeasibilityModel::load(o->model);
-            o->report.geometry = model_geometry(sub, o->report.geometry, model.geometry);
+            // One model, or an ensemble (ensemble.json): every view takes either.
+            const std::unique_ptr<analysis::FeasibilityScorer> scorer = analysis::load_feasibility_scorer(o->model);
+            const analysis::FeasibilityScorer& model = *scorer;
+            o->report.geometry = model_geometry(sub, o->report.geometry, model.geometry_options());
             const geometry::GeometryOptions& geometry = o->report.geometry;
             std::vector<reports::ReportDesign> designs;
             std::vector<samples::LoadedAssembly> chosen;
@@ -80,7 +82,7 @@ Command add_report_command(CLI::App& app) {
             analysis::ExplainOptions explain;
             explain.counterfactual = o->no_counterfactuals ? analysis::CounterfactualSearch::none
                                                            : analysis::CounterfactualSearch::if_predicted_infeasible;
-            explain.search.robot = o->robot.empty() ? model.robot : graph::robot_config_named(o->robot);
+            explain.search.robot = o->robot.empty() ? model.robot_cell() : graph::robot_config_named(o->robot);
             // Rank 0 makes the staging folder; every rank writes its designs' images into it.
             std::optional<common::StagedFolder> staged;
             if (world.is_root()) {
@@ -110,7 +112,7 @@ Command add_report_command(CLI::App& app) {
               if (evaluate) {
                 analysis::DatasetSplits splits{load_split(o->data, "train", true, geometry), load_split(o->data, "val", false, geometry),
                                                std::move(chosen), samples::dataset_robot(o->data), samples::dataset_catalog(o->data), geometry};
-                evaluation = analysis::evaluate_classifiers({&model}, splits);
+                evaluation = analysis::evaluate_scorer(model, splits);
               }
               const reports::ReportSummary s = reports::finish_report(model, designs, scored, evaluation, o->report, folder, sections);
               staged->commit();

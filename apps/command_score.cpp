@@ -70,7 +70,7 @@ Command add_score_command(CLI::App& app) {
                                       {"log_q", s.log_q}, {"base", s.base}, {"log_det", s.log_det}, {"delta", delta},
                                       {"feasible", s.out_of_domain.empty() ? nlohmann::json(s.feasible) : nlohmann::json()},
                                       {"status", analysis::status(s)}, {"out_of_domain", s.out_of_domain},
-                                      {"text", fmt::format("{}: {}: {}", name, analysis::score_text(s, score_name, delta), analysis::verdict_text(s))}};
+                                      {"text", fmt::format("{}: {}: {}", name, analysis::score_text(s, model->score_kind(), score_name, delta), analysis::verdict_text(s))}};
                 if (!s.member_scores.empty()) row["member_scores"] = s.member_scores;
                 rows.push_back(std::move(row));
               }

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "analysis/model/feasibility_model.h"
+#include "analysis/model/model_training.h"
 #include "analysis/model/near_miss_background.h"
 #include "apps/commands.h"
 #include "apps/mpi_world.h"
@@ -74,17 +75,9 @@ Command add_train_flow_command(CLI::App& app) {
             const auto train = load_split(o->data, "train", true, geometry), val = load_split(o->data, "val", false, geometry);
             if (train.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no train assemblies");
             if (val.empty()) throw common::InputError(o->data + "/manifest.csv", "split", "no val assemblies");
-            const std::vector<bool> val_labels = samples::feasible_labels(val);
             o->config.base = flow::flow_base_from_string(o->base);
             log_flow_epochs(o->training);
             o->training.group = &group;
-            // One model per encoder (e.g. GRACE trained with several seeds); the best val AUROC of
-            // the model's score is kept, as the layer search keeps its best flow.
-            struct Candidate {
-              analysis::FeasibilityModel model;
-              Eigen::MatrixXd val_embeddings;
-              double val_auroc = 0.0;
-            };
             // Every encoder is loaded and checked against the data set's catalog before any training.
             const common::PartCatalog catalog = analysis::model_catalog(samples::dataset_catalog(o->data));
             std::vector<graph::GraceModel> encoders;
@@ -97,54 +90,14 @@ Command add_train_flow_command(CLI::App& app) {
               }
               encoders.push_back(std::move(encoder));
             }
-            // The near-misses' geometry is made once and embedded by every encoder. Every rank makes
-            // the same near-misses (deterministic, no planner); only rank 0 saves.
-            std::vector<Eigen::MatrixXd> backgrounds;
-            if (o->score == "near-miss-ratio") {
-              std::vector<const geometry::Assembly*> designs;
-              for (const auto& a : train) designs.push_back(&a.assembly);
-              std::vector<const graph::GraceModel*> pointers;
-              for (const graph::GraceModel& e : encoders) pointers.push_back(&e);
-              spdlog::info("embedding up to {} near-misses of each of the {} feasible train designs", o->near_misses, designs.size());
-              backgrounds = analysis::near_miss_embeddings(pointers, designs, o->near_misses, samples::dataset_robot(o->data).touch_tolerance_mm, geometry);
-              if (backgrounds.front().rows() < 2) throw common::InputError(o->data, "train", "fewer than two near-miss designs could be made of its train designs");
-            }
-            const auto train_on = [&](std::size_t e) {
-              const std::string& encoder_folder = o->encoders[e];
-              graph::GraceModel& encoder = encoders[e];
-              const Eigen::MatrixXd train_embeddings = encoder.embed(samples::graphs_of(train));
-              Eigen::MatrixXd val_embeddings = encoder.embed(samples::graphs_of(val));
-              spdlog::info("training flows ({} base) on {} {} embeddings of {}, validating on {}", o->base, train.size(),
-                           graph::to_string(encoder.embedding()), encoder_folder, val.size());
-              analysis::FeasibilityModel model = analysis::train_feasibility_model(
-                  std::move(encoder), train_embeddings, val_embeddings, val_labels, o->config, o->layers, o->training,
-                  [](const analysis::LayerCandidate& c) { spdlog::info("{}", analysis::to_string(c)); });
-              model.report["provenance"] = {{"data", o->data}, {"encoder", encoder_folder}};
-              model.catalog = catalog;
-              model.robot = samples::dataset_robot(o->data);
-              model.geometry = geometry;
-              model.domain = analysis::fit_model_domain(samples::graphs_of(train), train_embeddings, val_embeddings,
-                                                        model.flow.score(val_embeddings).log_q);
-              if (!backgrounds.empty()) {
-                analysis::use_near_miss_ratio(model, train_embeddings, backgrounds[e], val_embeddings, val_labels);
-                spdlog::info("score: the near-miss ratio on {} near-misses (shrinkage {:g}, val AUROC {:.4f})", backgrounds[e].rows(),
-                             model.near_miss_ratio->shrinkage(), model.near_miss_ratio->val_auroc());
-              }
-              const double val_auroc = model.near_miss_ratio ? model.near_miss_ratio->val_auroc() : model.report["val_auroc"].get<double>();
-              return Candidate{std::move(model), std::move(val_embeddings), val_auroc};
-            };
-            std::optional<Candidate> kept;
-            nlohmann::json search = nlohmann::json::array();
-            for (std::size_t e = 0; e < o->encoders.size(); ++e) {
-              Candidate c = train_on(e);
-              search.push_back({{"encoder", o->encoders[e]}, {"val_auroc", c.val_auroc}});
-              if (o->encoders.size() > 1) spdlog::info("encoder {}: val AUROC {:.4f} of the {}", o->encoders[e], c.val_auroc, c.model.score_name());
-              if (!kept || c.val_auroc > kept->val_auroc) kept = std::move(c);
-            }
-            analysis::FeasibilityModel& model = kept->model;
-            const Eigen::MatrixXd& val_embeddings = kept->val_embeddings;
-            if (o->encoders.size() > 1) model.report["encoder_search"] = search;
-            if (o->delta_at_fpr > 0.0) analysis::set_delta_at_false_positive_rate(model, val_embeddings, val_labels, o->delta_at_fpr);
+            analysis::ModelTraining training;
+            training.flows = {o->config, o->layers, o->training, [](const analysis::LayerCandidate& c) { spdlog::info("{}", analysis::to_string(c)); }};
+            if (o->score == "near-miss-ratio") training.near_misses = o->near_misses;
+            training.delta_at_fpr = o->delta_at_fpr;
+            // Every rank trains (the flows data-parallel) and makes the same near-misses; rank 0 saves.
+            const analysis::FeasibilityModel model = analysis::train_best_feasibility_model(
+                std::move(encoders), o->encoders, train, val, training,
+                {catalog, samples::dataset_robot(o->data), geometry, {{"data", o->data}}});
             if (group.rank() != 0) return 0;
             model.save(o->out);
             spdlog::info("kept {}{} layers (val AUROC {:.4f}); δ = {:.3f} on {} ({}: val TPR {:.3f}, FPR {:.3f}); wrote {}",

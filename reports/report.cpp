@@ -88,9 +88,9 @@ window.addEventListener('load', function () {
 
 
 // Labels without a data set to fit baselines on: the model's own row of the table and its ROC.
-analysis::Evaluation own_evaluation(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& s) {
+analysis::Evaluation own_evaluation(const analysis::FeasibilityScorer& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& s) {
   analysis::Evaluation own;
-  analysis::ClassifierScores nf{analysis::classifier_name(model), analysis::classifier_column(model), {}, model.delta, {}, {}};
+  analysis::ClassifierScores nf{model.classifier_name(), model.classifier_column(), {}, model.threshold(), {}, {}};
   for (std::size_t i = 0; i < designs.size(); ++i) {
     if (!s.labelled[i]) continue;
     own.rows.push_back({designs[i].id, static_cast<int>(designs[i].assembly.parts.size()), s.feasible[i]});
@@ -120,14 +120,14 @@ std::vector<std::string> image_stems(const std::vector<ReportDesign>& designs) {
 }
 
 // A design's section of the page and its summary.json entry; writes its PNGs (folder/stem*.png).
-std::pair<std::string, nlohmann::json> design_section(const analysis::FeasibilityModel& model, const ReportDesign& d, const ScoredDesigns& scored,
+std::pair<std::string, nlohmann::json> design_section(const analysis::FeasibilityScorer& model, const ReportDesign& d, const ScoredDesigns& scored,
                                                       std::size_t i, const std::string& stem, geometry::SegmentedMeshCache& cache,
                                                       const std::filesystem::path& folder) {
   const analysis::FeasibilityScore& s = scored.scores[i];
   const analysis::DesignExplanation& e = d.explanation;
   const geometry::AssemblyGeometry& geometry = scored.geometries[i];
   RenderOptions view;
-  view.catalog = model.catalog;
+  view.catalog = model.part_catalog();
   const Image three_quarter = render_assembly(geometry, view);
   view.view = RenderOptions::View::top;
   const Image top = render_assembly(geometry, view);
@@ -136,7 +136,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
   std::vector<double> sensitivity;
   for (const auto& p : e.map.parts) sensitivity.push_back(p.sensitivity);
   RenderOptions gradient_view;
-  gradient_view.catalog = model.catalog;
+  gradient_view.catalog = model.part_catalog();
   gradient_view.part_colours = colours_for_values(sensitivity);
   gradient_view.highlight_contacts = false;
   for (const auto& p : e.map.parts) {
@@ -149,7 +149,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
 
   // The keys of score --json for the same things (docs/formats.md): no verdict outside the domain.
   nlohmann::json entry = {{"design", d.id}, {"path", d.path}, {"n_parts", d.assembly.parts.size()}, {"score", s.score},
-                          {"score_name", model.score_name()}, {"log_q", s.log_q}, {"base", s.base}, {"log_det", s.log_det}, {"delta", model.delta},
+                          {"score_name", model.score_name()}, {"log_q", s.log_q}, {"base", s.base}, {"log_det", s.log_det}, {"delta", model.threshold()},
                           {"feasible", s.out_of_domain.empty() ? nlohmann::json(s.feasible) : nlohmann::json()},
                           {"status", analysis::status(s)}, {"out_of_domain", s.out_of_domain},
                           {"explanation", analysis::to_json(e)}, {"images", {stem + ".png", stem + "-gradient.png"}}};
@@ -170,7 +170,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
     if (!c.moves.empty()) {
       const geometry::AssemblyGeometry after = geometry::derive_assembly_geometry(c.design, cache);
       RenderOptions before_view;
-      before_view.catalog = model.catalog;
+      before_view.catalog = model.part_catalog();
       before_view.view = RenderOptions::View::top;
       std::map<std::string, Eigen::Vector2d> total;
       for (const auto& m : c.moves) total[m.part] += m.translation_mm;
@@ -180,7 +180,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
         }
       }
       RenderOptions after_view;
-      after_view.catalog = model.catalog;
+      after_view.catalog = model.part_catalog();
       after_view.view = RenderOptions::View::top;
       write_png(side_by_side({render_assembly(geometry, before_view), render_assembly(after, after_view)}),
                 folder / (stem + "-counterfactual.png"));
@@ -201,7 +201,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
   const std::string html = fmt::format(
       "<h2 id=\"{0}\">{0}</h2><p>{1}: <span class=\"{2}\">{3}</span>{4}</p>"
       "<div class=\"grid\">{5}{6}</div>{7}{8}",
-      escape(d.id), escape(analysis::score_text(s, model.score_name(), model.delta)), analysis::status(s),
+      escape(d.id), escape(analysis::score_text(s, model.score_kind(), model.score_name(), model.threshold())), analysis::status(s),
       !s.out_of_domain.empty() ? escape("outside the model's domain: " + fmt::format("{}", fmt::join(s.out_of_domain, "; ")))
       : s.feasible            ? "predicted feasible"
                               : "predicted infeasible",
@@ -213,7 +213,7 @@ std::pair<std::string, nlohmann::json> design_section(const analysis::Feasibilit
 
 // The summary figures (histograms of the score, log q and its terms, ROC, t-SNE and similarity maps of input
 // and latent space) as PNGs, and their <img> tags.
-std::string summary_figures(const analysis::FeasibilityModel& model, const ScoredDesigns& s, const std::optional<analysis::Evaluation>& evaluation,
+std::string summary_figures(const analysis::FeasibilityScorer& model, const ScoredDesigns& s, const std::optional<analysis::Evaluation>& evaluation,
                             const ReportOptions& options, const std::filesystem::path& folder) {
   const std::size_t n = s.scores.size();
   std::string figures;
@@ -246,14 +246,17 @@ std::string summary_figures(const analysis::FeasibilityModel& model, const Score
     write_png(histogram_plot(series, {title, name, "density"}, 30, marker, marker ? "δ" : ""), folder / file);
     figures += img(file, name + " histogram");
   };
-  if (model.near_miss_ratio) {
+  const bool log_q_is_score = model.score_kind() == analysis::ScoreKind::log_q;
+  if (!log_q_is_score) {
     Eigen::VectorXd score(static_cast<Eigen::Index>(n));
     for (std::size_t i = 0; i < n; ++i) score(static_cast<Eigen::Index>(i)) = s.scores[i].score;
-    terms(score, model.score_name(), "score.png", model.delta);
+    terms(score, model.score_name(), "score.png", model.threshold());
   }
-  terms(s.flow_scores.log_q, "log q", "log_q.png", model.near_miss_ratio ? std::nullopt : std::optional<double>(model.delta));
-  terms(s.flow_scores.base, "base term log p(z)", "base.png", std::nullopt);
-  terms(s.flow_scores.log_det, "log-det term", "log_det.png", std::nullopt);
+  // A flow's views (log q, its terms, the latent space) are of one model: an ensemble's first member's.
+  const std::string of_flow = model.models().size() > 1 ? ", first member" : "";
+  terms(s.flow_scores.log_q, "log q" + of_flow, "log_q.png", log_q_is_score ? std::optional<double>(model.threshold()) : std::nullopt);
+  terms(s.flow_scores.base, "base term log p(z)" + of_flow, "base.png", std::nullopt);
+  terms(s.flow_scores.log_det, "log-det term" + of_flow, "log_det.png", std::nullopt);
 
   if (evaluation) {
     std::vector<bool> positive;
@@ -285,10 +288,10 @@ std::string summary_figures(const analysis::FeasibilityModel& model, const Score
         g.x.push_back(map2d(static_cast<Eigen::Index>(i), 0));
         g.values.push_back(map2d(static_cast<Eigen::Index>(i), 1));
       });
-      write_png(scatter_plot(groups, {"t-SNE of the " + space + " space", "t-SNE 1", "t-SNE 2"}), folder / ("tsne_" + space + ".png"));
+      write_png(scatter_plot(groups, {"t-SNE of the " + space + " space" + of_flow, "t-SNE 1", "t-SNE 2"}), folder / ("tsne_" + space + ".png"));
       figures += img("tsne_" + space + ".png", "t-SNE " + space);
       const analysis::SimilarityMatrix sim = analysis::cosine_similarity(*x, s.feasible);
-      write_png(heatmap_plot(sim.matrix, {fmt::format("cosine similarity, {} space (feasible first)", space), "samples", "cosine similarity"}, -1.0, 1.0,
+      write_png(heatmap_plot(sim.matrix, {fmt::format("cosine similarity, {} space{} (feasible first)", space, of_flow), "samples", "cosine similarity"}, -1.0, 1.0,
                              s.both_classes ? std::optional<int>(static_cast<int>(sim.n_feasible)) : std::nullopt),
                 folder / ("similarity_" + space + ".png"));
       figures += img("similarity_" + space + ".png", "similarity " + space);
@@ -303,7 +306,7 @@ std::filesystem::path check_report_folder(const std::filesystem::path& out) {
   return common::checked_folder_target(out, "summary.json", "--out", "feasiflow report");
 }
 
-ScoredDesigns score_designs(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ReportOptions& options) {
+ScoredDesigns score_designs(const analysis::FeasibilityScorer& model, const std::vector<ReportDesign>& designs, const ReportOptions& options) {
   geometry::SegmentedMeshCache cache(options.geometry);
   ScoredDesigns s;
   std::vector<graph::GraceGraph> graphs;
@@ -313,10 +316,10 @@ ScoredDesigns score_designs(const analysis::FeasibilityModel& model, const std::
     graphs.push_back(graph::make_grace_graph(graph::build_assembly_graph(s.geometries.back())));
     ids.push_back(d.id);
   }
-  s.embeddings = model.embed(graphs);
-  s.flow_scores = model.flow.score(s.embeddings);
-  s.scores = model.verdicts(s.embeddings, s.flow_scores, ids);
-  for (std::size_t i = 0; i < s.scores.size(); ++i) model.check_domain(s.scores[i], graphs[i], s.embeddings.row(static_cast<Eigen::Index>(i)));
+  s.scores = model.score(graphs, ids);
+  const analysis::FeasibilityModel& first = *model.models().front();
+  s.embeddings = first.embed(graphs);
+  s.flow_scores = first.flow.score(s.embeddings);
   bool seen[2] = {false, false};
   for (const auto& d : designs) {
     s.labelled.push_back(d.assembly.label.has_value());
@@ -327,7 +330,7 @@ ScoredDesigns score_designs(const analysis::FeasibilityModel& model, const std::
   return s;
 }
 
-std::string write_report_sections(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& scored,
+std::string write_report_sections(const analysis::FeasibilityScorer& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& scored,
                                   const ReportOptions& options, const std::filesystem::path& folder, std::size_t begin, std::size_t end,
                                   const std::function<void()>& progress) {
   if (begin > end || end > designs.size() || scored.scores.size() != designs.size()) throw std::invalid_argument("report: sections out of range");
@@ -352,7 +355,7 @@ std::string write_report_sections(const analysis::FeasibilityModel& model, const
   return sections.dump();
 }
 
-ReportSummary finish_report(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& scored,
+ReportSummary finish_report(const analysis::FeasibilityScorer& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& scored,
                             std::optional<analysis::Evaluation> evaluation, const ReportOptions& options, const std::filesystem::path& folder,
                             const std::vector<std::string>& sections) {
   if (designs.empty()) throw std::invalid_argument("report: no designs");
@@ -379,12 +382,12 @@ ReportSummary finish_report(const analysis::FeasibilityModel& model, const std::
       "(δ = {} on {}).</p>"
       "<p id=\"image-status\">images not checked</p>{}<div class=\"grid\">{}</div>{}{}</body></html>\n",
       kStyle, designs.size(), summary.predicted_feasible, summary.predicted_infeasible, summary.outside_domain,
-      common::readable_number(model.delta), escape(model.score_name()), table, figures,
+      common::readable_number(model.threshold()), escape(model.score_name()), table, figures,
       html_sections, kImageCheck);
   common::write_file_atomically(folder / "index.html", html);
   common::write_file_atomically(folder / "summary.json",
-                                common::with_schema("report_summary", {{"designs", summary_designs}, {"score", model.near_miss_ratio ? "near_miss_ratio" : "log_q"},
-                                               {"delta", model.delta},
+                                common::with_schema("report_summary", {{"designs", summary_designs}, {"score", analysis::to_string(model.score_kind())},
+                                               {"delta", model.threshold()},
                                                {"predicted_feasible", summary.predicted_feasible},
                                                {"predicted_infeasible", summary.predicted_infeasible},
                                                {"outside_domain", summary.outside_domain},

@@ -1,4 +1,4 @@
-// The batch report: for a set of designs scored by a feasibility model and explained by
+// The batch report: for a set of designs scored by any feasibility scorer (a model, an ensemble) and explained by
 // analysis::explain_design, index.html (summary, then one section per design), summary.json and
 // the PNGs it links, all in one folder, self-contained (relative links, no external resources,
 // readable without a server). The report presents; the explanations (gradient maps, searches for
@@ -16,6 +16,7 @@
 #include "analysis/explanations/explain_design.h"
 #include "analysis/metrics/evaluation.h"
 #include "analysis/model/feasibility_model.h"
+#include "analysis/model/feasibility_scorer.h"
 #include "flow/flow_model.h"
 #include "geometry/assembly.h"
 #include "geometry/assembly_geometry.h"
@@ -39,8 +40,9 @@ struct ReportSummary {
   std::size_t outside_domain = 0;  // no verdict: outside the model's domain (not counted above)
 };
 
-// Scores, embeddings and latents of all the report's designs at once (encoder passes as one
-// process makes them), their geometry and classes.
+// Scores of all the report's designs at once (encoder passes as one process makes them), the
+// embeddings, log q's terms and latents of the scorer's first model (an ensemble's first member),
+// their geometry and classes.
 struct ScoredDesigns {
   std::vector<geometry::AssemblyGeometry> geometries;
   Eigen::MatrixXd embeddings;
@@ -49,7 +51,7 @@ struct ScoredDesigns {
   std::vector<bool> labelled, feasible;
   bool both_classes = false;  // labelled designs of both classes
 };
-ScoredDesigns score_designs(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ReportOptions& options);
+ScoredDesigns score_designs(const analysis::FeasibilityScorer& model, const std::vector<ReportDesign>& designs, const ReportOptions& options);
 
 // Checks that out can take a report: absent, empty or an earlier report (which the new one
 // replaces); throws common::InputError naming --out otherwise (a file, a folder of other files).
@@ -63,7 +65,7 @@ std::filesystem::path check_report_folder(const std::filesystem::path& out);
 // Step 1, the sections of designs[begin, end): each design's PNGs written under folder/designs/,
 // its section of the page and its summary.json entry returned as bytes. Only these designs need
 // their explanations. progress() after each design.
-std::string write_report_sections(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& scored,
+std::string write_report_sections(const analysis::FeasibilityScorer& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& scored,
                                   const ReportOptions& options, const std::filesystem::path& folder, std::size_t begin, std::size_t end,
                                   const std::function<void()>& progress = {});
 
@@ -71,7 +73,7 @@ std::string write_report_sections(const analysis::FeasibilityModel& model, const
 // summary figures, index.html and summary.json into folder. evaluation: the classifiers' scores
 // on the same designs (e.g. from analysis::evaluate_classifiers), drawn as ROC curves and Table 1;
 // without it, designs labelled with both classes give the flow's own ROC and row.
-ReportSummary finish_report(const analysis::FeasibilityModel& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& scored,
+ReportSummary finish_report(const analysis::FeasibilityScorer& model, const std::vector<ReportDesign>& designs, const ScoredDesigns& scored,
                             std::optional<analysis::Evaluation> evaluation, const ReportOptions& options, const std::filesystem::path& folder,
                             const std::vector<std::string>& sections);
 

@@ -9,14 +9,15 @@
 #include "analysis/baselines/boosted_trees.h"
 #include "analysis/baselines/deep_svdd.h"
 #include "analysis/baselines/difficulty.h"
-#include "analysis/baselines/gaussian_likelihood_ratio.h"
+#include "analysis/model/gaussian_likelihood_ratio.h"
 #include "analysis/baselines/isolation_forest.h"
 #include "analysis/baselines/knn_distance.h"
 #include "analysis/baselines/logistic_regression.h"
-#include "analysis/baselines/mahalanobis_distance.h"
-#include "analysis/baselines/score_ensemble.h"
+#include "analysis/model/mahalanobis_distance.h"
+#include "analysis/model/score_ensemble.h"
 #include "analysis/baselines/supervised_svm.h"
 #include "analysis/model/ensemble_model.h"
+#include "analysis/model/model_training.h"
 #include "analysis/metrics/roc.h"
 #include "analysis/metrics/threshold.h"
 #include "common/input_error.h"
@@ -141,13 +142,13 @@ Evaluation evaluate_measurements(const std::vector<const FeasibilityModel*>& mod
     }
     // Models of one kind would share a row name and a column: the later ones are numbered
     // ("… (2)", nf_gaussian_2).
-    const auto earlier = [&](const auto& label_of) {
+    const auto earlier = [&](std::string (FeasibilityScorer::*label_of)() const) {
       return std::count_if(models.begin(), models.begin() + static_cast<std::ptrdiff_t>(k),
-                           [&](const FeasibilityModel* m) { return label_of(*m) == label_of(*models[k]); });
+                           [&](const FeasibilityModel* m) { return (m->*label_of)() == (models[k]->*label_of)(); });
     };
-    std::string name = classifier_name(*models[k]), column = classifier_column(*models[k]);
-    if (const auto n = earlier(classifier_name); n > 0) name += " (" + std::to_string(n + 1) + ")";
-    if (const auto n = earlier(classifier_column); n > 0) column += "_" + std::to_string(n + 1);
+    std::string name = models[k]->classifier_name(), column = models[k]->classifier_column();
+    if (const auto n = earlier(&FeasibilityScorer::classifier_name); n > 0) name += " (" + std::to_string(n + 1) + ")";
+    if (const auto n = earlier(&FeasibilityScorer::classifier_column); n > 0) column += "_" + std::to_string(n + 1);
     e.classifiers.push_back({name, column, test.model_scores[k], models[k]->delta, config, val.model_scores[k]});
   }
   const OneClassSvm svm = OneClassSvm::fit_on_grid(train.embeddings, val.embeddings, val_labels, svm_grid);
@@ -199,6 +200,22 @@ Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& mode
   return evaluate_measurements(models, measure_designs(models, splits.train, splits.robot, splits.catalog, false, background_variants, splits.geometry),
                                measure_designs(models, splits.val, splits.robot, splits.catalog, true),
                                measure_designs(models, splits.test, splits.robot, splits.catalog, true), splits.catalog, svm_grid);
+}
+
+Evaluation evaluate_scorer(const FeasibilityScorer& scorer, const DatasetSplits& splits) {
+  const std::vector<const FeasibilityModel*> models = scorer.models();
+  Evaluation e = evaluate_classifiers(models, splits);
+  if (models.size() == 1) return e;
+  const auto scores_of = [&](const std::vector<samples::LoadedAssembly>& designs) {
+    std::vector<double> out;
+    for (const FeasibilityScore& s : scorer.score(samples::graphs_of(designs), samples::ids_of(designs), DomainCheck::off)) out.push_back(s.score);
+    return out;
+  };
+  const std::vector<double> val = scores_of(splits.val);
+  e.classifiers.insert(e.classifiers.begin() + static_cast<std::ptrdiff_t>(models.size()),
+                       {scorer.classifier_name(), scorer.classifier_column(), scores_of(splits.test), scorer.threshold(),
+                        {{"score", scorer.score_name()}, {"val_auroc", auroc(val, e.val_labels)}}, val});
+  return e;
 }
 
 Table1Options::Table1Options() : flow_training(feasibility_flow_training()), ratio_flow_training(feasibility_flow_training()) {
@@ -288,8 +305,12 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
   };
   const graph::GraceModel encoder = load_encoder(out / "grace", options.grace.embedding);
 
-  const Eigen::MatrixXd train_embeddings = encoder.embed(samples::graphs_of(splits.train)), val_embeddings = encoder.embed(samples::graphs_of(splits.val));
+  const std::vector<graph::GraceGraph> train_graphs = samples::graphs_of(splits.train);
+  const Eigen::MatrixXd train_embeddings = encoder.embed(train_graphs), val_embeddings = encoder.embed(samples::graphs_of(splits.val));
   const std::vector<bool> val_labels = samples::feasible_labels(splits.val);
+  const auto log_candidate = [&](const LayerCandidate& c) { log("  " + to_string(c)); };
+  // What every model records of the experiment's data set.
+  const auto record = [&](nlohmann::json provenance) { return ModelRecord{model_catalog(splits.catalog), splits.robot, splits.geometry, std::move(provenance)}; };
   std::vector<FeasibilityModel> models;
   for (const flow::FlowBase base : {flow::FlowBase::gaussian, flow::FlowBase::resampled}) {
     const std::vector<int>& layers = base == flow::FlowBase::gaussian ? options.gaussian_layers : options.resampled_layers;
@@ -298,15 +319,10 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
     flow::FlowConfig config = options.flow;
     config.base = base;
     stage = std::chrono::steady_clock::now();
-    FeasibilityModel m = train_feasibility_model(load_encoder(out / "grace", options.grace.embedding), train_embeddings, val_embeddings, val_labels,
-                                                 config, layers, options.flow_training,
-                                                 [&](const LayerCandidate& c) { log("  " + to_string(c)); });
+    FeasibilityModel m = fit_feasibility_model(load_encoder(out / "grace", options.grace.embedding), train_graphs, train_embeddings, val_embeddings,
+                                               val_labels, {config, layers, options.flow_training, log_candidate},
+                                               record({{"experiment", "table1"}, {"preset", options.preset}, {"data", "data/ of the experiment folder"}}));
     run["nf_" + flow::to_string(base) + "_seconds"] = seconds_since(stage);
-    m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", "data/ of the experiment folder"}};
-    m.robot = splits.robot;
-    m.geometry = splits.geometry;
-    m.domain = fit_model_domain(samples::graphs_of(splits.train), train_embeddings, val_embeddings, m.flow.score(val_embeddings).log_q);
-    m.catalog = model_catalog(splits.catalog);
     m.save(out / ("nf_" + flow::to_string(base)));
     models.push_back(std::move(m));
   }
@@ -340,18 +356,14 @@ Evaluation run_table1_experiment(const Table1Options& options, const std::filesy
       const std::string encoder_name = encoder_folders[trainings[i]].filename().string(), embedding = graph::to_string(encoders[i].embedding());
       log(fmt::format("training {}: the near-miss ratio on {} ({} embeddings, layers {})", names[i], encoder_name, embedding,
                       fmt::join(options.ratio_layers, ",")));
-      const Eigen::MatrixXd ratio_train = encoders[i].embed(samples::graphs_of(splits.train)), ratio_val = encoders[i].embed(samples::graphs_of(splits.val));
+      const Eigen::MatrixXd ratio_train = encoders[i].embed(train_graphs), ratio_val = encoders[i].embed(samples::graphs_of(splits.val));
       stage = std::chrono::steady_clock::now();
-      FeasibilityModel m = train_feasibility_model(std::move(encoders[i]), ratio_train, ratio_val, val_labels, options.flow,
-                                                   options.ratio_layers, options.ratio_flow_training,
-                                                   [&](const LayerCandidate& c) { log("  " + to_string(c)); });
-      m.report["provenance"] = {{"experiment", "table1"}, {"preset", options.preset}, {"data", "data/ of the experiment folder"},
-                                {"encoder", encoder_name + "/ of the experiment folder"}};
-      m.domain = fit_model_domain(samples::graphs_of(splits.train), ratio_train, ratio_val, m.flow.score(ratio_val).log_q);
-      m.catalog = model_catalog(splits.catalog);
-      m.robot = splits.robot;
-      m.geometry = splits.geometry;
-      use_near_miss_ratio(m, ratio_train, backgrounds[i], ratio_val, val_labels);
+      FeasibilityModel m =
+          fit_feasibility_model(std::move(encoders[i]), train_graphs, ratio_train, ratio_val, val_labels,
+                                {options.flow, options.ratio_layers, options.ratio_flow_training, log_candidate},
+                                record({{"experiment", "table1"}, {"preset", options.preset}, {"data", "data/ of the experiment folder"},
+                                        {"encoder", encoder_name + "/ of the experiment folder"}}),
+                                &backgrounds[i]);
       run[names[i] + "_seconds"] = seconds_since(stage);
       log(fmt::format("  the near-miss ratio: val AUROC {:.4f} (shrinkage {:g})", m.near_miss_ratio->val_auroc(), m.near_miss_ratio->shrinkage()));
       m.save(out / names[i]);

@@ -43,6 +43,10 @@ DatasetSplits load_splits(const std::filesystem::path& data,
 // the val labels; rows left out when val lacks a class).
 Evaluation evaluate_classifiers(const std::vector<const FeasibilityModel*>& models, const DatasetSplits& splits,
                                 const OneClassSvmGrid& svm_grid = {}, int background_variants = kNearMissVariants);
+// The evaluation of any scorer: its models' rows and the baselines as evaluate_classifiers gives
+// them; a scorer made of several models (an ensemble) gets its own row after theirs, its scores
+// its own (no domain check, as the models' rows), its threshold its own.
+Evaluation evaluate_scorer(const FeasibilityScorer& scorer, const DatasetSplits& splits);
 // The same from the splits' measurements (train: the embeddings and, for the likelihood ratio, its
 // near-misses' embeddings; val and test: in full); the models' rows come first, in their order
 // (add_model_ensemble relies on it). The measurements

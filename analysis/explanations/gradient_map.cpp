@@ -41,6 +41,7 @@ GradientMap gradient_map(const FeasibilityScorer& model, const geometry::Assembl
   const graph::GraceGraph graph = graph::make_grace_graph(graph::build_assembly_graph(geometry));
   GradientMap map;
   map.delta = model.threshold();
+  map.score_kind = model.score_kind();
   map.score_name = model.score_name();
   map.score = model.score({graph}, {assembly.name})[0];
   const graph::GraceFeatureGradient g = model.score_feature_gradient(graph);

@@ -55,7 +55,8 @@ struct PartAttribution {
 
 struct GradientMap {
   FeasibilityScore score;
-  std::string score_name;  // what the score is: "log q" or "near-miss ratio" (FeasibilityScorer::score_name)
+  ScoreKind score_kind = ScoreKind::log_q;
+  std::string score_name;  // what the score is: "log q", "near-miss ratio", … (FeasibilityScorer::score_name)
   double delta = 0.0;
   std::vector<SurfaceAttribution> surfaces;
   std::vector<ContactAttribution> contacts;

@@ -1,5 +1,5 @@
-// Model selection of the one-class baselines: each parameter fitted, the one whose scores rank the
-// validation split best (AUROC) kept, as OC-SVM's ν and γ are chosen.
+// Model selection of the one-class scores (the baselines, the near-miss ratio's shrinkage): each
+// parameter fitted, the one whose scores rank the validation split best (AUROC) kept.
 #pragma once
 
 #include <Eigen/Core>

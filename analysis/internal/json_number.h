@@ -1,4 +1,4 @@
-// Reading a fitted baseline back from JSON: one finite number of an object, or common::InputError
+// Reading a fitted score (a baseline, the near-miss ratio) back from JSON: one finite number of an object, or common::InputError
 // naming the file and field.
 #pragma once
 

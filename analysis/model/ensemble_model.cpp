@@ -117,6 +117,16 @@ void EnsembleModel::set_flow_precision(flow::WeightPrecision precision) {
 
 std::string EnsembleModel::score_name() const { return fmt::format("ensemble of {} standardised scores", members.size()); }
 
+std::string EnsembleModel::classifier_name() const {
+  return fmt::format("Ensemble of {} feasibility models (their scores standardised on val, averaged)", members.size());
+}
+
+std::vector<const FeasibilityModel*> EnsembleModel::models() const {
+  std::vector<const FeasibilityModel*> out;
+  for (const FeasibilityModel& m : members) out.push_back(&m);
+  return out;
+}
+
 void EnsembleModel::check_folder(const std::filesystem::path& folder, const std::string& field) {
   common::checked_folder_target(folder, kFile, field, kKind);
 }

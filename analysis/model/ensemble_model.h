@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/baselines/score_ensemble.h"
+#include "analysis/model/score_ensemble.h"
 #include "analysis/model/feasibility_model.h"
 
 namespace feasiflow::analysis {
@@ -35,8 +35,13 @@ struct EnsembleModel : FeasibilityScorer {
   // The members' feature gradients, each divided by the member's val standard deviation and their
   // count: the gradient of the standardised mean.
   graph::GraceFeatureGradient score_feature_gradient(const graph::GraceGraph& graph) const override;
+  ScoreKind score_kind() const override { return ScoreKind::ensemble; }
   // "ensemble of <m> standardised scores"
   std::string score_name() const override;
+  // "Ensemble of <m> feasibility models (…)", "model_ensemble" (as evaluate --ensemble's row).
+  std::string classifier_name() const override;
+  std::string classifier_column() const override { return "model_ensemble"; }
+  std::vector<const FeasibilityModel*> models() const override;
   double threshold() const override { return delta; }
   // The first member's (fit checks that the members share geometry options; they come from one data set).
   const common::PartCatalog& part_catalog() const override { return members.front().catalog; }

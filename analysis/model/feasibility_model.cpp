@@ -100,26 +100,6 @@ Eigen::MatrixXd FeasibilityModel::feasibility_score_gradient(const Eigen::Matrix
   return near_miss_ratio ? near_miss_ratio->gradient(embeddings) : flow.log_q_gradient(embeddings);
 }
 
-std::string status(const FeasibilityScore& score) {
-  if (!score.out_of_domain.empty()) return "out_of_domain";
-  return score.feasible ? "feasible" : "infeasible";
-}
-
-std::string verdict_text(const FeasibilityScore& score) {
-  if (!score.out_of_domain.empty()) return fmt::format("OUTSIDE THE MODEL'S DOMAIN ({})", fmt::join(score.out_of_domain, "; "));
-  return score.feasible ? "feasible" : "INFEASIBLE";
-}
-
-std::string score_text(const FeasibilityScore& s, const std::string& score_name, double delta) {
-  const char* side = s.feasible ? "≥" : "<";
-  using common::readable_number;
-  if (score_name == "log q") {
-    return fmt::format("log q {} (base {}, log-det {}) {} δ {}", readable_number(s.log_q), readable_number(s.base), readable_number(s.log_det), side,
-                       readable_number(delta));
-  }
-  return fmt::format("{} {} {} δ {} (log q {})", score_name, readable_number(s.score), side, readable_number(delta), readable_number(s.log_q));
-}
-
 namespace {
 
 // The checksum of every file of the encoder, the flow and the near-miss ratio, by path relative to
@@ -155,7 +135,7 @@ void FeasibilityModel::save(const std::filesystem::path& folder) const {
 
 void FeasibilityModel::save_description(const std::filesystem::path& folder) const {
   nlohmann::json doc = {{"format", kFormat}, {"format_version", kFormatVersion}, {"delta", delta},
-                        {"score", near_miss_ratio ? "near_miss_ratio" : "log_q"},
+                        {"score", to_string(score_kind())},
                         {"encoder", "encoder"}, {"flow", "flow"}, {"report", report}, {"files", weight_checksums(folder)},
                         {"catalog", common::part_catalog_to_json(catalog)}, {"robot", graph::robot_config_to_json(robot)},
                         {"geometry", geometry::geometry_options_to_json(geometry)}};
@@ -330,20 +310,20 @@ const std::vector<int>& paper_layer_grid() {
   return grid;
 }
 
-std::string classifier_name(const FeasibilityModel& model) {
+std::string FeasibilityModel::classifier_name() const {
   // The embedding is named where it is not the default, so that models on two embeddings stay apart.
-  const graph::GraceEmbedding embedding = model.encoder.embedding();
+  const graph::GraceEmbedding embedding = encoder.embedding();
   const bool named = embedding != graph::GraceEmbedding::surface_messages;
-  if (model.near_miss_ratio) {
+  if (near_miss_ratio) {
     return fmt::format("Feasibility model scored by its near-miss ratio (Gaussians on GRACE {}embeddings)", named ? graph::to_string(embedding) + " " : "");
   }
-  const auto& c = model.flow.config();
+  const auto& c = flow.config();
   return fmt::format("GRACE + NF, {} base, {} layers{}", c.base == flow::FlowBase::resampled ? "resampled" : "Gaussian", c.blocks,
                      named ? ", " + graph::to_string(embedding) + " embedding" : "");
 }
 
-std::string classifier_column(const FeasibilityModel& model) {
-  return model.near_miss_ratio ? "model_near_miss_ratio" : "nf_" + flow::to_string(model.flow.config().base);
+std::string FeasibilityModel::classifier_column() const {
+  return near_miss_ratio ? "model_near_miss_ratio" : "nf_" + flow::to_string(flow.config().base);
 }
 
 }  // namespace feasiflow::analysis

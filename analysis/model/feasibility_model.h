@@ -1,9 +1,10 @@
-// FeasibilityModel: the paper's classifier. The GRACE encoder embeds an assembly graph (94
-// values, 188 with the spread embedding), the flow gives log q of the embedding, and a design is
+// FeasibilityModel: the paper's classifier. The GRACE encoder embeds an assembly graph (its
+// hidden width, 94 values, in the paper's surface_messages embedding; up to four times that in the
+// others: graph::GraceEmbedding), the flow gives log q of the embedding, and a design is
 // predicted feasible when its score ≥ δ, δ chosen on the validation set. The score is log q (the
 // paper's) or, for a model trained with `train-flow --score near-miss-ratio`, a likelihood ratio
 // of the embedding against near-miss designs (use_near_miss_ratio). train_feasibility_model()
-// runs the layer search.
+// runs the layer search (analysis/model/model_training.h: the whole training on a data set).
 #pragma once
 
 #include <Eigen/Core>
@@ -14,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/baselines/gaussian_likelihood_ratio.h"
+#include "analysis/model/gaussian_likelihood_ratio.h"
 #include "analysis/model/feasibility_score.h"
 #include "analysis/model/feasibility_scorer.h"
 #include "analysis/model/model_domain.h"
@@ -67,8 +68,12 @@ struct FeasibilityModel : FeasibilityScorer {
   // The score of each embedding ([n, d] → [n]) and its gradient with respect to them ([n, d]).
   Eigen::VectorXd feasibility_score(const Eigen::MatrixXd& embeddings) const;
   Eigen::MatrixXd feasibility_score_gradient(const Eigen::MatrixXd& embeddings) const;
-  // What the score is: "log q" or "near-miss ratio".
+  ScoreKind score_kind() const override { return near_miss_ratio ? ScoreKind::near_miss_ratio : ScoreKind::log_q; }
+  // "log q" or "near-miss ratio".
   std::string score_name() const override { return near_miss_ratio ? "near-miss ratio" : "log q"; }
+  std::string classifier_name() const override;
+  std::string classifier_column() const override;
+  std::vector<const FeasibilityModel*> models() const override { return {this}; }
   Eigen::MatrixXd embed(const std::vector<graph::GraceGraph>& graphs) const { return encoder.embed(graphs); }
   // Sets score.out_of_domain for the design of graph and embedding (nothing without a domain).
   void check_domain(FeasibilityScore& score, const graph::GraceGraph& graph, const Eigen::RowVectorXd& embedding) const;
@@ -85,13 +90,6 @@ struct FeasibilityModel : FeasibilityScorer {
   void save_description(const std::filesystem::path& folder) const;
   static FeasibilityModel load(const std::filesystem::path& folder);
 };
-
-// The display name and scores.csv column of a feasibility model ("GRACE + NF, Gaussian base, 749
-// layers", "nf_gaussian"; a model scored by its near-miss ratio: "model_near_miss_ratio"). The name
-// says the embedding where it is not surface_messages; evaluate numbers a repeated name and column
-// ("… (2)", nf_gaussian_2).
-std::string classifier_name(const FeasibilityModel& model);
-std::string classifier_column(const FeasibilityModel& model);
 
 // A data set's catalog as a model keeps it: types, roles and colours, no folder.
 common::PartCatalog model_catalog(const common::PartCatalog& dataset_catalog);

@@ -7,6 +7,12 @@
 
 namespace feasiflow::analysis {
 
+// What a scorer's score is (FeasibilityScorer::score_kind): the flow's log q (the paper's), the
+// near-miss likelihood ratio, or an ensemble's mean of standardised member scores.
+enum class ScoreKind { log_q, near_miss_ratio, ensemble };
+// "log_q", "near_miss_ratio", "ensemble": as summary.json and model.json name it.
+std::string to_string(ScoreKind kind);
+
 struct FeasibilityScore {
   double score = 0.0;    // the scorer's score, compared with δ: log q, the near-miss ratio or an ensemble's mean (score_name)
   double log_q = 0.0;    // log q(embedding), nats (an ensemble's: its first member's)
@@ -23,8 +29,8 @@ struct FeasibilityScore {
 std::string status(const FeasibilityScore& score);
 // The same for a reader: "feasible", "INFEASIBLE", "OUTSIDE THE MODEL'S DOMAIN (<reasons>)".
 std::string verdict_text(const FeasibilityScore& score);
-// The score against δ for a reader: "log q -12.34 (base -50.10, log-det 37.76) ≥ δ -20.00", or for
-// a model scored by its near-miss ratio "near-miss ratio 3.21 ≥ δ 1.05 (log q -12.34)".
-std::string score_text(const FeasibilityScore& score, const std::string& score_name, double delta);
+// The score against δ for a reader: for log q "log q -12.34 (base -50.10, log-det 37.76) ≥ δ -20.00",
+// for another kind "<score_name> 3.21 ≥ δ 1.05 (log q -12.34)".
+std::string score_text(const FeasibilityScore& score, ScoreKind kind, const std::string& score_name, double delta);
 
 }  // namespace feasiflow::analysis

@@ -22,12 +22,24 @@ namespace feasiflow::analysis {
 // scored outside it on purpose; a design whose log q is not finite is outside it either way).
 enum class DomainCheck { on, off };
 
+struct FeasibilityModel;
+
 class FeasibilityScorer {
  public:
   virtual ~FeasibilityScorer() = default;
 
-  // What the score is: "log q", "near-miss ratio", "ensemble of 3 standardised scores".
+  // What the score is, as a kind and for a reader: "log q", "near-miss ratio", "ensemble of 3
+  // standardised scores".
+  virtual ScoreKind score_kind() const = 0;
   virtual std::string score_name() const = 0;
+  // Its row name and scores.csv column in an evaluation ("GRACE + NF, Gaussian base, 749 layers",
+  // "nf_gaussian"; "model_near_miss_ratio"; "model_ensemble"). A feasibility model's name says its
+  // embedding where that is not surface_messages.
+  virtual std::string classifier_name() const = 0;
+  virtual std::string classifier_column() const = 0;
+  // The feasibility models the score is made of, in order: a model itself, an ensemble its members.
+  // The views of a flow (log q's terms, the latent space, the likelihood ablation) are of the first.
+  virtual std::vector<const FeasibilityModel*> models() const = 0;
   // δ: a design is predicted feasible when its score ≥ δ.
   virtual double threshold() const = 0;
   // The catalog, robot cell and geometry options of the data its scores were fitted on: a design's

@@ -1,7 +1,7 @@
-#include "analysis/baselines/gaussian_likelihood_ratio.h"
+#include "analysis/model/gaussian_likelihood_ratio.h"
 
-#include "analysis/baselines/internal/best_on_val.h"
-#include "analysis/baselines/internal/json_number.h"
+#include "analysis/internal/best_on_val.h"
+#include "analysis/internal/json_number.h"
 #include "common/input_error.h"
 
 namespace feasiflow::analysis {

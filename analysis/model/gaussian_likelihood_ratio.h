@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/baselines/mahalanobis_distance.h"
+#include "analysis/model/mahalanobis_distance.h"
 
 namespace feasiflow::analysis {
 

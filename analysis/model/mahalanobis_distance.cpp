@@ -1,11 +1,11 @@
-#include "analysis/baselines/mahalanobis_distance.h"
+#include "analysis/model/mahalanobis_distance.h"
 
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <stdexcept>
 
-#include "analysis/baselines/internal/best_on_val.h"
-#include "analysis/baselines/internal/json_number.h"
+#include "analysis/internal/best_on_val.h"
+#include "analysis/internal/json_number.h"
 #include "common/input_error.h"
 
 namespace feasiflow::analysis {

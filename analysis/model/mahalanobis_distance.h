@@ -1,7 +1,8 @@
 // The Mahalanobis baseline (one-class): a design's score is minus the squared Mahalanobis distance of
 // its embedding to the feasible training embeddings' mean, under their covariance shrunk towards
 // its mean variance (Σ + λ·tr(Σ)/d·I, λ chosen on the validation split by AUROC): 94 values from a
-// few thousand designs need the shrinkage to be invertible and stable.
+// few thousand designs need the shrinkage to be invertible and stable. The same shrunk Gaussian is
+// each half of the model's near-miss ratio (GaussianLikelihoodRatio): it lives with the model.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-#include "analysis/baselines/score_ensemble.h"
+#include "analysis/model/score_ensemble.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,22 +16,23 @@ ScoreEnsemble::DegenerateMember::DegenerateMember(Eigen::Index c, const std::str
 
 ScoreEnsemble ScoreEnsemble::fit(const Eigen::MatrixXd& val) {
   if (val.cols() < 1) throw std::invalid_argument("ScoreEnsemble::fit: no classifiers");
-  // Standardiser::fit over each column's finite values only: a model may score a design −∞.
+  // common::ColumnStandardiser's rule over each column's finite values only (a model may score a
+  // design −∞); a column it gives no spread is refused, not scaled by 1.
   ScoreEnsemble e;
   e.standardiser_.mean.resize(val.cols());
-  e.standardiser_.inverse_std.resize(val.cols());
+  e.standardiser_.std_dev.resize(val.cols());
+  e.standardiser_.without_spread.assign(static_cast<std::size_t>(val.cols()), false);
   for (Eigen::Index c = 0; c < val.cols(); ++c) {
     std::vector<double> finite;
     for (Eigen::Index r = 0; r < val.rows(); ++r) {
       if (std::isfinite(val(r, c))) finite.push_back(val(r, c));
     }
     if (finite.size() < 2) throw DegenerateMember(c, "has fewer than two finite scores");
-    const Eigen::Map<const Eigen::VectorXd> v(finite.data(), static_cast<Eigen::Index>(finite.size()));
-    const double mean = v.mean();
-    const double std_dev = std::sqrt((v.array() - mean).square().mean());
-    if (!(std_dev > 1e-12 * std::max(1.0, std::abs(mean)))) throw DegenerateMember(c, "has no spread");
-    e.standardiser_.mean(c) = mean;
-    e.standardiser_.inverse_std(c) = 1.0 / std_dev;
+    const common::ColumnStandardiser column =
+        common::ColumnStandardiser::fit(Eigen::Map<const Eigen::VectorXd>(finite.data(), static_cast<Eigen::Index>(finite.size())));
+    if (column.without_spread[0]) throw DegenerateMember(c, "has no spread");
+    e.standardiser_.mean(c) = column.mean(0);
+    e.standardiser_.std_dev(c) = column.std_dev(0);
   }
   return e;
 }
@@ -52,7 +53,8 @@ ScoreEnsemble ScoreEnsemble::from_statistics(const Eigen::RowVectorXd& mean, con
   }
   ScoreEnsemble e;
   e.standardiser_.mean = mean;
-  e.standardiser_.inverse_std = std_dev.cwiseInverse();
+  e.standardiser_.std_dev = std_dev;
+  e.standardiser_.without_spread.assign(static_cast<std::size_t>(mean.size()), false);
   return e;
 }
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/baselines/standardiser.h"
+#include "common/column_standardiser.h"
 
 namespace feasiflow::analysis {
 
@@ -38,10 +38,10 @@ class ScoreEnsemble {
   Eigen::VectorXd score(const Eigen::MatrixXd& scores) const;
   // The val statistics of each member ([m]), as fitted.
   Eigen::RowVectorXd mean() const { return standardiser_.mean; }
-  Eigen::RowVectorXd std_dev() const { return standardiser_.inverse_std.cwiseInverse(); }
+  Eigen::RowVectorXd std_dev() const { return standardiser_.std_dev; }
 
  private:
-  Standardiser standardiser_;
+  common::ColumnStandardiser standardiser_;
 };
 
 }  // namespace feasiflow::analysis

@@ -13,8 +13,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "analysis/baselines/gaussian_likelihood_ratio.h"
-#include "analysis/baselines/mahalanobis_distance.h"
+#include "analysis/model/gaussian_likelihood_ratio.h"
+#include "analysis/model/mahalanobis_distance.h"
 #include "analysis/baselines/supervised_svm.h"
 #include "analysis/experiment/table1_experiment.h"
 #include "analysis/metrics/roc.h"

@@ -158,6 +158,26 @@ TEST_F(FlowCommandsOnAGeneratedSet, TrainFlowWithTheNearMissRatioScoresByIt) {
     ++designs;
   }
   EXPECT_GT(designs, 10);
+
+  // The report of a ratio model: each design's score as `score` gives it for the same designs, the
+  // score's own histogram with δ, and a counterfactual searched on the ratio from the design's own
+  // score (scored alone there: the float32 encoder's batch may move the last digits).
+  const std::string reported = (folder_->path() / "report_ratio").string();
+  const auto report = run_cli({"report", args[5], args[6], "--model", out, "--out", reported, "--quiet"});
+  ASSERT_TRUE(report.exit_code == 0 || report.exit_code == 3) << report.err;
+  const auto two = nlohmann::json::parse(run_cli({"score", args[5], args[6], "--model", out, "--json", "--quiet"}).out)["designs"];
+  const nlohmann::json summary = nlohmann::json::parse(test::read_text(reported + "/summary.json"));
+  EXPECT_EQ(summary["score"], "near_miss_ratio");
+  ASSERT_EQ(summary["designs"].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double score = two[i]["score"].get<double>();
+    EXPECT_EQ(summary["designs"][i]["score"].get<double>(), score) << i;
+    const auto& explanation = summary["designs"][i]["explanation"];
+    if (!two[i]["feasible"].get<bool>()) {
+      EXPECT_NEAR(explanation["counterfactual"]["score_before"].get<double>(), score, 1e-5 * std::abs(score)) << i;
+    }
+  }
+  EXPECT_TRUE(std::filesystem::exists(reported + "/score.png"));
   expect_one_line_error(run_cli({"train-flow", "--data", data(), "--encoder", test::shipped_model() + "/encoder", "--near-misses", "3",
                                  "--out", out + "_bad"}),
                         "--near-misses");
@@ -261,7 +281,7 @@ TEST_F(FlowCommandsOnAGeneratedSet, EvaluateEnsembleAveragesTheModelsStandardise
   EXPECT_FALSE(std::filesystem::exists(refused));
 
   // The same ensemble as a model (`ensemble`): score gives each test design the row's score and
-  // compares it with the row's δ; explain takes one model, not an ensemble; one model is no ensemble.
+  // compares it with the row's δ; one model is no ensemble.
   const std::string model = (folder_->path() / "ensemble_model").string();
   const auto made = run_cli({"ensemble", "--data", data(), "--model", test::shipped_model(), "--model", second, "--out", model, "--quiet"});
   ASSERT_EQ(made.exit_code, 0) << made.err;
@@ -303,9 +323,44 @@ TEST_F(FlowCommandsOnAGeneratedSet, EvaluateEnsembleAveragesTheModelsStandardise
   const nlohmann::json one_doc = nlohmann::json::parse(one.out);
   EXPECT_EQ(map["score_name"], "ensemble of 2 standardised scores");
   EXPECT_NEAR(map["score"].get<double>(), one_doc["designs"][0]["score"].get<double>(), 1e-9);
-  // The report, whose histograms are a flow's terms, still takes one model.
-  expect_one_line_error(run_cli({"report", test::sample_design("l_joint"), "--model", model, "--out", (folder_->path() / "reported").string()}),
-                        "ensemble.json");
+  // The report takes the ensemble: each test design's score and δ as `score` gives them, and its
+  // Table 1 the members' rows, then the ensemble's with exactly those scores.
+  const std::string reported = (folder_->path() / "reported").string();
+  const auto report = run_cli({"report", "--data", data(), "--model", model, "--out", reported, "--no-counterfactuals", "--quiet"});
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  const nlohmann::json summary = nlohmann::json::parse(test::read_text(reported + "/summary.json"));
+  EXPECT_EQ(summary["score"], "ensemble");
+  std::map<std::string, double> scored_by_command;
+  for (const auto& s : rows) scored_by_command[s["design"].get<std::string>()] = s["score"].get<double>();
+  ASSERT_EQ(summary["designs"].size(), designs);
+  for (const auto& d : summary["designs"]) {
+    EXPECT_EQ(d["score"].get<double>(), scored_by_command.at(d["design"].get<std::string>())) << d["design"];
+    EXPECT_EQ(d["score_name"], "ensemble of 2 standardised scores");
+  }
+  const auto& report_rows = summary["evaluation"];
+  ASSERT_GE(report_rows.size(), 3u);
+  EXPECT_EQ(report_rows[0]["column"], "nf_resampled");
+  EXPECT_EQ(report_rows[1]["column"], "model_near_miss_ratio");
+  EXPECT_EQ(report_rows[2]["column"], "model_ensemble");
+  std::vector<double> ensemble_scores;
+  std::vector<bool> labels;
+  for (const auto& d : summary["designs"]) {
+    ensemble_scores.push_back(d["score"].get<double>());
+    labels.push_back(d["label_feasible"].get<bool>());
+  }
+  EXPECT_NEAR(report_rows[2]["by_part_count"]["all"]["auroc"].get<double>(), analysis::auroc(ensemble_scores, labels), 1e-12);
+  // analyse takes it too: the views of its first member's flow, no δ (the score is not log q).
+  const std::string analysed = (folder_->path() / "analysed").string();
+  const auto analyse = run_cli({"analyse", "--data", data(), "--model", model, "--out", analysed, "--split", "all", "--iterations", "250", "--quiet"});
+  ASSERT_EQ(analyse.exit_code, 0) << analyse.err;
+  const nlohmann::json ablation = nlohmann::json::parse(test::read_text(analysed + "/ablation.json"));
+  EXPECT_TRUE(ablation["delta"].is_null());
+  const nlohmann::json shipped_ablation = [&] {
+    const std::string out = (folder_->path() / "analysed_first_member").string();
+    EXPECT_EQ(run_cli({"analyse", "--data", data(), "--model", test::shipped_model(), "--out", out, "--split", "all", "--iterations", "250", "--quiet"}).exit_code, 0);
+    return nlohmann::json::parse(test::read_text(out + "/ablation.json"));
+  }();
+  EXPECT_EQ(ablation["log_q"], shipped_ablation["log_q"]);
   expect_one_line_error(run_cli({"ensemble", "--data", data(), "--model", second, "--out", (folder_->path() / "one").string()}), "--model");
   EXPECT_FALSE(std::filesystem::exists(folder_->path() / "one"));
 }

@@ -1,7 +1,7 @@
 // Fuzzes the near-miss ratio of a feasibility model (near_miss_ratio.json, read as
 // FeasibilityModel::load reads it): the input is the file. A file it accepts must score and give
 // the gradient of a vector of its dimension.
-#include "analysis/baselines/gaussian_likelihood_ratio.h"
+#include "analysis/model/gaussian_likelihood_ratio.h"
 #include "common/json_file.h"
 #include "fuzz_harness.h"
 

@@ -6,11 +6,11 @@
 #include <random>
 
 #include "analysis/baselines/deep_svdd.h"
-#include "analysis/baselines/gaussian_likelihood_ratio.h"
+#include "analysis/model/gaussian_likelihood_ratio.h"
 #include "analysis/baselines/isolation_forest.h"
 #include "analysis/baselines/knn_distance.h"
-#include "analysis/baselines/mahalanobis_distance.h"
-#include "analysis/baselines/score_ensemble.h"
+#include "analysis/model/mahalanobis_distance.h"
+#include "analysis/model/score_ensemble.h"
 #include "analysis/baselines/supervised_svm.h"
 #include "analysis/metrics/roc.h"
 #include "common/input_error.h"

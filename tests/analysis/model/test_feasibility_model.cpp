@@ -158,7 +158,7 @@ TEST(FeasibilityModel, ANearMissRatioModelScoresByItsRatioAndSavesIt) {
   }
   EXPECT_EQ(model.feasibility_score(x), ratio);
   EXPECT_EQ(model.feasibility_score_gradient(x), model.near_miss_ratio->gradient(x));
-  EXPECT_NE(analysis::score_text(scores[0], model.score_name(), model.delta).find("near-miss ratio "), std::string::npos);
+  EXPECT_NE(analysis::score_text(scores[0], model.score_kind(), model.score_name(), model.delta).find("near-miss ratio "), std::string::npos);
 
   const auto copy = folder.path() / "ratio_model";
   model.save(copy);
