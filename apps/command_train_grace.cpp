@@ -54,7 +54,9 @@ Command add_train_grace_command(CLI::App& app) {
       ->check(CLI::IsMember(graph::grace_embedding_names()))
       ->capture_default_str();
   sub->add_option("--seed", o->training.seed, "random seed")->check(whole_number(0))->capture_default_str();
-  sub->add_option("--threads", o->threads, "LibTorch threads (0: its default)")->check(whole_int(0))->capture_default_str();
+  sub->add_option("--threads", o->threads, "threads (0: the machine's; each step's two halves on two threads where there are two, the model the same either way)")
+      ->check(whole_int(0))
+      ->capture_default_str();
   return {sub, [o] {
             graph::GraceModel::check_folder(o->out, "--out");
             graph::set_torch_threads(o->threads);

@@ -253,7 +253,7 @@ std::string summary_figures(const analysis::FeasibilityScorer& model, const Scor
     terms(score, model.score_name(), "score.png", model.threshold());
   }
   // A flow's views (log q, its terms, the latent space) are of one model: an ensemble's first member's.
-  const std::string of_flow = model.models().size() > 1 ? ", first member" : "";
+  const std::string of_flow = model.models().size() > 1 ? " (first member)" : "";
   terms(s.flow_scores.log_q, "log q" + of_flow, "log_q.png", log_q_is_score ? std::optional<double>(model.threshold()) : std::nullopt);
   terms(s.flow_scores.base, "base term log p(z)" + of_flow, "base.png", std::nullopt);
   terms(s.flow_scores.log_det, "log-det term" + of_flow, "log_det.png", std::nullopt);

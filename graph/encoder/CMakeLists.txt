@@ -1,5 +1,5 @@
 feasiflow_library(encoder
-  SOURCES grace_embedding.cpp grace_model.cpp grace_network.cpp
+  SOURCES grace_embedding.cpp grace_model.cpp grace_network.cpp internal/caching_cpu_allocator.cpp
   HEADERS .
   PUBLIC feasiflow::graph ${TORCH_LIBRARIES}
   PRIVATE feasiflow::distributed)

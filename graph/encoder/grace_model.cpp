@@ -13,6 +13,10 @@
 #include <random>
 #include <set>
 #include <stdexcept>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
 
 #include "common/atomic_file.h"
 #include "common/distributed/training_group.h"
@@ -23,6 +27,7 @@
 #include "common/staged_folder.h"
 #include "geometry/assembly.h"
 #include "graph/encoder/grace_network.h"
+#include "graph/encoder/internal/caching_cpu_allocator.h"
 
 namespace feasiflow::graph {
 
@@ -60,6 +65,116 @@ std::vector<State> states_of(const std::vector<GraceTrainingAssembly>& assemblie
   return states;
 }
 
+// Every training step, and the validation pass, in two chunks: the first on the calling thread,
+// the second on a worker thread where there are two threads (otherwise after the first). The
+// chunks' gradients are summed in one order, so one thread and two train the same model (test
+// GraceModel.TrainsTheSameOnOneThreadAndTwo); two chunks of single-threaded work use two cores
+// better than LibTorch's threads inside each of the step's many small operations
+// (docs/results/grace.md).
+class TwoChunks {
+ public:
+  // Two threads where the program set two or more, or set none and the machine has two logical
+  // CPUs (LibTorch's default there is one thread per physical core: one on two hyperthreads); each
+  // chunk then has half of the threads for LibTorch's own (one each on two: the same numbers as one
+  // thread; on more, LibTorch's sums may split differently, within float rounding).
+  explicit TwoChunks(int threads_set) : threads_(torch::get_num_threads()) {
+    const int threads = threads_set > 0 ? threads_set : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+    torch::set_num_threads(std::max(1, threads / 2));
+    if (threads >= 2) worker_ = std::thread([this] { serve(); });
+  }
+  ~TwoChunks() {
+    if (worker_.joinable()) {
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        stopping_ = true;
+      }
+      wake_.notify_all();
+      worker_.join();
+    }
+    torch::set_num_threads(threads_);
+  }
+  TwoChunks(const TwoChunks&) = delete;
+  TwoChunks& operator=(const TwoChunks&) = delete;
+
+  // first() here and second() on the worker (one thread for the whole training: a thread of each
+  // step would start its allocator's arena afresh every time), or both here in turn.
+  void run(const std::function<void()>& first, const std::function<void()>& second) const {
+    if (!worker_.joinable()) {
+      first();
+      second();
+      return;
+    }
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      task_ = &second;
+      failure_ = nullptr;
+    }
+    wake_.notify_all();
+    std::exception_ptr mine;
+    try {
+      first();
+    } catch (...) {
+      mine = std::current_exception();
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return task_ == nullptr; });
+    if (mine) std::rethrow_exception(mine);
+    if (failure_) std::rethrow_exception(failure_);
+  }
+
+ private:
+  void serve() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (true) {
+      wake_.wait(lock, [this] { return stopping_ || task_ != nullptr; });
+      if (task_ == nullptr) return;  // stopping
+      const std::function<void()>* task = task_;
+      lock.unlock();
+      std::exception_ptr failure;
+      try {
+        (*task)();
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      lock.lock();
+      failure_ = failure;
+      task_ = nullptr;
+      done_.notify_all();
+    }
+  }
+
+  int threads_;
+  std::thread worker_;
+  mutable std::mutex mutex_;
+  mutable std::condition_variable wake_, done_;
+  mutable const std::function<void()>* task_ = nullptr;
+  mutable std::exception_ptr failure_;
+  bool stopping_ = false;
+};
+
+// net_copy's weights set to net's (before each step: the copy computes the second chunk).
+void copy_weights(GraceEncoder& net, GraceEncoder& net_copy) {
+  torch::NoGradGuard no_grad;
+  const std::vector<torch::Tensor> from = net->parameters(), to = net_copy->parameters();
+  for (std::size_t i = 0; i < from.size(); ++i) to[i].copy_(from[i]);
+}
+
+// net's gradients += net_copy's (the second chunk's), then net_copy's zeroed.
+void add_gradients(GraceEncoder& net, GraceEncoder& net_copy) {
+  torch::NoGradGuard no_grad;
+  std::vector<torch::Tensor> to = net->parameters();
+  const std::vector<torch::Tensor> from = net_copy->parameters();
+  for (std::size_t i = 0; i < to.size(); ++i) {
+    if (!from[i].grad().defined()) continue;
+    if (to[i].grad().defined()) {
+      to[i].mutable_grad().add_(from[i].grad());
+    } else {
+      to[i].mutable_grad() = from[i].grad().clone();
+    }
+    from[i].grad().zero_();
+  }
+}
+
 }  // namespace
 
 struct GraceModel::Impl {
@@ -70,27 +185,26 @@ struct GraceModel::Impl {
   double threshold = 0.87;
   nlohmann::json training;
 
-  // Logits of every part for a batch of states.
-  torch::Tensor logits(const std::vector<GraceGraph>& graphs, const std::vector<State>& states, std::size_t begin, std::size_t end) const {
+  // Logits of every part for a batch of states, by net (the encoder or a copy of it).
+  torch::Tensor logits(GraceEncoder& net, const std::vector<GraceGraph>& graphs, const std::vector<State>& states, std::size_t begin,
+                       std::size_t end) const {
     std::vector<const GraceGraph*> members;
     std::vector<std::vector<bool>> placed;
     for (std::size_t i = begin; i < end; ++i) {
       members.push_back(&graphs[states[i].graph]);
       placed.push_back(states[i].placed);
     }
-    return encoder->forward(make_batch(members, placed, config.part_types)).next_part_logit;
+    return net->forward(make_batch(members, placed, config.part_types)).next_part_logit;
   }
 
-  // The share of states whose most probable unplaced part is a right next part; with a group,
-  // each process judges its share of the states and the counts are summed.
-  double accuracy(const std::vector<GraceGraph>& graphs, const std::vector<State>& states, const common::TrainingGroup& group) const {
-    if (states.empty()) return 0.0;
-    torch::NoGradGuard no_grad;
+  // States [begin, end) whose most probable unplaced part is a right next part, by net.
+  std::size_t right_next_parts(GraceEncoder& net, const std::vector<GraceGraph>& graphs, const std::vector<State>& states, std::size_t first,
+                               std::size_t last) const {
+    torch::NoGradGuard no_grad;  // grad mode is per thread
     std::size_t right = 0;
-    const auto [first, last] = group.share(states.size());
     for (std::size_t begin = first; begin < last; begin += 512) {
       const std::size_t end = std::min(last, begin + 512);
-      const torch::Tensor l = logits(graphs, states, begin, end);
+      const torch::Tensor l = logits(net, graphs, states, begin, end);
       auto a = l.accessor<float, 1>();
       int64_t offset = 0;
       for (std::size_t i = begin; i < end; ++i) {
@@ -103,6 +217,27 @@ struct GraceModel::Impl {
         offset += n;
       }
     }
+    return right;
+  }
+
+  // The share of states whose most probable unplaced part is a right next part; with a group,
+  // each process judges its share of the states and the counts are summed. With chunks, the two
+  // halves of the share are judged by the encoder and by its copy (chunks.second, of the same
+  // weights) at once.
+  double accuracy(const std::vector<GraceGraph>& graphs, const std::vector<State>& states, const common::TrainingGroup& group,
+                  const TwoChunks* chunks = nullptr, GraceEncoder* copy = nullptr) const {
+    if (states.empty()) return 0.0;
+    const auto [first, last] = group.share(states.size());
+    std::size_t right = 0;
+    if (chunks && copy) {
+      const std::size_t middle = first + (last - first + 1) / 2;
+      std::size_t right_second = 0;
+      chunks->run([&] { right = right_next_parts(encoder, graphs, states, first, middle); },
+                  [&] { right_second = right_next_parts(*copy, graphs, states, middle, last); });
+      right += right_second;
+    } else {
+      right = right_next_parts(encoder, graphs, states, first, last);
+    }
     return group.sum({static_cast<double>(right)})[0] / static_cast<double>(states.size());
   }
 
@@ -114,6 +249,7 @@ struct GraceModel::Impl {
 };
 
 void configure_process_for_torch() {
+  internal::install_caching_cpu_allocator();
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 256 << 20);
@@ -123,7 +259,12 @@ void configure_process_for_torch() {
   }
 }
 
+namespace {
+int threads_set_by_program = 0;  // set_torch_threads' count (0: LibTorch's default)
+}  // namespace
+
 void set_torch_threads(int threads) {
+  threads_set_by_program = threads;
   if (threads > 0) torch::set_num_threads(threads);
 }
 
@@ -188,6 +329,9 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
   const common::TrainingGroup& group = options.group != nullptr ? *options.group : alone;
   group.broadcast_parameters(m.encoder->parameters());  // one start for all (the seed gives it too)
   torch::optim::Adam optimiser(m.encoder->parameters(), torch::optim::AdamOptions(options.learning_rate));
+  const TwoChunks chunks(threads_set_by_program);
+  GraceEncoder second_chunk(m.config);  // the second chunk's copy of the weights
+  copy_weights(m.encoder, second_chunk);
   std::mt19937_64 rng(options.seed);
   std::stringstream best_weights;
   nlohmann::json history = nlohmann::json::array();
@@ -211,25 +355,34 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
       }
       const auto [share_begin, share_end] = group.share(end - begin);
       const std::size_t mine_begin = begin + share_begin, mine_end = begin + share_end;
-      std::vector<float> target, placed;
-      for (std::size_t i = mine_begin; i < mine_end; ++i) {
-        for (std::size_t p = 0; p < train_states[i].next.size(); ++p) {
-          target.push_back(train_states[i].next[p] ? 1.0F : 0.0F);
-          placed.push_back(train_states[i].placed[p] ? 1.0F : 0.0F);
+      // The loss terms of states [from, to) by net, their gradients accumulated in net.
+      const auto chunk_loss = [&](GraceEncoder& net, std::size_t from, std::size_t to) {
+        if (to <= from) return 0.0;
+        std::vector<float> target, placed;
+        for (std::size_t i = from; i < to; ++i) {
+          for (std::size_t p = 0; p < train_states[i].next.size(); ++p) {
+            target.push_back(train_states[i].next[p] ? 1.0F : 0.0F);
+            placed.push_back(train_states[i].placed[p] ? 1.0F : 0.0F);
+          }
         }
-      }
-      optimiser.zero_grad();
-      if (mine_end > mine_begin) {
-        const torch::Tensor logit = m.logits(train_graphs, train_states, mine_begin, mine_end);
+        const torch::Tensor logit = m.logits(net, train_graphs, train_states, from, to);
         const torch::Tensor t = torch::tensor(target), is_placed = torch::tensor(placed);
         const torch::Tensor bce = torch::binary_cross_entropy_with_logits(logit, t, {}, {}, at::Reduction::Sum) / parts;
         const torch::Tensor penalty = (torch::sigmoid(logit) * is_placed).sum() / std::max(1.0, placed_parts);
         const torch::Tensor loss = (1.0 - options.placed_penalty) * bce + options.placed_penalty * penalty;
         loss.backward();
-        loss_sum += loss.item<double>();
-      }
+        return loss.item<double>();
+      };
+      optimiser.zero_grad();
+      const std::size_t middle = mine_begin + (mine_end - mine_begin + 1) / 2;
+      double first_loss = 0.0, second_loss = 0.0;
+      chunks.run([&] { first_loss = chunk_loss(m.encoder, mine_begin, middle); },
+                 [&] { second_loss = chunk_loss(second_chunk, middle, mine_end); });
+      add_gradients(m.encoder, second_chunk);
+      loss_sum += first_loss + second_loss;
       group.sum_gradients(m.encoder->parameters());
       optimiser.step();
+      copy_weights(m.encoder, second_chunk);
       ++batches;
     }
     loss_sum = group.sum({loss_sum})[0];
@@ -237,7 +390,8 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
     report = GraceEpochReport{};
     report.epoch = epoch;
     report.train_loss = loss_sum / static_cast<double>(batches);
-    report.val_step_accuracy = val_states.empty() ? m.accuracy(train_graphs, train_states, group) : m.accuracy(val_graphs, val_states, group);
+    report.val_step_accuracy = val_states.empty() ? m.accuracy(train_graphs, train_states, group, &chunks, &second_chunk)
+                                                  : m.accuracy(val_graphs, val_states, group, &chunks, &second_chunk);
     if (!std::isfinite(report.train_loss)) throw std::runtime_error("training diverged: non-finite loss at epoch " + std::to_string(epoch));
     return report.val_step_accuracy;
   };

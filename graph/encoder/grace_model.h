@@ -87,13 +87,14 @@ struct SequencingResult {
 
 // Call once at program start, before any tensor work. LibTorch allocates and frees large tensors
 // at every step; glibc would hand them back to the system each time (page faults), which doubles
-// training time: freed memory is kept for reuse. LibTorch runs its own threads; OpenBLAS's
+// training time: freed memory is kept for reuse, in one arena for every thread. LibTorch runs its own threads; OpenBLAS's
 // threads would spin against them (half the CPU time in sched_yield): OpenBLAS gets one thread
 // unless OPENBLAS_NUM_THREADS says otherwise.
 void configure_process_for_torch();
 
-// LibTorch's intra-op threads for the whole process (0: leave its default). Trainers never set
-// it: the program does, once (the CLI's --threads).
+// LibTorch's intra-op threads for the whole process (0: leave its default, which on a machine of
+// two hyperthreads is one). The program sets it once (the CLI's --threads); GRACE training runs
+// its two chunks on one intra-op thread each while it trains and restores the count.
 void set_torch_threads(int threads);
 
 // Designs embedded per forward pass by GraceModel::embed. The edge tensors (edges × hidden floats)

@@ -282,6 +282,35 @@ TEST(GraceModel, TrainingDrivesTheLossDown) {
   EXPECT_LT(losses.back(), losses.front());
 }
 
+// Each step in two chunks, on two threads when LibTorch may use two: the same losses, val
+// accuracies and embeddings as on one thread (each chunk runs single-threaded, their gradients are
+// summed in one order), and the caller's thread count is left as it was.
+TEST(GraceModel, TrainsTheSameOnOneThreadAndTwo) {
+  test::TemporaryFolder folder;
+  const auto train = generated(folder, 10, 300), val = generated(folder, 4, 900);
+  graph::GraceTrainingOptions options;
+  options.hidden = 24;
+  options.epochs = 3;
+  options.batch_size = 16;
+  std::vector<graph::GraceGraph> graphs;
+  for (const auto& a : val) graphs.push_back(a.graph);
+  const int threads_before = torch::get_num_threads();
+  const auto trained_on = [&](int threads) {
+    graph::set_torch_threads(threads);
+    std::vector<double> history;
+    options.on_epoch = [&](const graph::GraceEpochReport& r) { history.insert(history.end(), {r.train_loss, r.val_step_accuracy}); };
+    const graph::GraceModel model = graph::GraceModel::train(train, val, options);
+    EXPECT_EQ(torch::get_num_threads(), threads);
+    torch::set_num_threads(1);  // the embeddings compared are the weights', not the threads'
+    return std::make_pair(history, model.embed(graphs));
+  };
+  const auto [one_history, one_embeddings] = trained_on(1);
+  const auto [two_history, two_embeddings] = trained_on(2);
+  graph::set_torch_threads(threads_before);
+  EXPECT_EQ(one_history, two_history);
+  EXPECT_EQ(one_embeddings, two_embeddings);
+}
+
 TEST(GraceModel, EdgeMessagesRoundTrip) {
   test::TemporaryFolder folder;
   const auto few = generated(folder, 2, 100);
