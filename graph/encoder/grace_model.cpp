@@ -227,7 +227,8 @@ struct GraceModel::Impl {
   double accuracy(const std::vector<GraceGraph>& graphs, const std::vector<State>& states, const common::TrainingGroup& group,
                   const TwoChunks* chunks = nullptr, GraceEncoder* copy = nullptr) const {
     if (states.empty()) return 0.0;
-    const auto [first, last] = group.share(states.size());
+    const std::pair<std::size_t, std::size_t> share = group.share(states.size());
+    const std::size_t first = share.first, last = share.second;  // plain names: lambdas below capture them
     std::size_t right = 0;
     if (chunks && copy) {
       const std::size_t middle = first + (last - first + 1) / 2;
