@@ -98,7 +98,7 @@ class TwoChunks {
 
   // first() here and second() on the worker (one thread for the whole training: a thread of each
   // step would start its allocator's arena afresh every time), or both here in turn.
-  void run(const std::function<void()>& first, const std::function<void()>& second) const {
+  void run(const std::function<void()>& first, const std::function<void()>& second) {
     if (!worker_.joinable()) {
       first();
       second();
@@ -145,10 +145,10 @@ class TwoChunks {
 
   int threads_;
   std::thread worker_;
-  mutable std::mutex mutex_;
-  mutable std::condition_variable wake_, done_;
-  mutable const std::function<void()>* task_ = nullptr;
-  mutable std::exception_ptr failure_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  const std::function<void()>* task_ = nullptr;
+  std::exception_ptr failure_;
   bool stopping_ = false;
 };
 
@@ -225,7 +225,7 @@ struct GraceModel::Impl {
   // halves of the share are judged by the encoder and by its copy (chunks.second, of the same
   // weights) at once.
   double accuracy(const std::vector<GraceGraph>& graphs, const std::vector<State>& states, const common::TrainingGroup& group,
-                  const TwoChunks* chunks = nullptr, GraceEncoder* copy = nullptr) const {
+                  TwoChunks* chunks = nullptr, GraceEncoder* copy = nullptr) const {
     if (states.empty()) return 0.0;
     const std::pair<std::size_t, std::size_t> share = group.share(states.size());
     const std::size_t first = share.first, last = share.second;  // plain names: lambdas below capture them
@@ -330,7 +330,7 @@ GraceModel GraceModel::train(const std::vector<GraceTrainingAssembly>& train, co
   const common::TrainingGroup& group = options.group != nullptr ? *options.group : alone;
   group.broadcast_parameters(m.encoder->parameters());  // one start for all (the seed gives it too)
   torch::optim::Adam optimiser(m.encoder->parameters(), torch::optim::AdamOptions(options.learning_rate));
-  const TwoChunks chunks(threads_set_by_program);
+  TwoChunks chunks(threads_set_by_program);
   GraceEncoder second_chunk(m.config);  // the second chunk's copy of the weights
   copy_weights(m.encoder, second_chunk);
   std::mt19937_64 rng(options.seed);
